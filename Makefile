@@ -1,0 +1,75 @@
+# squeal: one non-recursive GNU Makefile. Out-of-tree build into build/.
+#   make            build build/squeal (optimised)
+#   make demo       install missing Debian packages, build, run the default study
+#   make check      install missing Debian packages, build with sanitizers, run every test
+#   make bench      benchmarks (ratios against peers; not tests)
+#   WERROR=1        treat warnings as errors (CI)
+
+CC      ?= cc
+BUILD   := build
+WARN    := -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+           -Wpointer-arith -Wformat=2 -Wno-format-nonliteral
+ifeq ($(WERROR),1)
+WARN    += -Werror
+endif
+CPPFLAGS := -D_POSIX_C_SOURCE=200809L -I. -I/usr/include/suitesparse
+CFLAGS_REL := -O2 -g $(WARN)
+CFLAGS_SAN := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined \
+              -fno-sanitize-recover=undefined $(WARN)
+LDLIBS  := -lyaml -llapacke -llapack -lblas -lsundials_arkode -lsundials_nvecserial \
+           -lfftw3 -lm
+
+LIB_SRC := $(wildcard core/*.c) $(wildcard lumped/*.c) $(wildcard report/*.c) \
+           $(wildcard mbd/*.c) $(wildcard fe/*.c) $(wildcard bridge/*.c)
+CLI_SRC := $(wildcard cli/*.c)
+TEST_SRC := $(wildcard tests/test_*.c)
+HDRS    := $(wildcard */*.h)
+
+REL_OBJ := $(patsubst %.c,$(BUILD)/rel/%.o,$(LIB_SRC) $(CLI_SRC))
+SAN_LIB := $(patsubst %.c,$(BUILD)/san/%.o,$(LIB_SRC))
+SAN_CLI := $(patsubst %.c,$(BUILD)/san/%.o,$(CLI_SRC))
+SAN_TST := $(patsubst %.c,$(BUILD)/san/%.o,$(TEST_SRC))
+
+.PHONY: all deps demo check test bench clean
+
+all: $(BUILD)/squeal
+
+deps:
+	@sh scripts/install-deps.sh
+
+$(BUILD)/rel/%.o: %.c $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS_REL) -c $< -o $@
+
+$(BUILD)/san/%.o: %.c $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS_SAN) -c $< -o $@
+
+$(BUILD)/squeal: $(REL_OBJ)
+	$(CC) $(CFLAGS_REL) $^ -o $@ $(LDLIBS)
+
+$(BUILD)/san/squeal: $(SAN_LIB) $(SAN_CLI)
+	$(CC) $(CFLAGS_SAN) $^ -o $@ $(LDLIBS)
+
+$(BUILD)/san/squeal_tests: $(SAN_LIB) $(SAN_TST)
+	$(CC) $(CFLAGS_SAN) $^ -o $@ $(LDLIBS) -lcriterion
+
+DEMO_OUT := $(BUILD)/demo
+demo: deps $(BUILD)/squeal
+	$(BUILD)/squeal minimal vehicle_configs/drum_shoe_2dof.yaml --out $(DEMO_OUT)
+	@echo
+	@echo "Report: $(DEMO_OUT)/ (minimal.json, minimal_*.csv, minimal_locus.png, minimal_time.png, minimal_psd.png)"
+
+test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests
+	SQUEAL_BIN=$(BUILD)/san/squeal SQUEAL_TMP=$(BUILD)/san/tmp \
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	$(BUILD)/san/squeal_tests --jobs 2
+
+check: deps
+	$(MAKE) test
+
+bench: deps $(BUILD)/squeal
+	sh bench/run.sh
+
+clean:
+	rm -rf $(BUILD)

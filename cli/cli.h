@@ -1,0 +1,40 @@
+/* cli.h: shared command-line handling of the squeal subcommands. */
+#ifndef CLI_H
+#define CLI_H
+
+#include "../core/sq.h"
+
+#define CLI_MAX_SETS 128
+#define CLI_MAX_POS 8
+
+typedef struct cli_opts {
+    const char *pos[CLI_MAX_POS]; /* positional arguments: CONFIG first */
+    int npos;
+    const char *sets[CLI_MAX_SETS]; /* --set key.path=VALUE, in order */
+    int nsets;
+    const char *out;  /* --out DIR or NULL */
+    const char *case_name; /* --case NAME or NULL */
+    int json;         /* --json */
+    int resume;       /* --resume */
+    int help;         /* --help */
+    int quiet;        /* --quiet: no progress */
+} cli_opts;
+
+typedef struct cli_command {
+    const char *name;
+    const char *summary;
+    const char *usage;  /* options after the command name */
+    const char *help;   /* longer text */
+    int (*run)(const cli_opts *o);
+} cli_command;
+
+/* Parses argv after the command name; prints the problem and returns 1 on bad usage. */
+int cli_parse(const cli_command *cmd, int argc, char **argv, cli_opts *o);
+/* Prints "squeal: <error>" on stderr and returns the exit code of the status. */
+int cli_fail(const sq_error *err, int status);
+void cli_progress(void *ctx, const char *stage, double fraction);
+void cli_command_help(const cli_command *cmd);
+
+int cmd_minimal(const cli_opts *o);
+
+#endif

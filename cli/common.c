@@ -1,0 +1,73 @@
+/* common.c: option parsing, error and progress printing shared by the subcommands. */
+#include "cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+void cli_command_help(const cli_command *c)
+{
+    printf("usage: squeal %s %s\n\n%s\n\n%s\n", c->name, c->usage, c->summary, c->help);
+}
+
+static int usage_error(const cli_command *c, const char *what, const char *arg)
+{
+    fprintf(stderr, "squeal %s: %s%s%s\nusage: squeal %s %s\n", c->name, what, arg ? " " : "",
+            arg ? arg : "", c->name, c->usage);
+    return 1;
+}
+
+int cli_parse(const cli_command *c, int argc, char **argv, cli_opts *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            o->help = 1;
+        } else if (!strcmp(a, "--json")) {
+            o->json = 1;
+        } else if (!strcmp(a, "--resume")) {
+            o->resume = 1;
+        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+            o->quiet = 1;
+        } else if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
+            const char *v = a[5] == '=' ? a + 6 : (i + 1 < argc ? argv[++i] : NULL);
+            if (!v) return usage_error(c, "--set needs key.path=VALUE", NULL);
+            if (o->nsets == CLI_MAX_SETS) return usage_error(c, "too many --set options", NULL);
+            o->sets[o->nsets++] = v;
+        } else if (!strcmp(a, "--out") || !strncmp(a, "--out=", 6)) {
+            const char *v = a[5] == '=' ? a + 6 : (i + 1 < argc ? argv[++i] : NULL);
+            if (!v || !*v) return usage_error(c, "--out needs a directory", NULL);
+            o->out = v;
+        } else if (!strcmp(a, "--case") || !strncmp(a, "--case=", 7)) {
+            const char *v = a[6] == '=' ? a + 7 : (i + 1 < argc ? argv[++i] : NULL);
+            if (!v || !*v) return usage_error(c, "--case needs a load-case name", NULL);
+            o->case_name = v;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            return usage_error(c, "unknown option", a);
+        } else {
+            if (o->npos == CLI_MAX_POS) return usage_error(c, "too many arguments", NULL);
+            o->pos[o->npos++] = a;
+        }
+    }
+    if (!o->help && o->npos == 0) return usage_error(c, "missing CONFIG", NULL);
+    return 0;
+}
+
+int cli_fail(const sq_error *err, int status)
+{
+    char msg[1400];
+    if (err && err->status) sq_error_format(err, msg, sizeof msg);
+    else snprintf(msg, sizeof msg, "%s", sq_status_message(status));
+    fprintf(stderr, "squeal: error: %s\n", msg);
+    return sq_status_exit_code(status);
+}
+
+void cli_progress(void *ctx, const char *stage, double fraction)
+{
+    const cli_opts *o = ctx;
+    if (o && o->quiet) return;
+    if (fraction >= 1.0) fprintf(stderr, "squeal: %s: done\n", stage);
+    else if (fraction <= 0.0) fprintf(stderr, "squeal: %s ...\n", stage);
+    else fprintf(stderr, "squeal: %s: %3.0f%%\n", stage, 100.0 * fraction);
+}

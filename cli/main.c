@@ -1,0 +1,57 @@
+/* main.c: the squeal command line -- dispatches to the subcommands. */
+#include "cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static const cli_command commands[] = {
+    {"minimal", "Lumped squeal models: the seed-000 two-DOF drum shoe or the pad-on-belt model.",
+     "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--json] [--quiet]",
+     "Complex eigenvalue analysis over the friction sweep (frequency, real part, damping ratio\n"
+     "zeta = -Re/|lambda|, instability), the critical friction coefficient by bisection, and a\n"
+     "nonlinear Dormand-Prince 5(4) transient with limit cycle, growth rate and Welch PSD.\n\n"
+     "  --set key.path=VALUE  override a config value (VALUE is YAML: --set shoe.inertia_kgm2=[2e-4,3e-4])\n"
+     "  --out DIR             write minimal.json, CSV tables and PNG plots into DIR\n"
+     "  --json                print the JSON result (format squeal.minimal/1) on stdout\n"
+     "  --quiet               no progress messages on stderr\n\n"
+     "Example: squeal minimal vehicle_configs/drum_shoe_2dof.yaml --set contact.friction_coefficient=0.45",
+     cmd_minimal},
+};
+#define NCOMMANDS (sizeof commands / sizeof commands[0])
+
+static void help(FILE *f)
+{
+    size_t i;
+    fprintf(f, "squeal %s -- steering brake squeal prediction\n\n"
+               "usage: squeal <command> CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--json]\n"
+               "       squeal <command> --help\n\ncommands:\n", SQ_VERSION);
+    for (i = 0; i < NCOMMANDS; i++) fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    fprintf(f, "\nexit codes: 0 ok, 1 bad input, 2 numerical failure, 3 input/output error\n");
+}
+
+int main(int argc, char **argv)
+{
+    size_t i;
+    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
+        !strcmp(argv[1], "help")) {
+        help(argc < 2 ? stderr : stdout);
+        return argc < 2 ? 1 : 0;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("squeal %s\n", SQ_VERSION);
+        return 0;
+    }
+    for (i = 0; i < NCOMMANDS; i++)
+        if (!strcmp(argv[1], commands[i].name)) {
+            cli_opts o;
+            if (cli_parse(&commands[i], argc - 2, argv + 2, &o) != 0) return 1;
+            if (o.help) {
+                cli_command_help(&commands[i]);
+                return 0;
+            }
+            return commands[i].run(&o);
+        }
+    fprintf(stderr, "squeal: unknown command '%s'\n\n", argv[1]);
+    help(stderr);
+    return 1;
+}

@@ -1,0 +1,366 @@
+/* yaml_tree.c: reads a YAML document with libyaml into a tree of nodes with file:line:col marks;
+ * duplicate keys, aliases, non-scalar keys and multiple documents are errors. The only file that
+ * includes <yaml.h>. */
+#include "sq.h"
+#include "sq_impl.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <yaml.h>
+
+struct sq_doc {
+    sq_node *root;
+    char **files; /* [nfiles] names owned by the document */
+    size_t nfiles;
+};
+
+static sq_node *node_new(sq_node_kind kind, const char *file, int line, int col)
+{
+    sq_node *n = sq_calloc(1, sizeof *n);
+    if (!n) return NULL;
+    n->kind = kind;
+    n->file = file;
+    n->line = line;
+    n->col = col;
+    return n;
+}
+
+void sq_node_free(sq_node *n)
+{
+    size_t i;
+    if (!n) return;
+    for (i = 0; i < n->n; i++) {
+        sq_node_free(n->kids[i]);
+        if (n->keys) sq_free(n->keys[i]);
+    }
+    sq_free(n->kids);
+    sq_free(n->keys);
+    sq_free(n->key_line);
+    sq_free(n->key_col);
+    sq_free(n->text);
+    sq_free(n);
+}
+
+/* Appends kid (and key for maps); takes ownership of kid and key even on failure. */
+int sq_node_add(sq_node *parent, char *key, int kline, int kcol, sq_node *kid)
+{
+    size_t m = parent->n + 1;
+    sq_node **kids = sq_realloc(parent->kids, m * sizeof *kids);
+    if (!kids) goto fail;
+    parent->kids = kids;
+    if (parent->kind == SQ_NODE_MAP) {
+        char **keys = sq_realloc(parent->keys, m * sizeof *keys);
+        int *kl, *kc;
+        if (!keys) goto fail;
+        parent->keys = keys;
+        kl = sq_realloc(parent->key_line, m * sizeof *kl);
+        if (!kl) goto fail;
+        parent->key_line = kl;
+        kc = sq_realloc(parent->key_col, m * sizeof *kc);
+        if (!kc) goto fail;
+        parent->key_col = kc;
+        keys[parent->n] = key;
+        kl[parent->n] = kline;
+        kc[parent->n] = kcol;
+    } else {
+        sq_free(key);
+    }
+    kids[parent->n] = kid;
+    parent->n = m;
+    return SQ_OK;
+fail:
+    sq_free(key);
+    sq_node_free(kid);
+    return SQ_ERR_NOMEM;
+}
+
+const char *sq_doc_add_file(sq_doc *d, const char *name)
+{
+    char **f = sq_realloc(d->files, (d->nfiles + 1) * sizeof *f);
+    if (!f) return NULL;
+    d->files = f;
+    f[d->nfiles] = sq_strdup(name);
+    if (!f[d->nfiles]) return NULL;
+    return f[d->nfiles++];
+}
+
+sq_node *sq_doc_root(const sq_doc *doc) { return doc ? doc->root : NULL; }
+const char *sq_doc_path(const sq_doc *doc) { return doc && doc->nfiles ? doc->files[0] : ""; }
+
+void sq_doc_free(sq_doc **doc)
+{
+    size_t i;
+    if (!doc || !*doc) return;
+    sq_node_free((*doc)->root);
+    for (i = 0; i < (*doc)->nfiles; i++) sq_free((*doc)->files[i]);
+    sq_free((*doc)->files);
+    sq_free(*doc);
+    *doc = NULL;
+}
+
+sq_node *sq_node_get(const sq_node *map, const char *key)
+{
+    size_t i;
+    if (!map || map->kind != SQ_NODE_MAP) return NULL;
+    for (i = 0; i < map->n; i++)
+        if (strcmp(map->keys[i], key) == 0) return map->kids[i];
+    return NULL;
+}
+
+const char *sq_node_kind_name(const sq_node *n)
+{
+    if (!n) return "nothing";
+    switch (n->kind) {
+    case SQ_NODE_MAP: return "a mapping";
+    case SQ_NODE_SEQ: return "a list";
+    default: return "a scalar";
+    }
+}
+
+/* Parser state: a stack of open containers, with a pending key for maps. */
+typedef struct frame {
+    sq_node *node;
+    char *key; /* pending key of a map, NULL when a key is expected */
+    int kline, kcol;
+} frame;
+
+#define MAX_DEPTH 64
+
+static int parse_err(sq_error *err, const char *file, int line, int col, const char *fmt,
+                     const char *arg)
+{
+    return sq_error_set(err, SQ_ERR_INPUT, file, line, col, NULL, NULL, NULL, fmt, arg);
+}
+
+/* Attaches a finished node to the top frame; handles keys of maps. */
+static int attach(frame *st, int depth, sq_node *n, const char *file, sq_error *err)
+{
+    frame *top = &st[depth - 1];
+    size_t i;
+    if (top->node->kind == SQ_NODE_SEQ) {
+        if (sq_node_add(top->node, NULL, 0, 0, n) != SQ_OK)
+            return sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
+        return SQ_OK;
+    }
+    if (!top->key) { /* n is a key */
+        if (n->kind != SQ_NODE_SCALAR) {
+            int l = n->line, c = n->col;
+            sq_node_free(n);
+            return parse_err(err, file, l, c, "%s", "a mapping key must be a plain scalar");
+        }
+        for (i = 0; i < top->node->n; i++) {
+            if (strcmp(top->node->keys[i], n->text) == 0) {
+                char first[64];
+                int l = n->line, c = n->col;
+                snprintf(first, sizeof first, "%d:%d", top->node->key_line[i],
+                         top->node->key_col[i]);
+                sq_error_set(err, SQ_ERR_INPUT, file, l, c, n->text, NULL, NULL,
+                             "duplicate key (first given at %s)", first);
+                sq_node_free(n);
+                return SQ_ERR_INPUT;
+            }
+        }
+        top->key = n->text;
+        top->kline = n->line;
+        top->kcol = n->col;
+        n->text = NULL;
+        sq_node_free(n);
+        return SQ_OK;
+    }
+    if (sq_node_add(top->node, top->key, top->kline, top->kcol, n) != SQ_OK) {
+        top->key = NULL;
+        return sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    top->key = NULL;
+    return SQ_OK;
+}
+
+/* Parses the whole input of parser into a tree rooted at *root. */
+static int build(yaml_parser_t *p, const char *file, sq_node **root, sq_error *err)
+{
+    frame st[MAX_DEPTH];
+    int depth = 0, ndocs = 0, rc = SQ_OK, done = 0;
+    sq_node *result = NULL;
+    memset(st, 0, sizeof st);
+    while (!done) {
+        yaml_event_t ev;
+        int line, col;
+        if (!yaml_parser_parse(p, &ev)) {
+            rc = sq_error_set(err, SQ_ERR_INPUT, file, (int)p->problem_mark.line + 1,
+                              (int)p->problem_mark.column + 1, NULL, NULL, NULL,
+                              "YAML syntax error: %s%s%s", p->problem ? p->problem : "unknown",
+                              p->context ? " " : "", p->context ? p->context : "");
+            break;
+        }
+        line = (int)ev.start_mark.line + 1;
+        col = (int)ev.start_mark.column + 1;
+        switch (ev.type) {
+        case YAML_STREAM_END_EVENT:
+            done = 1;
+            break;
+        case YAML_DOCUMENT_START_EVENT:
+            if (++ndocs > 1)
+                rc = parse_err(err, file, line, col, "%s",
+                               "more than one YAML document (only one is read)");
+            break;
+        case YAML_ALIAS_EVENT:
+            rc = parse_err(err, file, line, col, "%s",
+                           "YAML aliases (*name) are not supported; write the value out");
+            break;
+        case YAML_SCALAR_EVENT: {
+            sq_node *n = node_new(SQ_NODE_SCALAR, file, line, col);
+            if (n) n->text = sq_malloc(ev.data.scalar.length + 1);
+            if (!n || !n->text) {
+                sq_node_free(n);
+                rc = sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
+                break;
+            }
+            memcpy(n->text, ev.data.scalar.value, ev.data.scalar.length);
+            n->text[ev.data.scalar.length] = '\0';
+            if (strlen(n->text) != ev.data.scalar.length) {
+                sq_node_free(n);
+                rc = parse_err(err, file, line, col, "%s", "NUL character inside a scalar");
+                break;
+            }
+            n->plain = ev.data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+            if (depth == 0) {
+                if (result) sq_node_free(result);
+                result = n; /* a document that is only a scalar: rejected below */
+            } else {
+                rc = attach(st, depth, n, file, err);
+            }
+            break;
+        }
+        case YAML_SEQUENCE_START_EVENT:
+        case YAML_MAPPING_START_EVENT: {
+            sq_node *n;
+            if (depth >= MAX_DEPTH) {
+                rc = parse_err(err, file, line, col, "%s", "nesting deeper than 64 levels");
+                break;
+            }
+            n = node_new(ev.type == YAML_MAPPING_START_EVENT ? SQ_NODE_MAP : SQ_NODE_SEQ, file,
+                         line, col);
+            if (!n) {
+                rc = sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
+                break;
+            }
+            st[depth].node = n;
+            st[depth].key = NULL;
+            depth++;
+            break;
+        }
+        case YAML_SEQUENCE_END_EVENT:
+        case YAML_MAPPING_END_EVENT: {
+            sq_node *n = st[--depth].node;
+            st[depth].node = NULL;
+            if (depth == 0) {
+                if (result) sq_node_free(result);
+                result = n;
+            } else {
+                rc = attach(st, depth, n, file, err);
+            }
+            break;
+        }
+        default:
+            break;
+        }
+        yaml_event_delete(&ev);
+        if (rc != SQ_OK) break;
+    }
+    while (depth > 0) {
+        depth--;
+        sq_free(st[depth].key);
+        sq_node_free(st[depth].node);
+    }
+    if (rc != SQ_OK) {
+        sq_node_free(result);
+        return rc;
+    }
+    if (!result) {
+        result = node_new(SQ_NODE_MAP, file, 1, 1);
+        if (!result) return sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    *root = result;
+    return SQ_OK;
+}
+
+static int load(yaml_parser_t *p, const char *name, sq_doc **out, sq_error *err)
+{
+    sq_doc *d = sq_calloc(1, sizeof *d);
+    const char *file;
+    int rc;
+    if (!d) return sq_error_set(err, SQ_ERR_NOMEM, name, 0, 0, NULL, NULL, NULL, NULL);
+    file = sq_doc_add_file(d, name);
+    if (!file) {
+        sq_doc_free(&d);
+        return sq_error_set(err, SQ_ERR_NOMEM, name, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    rc = build(p, file, &d->root, err);
+    if (rc == SQ_OK && d->root->kind != SQ_NODE_MAP)
+        rc = sq_error_set(err, SQ_ERR_INPUT, file, d->root->line, d->root->col, NULL, NULL,
+                          "a mapping of keys", "the document is %s",
+                          sq_node_kind_name(d->root));
+    if (rc != SQ_OK) {
+        sq_doc_free(&d);
+        return rc;
+    }
+    *out = d;
+    return SQ_OK;
+}
+
+int sq_doc_load_file(const char *path, sq_doc **doc, sq_error *err)
+{
+    yaml_parser_t p;
+    FILE *f;
+    int rc;
+    if (!path || !doc) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL,
+                                           "sq_doc_load_file: NULL argument");
+    *doc = NULL;
+    f = fopen(path, "rb");
+    if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s",
+                                strerror(errno));
+    if (!yaml_parser_initialize(&p)) {
+        fclose(f);
+        return sq_error_set(err, SQ_ERR_NOMEM, path, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    yaml_parser_set_input_file(&p, f);
+    rc = load(&p, path, doc, err);
+    yaml_parser_delete(&p);
+    fclose(f);
+    return rc;
+}
+
+int sq_doc_load_string(const char *text, const char *name, sq_doc **doc, sq_error *err)
+{
+    yaml_parser_t p;
+    int rc;
+    if (!text || !doc) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL,
+                                           "sq_doc_load_string: NULL argument");
+    *doc = NULL;
+    if (!yaml_parser_initialize(&p))
+        return sq_error_set(err, SQ_ERR_NOMEM, name, 0, 0, NULL, NULL, NULL, NULL);
+    yaml_parser_set_input_string(&p, (const unsigned char *)text, strlen(text));
+    rc = load(&p, name ? name : "<string>", doc, err);
+    yaml_parser_delete(&p);
+    return rc;
+}
+
+/* Parses VALUE text of an override into a node (any kind) with marks in file. */
+int sq_yaml_parse_value(sq_doc *d, const char *text, const char *file, sq_node **out,
+                        sq_error *err)
+{
+    yaml_parser_t p;
+    sq_node *root = NULL;
+    int rc;
+    *out = NULL;
+    if (!yaml_parser_initialize(&p))
+        return sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
+    yaml_parser_set_input_string(&p, (const unsigned char *)text, strlen(text));
+    rc = build(&p, file, &root, err);
+    yaml_parser_delete(&p);
+    (void)d;
+    if (rc != SQ_OK) return rc;
+    *out = root;
+    return SQ_OK;
+}

@@ -1,0 +1,119 @@
+/* gnuplot.c: runs gnuplot on a generated script with inline data blocks; the PNG is written to
+ * a temporary name and renamed. The only file that starts a process. */
+#define _POSIX_C_SOURCE 200809L
+#include "rp.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char **environ;
+
+/* gnuplot single-quoted string: '' escapes a quote. */
+static void put_quoted(sq_buf *b, const char *s)
+{
+    sq_buf_puts(b, "'");
+    for (; s && *s; s++) {
+        if (*s == '\'') sq_buf_puts(b, "''");
+        else sq_buf_append(b, s, 1);
+    }
+    sq_buf_puts(b, "'");
+}
+
+static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, int w, int h)
+{
+    int i, s;
+    size_t k;
+    for (i = 0; i < np; i++)
+        for (s = 0; s < pp[i].n_series; s++) {
+            const rp_series *r = &pp[i].series[s];
+            size_t st = r->stride ? r->stride : 1;
+            sq_buf_printf(b, "$d%d_%d << EOD\n", i, s);
+            for (k = 0; k < r->n; k++)
+                if (isfinite(r->x[k * st]) && isfinite(r->y[k * st]) &&
+                    (!pp[i].logy || r->y[k * st] > 0))
+                    sq_buf_printf(b, "%.10g %.10g\n", r->x[k * st], r->y[k * st]);
+            sq_buf_puts(b, "EOD\n");
+        }
+    sq_buf_printf(b, "set terminal pngcairo size %d,%d enhanced font 'Sans,10'\nset output ", w, h);
+    put_quoted(b, png_tmp);
+    sq_buf_puts(b, "\nset grid\nset key outside right top\n");
+    if (np > 1) sq_buf_printf(b, "set multiplot layout %d,1\n", np);
+    for (i = 0; i < np; i++) {
+        const rp_panel *p = &pp[i];
+        sq_buf_puts(b, "set title ");
+        put_quoted(b, p->title ? p->title : "");
+        sq_buf_puts(b, "\nset xlabel ");
+        put_quoted(b, p->xlabel ? p->xlabel : "");
+        sq_buf_puts(b, "\nset ylabel ");
+        put_quoted(b, p->ylabel ? p->ylabel : "");
+        sq_buf_puts(b, p->logy ? "\nset logscale y\nset format y '10^{%T}'\n"
+                               : "\nunset logscale y\nset format y '%g'\n");
+        sq_buf_puts(b, "plot ");
+        for (s = 0; s < p->n_series; s++) {
+            sq_buf_printf(b, "%s$d%d_%d using 1:2 with %s title ", s ? ", " : "", i, s,
+                          p->series[s].style ? p->series[s].style : "lines lw 2");
+            put_quoted(b, p->series[s].title ? p->series[s].title : "");
+        }
+        if (p->zero_line) sq_buf_puts(b, ", 0 with lines lc rgb 'black' dt 2 notitle");
+        if (p->n_series == 0) sq_buf_puts(b, "NaN notitle");
+        sq_buf_puts(b, "\n");
+    }
+    if (np > 1) sq_buf_puts(b, "unset multiplot\n");
+    sq_buf_puts(b, "unset output\n");
+}
+
+int rp_plot(const char *png_path, const rp_panel *panels, int n_panels, int width, int height,
+            sq_error *err)
+{
+    char png_tmp[4200], gp[4200], log[4200];
+    sq_buf b;
+    pid_t pid;
+    int rc = SQ_OK, status = 0;
+    char *argv[3];
+    posix_spawn_file_actions_t fa;
+    if (snprintf(png_tmp, sizeof png_tmp, "%s.tmp.%ld.png", png_path, (long)getpid()) >= 4096 ||
+        snprintf(gp, sizeof gp, "%s.tmp.%ld.gp", png_path, (long)getpid()) >= 4096 ||
+        snprintf(log, sizeof log, "%s.tmp.%ld.log", png_path, (long)getpid()) >= 4096)
+        return sq_error_set(err, SQ_ERR_ARG, png_path, 0, 0, NULL, NULL, NULL, "path too long");
+    sq_buf_init(&b);
+    script(&b, png_tmp, panels, n_panels, width, height);
+    if ((rc = sq_file_write_atomic(gp, b.failed ? NULL : b.data, b.len, err)) != SQ_OK) {
+        sq_buf_free(&b);
+        return rc;
+    }
+    sq_buf_free(&b);
+    argv[0] = "gnuplot";
+    argv[1] = gp;
+    argv[2] = NULL;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (posix_spawnp(&pid, "gnuplot", &fa, NULL, argv, environ) != 0) {
+        rc = sq_error_set(err, SQ_ERR_EXTERNAL, png_path, 0, 0, "gnuplot", NULL, NULL,
+                          "cannot start gnuplot (install gnuplot-nox): %s", strerror(errno));
+    } else if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        char msg[200] = "";
+        FILE *f = fopen(log, "r");
+        if (f) {
+            size_t n = fread(msg, 1, sizeof msg - 1, f);
+            msg[n] = '\0';
+            fclose(f);
+        }
+        rc = sq_error_set(err, SQ_ERR_EXTERNAL, png_path, 0, 0, "gnuplot", NULL, NULL,
+                          "gnuplot failed: %s", msg[0] ? msg : "(no message)");
+    } else if (rename(png_tmp, png_path) != 0) {
+        rc = sq_error_set(err, SQ_ERR_IO, png_path, 0, 0, NULL, NULL, NULL, "rename failed: %s",
+                          strerror(errno));
+    }
+    posix_spawn_file_actions_destroy(&fa);
+    remove(gp);
+    remove(log);
+    remove(png_tmp);
+    return rc;
+}

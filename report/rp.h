@@ -1,0 +1,28 @@
+/* rp.h: report output -- PNG plots through gnuplot (pngcairo). */
+#ifndef RP_H
+#define RP_H
+
+#include "../core/sq.h"
+
+typedef struct rp_series {
+    const char *title;  /* legend text */
+    const double *x, *y; /* [n] values, read with stride */
+    size_t n;
+    size_t stride;      /* step between consecutive values of x and y (1 for plain arrays) */
+    const char *style;  /* gnuplot "with" clause: "lines lw 2", "points pt 7 ps 0.6" */
+} rp_series;
+
+typedef struct rp_panel {
+    const char *title, *xlabel, *ylabel;
+    int logy;           /* logarithmic y axis */
+    const rp_series *series;
+    int n_series;
+    int zero_line;      /* draw y = 0 */
+} rp_panel;
+
+/* Writes a PNG of panels stacked vertically (width x height px) to png_path, atomically
+ * (through a temporary name). Needs gnuplot on PATH: SQ_ERR_EXTERNAL otherwise. */
+int rp_plot(const char *png_path, const rp_panel *panels, int n_panels, int width, int height,
+            sq_error *err);
+
+#endif
