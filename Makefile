@@ -22,7 +22,7 @@ LDLIBS  := -lyaml -llapacke -llapack -lblas -lsundials_arkode -lsundials_nvecser
 LIB_SRC := $(wildcard core/*.c) $(wildcard lumped/*.c) $(wildcard report/*.c) \
            $(wildcard mbd/*.c) $(wildcard fe/*.c) $(wildcard bridge/*.c)
 CLI_SRC := $(wildcard cli/*.c)
-TEST_SRC := $(wildcard tests/test_*.c)
+TEST_SRC := $(wildcard tests/test_*.c) tests/helpers.c
 HDRS    := $(wildcard */*.h)
 
 REL_OBJ := $(patsubst %.c,$(BUILD)/rel/%.o,$(LIB_SRC) $(CLI_SRC))

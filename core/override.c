@@ -22,10 +22,10 @@ static int is_index(const char *s)
 static int check_path(const sq_schema *s, char **parts, int np, const char *path, const char *file,
                       sq_error *err)
 {
-    char rel[256] = "";
+    char rel[1100] = "";
     int i;
     for (i = 0; i < np; i++) {
-        char cand[256];
+        char cand[2200];
         const sq_key *k;
         snprintf(cand, sizeof cand, "%s%s%s", rel, rel[0] ? "." : "", parts[i]);
         k = sq_schema_find(s, cand);
@@ -56,7 +56,9 @@ static int check_path(const sq_schema *s, char **parts, int np, const char *path
                                     "unknown key path (no key %s in the %s schema)", cand,
                                     s->name);
         }
-        snprintf(rel, sizeof rel, "%s", cand);
+        if (strlen(cand) >= sizeof rel)
+            return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, path, NULL, NULL, "path too long");
+        memcpy(rel, cand, strlen(cand) + 1);
     }
     return SQ_OK; /* a whole section */
 }
@@ -75,7 +77,7 @@ static void unmark(sq_node *n)
 
 int sq_doc_override(sq_doc *doc, const sq_schema *s, const char *assignment, sq_error *err)
 {
-    char buf[1024], fname[300];
+    char buf[1024], fname[1100];
     char *parts[MAX_PARTS], *eq, *p;
     int np = 0, rc, i;
     const char *file;

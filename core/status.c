@@ -84,8 +84,9 @@ char *sq_error_format(const sq_error *e, char *buf, size_t n)
         put(buf, n, &k, ": ");
     }
     if (e->entity[0]) put(buf, n, &k, "%s", e->entity);
-    if (e->value[0]) put(buf, n, &k, " = %s", e->value);
-    if (e->expected[0]) put(buf, n, &k, ", expected %s", e->expected);
+    if (e->value[0]) put(buf, n, &k, "%s%s", e->entity[0] ? " = " : "", e->value);
+    if (e->expected[0])
+        put(buf, n, &k, "%sexpected %s", (e->entity[0] || e->value[0]) ? ", " : "", e->expected);
     if (e->what[0])
         put(buf, n, &k, "%s%s", (e->entity[0] || e->value[0] || e->expected[0]) ? ": " : "",
             e->what);

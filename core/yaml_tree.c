@@ -151,11 +151,22 @@ static int attach(frame *st, int depth, sq_node *n, const char *file, sq_error *
         }
         for (i = 0; i < top->node->n; i++) {
             if (strcmp(top->node->keys[i], n->text) == 0) {
-                char first[64];
-                int l = n->line, c = n->col;
+                char first[64], path[512];
+                int l = n->line, c = n->col, d;
+                size_t k = 0;
+                path[0] = '\0';
+                for (d = 0; d + 1 < depth && k + 1 < sizeof path; d++) { /* ancestors' keys */
+                    if (st[d].node->kind == SQ_NODE_SEQ)
+                        k += (size_t)snprintf(path + k, sizeof path - k, "[%zu]", st[d].node->n);
+                    else if (st[d].key)
+                        k += (size_t)snprintf(path + k, sizeof path - k, "%s%s", k ? "." : "",
+                                              st[d].key);
+                }
+                if (k + 1 < sizeof path)
+                    snprintf(path + k, sizeof path - k, "%s%s", k ? "." : "", n->text);
                 snprintf(first, sizeof first, "%d:%d", top->node->key_line[i],
                          top->node->key_col[i]);
-                sq_error_set(err, SQ_ERR_INPUT, file, l, c, n->text, NULL, NULL,
+                sq_error_set(err, SQ_ERR_INPUT, file, l, c, path, NULL, NULL,
                              "duplicate key (first given at %s)", first);
                 sq_node_free(n);
                 return SQ_ERR_INPUT;
@@ -187,10 +198,14 @@ static int build(yaml_parser_t *p, const char *file, sq_node **root, sq_error *e
         yaml_event_t ev;
         int line, col;
         if (!yaml_parser_parse(p, &ev)) {
+            char ctx[64] = "";
+            if (p->context)
+                snprintf(ctx, sizeof ctx, " (started at %d:%d)", (int)p->context_mark.line + 1,
+                         (int)p->context_mark.column + 1);
             rc = sq_error_set(err, SQ_ERR_INPUT, file, (int)p->problem_mark.line + 1,
                               (int)p->problem_mark.column + 1, NULL, NULL, NULL,
-                              "YAML syntax error: %s%s%s", p->problem ? p->problem : "unknown",
-                              p->context ? " " : "", p->context ? p->context : "");
+                              "YAML syntax error: %s%s%s%s", p->problem ? p->problem : "unknown",
+                              p->context ? " " : "", p->context ? p->context : "", ctx);
             break;
         }
         line = (int)ev.start_mark.line + 1;

@@ -66,8 +66,12 @@ typedef struct lm_mode {
     double freq_hz;       /* Im(lambda) / 2 pi, Hz */
     double real_per_s;    /* Re(lambda), 1/s (> 0: growing) */
     double damping_ratio; /* zeta = -Re(lambda) / |lambda|, - */
-    int unstable;         /* Re(lambda) > 0 */
+    int unstable;         /* Re(lambda) > LM_UNSTABLE_TOL |lambda| */
 } lm_mode;
+
+/* A mode is unstable when Re(lambda) > 1e-9 |lambda|: an undamped, stable system comes out of
+ * dgeev with real parts of order 1e-13 |lambda|, which are rounding, not growth. */
+#define LM_UNSTABLE_TOL 1e-9
 
 #define LM_MAX_MODES (2 * LM_NDOF)
 

@@ -147,7 +147,7 @@ int lm_cea_modes(int n, const double *M, const double *C, const double *K, lm_mo
         modes[cnt].freq_hz = im / (2 * SQ_PI);
         modes[cnt].real_per_s = re;
         modes[cnt].damping_ratio = mag > 0 ? -re / mag : 0.0;
-        modes[cnt].unstable = re > 0;
+        modes[cnt].unstable = re > LM_UNSTABLE_TOL * mag;
         cnt++;
     }
     /* insertion sort, at most 2n entries */
@@ -169,20 +169,23 @@ int lm_point_solve(const lm_config *cfg, double mu, double d, lm_point *pt, sq_e
     return lm_cea_modes(LM_NDOF, M, C, K, pt->modes, &pt->n_modes, err);
 }
 
-/* Largest real part, and the frequency of that mode. */
+/* Largest real part, the frequency of that mode, and whether any mode is unstable. */
 static int max_real(const lm_config *cfg, double mu, double d, double *re, double *f,
-                    sq_error *err)
+                    int *unstable, sq_error *err)
 {
     lm_point pt;
     int i, rc = lm_point_solve(cfg, mu, d, &pt, err);
     if (rc != SQ_OK) return rc;
     *re = -HUGE_VAL;
     *f = NAN;
-    for (i = 0; i < pt.n_modes; i++)
+    *unstable = 0;
+    for (i = 0; i < pt.n_modes; i++) {
+        if (pt.modes[i].unstable) *unstable = 1;
         if (pt.modes[i].real_per_s > *re) {
             *re = pt.modes[i].real_per_s;
             *f = pt.modes[i].freq_hz;
         }
+    }
     return SQ_OK;
 }
 
@@ -191,19 +194,19 @@ int lm_critical_mu(const lm_config *cfg, double d, double mu_max, double tol, do
 {
     const int nscan = 200;
     double lo = 0, hi = NAN, re, f;
-    int i, rc;
+    int i, rc, un;
     *mu_c = NAN;
     *f_c = NAN;
-    if ((rc = max_real(cfg, 0.0, d, &re, &f, err)) != SQ_OK) return rc;
-    if (re > 0) { /* unstable without friction */
+    if ((rc = max_real(cfg, 0.0, d, &re, &f, &un, err)) != SQ_OK) return rc;
+    if (un) { /* unstable without friction */
         *mu_c = 0.0;
         *f_c = f;
         return SQ_OK;
     }
     for (i = 1; i <= nscan; i++) {
         double mu = mu_max * i / nscan;
-        if ((rc = max_real(cfg, mu, d, &re, &f, err)) != SQ_OK) return rc;
-        if (re > 0) {
+        if ((rc = max_real(cfg, mu, d, &re, &f, &un, err)) != SQ_OK) return rc;
+        if (un) {
             hi = mu;
             break;
         }
@@ -212,11 +215,11 @@ int lm_critical_mu(const lm_config *cfg, double d, double mu_max, double tol, do
     if (isnan(hi)) return SQ_OK;
     while (hi - lo > tol) { /* invariant: stable at lo, unstable at hi */
         double mid = 0.5 * (lo + hi);
-        if ((rc = max_real(cfg, mid, d, &re, &f, err)) != SQ_OK) return rc;
-        if (re > 0) hi = mid;
+        if ((rc = max_real(cfg, mid, d, &re, &f, &un, err)) != SQ_OK) return rc;
+        if (un) hi = mid;
         else lo = mid;
     }
-    if ((rc = max_real(cfg, hi, d, &re, &f, err)) != SQ_OK) return rc;
+    if ((rc = max_real(cfg, hi, d, &re, &f, &un, err)) != SQ_OK) return rc;
     *mu_c = 0.5 * (lo + hi);
     *f_c = f;
     return SQ_OK;

@@ -1,0 +1,92 @@
+/* helpers.c: temporary files and subprocess runs for the tests. */
+#define _POSIX_C_SOURCE 200809L
+#include "helpers.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+const char *th_tmpdir(const char *name, char *dir)
+{
+    const char *base = getenv("SQUEAL_TMP");
+    char cmd[2200];
+    if (!base || !*base) base = "/tmp/squeal-tests";
+    snprintf(dir, 1024, "%s/%s.%ld", base, name, (long)getpid());
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", dir, dir);
+    if (system(cmd) != 0) return NULL;
+    return dir;
+}
+
+const char *th_write(const char *dir, const char *name, const char *text)
+{
+    static char path[1200];
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    f = fopen(path, "w");
+    if (!f) return NULL;
+    fputs(text, f);
+    fclose(f);
+    return path;
+}
+
+char *th_read(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    long n;
+    char *s;
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    s = malloc((size_t)n + 1);
+    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
+        free(s);
+        s = NULL;
+    }
+    if (s) s[n] = '\0';
+    fclose(f);
+    return s;
+}
+
+static void slurp(const char *path, char *buf, size_t n)
+{
+    char *s = th_read(path);
+    if (!n) { free(s); return; }
+    snprintf(buf, n, "%s", s ? s : "");
+    free(s);
+}
+
+int th_run(const char *args, char *out, size_t nout, char *errbuf, size_t nerr)
+{
+    const char *bin = getenv("SQUEAL_BIN");
+    char cmd[8192], fo[1100], fe[1100];
+    char dbuf[1024];
+    const char *dir = th_tmpdir("run", dbuf);
+    int st;
+    if (!bin || !*bin) bin = "build/squeal";
+    snprintf(fo, sizeof fo, "%s/stdout", dir);
+    snprintf(fe, sizeof fe, "%s/stderr", dir);
+    snprintf(cmd, sizeof cmd, "%s %s >'%s' 2>'%s' </dev/null", bin, args, fo, fe);
+    st = system(cmd);
+    slurp(fo, out, nout);
+    slurp(fe, errbuf, nerr);
+    if (st == -1 || !WIFEXITED(st)) return -1;
+    return WEXITSTATUS(st);
+}
+
+int th_lines(const char *s)
+{
+    int n = 0;
+    for (; s && *s; s++)
+        if (*s == '\n') n++;
+    return n;
+}
+
+int th_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}

@@ -1,0 +1,166 @@
+/* test_cli.c: the squeal binary -- help, JSON output, --out files, and bad configs / bad --set:
+ * one error line naming file:line:col or the key path, exit 1, no output written. */
+#include <criterion/criterion.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "helpers.h"
+
+static char out[1 << 20], err[1 << 16];
+
+/* A valid drum-shoe config with one line replaced (or appended) by the test. */
+static const char *base =
+    "model: drum_shoe\n"
+    "shoe:\n"
+    "  inertia_kgm2: [2.00e-4, 3.13e-4]\n"
+    "  torsion_stiffness_Nm_per_rad: [2.5e4, 5.5e4]\n"
+    "  torsion_damping_Nms_per_rad: [0.24, 0.39]\n"
+    "  axis_angle_deg: 45\n"
+    "contact:\n"
+    "  stiffness_N_per_m: 2.0e8\n"
+    "  normal_force_N: 500\n"
+    "  sliding_velocity_m_per_s: 1.0\n"
+    "  pressure_centre_m: 0.010\n"
+    "  friction_coefficient: 0.5\n"
+    "sweep:\n"
+    "  friction_coefficient: {from: 0.0, to: 0.5, step: 0.05}\n"
+    "transient:\n"
+    "  enabled: false\n";
+
+/* base with the line starting with `from` replaced by `to` ("" deletes it). */
+static char *variant(const char *from, const char *to)
+{
+    static char buf[4096];
+    const char *p = strstr(base, from);
+    const char *eol;
+    cr_assert_not_null(p, "no line '%s' in the base config", from);
+    eol = strchr(p, '\n') + 1;
+    snprintf(buf, sizeof buf, "%.*s%s%s", (int)(p - base), base, to, eol);
+    return buf;
+}
+
+struct bad_case {
+    const char *from, *to;  /* edit of the base config */
+    const char *set;        /* --set argument, or NULL */
+    const char *expect;     /* the error line must contain this */
+};
+
+static const struct bad_case cases[] = {
+    {"  axis_angle_deg", "  axis_angle_deg: [45\n", NULL, "c.yaml:7:8: YAML syntax error: did not find expected ',' or ']' while parsing a flow sequence (started at 6:19)"},
+    {"  axis_angle_deg", "  axis_angle_deg: 45\n  axis_angle_deg: 40\n", NULL,
+     "c.yaml:7:3: shoe.axis_angle_deg: duplicate key (first given at 6:3)"},
+    {"  axis_angle_deg", "  axis_angel_deg: 45\n", NULL, "c.yaml:6:3: shoe.axis_angel_deg: unknown key"},
+    {"  inertia_kgm2", "  inertia_kgm2: [2.00e-4, -3.13e-4]\n", NULL,
+     "c.yaml:3:27: shoe.inertia_kgm2[1] = -3.13e-4, expected > 0"},
+    {"  inertia_kgm2", "  inertia_kgm2: [2.00e-4]\n", NULL,
+     "c.yaml:3:17: shoe.inertia_kgm2 = 1 values, expected a list of 2 numbers"},
+    {"  normal_force_N", "  normal_force_N: .nan\n", NULL,
+     "c.yaml:9:19: contact.normal_force_N = .nan, expected a number >= 0"},
+    {"  normal_force_N", "  normal_force_N: five hundred\n", NULL,
+     "c.yaml:9:19: contact.normal_force_N = five hundred, expected a number >= 0"},
+    {"  stiffness_N_per_m", "", NULL, "contact.stiffness_N_per_m: missing required key"},
+    {"  friction_coefficient: 0.5", "  friction_coefficient: 2.5\n", NULL,
+     "c.yaml:12:25: contact.friction_coefficient = 2.5, expected in [0, 2]"},
+    {"  axis_angle_deg", "  axis_angle_deg: 180\n", NULL,
+     "c.yaml:6:19: shoe.axis_angle_deg = 180, expected in (0, 180)"},
+    {"model", "model: drum_brake\n", NULL, "c.yaml:1:8: model = drum_brake, expected drum_shoe or pad_on_belt"},
+    {"  friction_coefficient: {", "  friction_coefficient: {from: 0.4, to: 0.1, step: 0.05}\n", NULL,
+     "sweep.friction_coefficient.to = 0.1, expected >= sweep.friction_coefficient.from"},
+    {"transient:", "transient:\n  psd_segment: 1000\n", NULL,
+     "transient.psd_segment = 1000, expected a power of two"},
+    {"model", "model: drum_shoe\n", "shoe.inertia=[1,2]",
+     "--set: shoe.inertia: unknown key path (no key shoe.inertia in the drum_shoe schema)"},
+    {"model", "model: drum_shoe\n", "contact.lever_factor=-2",
+     "--set contact.lever_factor: contact.lever_factor = -2, expected in (0, 100]"},
+    {"model", "model: drum_shoe\n", "shoe.inertia_kgm2=[2e-4,",
+     "--set shoe.inertia_kgm2: YAML syntax error"},
+    {"model", "model: drum_shoe\n", "contact.friction_coefficient",
+     "--set: contact.friction_coefficient, expected key.path=VALUE"},
+};
+
+Test(cli, bad_configs_and_overrides_give_one_error_line_and_exit_1)
+{
+    size_t i;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char dbuf[1024];
+    const char *dir = th_tmpdir("bad", dbuf);
+        char args[4096], outdir[1200];
+        int rc;
+        th_write(dir, "c.yaml", variant(cases[i].from, cases[i].to));
+        snprintf(outdir, sizeof outdir, "%s/out", dir);
+        snprintf(args, sizeof args, "minimal '%s/c.yaml' --out '%s'%s%s%s", dir, outdir,
+                 cases[i].set ? " --set '" : "", cases[i].set ? cases[i].set : "",
+                 cases[i].set ? "'" : "");
+        rc = th_run(args, out, sizeof out, err, sizeof err);
+        cr_expect_eq(rc, 1, "case %zu: exit %d, stderr: %s", i, rc, err);
+        cr_expect_eq(th_lines(err), 1, "case %zu: stderr has %d lines:\n%s", i, th_lines(err), err);
+        cr_expect(strncmp(err, "squeal: error: ", 15) == 0, "case %zu: %s", i, err);
+        cr_expect(strstr(err, cases[i].expect) != NULL, "case %zu:\n  got      %s  expected %s", i,
+                  err, cases[i].expect);
+        cr_expect_str_eq(out, "", "case %zu: stdout not empty", i);
+        cr_expect(!th_exists(outdir), "case %zu: output directory written on bad input", i);
+    }
+}
+
+Test(cli, missing_config_is_an_io_error)
+{
+    int rc = th_run("minimal /nonexistent/c.yaml", out, sizeof out, err, sizeof err);
+    cr_expect_eq(rc, 3);
+    cr_expect(strstr(err, "/nonexistent/c.yaml: cannot open") != NULL, "%s", err);
+}
+
+Test(cli, usage_errors_exit_1)
+{
+    cr_expect_eq(th_run("minimal", out, sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "missing CONFIG") != NULL);
+    cr_expect_eq(th_run("minimal x.yaml --frobnicate", out, sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "unknown option --frobnicate") != NULL);
+    cr_expect_eq(th_run("nosuchcommand", out, sizeof out, err, sizeof err), 1);
+}
+
+Test(cli, help_lists_commands_and_options)
+{
+    cr_expect_eq(th_run("--help", out, sizeof out, err, sizeof err), 0);
+    cr_expect(strstr(out, "minimal") != NULL);
+    cr_expect_eq(th_run("minimal --help", out, sizeof out, err, sizeof err), 0);
+    cr_expect(strstr(out, "--set key.path=VALUE") != NULL && strstr(out, "--json") != NULL &&
+              strstr(out, "--out DIR") != NULL);
+}
+
+Test(cli, json_and_out_files_for_the_seed_config, .timeout = 120)
+{
+    char dbuf[1024];
+    const char *dir = th_tmpdir("seed", dbuf);
+    char args[2048], path[1300];
+    const char *files[] = {"minimal.json", "minimal_sweep.csv", "minimal_transient.csv",
+                           "minimal_psd.csv", "minimal_locus.png", "minimal_time.png",
+                           "minimal_psd.png"};
+    size_t i;
+    char *js;
+    snprintf(args, sizeof args, "minimal vehicle_configs/drum_shoe_2dof.yaml --json --quiet --out '%s/o'", dir);
+    cr_assert_eq(th_run(args, out, sizeof out, err, sizeof err), 0, "%s", err);
+    cr_expect(strstr(out, "\"format\": \"squeal.minimal/1\"") != NULL);
+    cr_expect(strstr(out, "\"static_modes_hz\": [") != NULL);
+    cr_expect(strstr(out, "\"critical_mu\": 0.445") != NULL, "critical mu not 0.445x");
+    cr_expect(strstr(out, "\"limit_cycle_rad\": 0.9") != NULL);
+    cr_expect(strstr(out, "\"psd_peaks_hz\": [") != NULL);
+    cr_expect(strstr(out, "\"lever_factor\": 2") != NULL, "config echo missing");
+    for (i = 0; i < sizeof files / sizeof files[0]; i++) {
+        snprintf(path, sizeof path, "%s/o/%s", dir, files[i]);
+        cr_expect(th_exists(path), "missing %s", files[i]);
+    }
+    snprintf(path, sizeof path, "%s/o/minimal.json", dir);
+    js = th_read(path);
+    cr_expect(js && strcmp(js, out) == 0, "minimal.json differs from --json output");
+    free(js);
+}
+
+Test(cli, pad_on_belt_selected_by_model_key)
+{
+    cr_assert_eq(th_run("minimal vehicle_configs/pad_on_belt_2dof.yaml --json --quiet "
+                        "--set transient.enabled=false", out, sizeof out, err, sizeof err), 0,
+                 "%s", err);
+    cr_expect(strstr(out, "\"model\": \"pad_on_belt\"") != NULL);
+    cr_expect(strstr(out, "\"critical_mu\": 0.2886") != NULL);
+}
