@@ -16,19 +16,27 @@ static void summary(const lm_config *cfg, const lm_result *r)
     else
         printf("  critical mu%-18s %10.4f      (unstable mode %.1f Hz)\n",
                drum ? " at the config d" : "", r->critical_mu, r->critical_hz);
-    printf("\n  %8s %10s %6s %12s %12s %10s  %s\n", "mu", drum ? "d [m]" : "", "mode",
-           "freq [Hz]", "real [1/s]", "zeta", "");
-    for (i = 0; i < r->n_points; i++) {
-        const lm_point *p = &r->points[i];
-        int k;
-        for (k = 0; k < p->n_modes; k++) {
-            printf("  %8.4f ", p->mu);
-            if (drum) printf("%10.4f", p->d);
-            else printf("%10s", "");
-            printf(" %6d %12.2f %12.3f %10.5f  %s\n", k + 1, p->modes[k].freq_hz,
-                   p->modes[k].real_per_s, p->modes[k].damping_ratio,
-                   p->modes[k].unstable ? "UNSTABLE" : "");
+    {
+        int per_d = r->n_points / cfg->n_d, every = (per_d + 10) / 11;
+        if (every < 1) every = 1;
+        printf("\n  %8s %10s %6s %12s %12s %10s\n", "mu", drum ? "d [m]" : "", "mode",
+               "freq [Hz]", "real [1/s]", "zeta");
+        for (i = 0; i < r->n_points; i++) {
+            const lm_point *p = &r->points[i];
+            int k, row = i % per_d;
+            if (row % every != 0 && row != per_d - 1) continue;
+            for (k = 0; k < p->n_modes; k++) {
+                printf("  %8.4f ", p->mu);
+                if (drum) printf("%10.4f", p->d);
+                else printf("%10s", "");
+                printf(" %6d %12.2f %12.3f %10.5f  %s\n", k + 1, p->modes[k].freq_hz,
+                       p->modes[k].real_per_s, p->modes[k].damping_ratio,
+                       p->modes[k].unstable ? "UNSTABLE" : "");
+            }
         }
+        if (every > 1)
+            printf("  (every %d-th mu of the sweep; all %d points with --json or --out)\n", every,
+                   r->n_points);
     }
     if (r->tr.ran) {
         const lm_transient *t = &r->tr;
