@@ -244,4 +244,25 @@ int sq_dense_eigvals(int n, double *A, double complex *lambda, sq_error *err);
 /* Solves A X = B for X (A n x n overwritten, B n x nrhs overwritten with X). */
 int sq_dense_solve(int n, int nrhs, double *A, double *B, sq_error *err);
 
+/* ---------------------------------------------------------------------------------------------
+ * ODE integration: Dormand-Prince 5(4) with error control (SUNDIALS ARKODE behind one file).
+ * ------------------------------------------------------------------------------------------- */
+typedef int (*sq_ode_rhs)(double t, const double *y, double *ydot, void *ctx); /* 0 ok */
+typedef int (*sq_ode_sample)(double t, const double *y, void *ctx);           /* 0 go on */
+
+typedef struct sq_ode_problem {
+    int n;              /* number of states */
+    sq_ode_rhs f;       /* y' = f(t, y) */
+    void *ctx;          /* passed to f */
+    const double *y0;   /* [n] state at t = 0 */
+    double t_end;       /* s */
+    double dt_out;      /* sampling interval, s; sample() is called at 0, dt, 2 dt, ... t_end */
+    double rtol, atol;  /* error control */
+    double y_limit;     /* |y| beyond this is divergence (SQ_ERR_NUMERIC) */
+    sq_ode_sample sample;
+    void *sample_ctx;
+} sq_ode_problem;
+
+int sq_ode_dopri(const sq_ode_problem *p, sq_error *err);
+
 #endif

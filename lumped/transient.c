@@ -1,23 +1,37 @@
 /* transient.c: nonlinear time integration of a lumped model with Dormand-Prince 5(4) and error
- * control (SUNDIALS ARKODE ERKStep); limit cycle, growth rate and PSD. The only file that
- * includes SUNDIALS. */
+ * control (core/ode.c); limit cycle, growth rate and PSD. */
 #include "lm_impl.h"
 
-#include <arkode/arkode_erkstep.h>
 #include <math.h>
-#include <nvector/nvector_serial.h>
 #include <string.h>
 
 typedef struct rhs_ctx {
     const lm_config *cfg;
     double mu, d;
+    lm_transient *tr;
+    size_t i;       /* next sample */
+    double vmax;    /* largest contact velocity seen */
 } rhs_ctx;
 
-static int rhs(realtype t, N_Vector y, N_Vector ydot, void *user)
+static int rhs(double t, const double *y, double *ydot, void *user)
 {
     const rhs_ctx *c = user;
     (void)t;
-    lm_rhs(c->cfg, c->mu, c->d, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    lm_rhs(c->cfg, c->mu, c->d, y, ydot);
+    return 0;
+}
+
+static int sample(double t, const double *y, void *user)
+{
+    rhs_ctx *c = user;
+    double v;
+    if (c->i >= c->tr->n) return 0;
+    c->tr->t[c->i] = t;
+    c->tr->q[2 * c->i] = y[0];
+    c->tr->q[2 * c->i + 1] = y[1];
+    c->i++;
+    v = lm_contact_velocity(c->cfg, c->d, y);
+    if (v > c->vmax) c->vmax = v;
     return 0;
 }
 
@@ -72,18 +86,18 @@ static double growth_rate(const double *t, const double *q, size_t n)
 
 int lm_transient_run(const lm_config *cfg, lm_transient *tr, sq_error *err)
 {
-    SUNContext ctx = NULL;
-    N_Vector y = NULL;
-    void *mem = NULL;
     rhs_ctx rc_ctx;
-    double q0[2], *yv, tret = 0, vmax = 0;
+    sq_ode_problem pb;
+    double q0[2], y0[4];
     size_t i, n;
-    int rc = SQ_OK, flag;
+    int rc = SQ_OK;
     memset(tr, 0, sizeof *tr);
+    memset(&rc_ctx, 0, sizeof rc_ctx);
     rc_ctx.cfg = cfg;
     rc_ctx.mu = cfg->mu;
     rc_ctx.d = cfg->model == LM_DRUM_SHOE ? cfg->drum.d : 0.0;
-    n = (size_t)floor(cfg->duration * cfg->sample_rate) + 1;
+    rc_ctx.tr = tr;
+    n = (size_t)floor(cfg->duration * cfg->sample_rate + 1e-9) + 1;
     if (n < 16)
         return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "transient.duration_s", NULL, NULL,
                             "fewer than 16 samples at transient.sample_rate_hz");
@@ -96,51 +110,26 @@ int lm_transient_run(const lm_config *cfg, lm_transient *tr, sq_error *err)
         goto done;
     }
     if ((rc = lm_equilibrium(cfg, cfg->mu, rc_ctx.d, q0, err)) != SQ_OK) goto done;
-    if (SUNContext_Create(NULL, &ctx) != 0 || !(y = N_VNew_Serial(4, ctx))) {
-        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, "SUNDIALS", NULL, NULL,
-                          "cannot create the integrator context");
-        goto done;
-    }
-    yv = N_VGetArrayPointer(y);
     /* start from the static equilibrium plus the configured disturbance, at rest */
-    yv[0] = q0[0] + cfg->initial[0];
-    yv[1] = q0[1] + cfg->initial[1];
-    yv[2] = yv[3] = 0;
-    mem = ERKStepCreate(rhs, 0.0, y, ctx);
-    if (!mem || ERKStepSetTableNum(mem, ARKODE_DORMAND_PRINCE_7_4_5) != ARK_SUCCESS ||
-        ERKStepSStolerances(mem, cfg->rtol, cfg->rtol * 1e-6 * (fabs(cfg->initial[0]) +
-                                                                 fabs(cfg->initial[1]) + 1e-12)) !=
-            ARK_SUCCESS ||
-        ERKStepSetUserData(mem, &rc_ctx) != ARK_SUCCESS ||
-        ERKStepSetMaxNumSteps(mem, 1000000) != ARK_SUCCESS) {
-        rc = sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "ARKODE", NULL, NULL,
-                          "cannot set up the Dormand-Prince integrator");
-        goto done;
-    }
-    tr->t[0] = 0;
-    tr->q[0] = yv[0];
-    tr->q[1] = yv[1];
-    for (i = 1; i < n; i++) {
-        double tout = (double)i * tr->dt, v;
-        flag = ERKStepEvolve(mem, tout, y, &tret, ARK_NORMAL);
-        if (flag < 0) {
-            rc = sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "transient", NULL, NULL,
-                              "ARKODE ERKStepEvolve failed at t = %g s (flag %d)", tret, flag);
-            goto done;
-        }
-        if (!isfinite(yv[0]) || !isfinite(yv[1]) || fabs(yv[0]) > 1e6 || fabs(yv[1]) > 1e6) {
-            rc = sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "transient", NULL, NULL,
-                              "the response diverged at t = %g s (|q| > 1e6)", tout);
-            goto done;
-        }
-        tr->t[i] = tout;
-        tr->q[2 * i] = yv[0];
-        tr->q[2 * i + 1] = yv[1];
-        v = lm_contact_velocity(cfg, rc_ctx.d, yv);
-        if (v > vmax) vmax = v;
-    }
-    tr->max_contact_velocity = vmax;
-    tr->sliding_reversed = vmax > lm_sliding_velocity(cfg);
+    y0[0] = q0[0] + cfg->initial[0];
+    y0[1] = q0[1] + cfg->initial[1];
+    y0[2] = y0[3] = 0;
+    memset(&pb, 0, sizeof pb);
+    pb.n = 4;
+    pb.f = rhs;
+    pb.ctx = &rc_ctx;
+    pb.y0 = y0;
+    pb.t_end = (double)(n - 1) * tr->dt;
+    pb.dt_out = tr->dt;
+    pb.rtol = cfg->rtol;
+    pb.atol = cfg->rtol * 1e-6 * (fabs(cfg->initial[0]) + fabs(cfg->initial[1]) + 1e-12);
+    pb.y_limit = 1e6; /* rad, m or their rates */
+    pb.sample = sample;
+    pb.sample_ctx = &rc_ctx;
+    if ((rc = sq_ode_dopri(&pb, err)) != SQ_OK) goto done;
+    tr->n = rc_ctx.i; /* samples actually written */
+    tr->max_contact_velocity = rc_ctx.vmax;
+    tr->sliding_reversed = rc_ctx.vmax > lm_sliding_velocity(cfg);
     { /* limit cycle: half peak-to-peak of q1 over the last half */
         double lo = HUGE_VAL, hi = -HUGE_VAL;
         for (i = n / 2; i < n; i++) {
@@ -166,9 +155,6 @@ int lm_transient_run(const lm_config *cfg, lm_transient *tr, sq_error *err)
     }
     tr->ran = 1;
 done:
-    if (mem) ERKStepFree(&mem);
-    if (y) N_VDestroy(y);
-    if (ctx) SUNContext_Free(&ctx);
     if (rc != SQ_OK) {
         sq_free(tr->t);
         sq_free(tr->q);
