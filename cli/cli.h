@@ -36,5 +36,6 @@ void cli_progress(void *ctx, const char *stage, double fraction);
 void cli_command_help(const cli_command *cmd);
 
 int cmd_minimal(const cli_opts *o);
+int cmd_vehicle(const cli_opts *o);
 
 #endif

@@ -16,6 +16,18 @@ static const cli_command commands[] = {
      "  --quiet               no progress messages on stderr\n\n"
      "Example: squeal minimal vehicle_configs/drum_shoe_2dof.yaml --set contact.friction_coefficient=0.45",
      cmd_minimal},
+    {"vehicle", "3-DOF yaw-lateral-roll vehicle model: a_y, roll, LTR and wheel-centre loads.",
+     "CONFIG.yaml [--set key.path=VALUE]... [--case NAME] [--out DIR] [--json] [--quiet]",
+     "For every load case (speed, brake pressure, steering-wheel angle): road-wheel angles with\n"
+     "Ackermann, lateral acceleration, yaw rate, roll angle, the load transfer ratio from the tyre\n"
+     "loads (seed 001 eq. 3) and from the roll states (eq. 5 and eq. 4), and the six-axis loads\n"
+     "at all four wheel centres (measured loads from the config win and are marked).\n\n"
+     "  --case NAME           only this load case\n"
+     "  --out DIR             write vehicle.json, CSV tables, LTR/roll and steer-response plots\n"
+     "  --json                print the JSON result (format squeal.vehicle/1) on stdout\n"
+     "  --set, --quiet        as for every command\n\n"
+     "Example: squeal vehicle vehicle_configs/compact_ehps.yaml --case right_480",
+     cmd_vehicle},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

@@ -123,6 +123,11 @@ sq_node *sq_doc_root(const sq_doc *doc);  /* a MAP; an empty document gives an e
 const char *sq_doc_path(const sq_doc *doc); /* the file it was read from */
 sq_node *sq_node_get(const sq_node *map, const char *key); /* NULL if absent */
 const char *sq_node_kind_name(const sq_node *n);
+/* The node at a dotted path ("cases.3.name": numbers index lists), or NULL. */
+const sq_node *sq_node_find(const sq_node *root, const char *path);
+/* SQ_ERR_INPUT at the mark of path in doc (for checks across keys, after the schema fill). */
+int sq_doc_error(const sq_doc *doc, sq_error *err, const char *path, const char *value,
+                 const char *expected, const char *what);
 
 /* ---------------------------------------------------------------------------------------------
  * Schema: a table of keys that fills a C struct from a document tree.

@@ -6,6 +6,7 @@
 
 #include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <yaml.h>
 
@@ -106,6 +107,50 @@ sq_node *sq_node_get(const sq_node *map, const char *key)
     for (i = 0; i < map->n; i++)
         if (strcmp(map->keys[i], key) == 0) return map->kids[i];
     return NULL;
+}
+
+const sq_node *sq_node_find(const sq_node *root, const char *path)
+{
+    char part[128];
+    const char *p = path;
+    const sq_node *cur = root;
+    while (cur && p && *p) {
+        const char *dot = strchr(p, '.');
+        size_t len = dot ? (size_t)(dot - p) : strlen(p);
+        if (len >= sizeof part) return NULL;
+        memcpy(part, p, len);
+        part[len] = '\0';
+        if (cur->kind == SQ_NODE_SEQ) {
+            char *end;
+            long i = strtol(part, &end, 10);
+            cur = (*end == '\0' && i >= 0 && (size_t)i < cur->n) ? cur->kids[i] : NULL;
+        } else {
+            cur = sq_node_get(cur, part);
+        }
+        p = dot ? dot + 1 : NULL;
+    }
+    return cur;
+}
+
+int sq_doc_error(const sq_doc *doc, sq_error *err, const char *path, const char *value,
+                 const char *expected, const char *what)
+{
+    const sq_node *n = sq_node_find(sq_doc_root(doc), path);
+    char ent[256];
+    size_t i, k = 0;
+    for (i = 0; path[i] && k + 4 < sizeof ent; i++) { /* "cases.3.name" -> "cases[3].name" */
+        if (path[i] == '.' && path[i + 1] >= '0' && path[i + 1] <= '9') {
+            ent[k++] = '[';
+            for (i++; path[i] >= '0' && path[i] <= '9' && k + 3 < sizeof ent; i++) ent[k++] = path[i];
+            ent[k++] = ']';
+            i--;
+            continue;
+        }
+        ent[k++] = path[i];
+    }
+    ent[k] = '\0';
+    return sq_error_set(err, SQ_ERR_INPUT, n ? n->file : sq_doc_path(doc), n ? n->line : 0,
+                        n ? n->col : 0, ent, value, expected, "%s", what ? what : "");
 }
 
 const char *sq_node_kind_name(const sq_node *n)

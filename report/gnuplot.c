@@ -14,16 +14,21 @@
 
 extern char **environ;
 
-/* gnuplot single-quoted string: '' escapes a quote. */
-static void put_quoted(sq_buf *b, const char *s)
+/* gnuplot single-quoted enhanced-text string: '' escapes a quote; '_' not followed by '{' is a
+ * literal underscore (case names), "a_{y}" stays a subscript. */
+static void put_text(sq_buf *b, const char *s, int enhanced)
 {
     sq_buf_puts(b, "'");
     for (; s && *s; s++) {
         if (*s == '\'') sq_buf_puts(b, "''");
+        else if (enhanced && *s == '_' && s[1] != '{') sq_buf_puts(b, "\\_");
         else sq_buf_append(b, s, 1);
     }
     sq_buf_puts(b, "'");
 }
+
+static void put_quoted(sq_buf *b, const char *s) { put_text(b, s, 1); }
+static void put_path(sq_buf *b, const char *s) { put_text(b, s, 0); }
 
 static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, int w, int h)
 {
@@ -41,8 +46,8 @@ static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, i
             sq_buf_puts(b, "EOD\n");
         }
     sq_buf_printf(b, "set terminal pngcairo size %d,%d enhanced font 'Sans,10'\nset output ", w, h);
-    put_quoted(b, png_tmp);
-    sq_buf_puts(b, "\nset grid\nset key outside right top\n");
+    put_path(b, png_tmp);
+    sq_buf_puts(b, "\nset grid\nset key inside right top box opaque\nset lmargin 12\nset rmargin 4\n");
     if (np > 1) sq_buf_printf(b, "set multiplot layout %d,1\n", np);
     for (i = 0; i < np; i++) {
         const rp_panel *p = &pp[i];
@@ -107,6 +112,9 @@ int rp_plot(const char *png_path, const rp_panel *panels, int n_panels, int widt
         }
         rc = sq_error_set(err, SQ_ERR_EXTERNAL, png_path, 0, 0, "gnuplot", NULL, NULL,
                           "gnuplot failed: %s", msg[0] ? msg : "(no message)");
+    } else if (access(png_tmp, F_OK) != 0) {
+        rc = sq_error_set(err, SQ_ERR_EXTERNAL, png_path, 0, 0, "gnuplot", NULL, NULL,
+                          "gnuplot exited normally but wrote no image");
     } else if (rename(png_tmp, png_path) != 0) {
         rc = sq_error_set(err, SQ_ERR_IO, png_path, 0, 0, NULL, NULL, NULL, "rename failed: %s",
                           strerror(errno));

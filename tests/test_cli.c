@@ -164,3 +164,39 @@ Test(cli, pad_on_belt_selected_by_model_key)
     cr_expect(strstr(out, "\"model\": \"pad_on_belt\"") != NULL);
     cr_expect(strstr(out, "\"critical_mu\": 0.2886") != NULL);
 }
+
+Test(cli, vehicle_json_has_the_documented_fields, .timeout = 120)
+{
+    char dbuf[1024], args[2048], path[1300];
+    const char *dir = th_tmpdir("veh", dbuf);
+    const char *files[] = {"vehicle.json", "vehicle_cases.csv", "vehicle_wheel_loads.csv",
+                           "vehicle_transient.csv", "vehicle_ltr_roll.png", "vehicle_transient.png"};
+    size_t i;
+    snprintf(args, sizeof args, "vehicle vehicle_configs/compact_ehps.yaml --json --quiet --out '%s/o'", dir);
+    cr_assert_eq(th_run(args, out, sizeof out, err, sizeof err), 0, "%s", err);
+    cr_expect(strstr(out, "\"format\": \"squeal.vehicle/1\"") != NULL);
+    cr_expect(strstr(out, "\"cases\": [") != NULL);
+    cr_expect(strstr(out, "\"name\": \"right_480\"") != NULL);
+    cr_expect(strstr(out, "\"ltr_roll\": ") != NULL && strstr(out, "\"roll_angle_deg\": ") != NULL &&
+              strstr(out, "\"lateral_acceleration_mps2\": ") != NULL);
+    cr_expect(strstr(out, "\"rear_right\": {") != NULL && strstr(out, "\"Mz_Nm\": ") != NULL);
+    cr_expect(strstr(out, "\"source\": \"measured\"") != NULL && strstr(out, "\"source\": \"model\"") != NULL);
+    for (i = 0; i < sizeof files / sizeof files[0]; i++) {
+        snprintf(path, sizeof path, "%s/o/%s", dir, files[i]);
+        cr_expect(th_exists(path), "missing %s", files[i]);
+    }
+    cr_expect_eq(th_run("vehicle vehicle_configs/compact_ehps.yaml --case right_090 --json", out,
+                        sizeof out, err, sizeof err), 0);
+    {
+        char *cfgpart = strstr(out, "\"config\": {");
+        cr_assert_not_null(cfgpart);
+        *cfgpart = '\0'; /* the results, before the config echo */
+        cr_expect(strstr(out, "right_090") != NULL && strstr(out, "\"name\": \"straight\"") == NULL);
+    }
+    cr_expect_eq(th_run("vehicle vehicle_configs/compact_ehps.yaml --case left_999", out,
+                        sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "--case = left_999, expected the name of a load case") != NULL, "%s", err);
+    cr_expect_eq(th_run("vehicle vehicle_configs/compact_ehps.yaml --set vehicle.track_rear_m=0",
+                        out, sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "vehicle.track_rear_m = 0, expected in (0, 5]") != NULL, "%s", err);
+}

@@ -6,6 +6,7 @@
 
 #include "helpers.h"
 #include "lumped/lm.h"
+#include "mbd/mbd.h"
 
 static void check_schema(const sq_schema *s, const char *doc, const char *prefix)
 {
@@ -29,5 +30,6 @@ Test(docs, every_config_key_is_in_the_key_reference)
     cr_assert_not_null(doc);
     check_schema(&lm_drum_schema, doc, "");
     check_schema(&lm_belt_schema, doc, "");
+    check_schema(&mbd_vehicle_schema, doc, "");
     free(doc);
 }

@@ -1,0 +1,196 @@
+/* vehicle_config.c: the schema of a vehicle config (vehicle, tyres, roll, steering, brakes, load
+ * cases, transient), loading with --set overrides and the checks across keys. */
+#include "mbd.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <string.h>
+
+const char *const mbd_wheel_names[MBD_NWHEELS] = {"front_left", "front_right", "rear_left",
+                                                  "rear_right"};
+
+#define INF HUGE_VAL
+#define V(f) offsetof(mbd_config, veh.f)
+#define C(f) offsetof(mbd_case, f)
+#define T(f) offsetof(mbd_config, tr.f)
+#define POS (SQ_REQ | SQ_LO_OPEN)
+
+static const sq_key case_keys[] = {
+    {"name", SQ_T_STR, "", 0, 0, SQ_REQ, C(name), 0, 0, 0, NULL, NULL, NULL, "case name"},
+    {"speed_kmh", SQ_T_NUM, "km/h", 0, 250, POS, C(speed_kmh), 0, 0, 0, NULL, NULL, NULL,
+     "forward speed"},
+    {"brake_pressure_MPa", SQ_T_NUM, "MPa", 0, 25, SQ_REQ, C(brake_pressure_MPa), 0, 0, 0, NULL,
+     NULL, NULL, "brake line pressure"},
+    {"steering_wheel_angle_deg", SQ_T_NUM, "deg", -900, 900, SQ_REQ,
+     C(steering_wheel_angle_deg), 0, 0, 0, NULL, NULL, NULL, "> 0 turns left"},
+    {"measured_wheel_loads.front_left", SQ_T_VEC, "N, N m", -1e6, 1e6, 0, C(measured[0]),
+     C(n_measured[0]), 6, 6, NULL, NULL, NULL, "[Fx, Fy, Fz, Mx, My, Mz]"},
+    {"measured_wheel_loads.front_right", SQ_T_VEC, "N, N m", -1e6, 1e6, 0, C(measured[1]),
+     C(n_measured[1]), 6, 6, NULL, NULL, NULL, "[Fx, Fy, Fz, Mx, My, Mz]"},
+    {"measured_wheel_loads.rear_left", SQ_T_VEC, "N, N m", -1e6, 1e6, 0, C(measured[2]),
+     C(n_measured[2]), 6, 6, NULL, NULL, NULL, "[Fx, Fy, Fz, Mx, My, Mz]"},
+    {"measured_wheel_loads.rear_right", SQ_T_VEC, "N, N m", -1e6, 1e6, 0, C(measured[3]),
+     C(n_measured[3]), 6, 6, NULL, NULL, NULL, "[Fx, Fy, Fz, Mx, My, Mz]"},
+};
+static const sq_schema case_schema = {"load case", case_keys, sizeof case_keys / sizeof case_keys[0],
+                                      sizeof(mbd_case)};
+
+static const sq_key keys[] = {
+    {"vehicle.mass_kg", SQ_T_NUM, "kg", 0, 1e5, POS, V(mass_kg), 0, 0, 0, NULL, NULL, NULL,
+     "total mass m"},
+    {"vehicle.sprung_mass_kg", SQ_T_NUM, "kg", 0, 1e5, POS, V(sprung_mass_kg), 0, 0, 0, NULL, NULL,
+     NULL, "sprung mass m2"},
+    {"vehicle.cg_height_m", SQ_T_NUM, "m", 0, 3, POS, V(cg_height_m), 0, 0, 0, NULL, NULL, NULL,
+     "whole-vehicle CG height"},
+    {"vehicle.sprung_cg_height_m", SQ_T_NUM, "m", 0, 3, POS, V(sprung_cg_height_m), 0, 0, 0, NULL,
+     NULL, NULL, "sprung-mass CG height h + h_rc"},
+    {"vehicle.unsprung_cg_height_m", SQ_T_NUM, "m", 0, 3, POS, V(unsprung_cg_height_m), 0, 0, 0,
+     NULL, NULL, NULL, "unsprung-mass CG height h1"},
+    {"vehicle.roll_centre_height_m", SQ_T_NUM, "m", -1, 3, SQ_REQ, V(roll_centre_height_m), 0, 0,
+     0, NULL, NULL, NULL, "roll-axis height below the sprung CG, h_rc"},
+    {"vehicle.yaw_inertia_kgm2", SQ_T_NUM, "kg m^2", 0, 1e6, POS, V(yaw_inertia_kgm2), 0, 0, 0,
+     NULL, NULL, NULL, "I_z"},
+    {"vehicle.roll_inertia_kgm2", SQ_T_NUM, "kg m^2", 0, 1e6, POS, V(roll_inertia_kgm2), 0, 0, 0,
+     NULL, NULL, NULL, "I_xs, sprung mass about the roll axis"},
+    {"vehicle.roll_yaw_product_kgm2", SQ_T_NUM, "kg m^2", -1e5, 1e5, 0, V(roll_yaw_product_kgm2),
+     0, 0, 0, "0", NULL, NULL, "I_xz of the sprung mass"},
+    {"vehicle.wheelbase_m", SQ_T_NUM, "m", 0, 20, POS, V(wheelbase_m), 0, 0, 0, NULL, NULL, NULL,
+     "L"},
+    {"vehicle.cg_to_front_axle_m", SQ_T_NUM, "m", 0, 20, POS, V(cg_to_front_axle_m), 0, 0, 0, NULL,
+     NULL, NULL, "a (b = L - a)"},
+    {"vehicle.track_front_m", SQ_T_NUM, "m", 0, 5, POS, V(track_front_m), 0, 0, 0, NULL, NULL,
+     NULL, "front track"},
+    {"vehicle.track_rear_m", SQ_T_NUM, "m", 0, 5, POS, V(track_rear_m), 0, 0, 0, NULL, NULL, NULL,
+     "rear track"},
+    {"tyres.loaded_radius_m", SQ_T_NUM, "m", 0, 2, POS, V(loaded_radius_m), 0, 0, 0, NULL, NULL,
+     NULL, "loaded tyre radius R"},
+    {"tyres.cornering_stiffness_front_N_per_rad", SQ_T_NUM, "N/rad", 0, 1e7, POS,
+     V(cornering_front_N_per_rad), 0, 0, 0, NULL, NULL, NULL, "C_f, both front tyres"},
+    {"tyres.cornering_stiffness_rear_N_per_rad", SQ_T_NUM, "N/rad", 0, 1e7, POS,
+     V(cornering_rear_N_per_rad), 0, 0, 0, NULL, NULL, NULL, "C_r, both rear tyres"},
+    {"tyres.pneumatic_trail_m", SQ_T_NUM, "m", 0, 0.2, 0, V(pneumatic_trail_m), 0, 0, 0, "0.03",
+     NULL, NULL, "aligning-torque arm"},
+    {"roll.stiffness_front_Nm_per_deg", SQ_T_NUM, "N m/deg", 0, 1e6, POS,
+     V(roll_stiffness_front_Nm_per_deg), 0, 0, 0, NULL, NULL, NULL, "front axle roll stiffness"},
+    {"roll.stiffness_rear_Nm_per_deg", SQ_T_NUM, "N m/deg", 0, 1e6, SQ_REQ,
+     V(roll_stiffness_rear_Nm_per_deg), 0, 0, 0, NULL, NULL, NULL, "rear axle roll stiffness"},
+    {"roll.damping_Nms_per_rad", SQ_T_NUM, "N m s/rad", 0, 1e7, SQ_REQ,
+     V(roll_damping_Nms_per_rad), 0, 0, 0, NULL, NULL, NULL, "C_phi, total"},
+    {"steering.ratio", SQ_T_NUM, "-", 0, 1, POS, V(steering_ratio), 0, 0, 0, NULL, NULL, NULL,
+     "road-wheel / steering-wheel angle"},
+    {"steering.ackermann_fraction", SQ_T_NUM, "-", 0, 1.5, 0, V(ackermann), 0, 0, 0, "1", NULL,
+     NULL, "share of ideal Ackermann"},
+    {"brake.front.piston_diameter_mm", SQ_T_NUM, "mm", 0, 200, POS, V(front_piston_diameter_mm),
+     0, 0, 0, NULL, NULL, NULL, "caliper piston diameter"},
+    {"brake.front.friction_radius_m", SQ_T_NUM, "m", 0, 1, POS, V(front_friction_radius_m), 0, 0,
+     0, NULL, NULL, NULL, "effective pad friction radius"},
+    {"brake.front.pad_friction_coefficient", SQ_T_NUM, "-", 0, 2, SQ_REQ, V(front_pad_mu), 0, 0, 0,
+     NULL, NULL, NULL, "pad mu"},
+    {"brake.rear.piston_diameter_mm", SQ_T_NUM, "mm", 0, 200, SQ_REQ, V(rear_piston_diameter_mm),
+     0, 0, 0, NULL, NULL, NULL, "caliper (or wheel-cylinder) piston diameter"},
+    {"brake.rear.friction_radius_m", SQ_T_NUM, "m", 0, 1, SQ_REQ, V(rear_friction_radius_m), 0, 0,
+     0, NULL, NULL, NULL, "effective friction radius"},
+    {"brake.rear.pad_friction_coefficient", SQ_T_NUM, "-", 0, 2, SQ_REQ, V(rear_pad_mu), 0, 0, 0,
+     NULL, NULL, NULL, "lining mu"},
+    {"cases", SQ_T_LIST, "", 0, 0, SQ_REQ, offsetof(mbd_config, cases), offsetof(mbd_config, n_cases),
+     1, MBD_MAX_CASES, NULL, NULL, &case_schema, "load cases"},
+    {"transient.enabled", SQ_T_BOOL, "", 0, 0, 0, T(enabled), 0, 0, 0, "true", NULL, NULL,
+     "compute the steer response"},
+    {"transient.case", SQ_T_STR, "", 0, 0, 0, T(case_name), 0, 0, 0, NULL, NULL, NULL,
+     "case giving speed and pressure (default: the last)"},
+    {"transient.steering_wheel_angle_deg", SQ_T_NUM, "deg", -900, 900, 0,
+     T(steering_wheel_angle_deg), 0, 0, 0, "-90", NULL, NULL, "final steering-wheel angle"},
+    {"transient.ramp_s", SQ_T_NUM, "s", 0, 100, 0, T(ramp_s), 0, 0, 0, "0.5", NULL, NULL,
+     "ramp time of the steer input (0: step)"},
+    {"transient.duration_s", SQ_T_NUM, "s", 0, 600, SQ_LO_OPEN, T(duration_s), 0, 0, 0, "8", NULL,
+     NULL, "length of the run"},
+    {"transient.sample_s", SQ_T_NUM, "s", 1e-5, 1, 0, T(sample_s), 0, 0, 0, "0.01", NULL, NULL,
+     "output interval"},
+};
+
+const sq_schema mbd_vehicle_schema = {"vehicle", keys, sizeof keys / sizeof keys[0],
+                                      sizeof(mbd_config)};
+
+void mbd_config_free(mbd_config *cfg)
+{
+    if (cfg) sq_schema_free(&mbd_vehicle_schema, cfg);
+}
+
+int mbd_case_find(const mbd_config *cfg, const char *name)
+{
+    int i;
+    for (i = 0; i < cfg->n_cases; i++)
+        if (strcmp(cfg->cases[i].name, name) == 0) return i;
+    return -1;
+}
+
+static int bad(sq_error *err, const sq_doc *doc, const char *key, double v, const char *expected,
+               const char *what)
+{
+    char val[64];
+    snprintf(val, sizeof val, "%g", v);
+    return sq_doc_error(doc, err, key, val, expected, what);
+}
+
+/* Checks that need more than one key. */
+static int check(mbd_config *c, const sq_doc *doc, sq_error *err)
+{
+    const mbd_vehicle *v = &c->veh;
+    double h = v->sprung_cg_height_m - v->roll_centre_height_m, kphi;
+    int i, j;
+    if (v->sprung_mass_kg >= v->mass_kg)
+        return bad(err, doc, "vehicle.sprung_mass_kg", v->sprung_mass_kg, "< vehicle.mass_kg",
+                   "the unsprung mass must be positive");
+    if (v->cg_to_front_axle_m >= v->wheelbase_m)
+        return bad(err, doc, "vehicle.cg_to_front_axle_m", v->cg_to_front_axle_m,
+                   "< vehicle.wheelbase_m", NULL);
+    if (v->cg_height_m > 0.5 * (v->track_front_m + v->track_rear_m))
+        return bad(err, doc, "vehicle.cg_height_m", v->cg_height_m, "<= the mean track",
+                   "a CG this high tips the vehicle over at less than 1 g");
+    if (v->loaded_radius_m > v->cg_height_m * 2.5)
+        return bad(err, doc, "tyres.loaded_radius_m", v->loaded_radius_m,
+                   "<= 2.5 x vehicle.cg_height_m", NULL);
+    if (h <= 0)
+        return bad(err, doc, "vehicle.roll_centre_height_m", v->roll_centre_height_m,
+                   "< vehicle.sprung_cg_height_m", "the roll axis must lie below the sprung CG");
+    kphi = (v->roll_stiffness_front_Nm_per_deg + v->roll_stiffness_rear_Nm_per_deg) * 180 / SQ_PI;
+    if (kphi <= v->sprung_mass_kg * 9.80665 * h)
+        return bad(err, doc, "roll.stiffness_front_Nm_per_deg", v->roll_stiffness_front_Nm_per_deg,
+                   "front + rear > m2 g h", "the sprung mass would roll over under gravity");
+    for (i = 0; i < c->n_cases; i++)
+        for (j = 0; j < i; j++)
+            if (strcmp(c->cases[i].name, c->cases[j].name) == 0) {
+                char path[64], what[64];
+                snprintf(path, sizeof path, "cases.%d.name", i);
+                snprintf(what, sizeof what, "case %d has the same name", j);
+                return sq_doc_error(doc, err, path, c->cases[i].name, "a unique name", what);
+            }
+    if (c->tr.case_name) {
+        c->tr.case_index = mbd_case_find(c, c->tr.case_name);
+        if (c->tr.case_index < 0)
+            return sq_doc_error(doc, err, "transient.case", c->tr.case_name,
+                                "the name of a load case", NULL);
+    } else {
+        c->tr.case_index = c->n_cases - 1;
+    }
+    return SQ_OK;
+}
+
+int mbd_config_load(const char *path, const char *const *sets, int nsets, mbd_config *cfg,
+                    sq_error *err)
+{
+    sq_doc *doc = NULL;
+    int rc, i;
+    memset(cfg, 0, sizeof *cfg);
+    if ((rc = sq_doc_load_file(path, &doc, err)) != SQ_OK) return rc;
+    for (i = 0; i < nsets; i++)
+        if ((rc = sq_doc_override(doc, &mbd_vehicle_schema, sets[i], err)) != SQ_OK) goto done;
+    if ((rc = sq_schema_fill(&mbd_vehicle_schema, sq_doc_root(doc), "", cfg, err)) != SQ_OK)
+        goto done;
+    rc = check(cfg, doc, err);
+done:
+    sq_doc_free(&doc);
+    if (rc != SQ_OK) mbd_config_free(cfg);
+    return rc;
+}
