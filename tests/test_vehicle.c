@@ -4,9 +4,11 @@
 #include <criterion/criterion.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "helpers.h"
 #include "mbd/mbd.h"
 
 #define CFG "vehicle_configs/compact_ehps.yaml"
@@ -194,17 +196,12 @@ Test(vehicle, bad_vehicle_data_is_rejected_with_its_location)
 
 Test(vehicle, missing_key_is_named_with_its_section)
 {
-    FILE *f = fopen("vehicle_configs/compact_ehps.yaml", "r");
-    char buf[16384], *p, out[16384];
-    size_t n;
+    char *buf = th_read(CFG), *p, out[16384];
     mbd_config c;
     sq_error e;
     sq_doc *d = NULL;
     char msg[1024];
-    cr_assert_not_null(f);
-    n = fread(buf, 1, sizeof buf - 1, f);
-    buf[n] = '\0';
-    fclose(f);
+    cr_assert_not_null(buf);
     p = strstr(buf, "  wheelbase_m:");
     cr_assert_not_null(p);
     snprintf(out, sizeof out, "%.*s%s", (int)(p - buf), buf, strchr(p, '\n') + 1);
@@ -216,20 +213,17 @@ Test(vehicle, missing_key_is_named_with_its_section)
     cr_expect(strstr(msg, "v.yaml:8:3: vehicle.wheelbase_m: missing required key") != NULL, "%s", msg);
     sq_schema_free(&mbd_vehicle_schema, &c);
     sq_doc_free(&d);
+    free(buf);
 }
 
 /* A check across keys points at the key in the file. */
 Test(vehicle, cross_key_check_points_at_the_file_line)
 {
-    FILE *f = fopen("vehicle_configs/compact_ehps.yaml", "r");
-    char buf[16384], *p, out[16384], path[64], msg[1024];
-    size_t n;
+    char *buf = th_read(CFG), *p, out[16384], path[64], msg[1024];
     mbd_config c;
     sq_error e;
-    cr_assert_not_null(f);
-    n = fread(buf, 1, sizeof buf - 1, f);
-    buf[n] = '\0';
-    fclose(f);
+    FILE *f;
+    cr_assert_not_null(buf);
     p = strstr(buf, "sprung_mass_kg: 1140");
     cr_assert_not_null(p);
     snprintf(out, sizeof out, "%.*ssprung_mass_kg: 1400%s", (int)(p - buf), buf, p + 20);
@@ -242,4 +236,5 @@ Test(vehicle, cross_key_check_points_at_the_file_line)
     sq_error_format(&e, msg, sizeof msg);
     cr_expect(strstr(msg, ".yaml:9:19: vehicle.sprung_mass_kg = 1400, expected < vehicle.mass_kg") != NULL, "%s", msg);
     remove(path);
+    free(buf);
 }
