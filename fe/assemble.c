@@ -1,0 +1,355 @@
+/* assemble.c: element matrices of every element (solids, springs, connectors, masses), scattered
+ * through the constraint elimination u = T q + g into the reduced K, M (upper CSC) and f. */
+#include "fe.h"
+#include "fe_impl.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAXED 60 /* DOFs of the largest element (C3D20) */
+
+/* Element matrices and their full-DOF list. Returns the DOF count, < 0 on error. */
+static int element(const fe_mesh *m, fe_int e, int with_mass, double *ke, double *me, fe_int *dofs,
+                   sq_error *err)
+{
+    int t = m->etype[e], n = (int)(m->eptr[e + 1] - m->eptr[e]), a, d, rc;
+    const fe_int *c = m->conn + m->eptr[e];
+    if (fe_is_solid(t)) {
+        double xe[3 * 20], D[36], cen[3] = {0, 0, 0};
+        const fe_section *s = &m->sec[m->esec[e]];
+        const fe_material *mt = &m->mat[s->material];
+        for (a = 0; a < n; a++)
+            for (d = 0; d < 3; d++) {
+                xe[3 * a + d] = m->x[3 * c[a] + d];
+                cen[d] += xe[3 * a + d] / n;
+                dofs[3 * a + d] = 6 * c[a] + d;
+            }
+        if (with_mass && !mt->has_rho) {
+            sq_error_set(err, SQ_ERR_INPUT, m->path, mt->line, 0, NULL, NULL, NULL,
+                         "material %s has no *DENSITY (needed for modes; element %lld)", mt->name,
+                         (long long)m->elabel[e]);
+            return -1;
+        }
+        if ((rc = fe_material_global_D(m, m->esec[e], cen, D, err)) != SQ_OK) return -1;
+        rc = fe_solid_matrices((fe_etype)t, xe, D, mt->rho, ke, with_mass ? me : NULL, err);
+        if (rc == SQ_ERR_INPUT) {
+            sq_error_set(err, SQ_ERR_INPUT, m->path, m->eline[e], 0, NULL, NULL, NULL,
+                         "element %lld (%s) has a non-positive Jacobian (inverted or degenerate)",
+                         (long long)m->elabel[e], fe_etype_name(t));
+            return -1;
+        }
+        if (rc != SQ_OK) return -1;
+        return 3 * n;
+    }
+    if (t == FE_SKIN) return 0;
+    {
+        const fe_elprop *p = &m->prop[m->esec[e]];
+        int nd = 0, i, j;
+        if (t == FE_MASS) {
+            for (d = 0; d < 3; d++) dofs[d] = 6 * c[0] + d;
+            memset(ke, 0, 9 * sizeof *ke);
+            if (me) {
+                memset(me, 0, 9 * sizeof *me);
+                for (d = 0; d < 3; d++) me[4 * d] = p->k;
+            }
+            return 3;
+        }
+        if (t == FE_SPRINGA) { /* k n n^T on the axial direction */
+            double v[3], L = 0;
+            for (d = 0; d < 3; d++) {
+                v[d] = m->x[3 * c[1] + d] - m->x[3 * c[0] + d];
+                L += v[d] * v[d];
+            }
+            L = sqrt(L);
+            if (!(L > 0)) {
+                sq_error_set(err, SQ_ERR_INPUT, m->path, m->eline[e], 0, NULL, NULL, NULL,
+                             "SPRINGA element %lld has coincident nodes (no axis)", (long long)m->elabel[e]);
+                return -1;
+            }
+            for (d = 0; d < 3; d++) v[d] /= L;
+            nd = 6;
+            for (a = 0; a < 2; a++)
+                for (d = 0; d < 3; d++) dofs[3 * a + d] = 6 * c[a] + d;
+            for (i = 0; i < 6; i++)
+                for (j = 0; j < 6; j++) {
+                    double s = ((i < 3) == (j < 3)) ? 1.0 : -1.0;
+                    ke[i * 6 + j] = s * p->k * v[i % 3] * v[j % 3];
+                }
+        } else if (t == FE_SPRING2) {
+            nd = 2;
+            dofs[0] = 6 * c[0] + p->dof1;
+            dofs[1] = 6 * c[1] + p->dof2;
+            ke[0] = ke[3] = p->k;
+            ke[1] = ke[2] = -p->k;
+        } else if (t == FE_CONN3D2) { /* [[K, -K], [-K, K]] on the relative motion u2 - u1 */
+            nd = 12;
+            for (a = 0; a < 2; a++)
+                for (d = 0; d < 6; d++) dofs[6 * a + d] = 6 * c[a] + d;
+            for (i = 0; i < 12; i++)
+                for (j = 0; j < 12; j++) {
+                    double s = ((i < 6) == (j < 6)) ? 1.0 : -1.0;
+                    ke[i * 12 + j] = s * p->K6[6 * (i % 6) + j % 6];
+                }
+        }
+        if (me) memset(me, 0, (size_t)nd * nd * sizeof *me);
+        return nd;
+    }
+}
+
+/* Triplet list of the upper triangle. */
+typedef struct trip {
+    fe_int n, cap;
+    fe_int *r, *c;
+    double *v;
+} trip;
+
+static int trip_add(trip *t, fe_int r, fe_int c, double v)
+{
+    if (t->n == t->cap) {
+        fe_int nc = t->cap ? 2 * t->cap : 1 << 16;
+        fe_int *a = sq_realloc(t->r, (size_t)nc * sizeof *a), *b;
+        double *x;
+        if (!a) return SQ_ERR_NOMEM;
+        t->r = a;
+        b = sq_realloc(t->c, (size_t)nc * sizeof *b);
+        if (!b) return SQ_ERR_NOMEM;
+        t->c = b;
+        x = sq_realloc(t->v, (size_t)nc * sizeof *x);
+        if (!x) return SQ_ERR_NOMEM;
+        t->v = x;
+        t->cap = nc;
+    }
+    t->r[t->n] = r;
+    t->c[t->n] = c;
+    t->v[t->n++] = v;
+    return SQ_OK;
+}
+
+static void trip_free(trip *t)
+{
+    sq_free(t->r);
+    sq_free(t->c);
+    sq_free(t->v);
+    memset(t, 0, sizeof *t);
+}
+
+void fe_csc_free(fe_csc **a)
+{
+    if (!a || !*a) return;
+    sq_free((*a)->p);
+    sq_free((*a)->i);
+    sq_free((*a)->x);
+    sq_free(*a);
+    *a = NULL;
+}
+
+/* Compresses triplets (duplicates summed) into CSC with sorted rows. */
+static fe_csc *compress(const trip *t, fe_int n)
+{
+    fe_csc *a = sq_calloc(1, sizeof *a);
+    fe_int *cnt = NULL, *mark = NULL, k, j, nz = 0;
+    fe_int *ti = NULL;
+    double *tx = NULL;
+    if (!a) return NULL;
+    a->n = n;
+    a->p = sq_calloc((size_t)n + 1, sizeof *a->p);
+    cnt = sq_calloc((size_t)n + 1, sizeof *cnt);
+    ti = sq_malloc((size_t)(t->n ? t->n : 1) * sizeof *ti);
+    tx = sq_malloc((size_t)(t->n ? t->n : 1) * sizeof *tx);
+    mark = sq_malloc((size_t)(n ? n : 1) * sizeof *mark);
+    if (!a->p || !cnt || !ti || !tx || !mark) goto fail;
+    for (k = 0; k < t->n; k++) cnt[t->c[k] + 1]++;
+    for (j = 0; j < n; j++) cnt[j + 1] += cnt[j];
+    for (k = 0; k < t->n; k++) {
+        fe_int q = cnt[t->c[k]]++;
+        ti[q] = t->r[k];
+        tx[q] = t->v[k];
+    }
+    /* cnt[j] is now the end of column j; sum duplicates with a marker per row */
+    for (j = 0; j < n; j++) mark[j] = -1;
+    {
+        fe_int start = 0;
+        for (j = 0; j < n; j++) {
+            fe_int end = cnt[j], colstart = nz;
+            for (k = start; k < end; k++) {
+                fe_int r = ti[k];
+                if (mark[r] >= colstart) tx[mark[r]] += tx[k];
+                else {
+                    mark[r] = nz;
+                    ti[nz] = r;
+                    tx[nz++] = tx[k];
+                }
+            }
+            a->p[j + 1] = nz;
+            start = end;
+        }
+    }
+    /* sort rows within each column (insertion sort: columns are short) */
+    for (j = 0; j < n; j++) {
+        fe_int s = a->p[j], e = a->p[j + 1], q, r;
+        for (q = s + 1; q < e; q++) {
+            fe_int ri = ti[q];
+            double xv = tx[q];
+            for (r = q - 1; r >= s && ti[r] > ri; r--) {
+                ti[r + 1] = ti[r];
+                tx[r + 1] = tx[r];
+            }
+            ti[r + 1] = ri;
+            tx[r + 1] = xv;
+        }
+    }
+    a->nnz = nz;
+    a->i = sq_realloc(ti, (size_t)(nz ? nz : 1) * sizeof *ti);
+    a->x = sq_realloc(tx, (size_t)(nz ? nz : 1) * sizeof *tx);
+    if (!a->i) a->i = ti;
+    if (!a->x) a->x = tx;
+    sq_free(cnt);
+    sq_free(mark);
+    return a;
+fail:
+    sq_free(cnt);
+    sq_free(mark);
+    sq_free(ti);
+    sq_free(tx);
+    fe_csc_free(&a);
+    return NULL;
+}
+
+void fe_csc_symv(const fe_csc *a, const double *x, double *y)
+{
+    fe_int j, k;
+    memset(y, 0, (size_t)a->n * sizeof *y);
+    for (j = 0; j < a->n; j++)
+        for (k = a->p[j]; k < a->p[j + 1]; k++) {
+            fe_int i = a->i[k];
+            y[i] += a->x[k] * x[j];
+            if (i != j) y[j] += a->x[k] * x[i];
+        }
+}
+
+void fe_system_free(fe_system *s)
+{
+    if (!s) return;
+    fe_csc_free(&s->K);
+    fe_csc_free(&s->M);
+    sq_free(s->f);
+    memset(s, 0, sizeof *s);
+}
+
+/* Scatters k (nd x nd, full DOFs) into the reduced triplets: K_ab += T_ia k_ij T_jb (a <= b). */
+static int scatter(const fe_dofmap *map, const double *k, const fe_int *dofs, int nd, trip *t)
+{
+    int i, j;
+    for (i = 0; i < nd; i++) {
+        fe_int di = dofs[i], pi;
+        for (pi = map->ptr[di]; pi < map->ptr[di + 1]; pi++) {
+            fe_int a = map->col[pi];
+            double ca = map->coef[pi];
+            for (j = 0; j < nd; j++) {
+                fe_int dj = dofs[j], pj;
+                double kij = k[i * nd + j];
+                if (kij == 0) continue;
+                for (pj = map->ptr[dj]; pj < map->ptr[dj + 1]; pj++) {
+                    fe_int b = map->col[pj];
+                    if (a > b) continue;
+                    if (trip_add(t, a, b, ca * kij * map->coef[pj]) != SQ_OK) return SQ_ERR_NOMEM;
+                }
+            }
+        }
+    }
+    return SQ_OK;
+}
+
+int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const double *f_ext,
+                fe_system *sys, const sq_progress *prog, sq_error *err)
+{
+    trip tk = {0}, tm = {0};
+    double *ke = NULL, *me = NULL, *fr = NULL;
+    fe_int e, dofs[MAXED], i, k;
+    int rc = SQ_OK;
+    memset(sys, 0, sizeof *sys);
+    ke = sq_malloc(MAXED * MAXED * sizeof *ke);
+    me = sq_malloc(MAXED * MAXED * sizeof *me);
+    fr = sq_calloc((size_t)map->nfull, sizeof *fr);
+    sys->f = sq_calloc((size_t)(map->nfree ? map->nfree : 1), sizeof *sys->f);
+    if (!ke || !me || !fr || !sys->f) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
+    if (f_ext) memcpy(fr, f_ext, (size_t)map->nfull * sizeof *fr);
+    for (e = 0; e < m->ne; e++) {
+        int nd = element(m, e, with_mass, ke, me, dofs, err), a, b;
+        if (nd < 0) {
+            rc = err && err->status ? err->status : SQ_ERR_INPUT;
+            goto done;
+        }
+        if (nd == 0) continue;
+        /* f_ext - K g at element level */
+        for (a = 0; a < nd; a++) {
+            double s = 0;
+            for (b = 0; b < nd; b++) s += ke[a * nd + b] * map->g[dofs[b]];
+            fr[dofs[a]] -= s;
+        }
+        if (scatter(map, ke, dofs, nd, &tk) != SQ_OK ||
+            (with_mass && scatter(map, me, dofs, nd, &tm) != SQ_OK)) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL,
+                              "out of memory assembling (%lld triplets)", (long long)tk.n);
+            goto done;
+        }
+        if (with_mass) /* total mass: the sum of the x-translation block of M */
+            for (a = 0; a < nd; a++)
+                for (b = 0; b < nd; b++)
+                    if (dofs[a] % 6 == 0 && dofs[b] % 6 == 0) sys->mass_total += me[a * nd + b];
+        if (prog && (e & 4095) == 0) sq_progress_report(prog, "assembly", (double)e / (double)m->ne);
+    }
+    for (i = 0; i < map->nfull; i++)
+        for (k = map->ptr[i]; k < map->ptr[i + 1]; k++) sys->f[map->col[k]] += map->coef[k] * fr[i];
+    sys->K = compress(&tk, map->nfree);
+    trip_free(&tk);
+    if (!sys->K) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
+    if (with_mass) {
+        sys->M = compress(&tm, map->nfree);
+        if (!sys->M) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            goto done;
+        }
+    }
+    sq_progress_report(prog, "assembly", 1.0);
+done:
+    trip_free(&tk);
+    trip_free(&tm);
+    sq_free(ke);
+    sq_free(me);
+    sq_free(fr);
+    if (rc != SQ_OK) fe_system_free(sys);
+    return rc;
+}
+
+int fe_internal_force(const fe_mesh *m, const fe_dofmap *map, const double *u, double *r,
+                      sq_error *err)
+{
+    double *ke = sq_malloc(MAXED * MAXED * sizeof *ke);
+    fe_int e, dofs[MAXED];
+    (void)map;
+    if (!ke) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    memset(r, 0, (size_t)map->nfull * sizeof *r);
+    for (e = 0; e < m->ne; e++) {
+        int nd = element(m, e, 0, ke, NULL, dofs, err), a, b;
+        if (nd < 0) {
+            sq_free(ke);
+            return err && err->status ? err->status : SQ_ERR_INPUT;
+        }
+        for (a = 0; a < nd; a++) {
+            double s = 0;
+            for (b = 0; b < nd; b++) s += ke[a * nd + b] * u[dofs[b]];
+            r[dofs[a]] += s;
+        }
+    }
+    sq_free(ke);
+    return SQ_OK;
+}

@@ -1,0 +1,290 @@
+/* fe.h: the finite-element engine -- Abaqus-style .inp input, solid and spring elements, sparse
+ * assembly with constraints eliminated, CHOLMOD statics, ARPACK shift-invert modes, static
+ * condensation and VTU output. */
+#ifndef FE_H
+#define FE_H
+
+#include "../core/sq.h"
+
+#include <stdint.h>
+
+typedef int64_t fe_int; /* node, element, DOF and nonzero indices (CHOLMOD "l" interface) */
+
+typedef enum {
+    FE_C3D4, FE_C3D10, FE_C3D8, FE_C3D8I, FE_C3D20, FE_C3D20R,
+    FE_SPRINGA,   /* axial spring between two nodes (*SPRING, stiffness k) */
+    FE_SPRING2,   /* spring between DOF i of node 1 and DOF j of node 2 */
+    FE_CONN3D2,   /* two-node connector with a 6x6 stiffness (*CONNECTOR ELASTICITY) */
+    FE_MASS,      /* point mass (*MASS) */
+    FE_SKIN,      /* Gmsh's line/surface elements: node grouping only, no stiffness */
+    FE_NTYPES
+} fe_etype;
+
+const char *fe_etype_name(fe_etype t);
+int fe_etype_nodes(fe_etype t); /* nodes per element; FE_SKIN: varies (0) */
+
+typedef struct fe_set {
+    char name[80];        /* upper case (Abaqus names are case-insensitive) */
+    fe_int n;
+    fe_int *items;        /* [n] internal node or element indices, sorted, unique */
+} fe_set;
+
+typedef struct fe_face {
+    fe_int elem;          /* internal element index */
+    int face;             /* 0-based face number (S1 = 0) */
+} fe_face;
+
+typedef struct fe_surface {
+    char name[80];
+    int node_based;       /* TYPE=NODE: nodes only */
+    fe_int n;
+    fe_face *faces;       /* [n] element faces (element-based) */
+    fe_int nn;
+    fe_int *nodes;        /* [nn] the nodes of the surface, sorted, unique */
+} fe_surface;
+
+typedef struct fe_material {
+    char name[80];
+    int ortho;            /* 0 isotropic, 1 engineering constants / orthotropic */
+    double E, nu;         /* isotropic, Pa */
+    double D[36];         /* 6x6 elasticity in the material axes, Pa (Voigt xx yy zz xy yz zx,
+                           * engineering shear strains) */
+    double rho;           /* kg/m^3 */
+    int has_rho;
+    int line;             /* where it was defined */
+} fe_material;
+
+typedef struct fe_orientation {
+    char name[80];
+    int cylindrical;      /* 0 rectangular, 1 cylindrical (1 radial, 2 tangential, 3 axial) */
+    double a[3], b[3];    /* Abaqus definition points */
+} fe_orientation;
+
+typedef struct fe_section {
+    char elset[80];
+    int material;         /* index */
+    int orientation;      /* index or -1 */
+    int line;
+} fe_section;
+
+typedef struct fe_coupling {
+    char name[80];        /* CONSTRAINT NAME */
+    fe_int ref;           /* reference node (internal) */
+    int distributing;     /* 0 kinematic, 1 distributing */
+    int dof_mask;         /* bit d set: DOF d+1 constrained (kinematic); all six for distributing */
+    fe_int n;
+    fe_int *nodes;        /* [n] coupled nodes */
+    int line;
+} fe_coupling;
+
+typedef struct fe_tie {
+    char name[80];
+    int slave, master;    /* surface indices */
+    double tol;           /* position tolerance, m (0: automatic) */
+    int line;
+} fe_tie;
+
+typedef struct fe_bc {
+    fe_int node;          /* internal node */
+    int dof;              /* 0..5 */
+    double value;         /* m or rad */
+} fe_bc;
+
+typedef struct fe_elprop {  /* spring, connector and mass data per element set */
+    char elset[80];
+    fe_etype type;
+    int dof1, dof2;       /* SPRING2: 0..5 */
+    double k;             /* SPRINGA/SPRING2 stiffness N/m or N m/rad; MASS: kg */
+    double K6[36];        /* CONN3D2: 6x6, N/m, N/rad, N m/rad */
+    int line;
+} fe_elprop;
+
+/* The model as read. Node and element labels are the user's; everything else is internal,
+ * 0-based. Coordinates are SI after fe_mesh_to_si. */
+typedef struct fe_mesh {
+    fe_int nn;
+    fe_int *nlabel;       /* [nn] */
+    double *x;            /* [3 nn] m */
+    fe_int ne;
+    fe_int *elabel;       /* [ne] */
+    unsigned char *etype; /* [ne] fe_etype */
+    fe_int *eptr;         /* [ne+1] offsets into conn */
+    fe_int *conn;         /* [eptr[ne]] internal node indices */
+    int *esec;            /* [ne] section (solids) or elprop (springs, masses) index, -1 none */
+    int *eline;           /* [ne] input line of the element (messages) */
+    int nnsets, nelsets, nsurf, nmat, nori, nsec, ncoup, ntie, nprop;
+    fe_int nbc;
+    fe_set *nsets, *elsets;
+    fe_surface *surf;
+    fe_material *mat;
+    fe_orientation *ori;
+    fe_section *sec;
+    fe_coupling *coup;
+    fe_tie *tie;
+    fe_bc *bc;
+    fe_elprop *prop;
+    char path[1024];      /* the top input file */
+    void *index;          /* label -> index maps (private) */
+} fe_mesh;
+
+typedef enum { FE_UNITS_SI = 0, FE_UNITS_MM_N_T_S = 1 } fe_units;
+
+int fe_mesh_read_inp(const char *path, fe_mesh **mesh, sq_error *err);
+void fe_mesh_free(fe_mesh **mesh);
+/* Converts a mesh given in mm-N-t-s to SI (coordinates, moduli, density, springs, masses, BCs). */
+void fe_mesh_to_si(fe_mesh *m, fe_units units);
+fe_int fe_mesh_node(const fe_mesh *m, fe_int label);   /* internal index or -1 */
+const fe_set *fe_mesh_nset(const fe_mesh *m, const char *name);
+const fe_set *fe_mesh_elset(const fe_mesh *m, const char *name);
+int fe_mesh_surface(const fe_mesh *m, const char *name); /* index or -1 */
+const fe_coupling *fe_mesh_coupling(const fe_mesh *m, const char *name);
+
+/* ---------------------------------------------------------------------------------------------
+ * Elements (fe/solid.c, fe/springs.c).
+ * ------------------------------------------------------------------------------------------- */
+/* Stiffness and consistent mass of a solid element (3 DOF per node, node-major), ke and me
+ * [(3n)^2] row-major; D [36] in global axes; rho kg/m^3. me may be NULL. SQ_ERR_INPUT with the
+ * element named when a Jacobian is not positive. */
+int fe_solid_matrices(fe_etype t, const double *xe, const double *D, double rho, double *ke,
+                      double *me, sq_error *err);
+/* Isotropic elasticity (Voigt xx yy zz xy yz zx, engineering shear). */
+void fe_elastic_isotropic(double E, double nu, double *D);
+/* 6x6 elasticity of a material, rotated to global axes by the section orientation at point p. */
+int fe_material_global_D(const fe_mesh *m, int section, const double *p, double *D, sq_error *err);
+
+/* ---------------------------------------------------------------------------------------------
+ * Constraints and assembly (fe/dofs.c, fe/assemble.c). Constraints are eliminated exactly:
+ * every full DOF u_i = sum_k T_ik q_k + g_i, with q the free DOFs, so K stays symmetric
+ * positive definite for CHOLMOD and the eigenproblem stays K q = w^2 M q.
+ * ------------------------------------------------------------------------------------------- */
+typedef struct fe_dofmap {
+    fe_int nfull;         /* 6 per node slot: 3 translations everywhere, rotations where used */
+    fe_int nfree;
+    fe_int *ptr;          /* [nfull+1] into col/coef: the free DOFs a full DOF depends on */
+    fe_int *col;
+    double *coef;
+    double *g;            /* [nfull] prescribed part, m or rad */
+    unsigned char *used;  /* [nfull] DOF carries stiffness or a constraint */
+    unsigned char *kind;  /* [nfull] 0 unused, 1 free, 2 prescribed, 3 dependent (coupling/tie) */
+    fe_int *free_of;      /* [nfull] free index of an independent full DOF, -1 otherwise */
+    fe_int *full_of;      /* [nfree] full DOF of a free index */
+} fe_dofmap;
+
+typedef struct fe_bc_extra { /* boundary conditions added by the study config */
+    const char *nset;     /* node set name, or NULL with node >= 0 */
+    fe_int node_label;
+    int first, last;      /* 1..6 */
+    double value;         /* SI */
+} fe_bc_extra;
+
+/* Builds the DOF map: BCs of the .inp plus extra, couplings and ties. extra may be NULL. */
+int fe_dofmap_build(const fe_mesh *m, const fe_bc_extra *extra, int nextra, fe_dofmap **map,
+                    sq_error *err);
+void fe_dofmap_free(fe_dofmap **map);
+
+/* Compressed sparse column, 0-based, 64-bit indices; symmetric matrices keep the upper
+ * triangle (row <= col). */
+typedef struct fe_csc {
+    fe_int n, nnz;
+    fe_int *p;            /* [n+1] */
+    fe_int *i;            /* [nnz] */
+    double *x;            /* [nnz] */
+} fe_csc;
+
+void fe_csc_free(fe_csc **a);
+/* y = A x for a symmetric upper-stored A. */
+void fe_csc_symv(const fe_csc *a, const double *x, double *y);
+
+/* Reduced stiffness K and mass M on the free DOFs, and the load vector f = T^T (f_ext - K g).
+ * M may be NULL (static run); a modal run needs every solid to have a density (else an error
+ * naming the material). */
+typedef struct fe_system {
+    fe_csc *K, *M;
+    double *f;            /* [nfree] */
+    double mass_total;    /* kg, of the full model */
+} fe_system;
+
+int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const double *f_ext,
+                fe_system *sys, const sq_progress *prog, sq_error *err);
+void fe_system_free(fe_system *sys);
+/* Full-DOF internal force K_full u_full (element by element), for reactions. */
+int fe_internal_force(const fe_mesh *m, const fe_dofmap *map, const double *u_full, double *r,
+                      sq_error *err);
+/* u_full = T q + g. */
+void fe_expand(const fe_dofmap *map, const double *q, double *u_full);
+
+/* ---------------------------------------------------------------------------------------------
+ * Sparse Cholesky (fe/cholmod.c, the one file that includes CHOLMOD).
+ * ------------------------------------------------------------------------------------------- */
+typedef struct fe_chol fe_chol;
+/* Factorises A - sigma B (both symmetric upper CSC, B may be NULL). SQ_ERR_NUMERIC when it is
+ * not positive definite, with the free DOF where it broke down in *failed (may be NULL). */
+int fe_chol_factor(const fe_csc *A, const fe_csc *B, double sigma, fe_chol **F, fe_int *failed,
+                   sq_error *err);
+/* X = A^-1 B for nrhs columns (column-major n x nrhs), in place. */
+int fe_chol_solve(fe_chol *F, double *x, int nrhs, sq_error *err);
+void fe_chol_free(fe_chol **F);
+
+/* ---------------------------------------------------------------------------------------------
+ * Statics, modes, condensation.
+ * ------------------------------------------------------------------------------------------- */
+typedef struct fe_static_result {
+    double *u;            /* [nfull] displacements, m / rad */
+    double *reaction;     /* [nfull] K u - f_ext at constrained DOFs, 0 elsewhere, N / N m */
+} fe_static_result;
+
+int fe_static_solve(const fe_mesh *m, const fe_dofmap *map, const double *f_ext,
+                    fe_static_result *res, const sq_progress *prog, sq_error *err);
+void fe_static_result_free(fe_static_result *r);
+
+typedef struct fe_modes_opts {
+    int count;            /* number of modes wanted (upper bound) */
+    double f_min_hz, f_max_hz; /* keep modes in [f_min, f_max]; f_max <= 0: no limit */
+    double shift_hz;      /* sigma = -(2 pi shift)^2 when < 0 given as negative Hz; 0: automatic */
+    double tol;           /* ARPACK tolerance (0: machine precision) */
+} fe_modes_opts;
+
+void fe_modes_opts_defaults(fe_modes_opts *o);
+
+typedef struct fe_modes {
+    int n;                /* modes found */
+    fe_int nfree;
+    double *freq_hz;      /* [n] */
+    double *omega2;       /* [n] (rad/s)^2 */
+    double *phi;          /* [n * nfree] mass-normalised shapes on the free DOFs, column-major */
+    double *residual;     /* [n] ||K phi - w^2 M phi|| / ||K phi|| */
+} fe_modes;
+
+int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
+                   const sq_progress *prog, sq_error *err);
+void fe_modes_free(fe_modes *md);
+
+/* Static (Guyan) condensation of the stiffness onto the 6 DOFs of each reference node:
+ * K_c = K_rr - K_ri K_ii^-1 K_ir (6 nr x 6 nr, row-major). The reference nodes are those of
+ * the named kinematic couplings (so they carry rotations). */
+typedef struct fe_condensed {
+    int nref;
+    char (*names)[80];    /* [nref] coupling names */
+    double *pos;          /* [3 nref] reference node positions, m */
+    double *K;            /* [(6 nref)^2] N/m, N/rad, N m/rad */
+} fe_condensed;
+
+int fe_condense(const fe_mesh *m, const char *const *couplings, int ncoup,
+                const fe_bc_extra *extra, int nextra, fe_condensed *out,
+                const sq_progress *prog, sq_error *err);
+void fe_condensed_free(fe_condensed *c);
+/* Versioned text file "squeal.condensed/1" (read by the suspension model). */
+int fe_condensed_write(const char *path, const fe_condensed *c, const char *source,
+                       sq_error *err);
+int fe_condensed_read(const char *path, fe_condensed *c, sq_error *err);
+
+/* VTU (ParaView) of the mesh's solid elements with point fields (3 components per node). */
+typedef struct fe_vtu_field {
+    const char *name;
+    const double *u_full; /* [nfull] from fe_expand; translations taken per node */
+} fe_vtu_field;
+
+int fe_vtu_write(const char *path, const fe_mesh *m, const fe_dofmap *map,
+                 const fe_vtu_field *fields, int nfields, sq_error *err);
+
+#endif

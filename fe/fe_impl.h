@@ -1,0 +1,20 @@
+/* fe_impl.h: internal to fe/ -- label indices, face nodes, element kernels shared by files. */
+#ifndef FE_IMPL_H
+#define FE_IMPL_H
+#include "fe.h"
+
+int fe_impl_index(fe_mesh *m);                 /* builds the label -> index maps */
+fe_int fe_impl_elem(const fe_mesh *m, fe_int label);
+fe_int fe_impl_duplicate_node(const fe_mesh *m); /* a label defined twice, or -1 */
+fe_int fe_impl_duplicate_elem(const fe_mesh *m);
+/* Nodes of face (0-based) of element e: corners first, then mid-side nodes; count or -1. */
+int fe_face_nodes(const fe_mesh *m, fe_int e, int face, fe_int *nodes);
+int fe_is_solid(int etype);
+
+/* Shape functions of a solid at natural point xi: N[n], dN[3n] (d/dxi, d/deta, d/dzeta). */
+void fe_shape(fe_etype t, const double *xi, double *N, double *dN);
+/* Every part must be reached by a prescribed DOF (static runs); SQ_ERR_INPUT names the part. */
+int fe_check_held(const fe_mesh *m, const fe_dofmap *map, sq_error *err);
+/* "node 12 DOF 3 of part DISC" for a free DOF index. */
+void fe_describe_free(const fe_mesh *m, const fe_dofmap *map, fe_int col, char *buf, size_t n);
+#endif

@@ -1,0 +1,159 @@
+/* modes.c: real modes K phi = w^2 M phi by shift-invert Lanczos (ARPACK dsaupd/dseupd, mode 3)
+ * on a CHOLMOD factorisation of K - sigma M; mass-normalised shapes and residuals. The only file
+ * that includes ARPACK. */
+#include "fe.h"
+
+#include <arpack/arpack.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void fe_modes_opts_defaults(fe_modes_opts *o)
+{
+    o->count = 20;
+    o->f_min_hz = 0;
+    o->f_max_hz = 0;
+    o->shift_hz = 1.0;
+    o->tol = 0;
+}
+
+void fe_modes_free(fe_modes *md)
+{
+    if (!md) return;
+    sq_free(md->freq_hz);
+    sq_free(md->omega2);
+    sq_free(md->phi);
+    sq_free(md->residual);
+    memset(md, 0, sizeof *md);
+}
+
+static const double *sort_vals; /* qsort has no context argument in C11 */
+static int cmp_idx(const void *a, const void *b)
+{
+    double x = sort_vals[*(const int *)a], y = sort_vals[*(const int *)b];
+    return (x > y) - (x < y);
+}
+
+int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
+                   const sq_progress *prog, sq_error *err)
+{
+    const fe_int n = sys->K->n;
+    fe_chol *F = NULL;
+    double sigma = -pow(2 * SQ_PI * (o->shift_hz > 0 ? o->shift_hz : 1.0), 2);
+    a_int nev, ncv, ido = 0, info = 0, iparam[11] = {0}, ipntr[14] = {0}, lworkl, *select = NULL;
+    double *resid = NULL, *v = NULL, *workd = NULL, *workl = NULL, *d = NULL, *z = NULL, *tmp = NULL;
+    int rc = SQ_OK, iter = 0, i, k;
+    memset(out, 0, sizeof *out);
+    if (!sys->M) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no mass matrix");
+    if (n < 2) return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, NULL, NULL, NULL,
+                                   "the model has %lld free DOFs", (long long)n);
+    nev = o->count;
+    if (nev > n - 1) nev = (a_int)(n - 1);
+    ncv = 2 * nev + 20;
+    if (ncv > n) ncv = (a_int)n;
+    if (ncv <= nev) ncv = nev + 1;
+    lworkl = ncv * (ncv + 8);
+    resid = sq_malloc((size_t)n * sizeof *resid);
+    v = sq_malloc((size_t)n * (size_t)ncv * sizeof *v);
+    workd = sq_malloc(3 * (size_t)n * sizeof *workd);
+    workl = sq_malloc((size_t)lworkl * sizeof *workl);
+    d = sq_malloc((size_t)nev * sizeof *d);
+    z = sq_malloc((size_t)n * (size_t)nev * sizeof *z);
+    select = sq_calloc((size_t)ncv, sizeof *select);
+    tmp = sq_malloc((size_t)n * sizeof *tmp);
+    if (!resid || !v || !workd || !workl || !d || !z || !select || !tmp) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL,
+                          "out of memory for %d Lanczos vectors of %lld DOFs", (int)ncv, (long long)n);
+        goto done;
+    }
+    sq_progress_report(prog, "factorisation of K - sigma M (CHOLMOD)", 0.0);
+    if ((rc = fe_chol_factor(sys->K, sys->M, sigma, &F, NULL, err)) != SQ_OK) goto done;
+    sq_progress_report(prog, "factorisation of K - sigma M (CHOLMOD)", 1.0);
+    iparam[0] = 1;    /* exact shifts */
+    iparam[2] = 1000; /* maximum Arnoldi restarts */
+    iparam[6] = 3;    /* shift-invert: OP = (K - sigma M)^-1 M, B = M */
+    for (;;) {
+        dsaupd_c(&ido, "G", (a_int)n, "LM", nev, o->tol, resid, ncv, v, (a_int)n, iparam, ipntr,
+                 workd, workl, lworkl, &info);
+        if (ido == -1 || ido == 1) {
+            double *x = workd + ipntr[0] - 1, *y = workd + ipntr[1] - 1;
+            if (ido == -1) fe_csc_symv(sys->M, x, y);
+            else memcpy(y, workd + ipntr[2] - 1, (size_t)n * sizeof *y);
+            if ((rc = fe_chol_solve(F, y, 1, err)) != SQ_OK) goto done;
+            if ((++iter & 31) == 0) sq_progress_report(prog, "Lanczos iterations (ARPACK)", 0.5);
+        } else if (ido == 2) {
+            fe_csc_symv(sys->M, workd + ipntr[0] - 1, workd + ipntr[1] - 1);
+        } else {
+            break;
+        }
+    }
+    if (info < 0 || (info == 1 && iparam[4] == 0)) {
+        rc = sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "ARPACK dsaupd", NULL, NULL,
+                          "failed with info = %d", (int)info);
+        goto done;
+    }
+    dseupd_c(1, "A", select, d, z, (a_int)n, sigma, "G", (a_int)n, "LM", nev, o->tol, resid, ncv,
+             v, (a_int)n, iparam, ipntr, workd, workl, lworkl, &info);
+    if (info != 0) {
+        rc = sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "ARPACK dseupd", NULL, NULL,
+                          "failed with info = %d", (int)info);
+        goto done;
+    }
+    {
+        int nconv = (int)iparam[4], *order = sq_malloc((size_t)(nconv ? nconv : 1) * sizeof *order), m = 0;
+        if (!order) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            goto done;
+        }
+        for (i = 0; i < nconv; i++) order[i] = i;
+        sort_vals = d;
+        qsort(order, (size_t)nconv, sizeof *order, cmp_idx);
+        out->freq_hz = sq_malloc((size_t)(nconv ? nconv : 1) * sizeof *out->freq_hz);
+        out->omega2 = sq_malloc((size_t)(nconv ? nconv : 1) * sizeof *out->omega2);
+        out->residual = sq_malloc((size_t)(nconv ? nconv : 1) * sizeof *out->residual);
+        out->phi = sq_malloc((size_t)n * (size_t)(nconv ? nconv : 1) * sizeof *out->phi);
+        if (!out->freq_hz || !out->omega2 || !out->residual || !out->phi) {
+            sq_free(order);
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            goto done;
+        }
+        for (i = 0; i < nconv; i++) {
+            double lam = d[order[i]], f = lam > 0 ? sqrt(lam) / (2 * SQ_PI) : 0, nk = 0, nr = 0;
+            const double *ph = z + (size_t)order[i] * (size_t)n;
+            if (f < o->f_min_hz || (o->f_max_hz > 0 && f > o->f_max_hz)) continue;
+            out->omega2[m] = lam;
+            out->freq_hz[m] = f;
+            memcpy(out->phi + (size_t)m * (size_t)n, ph, (size_t)n * sizeof *ph);
+            /* residual ||K phi - lam M phi|| / ||K phi|| */
+            fe_csc_symv(sys->M, ph, tmp);
+            for (k = 0; k < n; k++) tmp[k] *= lam;
+            {
+                double *kp = workd; /* reuse: n entries */
+                fe_csc_symv(sys->K, ph, kp);
+                for (k = 0; k < n; k++) {
+                    nr += (kp[k] - tmp[k]) * (kp[k] - tmp[k]);
+                    nk += kp[k] * kp[k];
+                }
+            }
+            out->residual[m] = nk > 0 ? sqrt(nr / nk) : sqrt(nr);
+            m++;
+        }
+        out->n = m;
+        out->nfree = n;
+        sq_free(order);
+        if (nconv < nev) rc = SQ_WARN_NOT_CONVERGED;
+    }
+    sq_progress_report(prog, "modes", 1.0);
+done:
+    fe_chol_free(&F);
+    sq_free(resid);
+    sq_free(v);
+    sq_free(workd);
+    sq_free(workl);
+    sq_free(d);
+    sq_free(z);
+    sq_free(select);
+    sq_free(tmp);
+    if (rc < 0) fe_modes_free(out);
+    return rc;
+}
