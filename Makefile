@@ -22,7 +22,7 @@ LDLIBS  := -lyaml -llapacke -llapack -lblas -lsundials_arkode -lsundials_nvecser
 LIB_SRC := $(wildcard core/*.c) $(wildcard lumped/*.c) $(wildcard report/*.c) \
            $(wildcard mbd/*.c) $(wildcard fe/*.c) $(wildcard bridge/*.c)
 CLI_SRC := $(wildcard cli/*.c)
-TEST_SRC := $(wildcard tests/test_*.c) tests/helpers.c
+TEST_SRC := $(wildcard tests/test_*.c) tests/helpers.c tests/meshgen.c
 HDRS    := $(wildcard */*.h)
 
 REL_OBJ := $(patsubst %.c,$(BUILD)/rel/%.o,$(LIB_SRC) $(CLI_SRC))
@@ -32,7 +32,7 @@ SAN_TST := $(patsubst %.c,$(BUILD)/san/%.o,$(TEST_SRC))
 
 .PHONY: all deps demo check test bench clean
 
-all: $(BUILD)/squeal
+all: $(BUILD)/squeal $(BUILD)/meshgen
 
 deps:
 	@sh scripts/install-deps.sh
@@ -54,13 +54,17 @@ $(BUILD)/san/squeal: $(SAN_LIB) $(SAN_CLI)
 $(BUILD)/san/squeal_tests: $(SAN_LIB) $(SAN_TST)
 	$(CC) $(CFLAGS_SAN) $^ -o $@ $(LDLIBS) -lcriterion
 
+$(BUILD)/meshgen: bench/meshgen_main.c tests/meshgen.c tests/meshgen.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS_REL) bench/meshgen_main.c tests/meshgen.c -o $@ -lm
+
 DEMO_OUT := $(BUILD)/demo
 demo: deps $(BUILD)/squeal
 	$(BUILD)/squeal minimal vehicle_configs/drum_shoe_2dof.yaml --out $(DEMO_OUT)
 	@echo
 	@echo "Report: $(DEMO_OUT)/ (minimal.json, minimal_*.csv, minimal_locus.png, minimal_time.png, minimal_psd.png)"
 
-test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests
+test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests $(BUILD)/meshgen
 	SQUEAL_BIN=$(BUILD)/san/squeal SQUEAL_TMP=$(BUILD)/san/tmp \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	$(BUILD)/san/squeal_tests --jobs 2
@@ -68,7 +72,7 @@ test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests
 check: deps
 	$(MAKE) test
 
-bench: deps $(BUILD)/squeal
+bench: deps $(BUILD)/squeal $(BUILD)/meshgen
 	sh bench/run.sh
 
 clean:

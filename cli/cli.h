@@ -37,5 +37,7 @@ void cli_command_help(const cli_command *cmd);
 
 int cmd_minimal(const cli_opts *o);
 int cmd_vehicle(const cli_opts *o);
+int cmd_modes(const cli_opts *o);
+int cmd_condense(const cli_opts *o);
 
 #endif

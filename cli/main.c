@@ -28,6 +28,21 @@ static const cli_command commands[] = {
      "  --set, --quiet        as for every command\n\n"
      "Example: squeal vehicle vehicle_configs/compact_ehps.yaml --case right_480",
      cmd_vehicle},
+    {"modes", "Real modes of an Abaqus-style .inp model (CHOLMOD + ARPACK shift-invert Lanczos).",
+     "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--json] [--quiet]",
+     "CONFIG gives mesh.inp (relative to the config), mesh.units (SI or mm-N-t-s), modes.count,\n"
+     "modes.f_max_hz and extra boundary conditions. Prints each mode's frequency and residual\n"
+     "||K phi - w^2 M phi|| / ||K phi||.\n\n"
+     "  --out DIR             write modes.json, modes.csv and modes.vtu (ParaView)\n"
+     "  --json                print the JSON result (format squeal.modes/1) on stdout\n\n"
+     "Example: squeal modes vehicle_configs/benchmarks/disc_modes.yaml",
+     cmd_modes},
+    {"condense", "Static condensation of a part's stiffness onto coupling reference nodes.",
+     "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--json] [--quiet]",
+     "CONFIG as for `squeal modes`, plus condense.couplings (comma-separated CONSTRAINT NAMEs of\n"
+     "kinematic couplings). Writes the 6n x 6n stiffness K_c = K_rr - K_ri K_ii^-1 K_ir in the\n"
+     "versioned text format squeal.condensed/1 (condense.file in --out DIR, default .).",
+     cmd_condense},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

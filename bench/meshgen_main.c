@@ -1,0 +1,29 @@
+/* meshgen_main.c: writes a structured test mesh (.inp) -- used by bench/ scripts.
+ * usage: meshgen TYPE SHAPE(brick|annulus|bracket) n0 n1 n2 a b c E nu rho > mesh.inp */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../tests/meshgen.h"
+
+int main(int argc, char **argv)
+{
+    mg_spec s;
+    if (argc != 12) {
+        fprintf(stderr, "usage: meshgen TYPE brick|annulus|bracket n0 n1 n2 a b c E nu rho\n");
+        return 1;
+    }
+    memset(&s, 0, sizeof s);
+    s.type = argv[1];
+    s.shape = !strcmp(argv[2], "annulus") ? 1 : !strcmp(argv[2], "bracket") ? 2 : 0;
+    s.n[0] = atoi(argv[3]);
+    s.n[1] = atoi(argv[4]);
+    s.n[2] = atoi(argv[5]);
+    s.a = atof(argv[6]);
+    s.b = atof(argv[7]);
+    s.c = atof(argv[8]);
+    s.E = atof(argv[9]);
+    s.nu = atof(argv[10]);
+    s.rho = atof(argv[11]);
+    return mg_write(stdout, &s) > 0 ? 0 : 1;
+}

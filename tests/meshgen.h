@@ -1,0 +1,23 @@
+/* meshgen.h: structured meshes for the tests and benchmarks (written as .inp): bricks and
+ * annular discs in hexahedra (C3D8, C3D8I, C3D20) or tetrahedra (C3D4, C3D10, six per cell). */
+#ifndef MESHGEN_H
+#define MESHGEN_H
+
+#include <stdio.h>
+
+typedef struct mg_spec {
+    const char *type;     /* C3D8, C3D8I, C3D20, C3D20R, C3D4, C3D10 */
+    int n[3];             /* cells in the three grid directions */
+    int shape;            /* 0 brick [0,a]x[0,b]x[0,c]; 1 annulus r in [a, b], theta 0..2pi, z in [0, c];
+                           * 2 L-bracket: brick whose cells with i >= n0/3 and k >= n2/3 are removed */
+    double a, b, c;
+    double E, nu, rho;    /* material (units as the caller's deck) */
+    double distort;       /* brick: random-free interior node perturbation, fraction of a cell */
+} mg_spec;
+
+/* Writes the mesh to f: *NODE, *ELEMENT (ELSET=EALL), *NSET: NALL, NX0 (x = 0), NX1 (x = a),
+ * NINNER / NOUTER (annulus radii), NZ0, NZ1, and material MAT + section. Returns the number of
+ * nodes written, < 0 on failure. */
+long mg_write(FILE *f, const mg_spec *s);
+
+#endif
