@@ -247,15 +247,19 @@ static void symmetrize(int m, double *k)
 }
 
 /* Wilson-Taylor incompatible modes for C3D8I: bubbles P_k = 1 - xi_k^2 per direction and
- * component (9 internal DOFs), derivatives taken with the centre Jacobian J0 and scaled by
- * det J0 / det J so that the element passes the patch test; condensed out statically. */
-static int c3d8i(const double *xe, const double *D, double *ke, double *elw, sq_error *err)
+ * component (9 internal DOFs a), derivatives taken with the centre Jacobian J0 and scaled by
+ * det J0 / det J so that the element passes the patch test. Statically condensed:
+ *   K = Kuu - Kua Kaa^-1 Kau,  a = T u with T = -Kaa^-1 Kau,
+ * and the mass is that of the enhanced displacement field u + P a under the same map
+ * (M = Muu + Mua T + T^T Mau + T^T Maa T, 3x3x3 points): the bubbles carry inertia, as the
+ * internal nodes of CalculiX's C3D8I do. */
+static int c3d8i(const double *xe, const double *D, double rho, double *ke, double *me,
+                 sq_error *err)
 {
     double xi[3 * MAXQ], w[MAXQ], N[8], dN[24], g[24], Jinv[9], J0inv[9], B[6 * 24], G[6 * 9];
-    double Kua[24 * 9], Kaa[81], c0[3] = {0, 0, 0};
+    double Kua[24 * 9], Kaa[81], T[9 * 24], c0[3] = {0, 0, 0};
     int q, nq = rule_hex(2, xi, w), i, j, l;
     double det0;
-    (void)elw;
     fe_shape(FE_C3D8, c0, N, dN);
     det0 = jacobian(8, dN, xe, J0inv);
     if (!(det0 > 0)) return SQ_ERR_INPUT;
@@ -281,39 +285,75 @@ static int c3d8i(const double *xe, const double *D, double *ke, double *elw, sq_
         bmatrix(3, gp, G); /* 6 x 9 */
         for (i = 0; i < 6; i++) {
             for (j = 0; j < 24; j++) {
-                double s = 0;
-                for (l = 0; l < 6; l++) s += D[6 * i + l] * B[l * 24 + j];
-                DB[i * 24 + j] = s;
+                double sum = 0;
+                for (l = 0; l < 6; l++) sum += D[6 * i + l] * B[l * 24 + j];
+                DB[i * 24 + j] = sum;
             }
             for (j = 0; j < 9; j++) {
-                double s = 0;
-                for (l = 0; l < 6; l++) s += D[6 * i + l] * G[l * 9 + j];
-                DG[i * 9 + j] = s;
+                double sum = 0;
+                for (l = 0; l < 6; l++) sum += D[6 * i + l] * G[l * 9 + j];
+                DG[i * 9 + j] = sum;
             }
         }
         for (i = 0; i < 24; i++)
             for (j = 0; j < 9; j++) {
-                double s = 0;
-                for (l = 0; l < 6; l++) s += DB[l * 24 + i] * G[l * 9 + j];
-                Kua[i * 9 + j] += w[q] * det * s;
+                double sum = 0;
+                for (l = 0; l < 6; l++) sum += DB[l * 24 + i] * G[l * 9 + j];
+                Kua[i * 9 + j] += w[q] * det * sum;
             }
         for (i = 0; i < 9; i++)
             for (j = 0; j < 9; j++) {
-                double s = 0;
-                for (l = 0; l < 6; l++) s += G[l * 9 + i] * DG[l * 9 + j];
-                Kaa[i * 9 + j] += w[q] * det * s;
+                double sum = 0;
+                for (l = 0; l < 6; l++) sum += G[l * 9 + i] * DG[l * 9 + j];
+                Kaa[i * 9 + j] += w[q] * det * sum;
             }
     }
-    { /* K = Kuu - Kua Kaa^-1 Kau */
-        double X[9 * 24];
+    { /* T = -Kaa^-1 Kau;  K = Kuu + Kua T */
+        double Kaa2[81];
+        memcpy(Kaa2, Kaa, sizeof Kaa2);
         for (i = 0; i < 9; i++)
-            for (j = 0; j < 24; j++) X[i * 24 + j] = Kua[j * 9 + i];
-        if (sq_dense_solve(9, 24, Kaa, X, err) != SQ_OK) return SQ_ERR_NUMERIC;
+            for (j = 0; j < 24; j++) T[i * 24 + j] = -Kua[j * 9 + i];
+        if (sq_dense_solve(9, 24, Kaa2, T, err) != SQ_OK) return SQ_ERR_NUMERIC;
         for (i = 0; i < 24; i++)
             for (j = i; j < 24; j++) {
-                double s = 0;
-                for (l = 0; l < 9; l++) s += Kua[i * 9 + l] * X[l * 24 + j];
-                ke[i * 24 + j] -= s;
+                double sum = 0;
+                for (l = 0; l < 9; l++) sum += Kua[i * 9 + l] * T[l * 24 + j];
+                ke[i * 24 + j] += sum;
+            }
+    }
+    if (me) { /* mass of u + P a with a = T u */
+        double Mua[24 * 9], Maa[81], xm[3 * MAXQ], wm[MAXQ];
+        int nm = rule_hex(3, xm, wm), a, k, d;
+        memset(me, 0, 24 * 24 * sizeof *me);
+        memset(Mua, 0, sizeof Mua);
+        memset(Maa, 0, sizeof Maa);
+        for (q = 0; q < nm; q++) {
+            double det, P[3];
+            fe_shape(FE_C3D8, xm + 3 * q, N, dN);
+            det = jacobian(8, dN, xe, Jinv);
+            if (!(det > 0)) return SQ_ERR_INPUT;
+            for (k = 0; k < 3; k++) P[k] = 1 - xm[3 * q + k] * xm[3 * q + k];
+            for (a = 0; a < 8; a++) {
+                int b;
+                for (b = 0; b < 8; b++)
+                    for (d = 0; d < 3; d++) me[(3 * a + d) * 24 + 3 * b + d] += rho * wm[q] * det * N[a] * N[b];
+                for (k = 0; k < 3; k++)
+                    for (d = 0; d < 3; d++) Mua[(3 * a + d) * 9 + 3 * k + d] += rho * wm[q] * det * N[a] * P[k];
+            }
+            for (k = 0; k < 3; k++)
+                for (l = 0; l < 3; l++)
+                    for (d = 0; d < 3; d++) Maa[(3 * k + d) * 9 + 3 * l + d] += rho * wm[q] * det * P[k] * P[l];
+        }
+        for (i = 0; i < 24; i++)
+            for (j = 0; j < 24; j++) {
+                double sum = 0;
+                for (l = 0; l < 9; l++) sum += Mua[i * 9 + l] * T[l * 24 + j] + T[l * 24 + i] * Mua[j * 9 + l];
+                for (l = 0; l < 9; l++) {
+                    double tm = 0;
+                    for (k = 0; k < 9; k++) tm += Maa[l * 9 + k] * T[k * 24 + j];
+                    sum += T[l * 24 + i] * tm;
+                }
+                me[i * 24 + j] += sum;
             }
     }
     return SQ_OK;
@@ -328,8 +368,10 @@ int fe_solid_matrices(fe_etype t, const double *xe, const double *D, double rho,
         return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "not a solid element");
     memset(ke, 0, (size_t)m * m * sizeof *ke);
     if (t == FE_C3D8I) {
-        int rc = c3d8i(xe, D, ke, NULL, err);
+        int rc = c3d8i(xe, D, rho, ke, me, err);
         if (rc != SQ_OK) return rc;
+        symmetrize(m, ke);
+        return SQ_OK;
     } else {
         nq = t == FE_C3D8 || t == FE_C3D20R ? rule_hex(2, xi, w)
              : t == FE_C3D20               ? rule_hex(3, xi, w)
@@ -349,12 +391,12 @@ int fe_solid_matrices(fe_etype t, const double *xe, const double *D, double rho,
     if (!me) return SQ_OK;
     /* consistent mass, integrated exactly on undistorted elements */
     memset(me, 0, (size_t)m * m * sizeof *me);
-    nq = t == FE_C3D8 || t == FE_C3D8I ? rule_hex(2, xi, w)
+    nq = t == FE_C3D8 ? rule_hex(2, xi, w)
          : t == FE_C3D20 || t == FE_C3D20R ? rule_hex(3, xi, w)
                                            : rule_tet(t == FE_C3D4 ? 2 : 5, xi, w);
     for (q = 0; q < nq; q++) {
         double det;
-        fe_shape(t == FE_C3D8I ? FE_C3D8 : t, xi + 3 * q, N, dN);
+        fe_shape(t, xi + 3 * q, N, dN);
         det = jacobian(n, dN, xe, Jinv);
         if (!(det > 0)) return SQ_ERR_INPUT;
         for (a = 0; a < n; a++)

@@ -153,7 +153,12 @@ long mg_write(FILE *f, const mg_spec *s)
             int ii = (int)(p % g.N[0]), jj = (int)((p / g.N[0]) % g.N[1]), kk = (int)(p / ((long)g.N[0] * g.N[1]));
             double x[3];
             coords(&g, ii, jj, kk, x);
-            fprintf(f, "%ld, %.15g, %.15g, %.15g\n", q, x[0], x[1], x[2]);
+            { /* CalculiX reads at most 20 characters per field: 13 digits, tiny values as 0 */
+                int d;
+                for (d = 0; d < 3; d++)
+                    if (fabs(x[d]) < 1e-13) x[d] = 0;
+            }
+            fprintf(f, "%ld, %.13g, %.13g, %.13g\n", q, x[0], x[1], x[2]);
         }
         fwrite(ebuf, 1, elen, f);
         { /* node sets by grid position */

@@ -1,0 +1,435 @@
+/* test_fe.c: the FE engine -- patch tests of every solid element, beam frequencies against
+ * Euler-Bernoulli under refinement, rigid modes of a free solid, CalculiX on the same .inp,
+ * condensation against beam theory, Gmsh input, and broken decks. */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fe/fe.h"
+#include "fe/fe_impl.h"
+#include "helpers.h"
+#include "meshgen.h"
+
+static fe_mesh *read_spec(const char *dir, const mg_spec *s, const char *extra)
+{
+    char path[1200];
+    FILE *f;
+    fe_mesh *m = NULL;
+    sq_error e;
+    char msg[1200];
+    snprintf(path, sizeof path, "%s/mesh.inp", dir);
+    f = fopen(path, "w");
+    cr_assert_not_null(f);
+    cr_assert(mg_write(f, s) > 0);
+    if (extra) fputs(extra, f);
+    fclose(f);
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp(path, &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    return m;
+}
+
+/* Modes of mesh m with node set fixed (or free-free when NULL). */
+static fe_modes modes_of(const fe_mesh *m, const char *fixed, int count)
+{
+    fe_bc_extra bc = {fixed, -1, 1, 3, 0};
+    fe_dofmap *map = NULL;
+    fe_system sys;
+    fe_modes md;
+    fe_modes_opts o;
+    sq_error e;
+    char msg[1200];
+    int rc;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_dofmap_build(m, &bc, fixed ? 1 : 0, &map, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_assemble(m, map, 1, NULL, &sys, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    fe_modes_opts_defaults(&o);
+    o.count = count;
+    rc = fe_modes_solve(&sys, &o, &md, NULL, &e);
+    cr_assert_eq(rc, SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    fe_system_free(&sys);
+    fe_dofmap_free(&map);
+    return md;
+}
+
+/* ---- patch tests ------------------------------------------------------------------------ */
+
+/* A linear field u = A x + b imposed on the boundary of a distorted 2x2x2 patch must be
+ * reproduced exactly inside (constant strain), for every solid element type. */
+static void patch(const char *type)
+{
+    char dbuf[1024];
+    const char *dir = th_tmpdir("patch", dbuf);
+    mg_spec s = {type, {2, 2, 2}, 0, 1.0, 0.8, 0.6, 2.0e11, 0.3, 7800, 0.12};
+    fe_mesh *m = read_spec(dir, &s, NULL);
+    const double A[9] = {1e-3, 2e-4, -3e-4, 5e-4, -2e-3, 1e-4, -4e-4, 3e-4, 1.5e-3}, b[3] = {1e-4, -2e-4, 3e-4};
+    fe_bc_extra *bc = calloc(3 * (size_t)m->nn, sizeof *bc);
+    fe_static_result r;
+    fe_dofmap *map = NULL;
+    fe_int i, nb = 0, nin = 0;
+    sq_error e;
+    char msg[1200];
+    double maxerr = 0, scale = 0;
+    for (i = 0; i < m->nn; i++) {
+        const double *x = m->x + 3 * i;
+        int d, onb = fabs(x[0]) < 1e-12 || fabs(x[0] - 1.0) < 1e-12 || fabs(x[1]) < 1e-12 ||
+                     fabs(x[1] - 0.8) < 1e-12 || fabs(x[2]) < 1e-12 || fabs(x[2] - 0.6) < 1e-12;
+        if (!onb) { nin++; continue; }
+        for (d = 0; d < 3; d++) {
+            bc[nb].nset = NULL;
+            bc[nb].node_label = m->nlabel[i];
+            bc[nb].first = bc[nb].last = d + 1;
+            bc[nb].value = A[3 * d] * x[0] + A[3 * d + 1] * x[1] + A[3 * d + 2] * x[2] + b[d];
+            nb++;
+        }
+    }
+    cr_assert(nin > 0, "%s patch has no interior node", type);
+    sq_error_clear(&e);
+    cr_assert_eq(fe_dofmap_build(m, bc, (int)nb, &map, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_static_solve(m, map, NULL, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    for (i = 0; i < m->nn; i++) {
+        int d;
+        for (d = 0; d < 3; d++) {
+            const double *x = m->x + 3 * i;
+            double ex = A[3 * d] * x[0] + A[3 * d + 1] * x[1] + A[3 * d + 2] * x[2] + b[d];
+            maxerr = fmax(maxerr, fabs(r.u[6 * i + d] - ex));
+            scale = fmax(scale, fabs(ex));
+        }
+    }
+    cr_expect(maxerr < 1e-10 * scale, "%s: patch test error %g (scale %g)", type, maxerr, scale);
+    { /* reactions balance: no external load, so the boundary forces sum to zero */
+        double sum[3] = {0, 0, 0}, mag = 0;
+        for (i = 0; i < m->nn; i++) {
+            int d;
+            for (d = 0; d < 3; d++) {
+                sum[d] += r.reaction[6 * i + d];
+                mag += fabs(r.reaction[6 * i + d]);
+            }
+        }
+        cr_expect(fabs(sum[0]) + fabs(sum[1]) + fabs(sum[2]) < 1e-9 * mag, "%s: reactions do not balance", type);
+    }
+    fe_static_result_free(&r);
+    fe_dofmap_free(&map);
+    fe_mesh_free(&m);
+    free(bc);
+}
+
+Test(fe_patch, c3d4_constant_strain) { patch("C3D4"); }
+Test(fe_patch, c3d10_constant_strain) { patch("C3D10"); }
+Test(fe_patch, c3d8_constant_strain) { patch("C3D8"); }
+Test(fe_patch, c3d8i_constant_strain) { patch("C3D8I"); }
+Test(fe_patch, c3d20_constant_strain) { patch("C3D20"); }
+Test(fe_patch, c3d20r_constant_strain) { patch("C3D20R"); }
+
+/* ---- beams ------------------------------------------------------------------------------- */
+
+/* Euler-Bernoulli: f_n = (beta_n L)^2 / (2 pi L^2) sqrt(E I / (rho A)); cantilever beta L =
+ * 1.87510, free-free 4.73004. L/h = 40 keeps shear and rotary inertia below 0.1 % (Timoshenko). */
+static double euler_hz(double bl, double L, double h, double E, double rho)
+{
+    return bl * bl / (2 * SQ_PI * L * L) * sqrt(E * h * h / 12 / rho);
+}
+
+Test(fe_beam, cantilever_first_bending_converges_to_euler_bernoulli, .timeout = 120)
+{
+    /* levels of C3D8I and C3D20 meshes along the length (2 x 2 through the section) */
+    const int levels[3] = {10, 20, 40};
+    const char *types[2] = {"C3D8I", "C3D20"};
+    double L = 1.0, h = 0.025, E = 2.1e11, rho = 7850, fe = euler_hz(1.87510, L, h, E, rho);
+    int t, l;
+    for (t = 0; t < 2; t++) {
+        double prev_err = HUGE_VAL;
+        for (l = 0; l < 3; l++) {
+            char dbuf[1024];
+            mg_spec s = {types[t], {levels[l], 2, 2}, 0, L, h, h, E, 0.3, rho, 0};
+            fe_mesh *m = read_spec(th_tmpdir("cant", dbuf), &s, NULL);
+            fe_modes md = modes_of(m, "NX0", 2);
+            double err = fabs(md.freq_hz[0] - fe) / fe;
+            cr_log_info("%s n = %d: f1 = %.4f Hz, Euler %.4f Hz, error %.3f %%", types[t], levels[l],
+                        md.freq_hz[0], fe, 100 * err);
+            cr_expect(err <= prev_err * 1.05 + 1e-4, "%s: no convergence at level %d", types[t], l);
+            prev_err = err;
+            if (l == 2) cr_expect(err < 0.005, "%s: f1 %.4f vs %.4f Hz", types[t], md.freq_hz[0], fe);
+            fe_modes_free(&md);
+            fe_mesh_free(&m);
+        }
+    }
+}
+
+Test(fe_beam, free_free_has_six_rigid_modes_and_euler_bending, .timeout = 120)
+{
+    char dbuf[1024];
+    double L = 1.0, h = 0.025, E = 2.1e11, rho = 7850, ff = euler_hz(4.73004, L, h, E, rho);
+    mg_spec s = {"C3D20", {40, 2, 2}, 0, L, h, h, E, 0.3, rho, 0};
+    fe_mesh *m = read_spec(th_tmpdir("ff", dbuf), &s, NULL);
+    fe_modes md = modes_of(m, NULL, 10);
+    int i;
+    cr_assert(md.n >= 8);
+    for (i = 0; i < 6; i++) cr_expect(md.freq_hz[i] < 1e-3 * md.freq_hz[6], "rigid mode %d at %g Hz", i + 1, md.freq_hz[i]);
+    cr_expect(fabs(md.freq_hz[6] - ff) < 0.005 * ff, "free-free f1 %.4f vs Euler %.4f", md.freq_hz[6], ff);
+    cr_expect(md.residual[6] < 1e-6, "residual %g", md.residual[6]);
+    fe_modes_free(&md);
+    fe_mesh_free(&m);
+}
+
+/* ---- CalculiX on the same .inp ------------------------------------------------------------ */
+
+/* Runs ccx on mesh.inp in dir with *FREQUENCY n and the given boundary lines; fills f[]. */
+static int ccx_modes(const char *dir, const char *boundary, int n, double *f)
+{
+    char path[1200], cmd[2600], line[512];
+    FILE *d;
+    int k = 0, in = 0;
+    snprintf(path, sizeof path, "%s/ccx.inp", dir);
+    d = fopen(path, "w");
+    if (!d) return -1;
+    fprintf(d, "*INCLUDE, INPUT=mesh.inp\n%s*STEP\n*FREQUENCY\n%d\n*END STEP\n", boundary ? boundary : "", n);
+    fclose(d);
+    snprintf(cmd, sizeof cmd, "cd '%s' && OMP_NUM_THREADS=2 ccx -i ccx > ccx.log 2>&1", dir);
+    if (system(cmd) != 0) return -1;
+    snprintf(path, sizeof path, "%s/ccx.dat", dir);
+    d = fopen(path, "r");
+    if (!d) return -1;
+    while (fgets(line, sizeof line, d) && k < n) {
+        int mode;
+        double ev, wr, fc;
+        if (strstr(line, "E I G E N V A L U E   O U T P U T")) { in = 1; continue; }
+        if (in && sscanf(line, "%d %lf %lf %lf", &mode, &ev, &wr, &fc) == 4 && mode == k + 1) f[k++] = fc;
+    }
+    fclose(d);
+    return k;
+}
+
+static void compare_ccx(const char *type, int shape, const char *fixed, int skip, double tol)
+{
+    char dbuf[1024], bnd[128] = "";
+    const char *dir = th_tmpdir("ccx", dbuf);
+    /* disc: r 0.07..0.14 m, 12 mm thick (grey iron); bracket: L-shaped block (nodular iron) */
+    mg_spec disc = {type, {4, 48, 2}, 1, 0.07, 0.14, 0.012, 1.15e11, 0.26, 7200, 0};
+    mg_spec brk = {type, {9, 3, 9}, 2, 0.12, 0.03, 0.10, 1.70e11, 0.28, 7100, 0};
+    fe_mesh *m;
+    double fc[40];
+    int n = 20 + skip, k, got;
+    fe_modes md;
+    /* C3D8I: its bubble modes carry inertia as internal DOFs in CalculiX and through the static
+     * condensation here; the two agree as the mesh resolves the modes, so a finer bracket */
+    if (!strcmp(type, "C3D8I")) {
+        brk.n[0] = 24; brk.n[1] = 6; brk.n[2] = 20;
+    }
+    m = read_spec(dir, shape == 1 ? &disc : &brk, NULL);
+    md = modes_of(m, fixed, n);
+    if (fixed) snprintf(bnd, sizeof bnd, "*BOUNDARY\n%s, 1, 3\n", fixed);
+    got = ccx_modes(dir, bnd, n, fc);
+    cr_assert_eq(got, n, "CalculiX gave %d of %d modes (see %s/ccx.log)", got, n, dir);
+    cr_assert(md.n >= n);
+    for (k = skip; k < n; k++)
+        cr_expect(fabs(md.freq_hz[k] - fc[k]) <= tol * fc[k], "%s mode %d: %.3f Hz vs CalculiX %.3f Hz",
+                  type, k + 1, md.freq_hz[k], fc[k]);
+    cr_log_info("%s %s: mode %d %.2f / %.2f Hz ... mode %d %.2f / %.2f Hz (ours / CalculiX)", type,
+                shape == 1 ? "disc" : "bracket", skip + 1, md.freq_hz[skip], fc[skip], n, md.freq_hz[n - 1], fc[n - 1]);
+    fe_modes_free(&md);
+    fe_mesh_free(&m);
+}
+
+Test(fe_calculix, clamped_disc_c3d10_within_half_percent, .timeout = 120) { compare_ccx("C3D10", 1, "NINNER", 0, 0.005); }
+Test(fe_calculix, clamped_disc_c3d8_within_half_percent, .timeout = 120) { compare_ccx("C3D8", 1, "NINNER", 0, 0.005); }
+Test(fe_calculix, clamped_disc_c3d8i_within_two_percent, .timeout = 120) { compare_ccx("C3D8I", 1, "NINNER", 0, 0.02); }
+Test(fe_calculix, free_bracket_c3d10_within_half_percent, .timeout = 120) { compare_ccx("C3D10", 2, NULL, 6, 0.005); }
+Test(fe_calculix, free_bracket_c3d8_within_half_percent, .timeout = 120) { compare_ccx("C3D8", 2, NULL, 6, 0.005); }
+Test(fe_calculix, free_bracket_c3d8i_within_two_percent, .timeout = 120) { compare_ccx("C3D8I", 2, NULL, 6, 0.02); }
+
+/* ---- condensation ------------------------------------------------------------------------ */
+
+static const char *tip_coupling =
+    "*NODE\n999999, 1.0, 0.025, 0.025\n"
+    "*SURFACE, NAME=STIP, TYPE=NODE\nNX1\n"
+    "*COUPLING, CONSTRAINT NAME=TIP, REF NODE=999999, SURFACE=STIP\n*KINEMATIC\n";
+
+/* Tip stiffness of a clamped square cantilever (L = 1, a = 0.05) onto a kinematic coupling at
+ * the tip, against Timoshenko beam theory: deflection L^3/3EI + L/(kappa G A) (kappa = 5/6),
+ * rotation under a tip moment L/EI, axial L/EA, twist L/(G J) with J = 0.1406 a^4. */
+Test(fe_condense, cantilever_tip_stiffness_matches_beam_theory, .timeout = 120)
+{
+    char dbuf[1024];
+    const double L = 1.0, a = 0.05, E = 2.1e11, nu = 0.3, G = E / (2 * (1 + nu)), A = a * a,
+                 Ib = a * a * a * a / 12, J = 0.1406 * a * a * a * a;
+    mg_spec s = {"C3D20", {20, 3, 3}, 0, L, a, a, E, nu, 7850, 0};
+    fe_mesh *m = read_spec(th_tmpdir("cond", dbuf), &s, tip_coupling);
+    fe_bc_extra bc = {"NX0", -1, 1, 3, 0};
+    const char *names[1] = {"TIP"};
+    fe_condensed c;
+    double F[36], I6[36] = {0}, ref[6];
+    sq_error e;
+    char msg[1200];
+    int i;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_condense(m, names, 1, &bc, 1, &c, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(c.nref, 1);
+    for (i = 0; i < 6; i++) I6[7 * i] = 1;
+    memcpy(F, c.K, sizeof F);
+    cr_assert_eq(sq_dense_solve(6, 6, F, I6, NULL), SQ_OK); /* flexibility = K^-1 */
+    ref[0] = L / (E * A);
+    ref[1] = ref[2] = L * L * L / (3 * E * Ib) + L / (5.0 / 6 * G * A);
+    ref[3] = L / (G * J);
+    ref[4] = ref[5] = L / (E * Ib);
+    for (i = 0; i < 6; i++)
+        cr_expect(fabs(I6[7 * i] - ref[i]) < 0.02 * ref[i], "flexibility %d: %.6g vs beam %.6g", i + 1, I6[7 * i], ref[i]);
+    for (i = 0; i < 36; i++) cr_expect(c.K[i] == c.K[6 * (i % 6) + i / 6], "not symmetric");
+    { /* positive definite (clamped): every eigenvalue > 0 */
+        double Kc[36];
+        double complex lam[6];
+        memcpy(Kc, c.K, sizeof Kc);
+        cr_assert_eq(sq_dense_eigvals(6, Kc, lam, NULL), SQ_OK);
+        for (i = 0; i < 6; i++) cr_expect(creal(lam[i]) > 0);
+    }
+    { /* the versioned file round-trips */
+        char path[1200];
+        fe_condensed back;
+        snprintf(path, sizeof path, "%s/k.txt", dbuf);
+        cr_assert_eq(fe_condensed_write(path, &c, "test", NULL), SQ_OK);
+        cr_assert_eq(fe_condensed_read(path, &back, NULL), SQ_OK);
+        for (i = 0; i < 36; i++) cr_expect(back.K[i] == c.K[i]);
+        cr_expect_str_eq(back.names[0], "TIP");
+        fe_condensed_free(&back);
+    }
+    fe_condensed_free(&c);
+    fe_mesh_free(&m);
+}
+
+/* A free part condensed onto two couplings: six zero eigenvalues (rigid motion), the other six
+ * positive. */
+Test(fe_condense, free_part_is_positive_definite_once_rigid_motion_is_removed, .timeout = 120)
+{
+    char dbuf[1024];
+    const char *two =
+        "*NODE\n999998, 0.0, 0.025, 0.025\n999999, 1.0, 0.025, 0.025\n"
+        "*SURFACE, NAME=S0, TYPE=NODE\nNX0\n*SURFACE, NAME=S1, TYPE=NODE\nNX1\n"
+        "*COUPLING, CONSTRAINT NAME=END0, REF NODE=999998, SURFACE=S0\n*KINEMATIC\n"
+        "*COUPLING, CONSTRAINT NAME=END1, REF NODE=999999, SURFACE=S1\n*KINEMATIC\n";
+    mg_spec s = {"C3D8I", {20, 2, 2}, 0, 1.0, 0.05, 0.05, 2.1e11, 0.3, 7850, 0};
+    fe_mesh *m = read_spec(th_tmpdir("cond2", dbuf), &s, two);
+    const char *names[2] = {"END0", "END1"};
+    fe_condensed c;
+    double complex lam[12];
+    double K[144], lmax = 0;
+    int i, nzero = 0, npos = 0;
+    cr_assert_eq(fe_condense(m, names, 2, NULL, 0, &c, NULL, NULL), SQ_OK);
+    memcpy(K, c.K, sizeof K);
+    cr_assert_eq(sq_dense_eigvals(12, K, lam, NULL), SQ_OK);
+    for (i = 0; i < 12; i++) lmax = fmax(lmax, fabs(creal(lam[i])));
+    for (i = 0; i < 12; i++) {
+        double l = creal(lam[i]);
+        if (fabs(l) < 1e-8 * lmax) nzero++;
+        else if (l > 0) npos++;
+    }
+    cr_expect_eq(nzero, 6, "zero eigenvalues: %d", nzero);
+    cr_expect_eq(npos, 6);
+    fe_condensed_free(&c);
+    fe_mesh_free(&m);
+}
+
+/* ---- Gmsh input --------------------------------------------------------------------------- */
+
+Test(fe_input, gmsh_inp_reads_as_it_comes_and_matches_calculix, .timeout = 120)
+{
+    char dbuf[1024], cmd[2400], path[1200];
+    const char *dir = th_tmpdir("gmsh", dbuf);
+    FILE *f;
+    fe_mesh *m = NULL;
+    sq_error e;
+    char msg[1200];
+    double fc[16];
+    fe_modes md;
+    int k;
+    snprintf(path, sizeof path, "%s/box.geo", dir);
+    f = fopen(path, "w");
+    fputs("SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 0.1, 0.03, 0.02};\n"
+          "Physical Volume(\"PART\") = {1};\nPhysical Surface(\"END\") = {1};\n"
+          "Mesh.CharacteristicLengthMax = 0.008;\nMesh.ElementOrder = 2;\nMesh.SaveGroupsOfNodes = 1;\n", f);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "cd '%s' && gmsh -3 box.geo -format inp -o gmsh.inp > gmsh.log 2>&1", dir);
+    cr_assert_eq(system(cmd), 0, "gmsh failed");
+    /* ours reads Gmsh's file as it comes; CalculiX gets a copy without the CPS6 skin elements
+     * (it would take them for plane-stress elements) */
+    snprintf(path, sizeof path, "%s/ours.inp", dir);
+    f = fopen(path, "w");
+    fputs("*INCLUDE, INPUT=gmsh.inp\n*MATERIAL, NAME=AL\n*ELASTIC\n7.0e10, 0.33\n*DENSITY\n2700\n"
+          "*SOLID SECTION, ELSET=PART, MATERIAL=AL\n", f);
+    fclose(f);
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && awk 'BEGIN{IGNORECASE=1} /^\\*/{skip=0} /^\\*ELEMENT.*CPS/{skip=1} !skip' gmsh.inp > mesh.inp"
+             " && printf '*MATERIAL, NAME=AL\\n*ELASTIC\\n7.0e10, 0.33\\n*DENSITY\\n2700\\n"
+             "*SOLID SECTION, ELSET=PART, MATERIAL=AL\\n' >> mesh.inp", dir);
+    cr_assert_eq(system(cmd), 0);
+    snprintf(path, sizeof path, "%s/ours.inp", dir);
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp(path, &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert(fe_mesh_nset(m, "END") != NULL, "Gmsh's node group END");
+    md = modes_of(m, "END", 12);
+    cr_assert_eq(ccx_modes(dir, "*BOUNDARY\nEND, 1, 3\n", 12, fc), 12);
+    for (k = 0; k < 12; k++)
+        cr_expect(fabs(md.freq_hz[k] - fc[k]) < 0.005 * fc[k], "mode %d %.3f vs %.3f", k + 1, md.freq_hz[k], fc[k]);
+    fe_modes_free(&md);
+    fe_mesh_free(&m);
+}
+
+/* ---- broken decks ------------------------------------------------------------------------ */
+
+struct bad_deck { const char *text, *expect; int modal, static_run; };
+
+#define HEAD "*NODE\n1, 0, 0, 0\n2, 1, 0, 0\n3, 1, 1, 0\n4, 0, 1, 0\n5, 0, 0, 1\n6, 1, 0, 1\n7, 1, 1, 1\n8, 0, 1, 1\n"
+#define MAT "*MATERIAL, NAME=STEEL\n*ELASTIC\n2e11, 0.3\n*DENSITY\n7800\n*SOLID SECTION, ELSET=E, MATERIAL=STEEL\n"
+
+static const struct bad_deck decks[] = {
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n" MAT "*FROBNICATE\n", "deck.inp:18: keyword *FROBNICATE is not supported", 0, 0},
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 9\n" MAT, "deck.inp:11: element 1: node 9 does not exist", 0, 0},
+    {HEAD "*ELEMENT, TYPE=C3D6, ELSET=E\n1, 1, 2, 3, 4, 5, 6\n" MAT, "deck.inp:10: *ELEMENT type=C3D6 is not supported", 0, 0},
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7\n" MAT, "deck.inp:11: element 1: C3D8 needs 8 nodes, the data gives 7", 0, 0},
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 4, 3, 2, 5, 8, 7, 6\n" MAT, "deck.inp:11: element 1 (C3D8) has a non-positive Jacobian", 1, 0},
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n*MATERIAL, NAME=STEEL\n*ELASTIC\n2e11, 0.3\n*SOLID SECTION, ELSET=E, MATERIAL=STEEL\n",
+     "deck.inp:12: material STEEL has no *DENSITY (needed for modes; element 1)", 1, 0},
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n" MAT "*BOUNDARY\nNFIX, 1, 3\n", "deck.inp:19: *BOUNDARY: node set NFIX does not exist", 0, 0},
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n*MATERIAL, NAME=STEEL\n*ELASTIC\n2e11, 0.3\n*SOLID SECTION, ELSET=EX, MATERIAL=STEEL\n",
+     "deck.inp:15: *SOLID SECTION: element set EX does not exist", 0, 0},
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n" MAT "*ELASTIC\n-2e11, 0.3\n", "deck.inp:18: *ELASTIC outside a *MATERIAL", 0, 0},
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n" MAT "*STEP\n*STATIC\n*END STEP\n", "deck.inp:18: *STEP: analysis steps are not read", 0, 0},
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n" MAT "*INCLUDE, INPUT=missing.inp\n", "deck.inp:18: cannot open included file", 0, 0},
+    {HEAD "9, 1, 2, 3, 4\n", "deck.inp:10: *NODE data: expected label, x, y[, z]; got 5 values", 0, 0},
+    {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n" MAT, "E: this part is not held", 0, 1},
+};
+
+Test(fe_input, broken_decks_give_one_clear_error)
+{
+    size_t i;
+    for (i = 0; i < sizeof decks / sizeof decks[0]; i++) {
+        char dbuf[1024], msg[1200];
+        const char *dir = th_tmpdir("deck", dbuf);
+        const char *path = th_write(dir, "deck.inp", decks[i].text);
+        char p2[1200];
+        fe_mesh *m = NULL;
+        sq_error e;
+        int rc;
+        snprintf(p2, sizeof p2, "%s", path);
+        sq_error_clear(&e);
+        rc = fe_mesh_read_inp(p2, &m, &e);
+        if (rc == SQ_OK && (decks[i].modal || decks[i].static_run)) {
+            fe_dofmap *map = NULL;
+            rc = fe_dofmap_build(m, NULL, 0, &map, &e);
+            if (rc == SQ_OK && decks[i].modal) {
+                fe_system sys;
+                rc = fe_assemble(m, map, 1, NULL, &sys, NULL, &e);
+                if (rc == SQ_OK) fe_system_free(&sys);
+            } else if (rc == SQ_OK) {
+                fe_static_result r;
+                rc = fe_static_solve(m, map, NULL, &r, NULL, &e);
+                if (rc == SQ_OK) fe_static_result_free(&r);
+            }
+            fe_dofmap_free(&map);
+        }
+        cr_expect(rc < 0, "deck %zu accepted", i);
+        sq_error_format(&e, msg, sizeof msg);
+        cr_expect(strstr(msg, decks[i].expect) != NULL, "deck %zu:\n  got      %s\n  expected %s", i, msg, decks[i].expect);
+        fe_mesh_free(&m);
+    }
+}
