@@ -3,7 +3,7 @@
 # Idempotent: a second run with everything present does nothing and prints nothing.
 set -eu
 
-PKGS="build-essential pkg-config libyaml-dev liblapack-dev liblapacke-dev libopenblas-dev \
+PKGS="build-essential pkg-config time libyaml-dev liblapack-dev liblapacke-dev libopenblas-dev \
 libsuitesparse-dev libarpack2-dev libsundials-dev libfftw3-dev libode-dev \
 libcriterion-dev gnuplot-nox gmsh calculix-ccx"
 
