@@ -200,3 +200,47 @@ Test(cli, vehicle_json_has_the_documented_fields, .timeout = 120)
                         out, sizeof out, err, sizeof err), 1);
     cr_expect(strstr(err, "vehicle.track_rear_m = 0, expected in (0, 5]") != NULL, "%s", err);
 }
+
+Test(cli, modes_json_files_and_bad_studies, .timeout = 120)
+{
+    char dbuf[1024], args[2048], path[1300];
+    const char *dir = th_tmpdir("modes", dbuf);
+    snprintf(args, sizeof args, "modes vehicle_configs/benchmarks/disc_modes.yaml --json --quiet --out '%s/o'", dir);
+    cr_assert_eq(th_run(args, out, sizeof out, err, sizeof err), 0, "%s", err);
+    cr_expect(strstr(out, "\"format\": \"squeal.modes/1\"") != NULL);
+    cr_expect(strstr(out, "\"dof\": 1728") != NULL);
+    cr_expect(strstr(out, "\"freq_hz\": 1525.7") != NULL, "first disc mode");
+    cr_expect(strstr(out, "\"residual\": ") != NULL);
+    snprintf(path, sizeof path, "%s/o/modes.vtu", dir);
+    cr_expect(th_exists(path));
+    snprintf(path, sizeof path, "%s/o/modes.csv", dir);
+    cr_expect(th_exists(path));
+    /* a node set the mesh does not have, a missing mesh, an unknown key */
+    cr_expect_eq(th_run("modes vehicle_configs/benchmarks/disc_modes.yaml --set boundary.0.nset=NHUB", out,
+                        sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "--set boundary.0.nset: boundary[0].nset = NHUB, expected a node set of the mesh") != NULL, "%s", err);
+    cr_expect_eq(th_run("modes vehicle_configs/benchmarks/disc_modes.yaml --set mesh.inp=nope.inp", out,
+                        sizeof out, err, sizeof err), 3);
+    cr_expect(strstr(err, "nope.inp: cannot open") != NULL, "%s", err);
+    cr_expect_eq(th_run("modes vehicle_configs/benchmarks/disc_modes.yaml --set modes.cout=5", out,
+                        sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "unknown key path (no key modes.cout") != NULL, "%s", err);
+}
+
+Test(cli, condense_writes_the_versioned_file, .timeout = 120)
+{
+    char dbuf[1024], args[2048], path[1300];
+    const char *dir = th_tmpdir("cond", dbuf);
+    char *txt;
+    snprintf(args, sizeof args, "condense vehicle_configs/benchmarks/link_condense.yaml --quiet --out '%s'", dir);
+    cr_assert_eq(th_run(args, out, sizeof out, err, sizeof err), 0, "%s", err);
+    snprintf(path, sizeof path, "%s/link_tip.condensed", dir);
+    txt = th_read(path);
+    cr_assert_not_null(txt);
+    cr_expect(strncmp(txt, "# condensed", 11) == 0 && strstr(txt, "format squeal.condensed/1\n") != NULL);
+    cr_expect(strstr(txt, "node TIP 1 ") != NULL && strstr(txt, "matrix 6\n") != NULL);
+    free(txt);
+    cr_expect_eq(th_run("condense vehicle_configs/benchmarks/link_condense.yaml --set condense.couplings=ROOT",
+                        out, sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "condense.couplings = ROOT, expected the CONSTRAINT NAME of a *COUPLING") != NULL, "%s", err);
+}

@@ -7,6 +7,7 @@
 #include "helpers.h"
 #include "lumped/lm.h"
 #include "mbd/mbd.h"
+#include "fe/fe_study.h"
 
 static void check_schema(const sq_schema *s, const char *doc, const char *prefix)
 {
@@ -31,5 +32,6 @@ Test(docs, every_config_key_is_in_the_key_reference)
     check_schema(&lm_drum_schema, doc, "");
     check_schema(&lm_belt_schema, doc, "");
     check_schema(&mbd_vehicle_schema, doc, "");
+    check_schema(&fe_study_schema, doc, "");
     free(doc);
 }
