@@ -17,7 +17,7 @@ CFLAGS_REL := -O2 -g $(WARN)
 CFLAGS_SAN := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined \
               -fno-sanitize-recover=undefined $(WARN)
 LDLIBS  := -lyaml -llapacke -llapack -lblas -lsundials_arkode -lsundials_nvecserial \
-           -lfftw3 -lcholmod -larpack -lm
+           -lfftw3 -lcholmod -larpack -lode -lm
 
 LIB_SRC := $(wildcard core/*.c) $(wildcard lumped/*.c) $(wildcard report/*.c) \
            $(wildcard mbd/*.c) $(wildcard fe/*.c) $(wildcard bridge/*.c)

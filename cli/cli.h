@@ -39,5 +39,7 @@ int cmd_minimal(const cli_opts *o);
 int cmd_vehicle(const cli_opts *o);
 int cmd_modes(const cli_opts *o);
 int cmd_condense(const cli_opts *o);
+int cmd_mbd(const cli_opts *o);
+int cmd_kc(const cli_opts *o);
 
 #endif

@@ -43,6 +43,24 @@ static const cli_command commands[] = {
      "kinematic couplings). Writes the 6n x 6n stiffness K_c = K_rr - K_ri K_ii^-1 K_ir in the\n"
      "versioned text format squeal.condensed/1 (condense.file in --out DIR, default .).",
      cmd_condense},
+    {"mbd", "McPherson front axle on ODE: connection-point motion and wrenches per load case.",
+     "CONFIG.yaml [--set key.path=VALUE]... [--case NAME] [--out DIR] [--json] [--quiet]",
+     "Both corners on a K&C rig (chassis fixed), the case's wheel-centre loads (measured or from\n"
+     "the vehicle model) and steering-wheel angle; quasi-static equilibrium by damped ODE stepping\n"
+     "(dWorldStep) to the configured residual. Per connection point: design position, displacement\n"
+     "(mm) and rotation (rad), their elastic part (flexible LCA, tie rod, strut, knuckle) and the\n"
+     "joint or bushing wrench.\n\n"
+     "  --out DIR   mbd.json, and mbd_table2.csv (seed 001 Table 2 layout, seed values beside ours)\n"
+     "  --json      the JSON result (format squeal.mbd/1) on stdout",
+     cmd_mbd},
+    {"kc", "Kinematics and compliance of the front axle (seed 001 Table 4).",
+     "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--json] [--quiet]",
+     "Wheel-centre vertical rate per side (parallel travel), roll stiffness, steering ratio per\n"
+     "side and Ackermann, toe and camber against travel, lateral-force and aligning-torque\n"
+     "compliance steer.\n\n"
+     "  --out DIR   kc.json, kc_travel.csv, kc_travel.png\n"
+     "  --json      the JSON result (format squeal.kc/1) on stdout",
+     cmd_kc},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

@@ -59,8 +59,43 @@ typedef struct mbd_transient_cfg {
     double sample_s;
 } mbd_transient_cfg;
 
+/* Connection points of one corner (left side; the right mirrors y). */
+enum {
+    MBD_P_LCA_FRONT, MBD_P_LCA_REAR, MBD_P_LCA_OUTER, MBD_P_STRUT_SPRING, MBD_P_STRUT_DAMPING,
+    MBD_P_STRUT_KNUCKLE, MBD_P_STRUT_TOP, MBD_P_TIEROD_INNER, MBD_P_TIEROD_OUTER,
+    MBD_P_WHEEL_CENTRE, MBD_P_CALIPER_UPPER, MBD_P_CALIPER_LOWER, MBD_NPOINTS
+};
+extern const char *const mbd_point_names[MBD_NPOINTS];
+
+typedef struct mbd_bushing {
+    double k[3];          /* translational rates along vehicle x, y, z, N/m */
+    double kr[3];         /* rotational rates about x, y, z, N m/rad */
+    double c;             /* translational damping, N s/m (dynamics only) */
+    int nk, nkr;
+} mbd_bushing;
+
+typedef struct mbd_beam {  /* section of a slender part, for its elastic compliance */
+    double E_GPa, G_GPa;  /* moduli */
+    double area_mm2, I_mm4, J_mm4; /* area, bending inertia (both axes), torsion constant */
+} mbd_beam;
+
+typedef struct mbd_susp {
+    double p[MBD_NPOINTS][3]; /* left-side hardpoints, m, ISO vehicle frame */
+    int np[MBD_NPOINTS];
+    mbd_bushing lca_front, lca_rear, top_mount;
+    double spring_rate_N_per_mm, spring_preload_N, damper_Ns_per_m, bump_clearance_mm;
+    double rack_mm_per_rev;   /* c-factor: rack travel per steering-wheel revolution */
+    double arb_N_per_mm;      /* anti-roll bar rate at the wheel centres, per mm of travel difference */
+    mbd_beam lca, tierod, strut, knuckle; /* flexible parts */
+    char *knuckle_condensed;  /* squeal.condensed/1 file for the knuckle (optional) */
+    double dt, damping, f_tol, m_tol; /* quasi-static solver: step s, velocity damping per step,
+                                       * force residual N, moment residual N m */
+    int max_steps;
+} mbd_susp;
+
 typedef struct mbd_config {
     mbd_vehicle veh;
+    mbd_susp susp;
     mbd_case *cases;   /* [n_cases] */
     int n_cases;
     mbd_transient_cfg tr;
@@ -128,5 +163,77 @@ void mbd_vehicle_json(const mbd_config *cfg, const mbd_state *st, const int *idx
 int mbd_vehicle_write_outputs(const char *dir, const mbd_config *cfg, const mbd_state *st,
                               const int *idx, int n, const mbd_history *h, const char *json,
                               sq_error *err);
+
+/* ---------------------------------------------------------------------------------------------
+ * McPherson front axle on ODE (mbd/mcpherson.c), flexible parts (mbd/flex.c), K&C (mbd/kc.c).
+ * ------------------------------------------------------------------------------------------- */
+typedef struct mbd_axle mbd_axle; /* opaque: the ODE world of both corners */
+
+typedef struct mbd_axle_input {
+    double steering_wheel_angle_deg; /* > 0 left */
+    double F[2][3], M[2][3];          /* left, right wheel-centre loads, ISO wheel axes, N, N m */
+} mbd_axle_input;
+
+typedef struct mbd_corner_result {
+    double p0[MBD_NPOINTS][3];        /* design position, m */
+    double u_rigid[MBD_NPOINTS][3];   /* displacement of the owning body's point, m */
+    double rot_rigid[MBD_NPOINTS][3]; /* rotation vector of the owning body, rad */
+    double u_el[MBD_NPOINTS][3];      /* elastic displacement of the flexible part, m */
+    double rot_el[MBD_NPOINTS][3];    /* elastic rotation, rad */
+    double wrench[MBD_NPOINTS][6];    /* force N and moment N m on the part at the point (vehicle) */
+    double knuckle_rot[3];            /* knuckle rotation vector, rad */
+    double toe;                       /* road-wheel angle (heading of the knuckle), rad, > 0 left */
+    double camber;                    /* rad, > 0 top outward */
+    double spring_force, spring_length; /* N (compression > 0), m */
+    double tierod_force[3];           /* on the tie rod at its outer ball, N */
+    double lca_ball_on_lca[3];        /* on the LCA at the ball joint, N */
+} mbd_corner_result;
+
+typedef struct mbd_axle_result {
+    mbd_corner_result side[2];        /* left, right */
+    long steps;
+    double residual_force, residual_moment; /* largest on any body, N, N m */
+    double rack_travel, rack_force;   /* m, N */
+    double brake_My[2];               /* brake torque reacted by each caliper, N m */
+} mbd_axle_result;
+
+/* Names the point or part when the hardpoints cannot make a working axle. */
+int mbd_check_hardpoints(const mbd_config *cfg, sq_error *err);
+int mbd_axle_new(const mbd_config *cfg, mbd_axle **a, sq_error *err);
+/* Equilibrium for one input, starting from the axle's last state (continuation). */
+int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, sq_error *err);
+void mbd_axle_free(mbd_axle **a);
+/* New axle, one solve, freed: the equilibrium from the design position. */
+int mbd_axle_equilibrium(const mbd_config *cfg, const mbd_axle_input *in, mbd_axle_result *res,
+                         sq_error *err);
+
+/* Elastic displacements of the LCA, tie rod, strut and knuckle from their joint wrenches
+ * (condensed compliances: beam theory, or the knuckle's squeal.condensed/1 file). */
+int mbd_flex_apply(const mbd_config *cfg, mbd_axle_result *res, sq_error *err);
+
+/* Loads of a case's front wheels for the axle (measured or from the vehicle model). */
+void mbd_axle_input_of(const mbd_state *st, double swa_deg, mbd_axle_input *in);
+
+typedef struct mbd_kc {
+    double vertical_rate[2];    /* N/m per side, parallel travel */
+    double roll_stiffness;      /* N m/rad, front axle */
+    double steering_ratio[2];   /* road-wheel / steering-wheel angle, per side, small angles */
+    double ackermann_deg[2];    /* left, right road-wheel angle at the largest steering angle */
+    double ackermann_swa_deg;
+    double lat_compliance_steer; /* rad/N: toe per lateral force at the contact patch */
+    double at_compliance_steer;  /* rad/(N m): toe per aligning torque */
+    int n_travel;
+    double travel[41], toe_travel[41], camber_travel[41]; /* m, rad, rad (left wheel) */
+    double wheel_load;          /* N, the design wheel-centre load the K&C starts from */
+} mbd_kc;
+
+int mbd_kc_run(const mbd_config *cfg, mbd_kc *kc, const sq_progress *prog, sq_error *err);
+
+/* total (rigid + elastic) displacement and rotation of a point */
+void mbd_point_total(const mbd_corner_result *o, int p, double *u, double *rot);
+void mbd_axle_json(const mbd_axle_result *r, sq_json *j);       /* members of an open object */
+int mbd_table2_csv(const char *path, const mbd_axle_result *r, sq_error *err);
+void mbd_kc_json(const mbd_kc *k, sq_json *j);                  /* members of an open object */
+int mbd_kc_outputs(const char *dir, const mbd_kc *k, const char *json, sq_error *err);
 
 #endif

@@ -9,12 +9,38 @@
 
 const char *const mbd_wheel_names[MBD_NWHEELS] = {"front_left", "front_right", "rear_left",
                                                   "rear_right"};
+const char *const mbd_point_names[MBD_NPOINTS] = {
+    "lca_front", "lca_rear", "lca_outer", "strut_spring", "strut_damping", "strut_knuckle",
+    "strut_top", "tierod_inner", "tierod_outer", "wheel_centre", "caliper_mount_upper",
+    "caliper_mount_lower"};
 
 #define INF HUGE_VAL
 #define V(f) offsetof(mbd_config, veh.f)
 #define C(f) offsetof(mbd_case, f)
 #define T(f) offsetof(mbd_config, tr.f)
 #define POS (SQ_REQ | SQ_LO_OPEN)
+#define U(f) offsetof(mbd_config, susp.f)
+#define HP(name, idx)                                                                          \
+    {"suspension.hardpoints." name "_m", SQ_T_VEC, "m", -5, 5, SQ_REQ, U(p[idx]), U(np[idx]), 3, 3, \
+     NULL, NULL, NULL, "left-side point [x, y, z]"}
+#define BUSH(name, f, kdef, krdef)                                                             \
+    {"suspension." name ".stiffness_N_per_m", SQ_T_VEC, "N/m", 0, 1e10, SQ_LO_OPEN, U(f.k),      \
+     U(f.nk), 3, 3, kdef, NULL, NULL, "[kx, ky, kz] along vehicle axes"},                       \
+    {"suspension." name ".rotational_Nm_per_rad", SQ_T_VEC, "N m/rad", 0, 1e10, 0, U(f.kr),     \
+     U(f.nkr), 3, 3, krdef, NULL, NULL, "[krx, kry, krz]"},                                      \
+    {"suspension." name ".damping_Ns_per_m", SQ_T_NUM, "N s/m", 0, 1e7, 0, U(f.c), 0, 0, 0, "500",\
+     NULL, NULL, "translational damping (dynamics only)"}
+#define BEAM(name, f, E, G, A, I, J)                                                           \
+    {"suspension.flexible." name ".E_GPa", SQ_T_NUM, "GPa", 0, 1000, SQ_LO_OPEN, U(f.E_GPa), 0, 0, 0, E, \
+     NULL, NULL, "Young's modulus"},                                                           \
+    {"suspension.flexible." name ".G_GPa", SQ_T_NUM, "GPa", 0, 1000, SQ_LO_OPEN, U(f.G_GPa), 0, 0, 0, G, \
+     NULL, NULL, "shear modulus"},                                                             \
+    {"suspension.flexible." name ".area_mm2", SQ_T_NUM, "mm^2", 0, 1e6, SQ_LO_OPEN, U(f.area_mm2), 0, 0, 0, \
+     A, NULL, NULL, "cross-section area"},                                                     \
+    {"suspension.flexible." name ".inertia_mm4", SQ_T_NUM, "mm^4", 0, 1e9, SQ_LO_OPEN, U(f.I_mm4), 0, 0, 0, \
+     I, NULL, NULL, "bending second moment (both axes)"},                                      \
+    {"suspension.flexible." name ".torsion_mm4", SQ_T_NUM, "mm^4", 0, 1e9, SQ_LO_OPEN, U(f.J_mm4), 0, 0, 0, \
+     J, NULL, NULL, "torsion constant"}
 
 static const sq_key case_keys[] = {
     {"name", SQ_T_STR, "", 0, 0, SQ_REQ, C(name), 0, 0, 0, NULL, NULL, NULL, "case name"},
@@ -93,6 +119,43 @@ static const sq_key keys[] = {
      0, NULL, NULL, NULL, "effective friction radius"},
     {"brake.rear.pad_friction_coefficient", SQ_T_NUM, "-", 0, 2, SQ_REQ, V(rear_pad_mu), 0, 0, 0,
      NULL, NULL, NULL, "lining mu"},
+    HP("lca_front", MBD_P_LCA_FRONT), HP("lca_rear", MBD_P_LCA_REAR),
+    HP("lca_outer", MBD_P_LCA_OUTER), HP("strut_spring", MBD_P_STRUT_SPRING),
+    HP("strut_damping", MBD_P_STRUT_DAMPING), HP("strut_knuckle", MBD_P_STRUT_KNUCKLE),
+    HP("strut_top", MBD_P_STRUT_TOP), HP("tierod_inner", MBD_P_TIEROD_INNER),
+    HP("tierod_outer", MBD_P_TIEROD_OUTER), HP("wheel_centre", MBD_P_WHEEL_CENTRE),
+    HP("caliper_mount_upper", MBD_P_CALIPER_UPPER), HP("caliper_mount_lower", MBD_P_CALIPER_LOWER),
+    BUSH("bushings.lca_front", lca_front, "[4.0e6, 4.0e6, 4.0e6]", "[300, 300, 300]"),
+    BUSH("bushings.lca_rear", lca_rear, "[1.5e6, 1.5e6, 1.5e6]", "[300, 300, 300]"),
+    BUSH("top_mount", top_mount, "[2.0e6, 2.0e6, 2.0e6]", "[50, 50, 5]"),
+    {"suspension.spring.rate_N_per_mm", SQ_T_NUM, "N/mm", 0, 1000, POS, U(spring_rate_N_per_mm), 0,
+     0, 0, NULL, NULL, NULL, "coil spring rate"},
+    {"suspension.spring.preload_N", SQ_T_NUM, "N", 0, 1e5, 0, U(spring_preload_N), 0, 0, 0, "0",
+     NULL, NULL, "spring force at the design position"},
+    {"suspension.damper.coefficient_Ns_per_m", SQ_T_NUM, "N s/m", 0, 1e6, 0, U(damper_Ns_per_m), 0,
+     0, 0, "3000", NULL, NULL, "strut damper (dynamics only)"},
+    {"suspension.strut.travel_mm", SQ_T_NUM, "mm", 0, 500, 0, U(bump_clearance_mm), 0, 0, 0, "80",
+     NULL, NULL, "usable strut travel each way from the design position"},
+    {"suspension.steering.rack_travel_mm_per_rev", SQ_T_NUM, "mm/rev", 0, 500, POS,
+     U(rack_mm_per_rev), 0, 0, 0, NULL, NULL, NULL, "rack c-factor"},
+    {"suspension.anti_roll_bar.rate_N_per_mm", SQ_T_NUM, "N/mm", 0, 1000, 0, U(arb_N_per_mm), 0, 0,
+     0, "0", NULL, NULL, "force per mm of left-right wheel-centre travel difference"},
+    BEAM("lower_control_arm", lca, "210", "80", "600", "6.0e4", "1.0e5"),
+    BEAM("tie_rod", tierod, "210", "80", "250", "5.0e3", "1.0e4"),
+    BEAM("strut", strut, "210", "80", "900", "4.0e5", "8.0e5"),
+    BEAM("knuckle", knuckle, "170", "65", "1200", "2.0e5", "3.0e5"),
+    {"suspension.flexible.knuckle.condensed_file", SQ_T_STR, "", 0, 0, 0, U(knuckle_condensed), 0, 0,
+     0, NULL, NULL, NULL, "squeal.condensed/1 stiffness of the knuckle (instead of the beam frame)"},
+    {"suspension.solver.time_step_s", SQ_T_NUM, "s", 1e-7, 1e-2, 0, U(dt), 0, 0, 0, "1e-4", NULL,
+     NULL, "ODE step of the damped quasi-static stepping"},
+    {"suspension.solver.damping", SQ_T_NUM, "-", 0, 0.9, SQ_LO_OPEN, U(damping), 0, 0, 0, "0.02",
+     NULL, NULL, "velocity removed per step"},
+    {"suspension.solver.force_tolerance_N", SQ_T_NUM, "N", 1e-9, 1e3, 0, U(f_tol), 0, 0, 0, "0.01",
+     NULL, NULL, "equilibrium: force residual on every body"},
+    {"suspension.solver.moment_tolerance_Nm", SQ_T_NUM, "N m", 1e-9, 1e3, 0, U(m_tol), 0, 0, 0,
+     "0.001", NULL, NULL, "equilibrium: moment residual on every body"},
+    {"suspension.solver.max_steps", SQ_T_INT, "-", 100, 100000000, 0, U(max_steps), 0, 0, 0,
+     "2000000", NULL, NULL, "give up after this many steps"},
     {"cases", SQ_T_LIST, "", 0, 0, SQ_REQ, offsetof(mbd_config, cases), offsetof(mbd_config, n_cases),
      1, MBD_MAX_CASES, NULL, NULL, &case_schema, "load cases"},
     {"transient.enabled", SQ_T_BOOL, "", 0, 0, 0, T(enabled), 0, 0, 0, "true", NULL, NULL,

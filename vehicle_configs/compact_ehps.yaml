@@ -16,7 +16,7 @@ vehicle:
   roll_yaw_product_kgm2: 0    # symmetric sprung mass assumed
   wheelbase_m: 2.60           # C-segment 2.55-2.70 m
   cg_to_front_axle_m: 1.02    # 61 % front axle load (front-engine, front-wheel drive)
-  track_front_m: 1.48
+  track_front_m: 1.45         # wheel-centre track of the suspension below (2 x 0.725 m)
   track_rear_m: 1.47
 
 tyres:
@@ -64,6 +64,41 @@ cases:
     measured_wheel_loads:
       front_left:  [-1010, -850, 4040, 870, 20, -270]
       front_right: [-1020, -640, 3960, 810, 10, 190]
+
+# McPherson front axle (squeal mbd, squeal kc). Left-side hardpoints in the ISO vehicle frame
+# (m, origin on the ground below the front axle centre); the right side mirrors y. A compact car's
+# geometry: 7.7 deg kingpin inclination, 2.5 deg caster, rear-mounted steering arms and caliper.
+suspension:
+  hardpoints:
+    lca_front_m: [0.020, 0.350, 0.175]       # front LCA bushing on the subframe
+    lca_rear_m: [-0.320, 0.380, 0.185]       # rear LCA bushing (the soft, large one)
+    lca_outer_m: [0.005, 0.665, 0.130]       # LCA ball joint in the knuckle
+    strut_knuckle_m: [-0.010, 0.640, 0.400]  # strut clamp on the knuckle (strut axis lower point)
+    strut_spring_m: [-0.018, 0.612, 0.580]   # lower spring seat on the damper tube
+    strut_damping_m: [-0.022, 0.596, 0.680]  # rod guide at the top of the tube (piston joint)
+    strut_top_m: [-0.030, 0.570, 0.850]      # top mount centre on the body
+    tierod_inner_m: [-0.150, 0.330, 0.290]   # inner tie-rod ball on the rack
+    tierod_outer_m: [-0.135, 0.630, 0.310]   # steering-arm ball on the knuckle
+    wheel_centre_m: [0.000, 0.725, 0.290]
+    caliper_mount_upper_m: [-0.080, 0.665, 0.360]  # caliper-bracket bolts on the knuckle
+    caliper_mount_lower_m: [-0.080, 0.665, 0.220]
+  bushings:
+    lca_front: {stiffness_N_per_m: [6.0e6, 6.0e6, 3.0e6], rotational_Nm_per_rad: [50, 300, 300]}
+    lca_rear: {stiffness_N_per_m: [1.2e6, 2.5e6, 1.5e6], rotational_Nm_per_rad: [50, 300, 300]}
+  top_mount: {stiffness_N_per_m: [1.5e6, 1.5e6, 3.0e6], rotational_Nm_per_rad: [40, 40, 2]}
+  spring:
+    rate_N_per_mm: 77          # gives the seed's 72-77 N/mm wheel-centre rate (Table 4); see README
+    preload_N: 4000            # spring force at the design (loaded) position
+  damper: {coefficient_Ns_per_m: 3000}
+  strut: {travel_mm: 80}
+  steering:
+    rack_travel_mm_per_rev: 47  # c-factor: 0.06 road-wheel/steering-wheel angle with this arm
+  anti_roll_bar: {rate_N_per_mm: 0}  # the seed's roll stiffness is below k t^2/2: none measurable
+  flexible:                     # slender-part sections; nodular iron knuckle arms
+    lower_control_arm: {E_GPa: 210, G_GPa: 80, area_mm2: 600, inertia_mm4: 6.0e4, torsion_mm4: 1.0e5}
+    tie_rod: {E_GPa: 210, G_GPa: 80, area_mm2: 250, inertia_mm4: 5.0e3, torsion_mm4: 1.0e4}
+    strut: {E_GPa: 210, G_GPa: 80, area_mm2: 900, inertia_mm4: 4.0e5, torsion_mm4: 8.0e5}
+    knuckle: {E_GPa: 170, G_GPa: 65, area_mm2: 1200, inertia_mm4: 2.0e5, torsion_mm4: 3.0e5}
 
 transient:
   case: right_480               # speed and pressure of this case

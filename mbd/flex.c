@@ -1,0 +1,402 @@
+/* flex.c: the flexible parts -- elastic displacements of the lower control arm, tie rod, strut
+ * and knuckle from their joint wrenches, by beam theory on each part's frame of arms (or the
+ * knuckle's condensed stiffness file); hardpoint checks. */
+#include "mbd.h"
+#include "../fe/fe.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static void vsub(const double *a, const double *b, double *c)
+{
+    c[0] = a[0] - b[0]; c[1] = a[1] - b[1]; c[2] = a[2] - b[2];
+}
+static double vdot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static double vnorm(const double *a) { return sqrt(vdot(a, a)); }
+static void vcross(const double *a, const double *b, double *c)
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+int mbd_check_hardpoints(const mbd_config *cfg, sq_error *err)
+{
+    const mbd_susp *s = &cfg->susp;
+    int i, j;
+    char ent[96];
+    for (i = 0; i < MBD_NPOINTS; i++)
+        for (j = 0; j < i; j++) {
+            double d[3];
+            vsub(s->p[i], s->p[j], d);
+            if (vnorm(d) < 1e-3) {
+                snprintf(ent, sizeof ent, "suspension.hardpoints.%s_m", mbd_point_names[i]);
+                return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, ent, NULL, NULL,
+                                    "coincides with %s (closer than 1 mm)", mbd_point_names[j]);
+            }
+        }
+    for (i = 0; i < MBD_NPOINTS; i++)
+        if (s->p[i][1] <= 0) {
+            snprintf(ent, sizeof ent, "suspension.hardpoints.%s_m", mbd_point_names[i]);
+            return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, ent, NULL, "y > 0 (left side)",
+                                "hardpoints are given for the left corner");
+        }
+    { /* strut points on one axis, in order clamp < seat < guide < top */
+        const double *a = s->p[MBD_P_STRUT_KNUCKLE], *b = s->p[MBD_P_STRUT_TOP];
+        double ax[3], L;
+        int q[2] = {MBD_P_STRUT_SPRING, MBD_P_STRUT_DAMPING};
+        vsub(b, a, ax);
+        L = vnorm(ax);
+        for (i = 0; i < 2; i++) {
+            double d[3], t, off[3];
+            vsub(s->p[q[i]], a, d);
+            t = vdot(d, ax) / (L * L);
+            for (j = 0; j < 3; j++) off[j] = d[j] - t * ax[j];
+            snprintf(ent, sizeof ent, "suspension.hardpoints.%s_m", mbd_point_names[q[i]]);
+            if (vnorm(off) > 0.01 * L)
+                return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, ent, NULL, NULL,
+                                    "lies %.1f mm off the strut axis strut_knuckle -> strut_top",
+                                    1e3 * vnorm(off));
+            if (t <= 0 || t >= 1)
+                return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, ent, NULL, NULL,
+                                    "is not between strut_knuckle and strut_top on the strut axis");
+        }
+        {
+            double d[3];
+            vsub(s->p[MBD_P_STRUT_TOP], s->p[MBD_P_STRUT_DAMPING], d);
+            if (s->bump_clearance_mm * 1e-3 >= vnorm(d))
+                return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "suspension.strut.travel_mm", NULL, NULL,
+                                    "the strut travel (%g mm) exceeds the rod length above the guide "
+                                    "(%.0f mm): the strut is longer than its travel allows",
+                                    s->bump_clearance_mm, 1e3 * vnorm(d));
+        }
+    }
+    { /* the tie rod must reach: its inner end must lie inboard of the outer */
+        if (s->p[MBD_P_TIEROD_INNER][1] >= s->p[MBD_P_TIEROD_OUTER][1])
+            return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "suspension.hardpoints.tierod_inner_m",
+                                NULL, NULL, "lies outboard of tierod_outer: the tie rod cannot reach the knuckle");
+    }
+    { /* steering lever: the tie rod must not point through the kingpin axis (singular steering) */
+        double k[3], r[3], c[3], tr[3], lever;
+        vsub(s->p[MBD_P_STRUT_TOP], s->p[MBD_P_LCA_OUTER], k);
+        vsub(s->p[MBD_P_TIEROD_OUTER], s->p[MBD_P_LCA_OUTER], r);
+        vsub(s->p[MBD_P_TIEROD_OUTER], s->p[MBD_P_TIEROD_INNER], tr);
+        vcross(k, r, c);
+        lever = fabs(vdot(c, tr)) / (vnorm(k) * vnorm(tr));
+        if (lever < 0.02)
+            return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "suspension.hardpoints.tierod_outer_m",
+                                NULL, NULL, "the steering lever about the kingpin axis is %.1f mm "
+                                "(< 20 mm): the steering joint is singular", 1e3 * lever);
+    }
+    return SQ_OK;
+}
+
+/* Cantilever clamped at A along the straight arm A->B; loads (force f, moment m) at points P;
+ * elastic displacement and rotation at point X on the arm (superposition of point loads on a
+ * cantilever: Roark's formulas, shear neglected). */
+typedef struct arm {
+    double A[3], e[3], n1[3], n2[3], L;
+    const mbd_beam *b;
+} arm;
+
+static void arm_init(arm *a, const double *A, const double *B, const mbd_beam *b)
+{
+    double t[3] = {0, 0, 1}, n;
+    int i;
+    memcpy(a->A, A, sizeof a->A);
+    vsub(B, A, a->e);
+    a->L = vnorm(a->e);
+    for (i = 0; i < 3; i++) a->e[i] /= a->L;
+    if (fabs(a->e[2]) > 0.9) { t[0] = 1; t[2] = 0; }
+    vcross(a->e, t, a->n1);
+    n = vnorm(a->n1);
+    for (i = 0; i < 3; i++) a->n1[i] /= n;
+    vcross(a->e, a->n1, a->n2);
+    a->b = b;
+}
+
+/* adds to u, th the effect at distance x of a load (f, m) acting at world point P on the arm */
+static void arm_load(const arm *a, const double *P, const double *f, const double *m, double x,
+                     double *u, double *th)
+{
+    double d[3], s, off[3], mm[3], fl[3], ml[3], ul[3] = {0}, tl[3] = {0};
+    double E = a->b->E_GPa * 1e9, G = a->b->G_GPa * 1e9, A = a->b->area_mm2 * 1e-6;
+    double EI = a->b->E_GPa * 1e9 * a->b->I_mm4 * 1e-12, GJ = G * a->b->J_mm4 * 1e-12;
+    int i, k;
+    vsub(P, a->A, d);
+    s = vdot(d, a->e);
+    if (s < 0) s = 0;
+    if (s > a->L) s = a->L;
+    for (i = 0; i < 3; i++) off[i] = d[i] - s * a->e[i];
+    vcross(off, f, mm); /* the offset of P from the axis adds a moment */
+    for (i = 0; i < 3; i++) mm[i] += m[i];
+    {
+        const double *ax[3] = {a->e, a->n1, a->n2};
+        for (k = 0; k < 3; k++) {
+            fl[k] = vdot(f, ax[k]);
+            ml[k] = vdot(mm, ax[k]);
+        }
+    }
+    /* axial and torsion */
+    ul[0] = fl[0] * fmin(x, s) / (E * A);
+    tl[0] = ml[0] * fmin(x, s) / GJ;
+    /* transverse forces: v(x) = F x^2 (3s - x) / 6EI (x <= s), F s^2 (3x - s) / 6EI (x > s) */
+    for (k = 1; k <= 2; k++) {
+        double F = fl[k], v, sl;
+        if (x <= s) {
+            v = F * x * x * (3 * s - x) / (6 * EI);
+            sl = F * x * (2 * s - x) / (2 * EI);
+        } else {
+            v = F * s * s * (3 * x - s) / (6 * EI);
+            sl = F * s * s / (2 * EI);
+        }
+        ul[k] += v;
+        /* a deflection along n1 is a rotation about n2, along n2 about -n1 */
+        if (k == 1) tl[2] += sl;
+        else tl[1] -= sl;
+    }
+    /* moments about n1, n2: v = M x^2 / 2EI (x <= s), M s (2x - s) / 2EI */
+    for (k = 1; k <= 2; k++) {
+        double M = ml[k], v, sl;
+        if (x <= s) {
+            v = M * x * x / (2 * EI);
+            sl = M * x / EI;
+        } else {
+            v = M * s * (2 * x - s) / (2 * EI);
+            sl = M * s / EI;
+        }
+        tl[k] += sl;
+        if (k == 2) ul[1] += v;  /* about n2 moves towards n1 */
+        else ul[2] -= v;         /* about n1 moves towards -n2 */
+    }
+    for (i = 0; i < 3; i++) {
+        u[i] += ul[0] * a->e[i] + ul[1] * a->n1[i] + ul[2] * a->n2[i];
+        th[i] += tl[0] * a->e[i] + tl[1] * a->n1[i] + tl[2] * a->n2[i];
+    }
+}
+
+/* Tip compliance (6x6, global) of an arm at its end B: columns = responses to unit loads. */
+static void arm_tip_compliance(const arm *a, double *C)
+{
+    double B[3];
+    int j, i;
+    for (i = 0; i < 3; i++) B[i] = a->A[i] + a->L * a->e[i];
+    for (j = 0; j < 6; j++) {
+        double f[3] = {0, 0, 0}, m[3] = {0, 0, 0}, u[3] = {0, 0, 0}, th[3] = {0, 0, 0};
+        if (j < 3) f[j] = 1;
+        else m[j - 3] = 1;
+        arm_load(a, B, f, m, a->L, u, th);
+        for (i = 0; i < 3; i++) {
+            C[i * 6 + j] = u[i];
+            C[(3 + i) * 6 + j] = th[i];
+        }
+    }
+}
+
+void mbd_axle_input_of(const mbd_state *st, double swa_deg, mbd_axle_input *in)
+{
+    int s, k;
+    memset(in, 0, sizeof *in);
+    in->steering_wheel_angle_deg = swa_deg;
+    for (s = 0; s < 2; s++)
+        for (k = 0; k < 3; k++) {
+            in->F[s][k] = st->wheel[s].F[k];
+            in->M[s][k] = st->wheel[s].M[k];
+        }
+}
+
+int mbd_axle_equilibrium(const mbd_config *cfg, const mbd_axle_input *in, mbd_axle_result *res,
+                         sq_error *err)
+{
+    mbd_axle *a = NULL;
+    int rc = mbd_axle_new(cfg, &a, err);
+    if (rc != SQ_OK) return rc;
+    rc = mbd_axle_solve(a, in, res, err);
+    mbd_axle_free(&a);
+    if (rc == SQ_OK) rc = mbd_flex_apply(cfg, res, err);
+    return rc;
+}
+
+/* Knuckle compliance from a condensed stiffness: fix the wheel_centre node, invert the rest. */
+static int knuckle_from_file(const mbd_config *cfg, mbd_corner_result *o, int side,
+                             const double (*W)[6], sq_error *err)
+{
+    fe_condensed c;
+    int rc, ref = -1, i, j, n, map[16];
+    double *K = NULL, *X = NULL;
+    if ((rc = fe_condensed_read(cfg->susp.knuckle_condensed, &c, err)) != SQ_OK) return rc;
+    for (i = 0; i < c.nref; i++) {
+        map[i] = -1;
+        for (j = 0; j < MBD_NPOINTS; j++)
+            if (!strcmp(c.names[i], mbd_point_names[j])) map[i] = j;
+        if (map[i] < 0) {
+            rc = sq_error_set(err, SQ_ERR_INPUT, cfg->susp.knuckle_condensed, 0, 0, c.names[i], NULL,
+                              "a connection-point name", "node of the condensed knuckle is not a suspension point");
+            goto done;
+        }
+        if (map[i] == MBD_P_WHEEL_CENTRE) ref = i;
+    }
+    if (ref < 0 || c.nref > 16) {
+        rc = sq_error_set(err, SQ_ERR_INPUT, cfg->susp.knuckle_condensed, 0, 0, "wheel_centre", NULL, NULL,
+                          "the condensed knuckle needs a wheel_centre node (its reference support)");
+        goto done;
+    }
+    n = 6 * (c.nref - 1);
+    K = sq_malloc((size_t)n * n * sizeof *K);
+    X = sq_calloc((size_t)n, sizeof *X);
+    if (!K || !X) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    {
+        int r = 0, q, a, b;
+        for (i = 0; i < c.nref; i++) {
+            if (i == ref) continue;
+            for (a = 0; a < 6; a++) {
+                int cc = 0;
+                for (q = 0; q < c.nref; q++) {
+                    if (q == ref) continue;
+                    for (b = 0; b < 6; b++) K[(r + a) * n + cc + b] = c.K[(6 * i + a) * 6 * c.nref + 6 * q + b];
+                    cc += 6;
+                }
+                /* mirrored geometry on the right: the file is the left knuckle; y flips */
+                X[r + a] = W[map[i]][a] * ((side && (a == 1 || a == 3 || a == 5)) ? -1 : 1);
+            }
+            r += 6;
+        }
+        if ((rc = sq_dense_solve(n, 1, K, X, err)) != SQ_OK) goto done;
+        r = 0;
+        for (i = 0; i < c.nref; i++) {
+            if (i == ref) continue;
+            for (a = 0; a < 3; a++) {
+                double sg = (side && a == 1) ? -1 : 1, sr = (side && a != 1) ? -1 : 1;
+                o->u_el[map[i]][a] = sg * X[r + a];
+                o->rot_el[map[i]][a] = sr * X[r + 3 + a];
+            }
+            r += 6;
+        }
+    }
+done:
+    sq_free(K);
+    sq_free(X);
+    fe_condensed_free(&c);
+    return rc;
+}
+
+int mbd_flex_apply(const mbd_config *cfg, mbd_axle_result *res, sq_error *err)
+{
+    const mbd_susp *s = &cfg->susp;
+    int side, i, k;
+    for (side = 0; side < 2; side++) {
+        mbd_corner_result *o = &res->side[side];
+        double P[MBD_NPOINTS][3], zero[3] = {0, 0, 0};
+        double W[MBD_NPOINTS][6];
+        memset(o->u_el, 0, sizeof o->u_el);
+        memset(o->rot_el, 0, sizeof o->rot_el);
+        memset(W, 0, sizeof W);
+        for (i = 0; i < MBD_NPOINTS; i++)
+            for (k = 0; k < 3; k++) P[i][k] = o->p0[i][k] + o->u_rigid[i][k];
+        /* tie rod: axial stretch of the outer end relative to the rack end */
+        {
+            arm a;
+            arm_init(&a, P[MBD_P_TIEROD_INNER], P[MBD_P_TIEROD_OUTER], &s->tierod);
+            arm_load(&a, P[MBD_P_TIEROD_OUTER], o->tierod_force, zero, a.L, o->u_el[MBD_P_TIEROD_OUTER],
+                     o->rot_el[MBD_P_TIEROD_OUTER]);
+        }
+        /* LCA: two arms from the bushings, meeting at the ball joint (no moment there) */
+        {
+            arm a1, a2;
+            double C1[36], C2[36], K[36], I6[36] = {0}, x[6];
+            arm_init(&a1, P[MBD_P_LCA_FRONT], P[MBD_P_LCA_OUTER], &s->lca);
+            arm_init(&a2, P[MBD_P_LCA_REAR], P[MBD_P_LCA_OUTER], &s->lca);
+            arm_tip_compliance(&a1, C1);
+            arm_tip_compliance(&a2, C2);
+            for (i = 0; i < 6; i++) I6[7 * i] = 1;
+            if (sq_dense_solve(6, 6, C1, I6, err) != SQ_OK) return SQ_ERR_NUMERIC; /* K1 */
+            memcpy(K, I6, sizeof K);
+            memset(I6, 0, sizeof I6);
+            for (i = 0; i < 6; i++) I6[7 * i] = 1;
+            if (sq_dense_solve(6, 6, C2, I6, err) != SQ_OK) return SQ_ERR_NUMERIC; /* K2 */
+            for (i = 0; i < 36; i++) K[i] += I6[i];
+            for (i = 0; i < 3; i++) {
+                x[i] = o->lca_ball_on_lca[i];
+                x[3 + i] = 0;
+            }
+            if (sq_dense_solve(6, 1, K, x, err) != SQ_OK) return SQ_ERR_NUMERIC;
+            for (i = 0; i < 3; i++) {
+                o->u_el[MBD_P_LCA_OUTER][i] = x[i];
+                o->rot_el[MBD_P_LCA_OUTER][i] = x[3 + i];
+            }
+        }
+        /* knuckle: arms from the wheel centre (the hub, its reference support) to each point,
+         * loaded by the joint wrenches on the knuckle and the caliper's brake reaction */
+        for (k = 0; k < 3; k++) {
+            W[MBD_P_LCA_OUTER][k] = o->wrench[MBD_P_LCA_OUTER][k];
+            W[MBD_P_TIEROD_OUTER][k] = o->wrench[MBD_P_TIEROD_OUTER][k];
+        }
+        { /* the strut tube's load on the knuckle, moved to the clamp: piston reaction + spring */
+            double r[3], m[3], e[3], fs[3];
+            vsub(P[MBD_P_STRUT_TOP], P[MBD_P_STRUT_SPRING], e);
+            for (k = 0; k < 3; k++) fs[k] = -o->spring_force * e[k] / vnorm(e);
+            for (k = 0; k < 3; k++) W[MBD_P_STRUT_KNUCKLE][k] = o->wrench[MBD_P_STRUT_DAMPING][k] + fs[k];
+            vsub(P[MBD_P_STRUT_DAMPING], P[MBD_P_STRUT_KNUCKLE], r);
+            vcross(r, o->wrench[MBD_P_STRUT_DAMPING], m);
+            for (k = 0; k < 3; k++) W[MBD_P_STRUT_KNUCKLE][3 + k] = m[k] + o->wrench[MBD_P_STRUT_DAMPING][3 + k];
+            vsub(P[MBD_P_STRUT_SPRING], P[MBD_P_STRUT_KNUCKLE], r);
+            vcross(r, fs, m);
+            for (k = 0; k < 3; k++) W[MBD_P_STRUT_KNUCKLE][3 + k] += m[k];
+        }
+        { /* brake torque about the spindle: a force pair on the caliper bolts, My / |r| along y x r */
+            double cm[3], r[3], y[3], t[3], n, My = res->brake_My[side];
+            for (k = 0; k < 3; k++) cm[k] = 0.5 * (P[MBD_P_CALIPER_UPPER][k] + P[MBD_P_CALIPER_LOWER][k]);
+            vsub(cm, P[MBD_P_WHEEL_CENTRE], r);
+            /* spindle axis: +y turned by the knuckle rotation (small-angle form is enough here) */
+            y[0] = -o->knuckle_rot[2];
+            y[1] = 1;
+            y[2] = o->knuckle_rot[0];
+            vcross(y, r, t);
+            n = vnorm(r);
+            for (k = 0; k < 3; k++) {
+                double f = n > 0 ? 0.5 * My / (n * n) * t[k] : 0;
+                W[MBD_P_CALIPER_UPPER][k] = f;
+                W[MBD_P_CALIPER_LOWER][k] = f;
+            }
+        }
+        if (s->knuckle_condensed && *s->knuckle_condensed) {
+            int rc = knuckle_from_file(cfg, o, side, (const double (*)[6])W, err);
+            if (rc != SQ_OK) return rc;
+        } else {
+            const int pts[5] = {MBD_P_LCA_OUTER, MBD_P_TIEROD_OUTER, MBD_P_STRUT_KNUCKLE,
+                                MBD_P_CALIPER_UPPER, MBD_P_CALIPER_LOWER};
+            int q;
+            for (q = 0; q < 5; q++) {
+                arm a;
+                arm_init(&a, P[MBD_P_WHEEL_CENTRE], P[pts[q]], &s->knuckle);
+                arm_load(&a, P[pts[q]], W[pts[q]], W[pts[q]] + 3, a.L, o->u_el[pts[q]], o->rot_el[pts[q]]);
+            }
+        }
+        /* strut: the tube follows the clamp (rigidly), then bends as a cantilever under the top
+         * mount's wrench and the spring */
+        {
+            arm a;
+            double ftop[3], mtop[3];
+            int q, pts[3] = {MBD_P_STRUT_SPRING, MBD_P_STRUT_DAMPING, MBD_P_STRUT_TOP};
+            for (k = 0; k < 3; k++) {
+                ftop[k] = o->wrench[MBD_P_STRUT_TOP][k];
+                mtop[k] = o->wrench[MBD_P_STRUT_TOP][3 + k];
+            }
+            arm_init(&a, P[MBD_P_STRUT_KNUCKLE], P[MBD_P_STRUT_TOP], &s->strut);
+            for (q = 0; q < 3; q++) {
+                double d[3], x, w[3];
+                int p = pts[q];
+                vsub(P[p], P[MBD_P_STRUT_KNUCKLE], d);
+                x = vdot(d, a.e);
+                vcross(o->rot_el[MBD_P_STRUT_KNUCKLE], d, w);
+                for (k = 0; k < 3; k++) {
+                    o->u_el[p][k] += o->u_el[MBD_P_STRUT_KNUCKLE][k] + w[k];
+                    o->rot_el[p][k] += o->rot_el[MBD_P_STRUT_KNUCKLE][k];
+                }
+                arm_load(&a, P[MBD_P_STRUT_TOP], ftop, mtop, x, o->u_el[p], o->rot_el[p]);
+            }
+        }
+    }
+    return SQ_OK;
+}

@@ -1,0 +1,411 @@
+/* mcpherson.c: the McPherson front axle on ODE (the only file that includes <ode/ode.h>): both
+ * corners on a K&C rig (chassis = world), quasi-static equilibrium under six-axis wheel-centre
+ * loads and a steering-wheel angle by damped dWorldStep stepping, joint and bushing wrenches. */
+/* ODE first: its dMass has a member named I, which <complex.h> (through sq.h) defines as a macro */
+#include <ode/ode.h>
+
+#include "mbd.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* bodies of one corner */
+enum { B_LCA, B_KNU, B_ROD, B_TIE, B_NB };
+
+typedef struct corner {
+    dBodyID b[B_NB];
+    dJointID ball_lca, ball_tie_out, ball_tie_in, piston;
+    dJointFeedback fb_lca, fb_tie_out, fb_tie_in, fb_piston;
+    double p[MBD_NPOINTS][3];   /* design points of this side */
+    double loc[MBD_NPOINTS][3]; /* the point in its owner's body frame */
+    double L0;                  /* spring length at design */
+    double F[B_NB][3], M[B_NB][3]; /* explicit forces / moments (about the CG) of the step */
+    double load_F[3], load_M[3];   /* wheel loads in ISO wheel axes */
+    double w_bush[3][6];           /* last bushing wrenches on the part: lca_front, lca_rear, top */
+    double spring_force;           /* N, compression > 0 */
+} corner;
+
+struct mbd_axle {
+    dWorldID world;
+    dBodyID rack;
+    dJointID rack_slider;
+    dJointFeedback fb_rack;
+    corner c[2];
+    double rack_target;    /* m, along y */
+    const mbd_config *cfg;
+};
+
+/* owner body of each point */
+static const int owner[MBD_NPOINTS] = {B_LCA, B_LCA, B_LCA, B_KNU, B_KNU, B_KNU, B_ROD,
+                                       B_TIE, B_TIE, B_KNU, B_KNU, B_KNU};
+
+static int ode_started = 0;
+
+static void ode_message(int num, const char *msg, va_list ap)
+{
+    (void)num; (void)msg; (void)ap; /* ODE's messages are not ours to print */
+}
+
+static void vsub(const double *a, const double *b, double *c)
+{
+    c[0] = a[0] - b[0]; c[1] = a[1] - b[1]; c[2] = a[2] - b[2];
+}
+static double vdot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static double vnorm(const double *a) { return sqrt(vdot(a, a)); }
+static void vcross(const double *a, const double *b, double *c)
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* world position of the body point of p */
+static void point_world(const corner *c, int p, double *x)
+{
+    dVector3 r;
+    dBodyGetRelPointPos(c->b[owner[p]], c->loc[p][0], c->loc[p][1], c->loc[p][2], r);
+    x[0] = r[0]; x[1] = r[1]; x[2] = r[2];
+}
+
+/* rotation vector of a body relative to its start (identity) */
+static void body_rotvec(dBodyID b, double *th)
+{
+    const dReal *q = dBodyGetQuaternion(b); /* w, x, y, z */
+    double s = sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]), w = q[0], ang;
+    if (w < 0) { w = -w; s = -s; }
+    ang = 2 * atan2(fabs(s), w);
+    if (fabs(s) < 1e-15) { th[0] = 2 * q[1]; th[1] = 2 * q[2]; th[2] = 2 * q[3]; return; }
+    th[0] = ang * q[1] / s; th[1] = ang * q[2] / s; th[2] = ang * q[3] / s;
+    if (q[0] < 0) { th[0] = -th[0]; th[1] = -th[1]; th[2] = -th[2]; }
+}
+
+/* adds force f at world point x to body k of corner c (accumulated for the residual) */
+static void add_force(corner *c, int k, const double *f, const double *x)
+{
+    const dReal *cg = dBodyGetPosition(c->b[k]);
+    double r[3] = {x[0] - cg[0], x[1] - cg[1], x[2] - cg[2]}, m[3];
+    dBodyAddForceAtPos(c->b[k], f[0], f[1], f[2], x[0], x[1], x[2]);
+    vcross(r, f, m);
+    c->F[k][0] += f[0]; c->F[k][1] += f[1]; c->F[k][2] += f[2];
+    c->M[k][0] += m[0]; c->M[k][1] += m[1]; c->M[k][2] += m[2];
+}
+
+static void add_torque(corner *c, int k, const double *m)
+{
+    dBodyAddTorque(c->b[k], m[0], m[1], m[2]);
+    c->M[k][0] += m[0]; c->M[k][1] += m[1]; c->M[k][2] += m[2];
+}
+
+/* bushing between body point p of part k and the chassis (rates in chassis axes) */
+static void bushing(corner *c, int k, int p, const mbd_bushing *bu, double side, double *w)
+{
+    double x[3], d[3], f[3], th[3], m[3];
+    const dReal *v;
+    dVector3 vp;
+    int i;
+    point_world(c, p, x);
+    vsub(x, c->p[p], d);
+    dBodyGetRelPointVel(c->b[k], c->loc[p][0], c->loc[p][1], c->loc[p][2], vp);
+    for (i = 0; i < 3; i++) f[i] = -bu->k[i] * d[i] - bu->c * vp[i];
+    body_rotvec(c->b[k], th);
+    v = dBodyGetAngularVel(c->b[k]);
+    for (i = 0; i < 3; i++) m[i] = -bu->kr[i] * th[i] - 0.01 * bu->kr[i] * v[i];
+    (void)side;
+    add_force(c, k, f, x);
+    add_torque(c, k, m);
+    for (i = 0; i < 3; i++) {
+        w[i] = f[i];
+        w[3 + i] = m[i];
+    }
+}
+
+/* heading (toe) of the knuckle: its x axis projected on the ground */
+static double knuckle_heading(const corner *c)
+{
+    const dReal *R = dBodyGetRotation(c->b[B_KNU]); /* row-major 3x4 */
+    return atan2(R[4], R[0]);
+}
+
+static void apply_forces(mbd_axle *a)
+{
+    const mbd_susp *s = &a->cfg->susp;
+    double zwc[2];
+    int side, k;
+    for (side = 0; side < 2; side++) {
+        corner *c = &a->c[side];
+        double xs[3], xt[3], e[3], L, F, f[3], vrel, psi, cps, sps, Fv[3], Mv[3];
+        dVector3 vs, vt;
+        for (k = 0; k < B_NB; k++) memset(c->F[k], 0, sizeof c->F[k]), memset(c->M[k], 0, sizeof c->M[k]);
+        bushing(c, B_LCA, MBD_P_LCA_FRONT, &s->lca_front, side ? -1 : 1, c->w_bush[0]);
+        bushing(c, B_LCA, MBD_P_LCA_REAR, &s->lca_rear, side ? -1 : 1, c->w_bush[1]);
+        bushing(c, B_ROD, MBD_P_STRUT_TOP, &s->top_mount, side ? -1 : 1, c->w_bush[2]);
+        /* coil spring: lower seat on the tube (knuckle), upper seat at the top mount (rod) */
+        point_world(c, MBD_P_STRUT_SPRING, xs);
+        point_world(c, MBD_P_STRUT_TOP, xt);
+        vsub(xt, xs, e);
+        L = vnorm(e);
+        for (k = 0; k < 3; k++) e[k] /= L;
+        dBodyGetRelPointVel(c->b[B_ROD], c->loc[MBD_P_STRUT_TOP][0], c->loc[MBD_P_STRUT_TOP][1], c->loc[MBD_P_STRUT_TOP][2], vt);
+        dBodyGetRelPointVel(c->b[B_KNU], c->loc[MBD_P_STRUT_SPRING][0], c->loc[MBD_P_STRUT_SPRING][1], c->loc[MBD_P_STRUT_SPRING][2], vs);
+        vrel = (vt[0] - vs[0]) * e[0] + (vt[1] - vs[1]) * e[1] + (vt[2] - vs[2]) * e[2];
+        F = s->spring_preload_N + s->spring_rate_N_per_mm * 1e3 * (c->L0 - L); /* compression > 0 */
+        c->spring_force = F;
+        F -= s->damper_Ns_per_m * vrel;
+        for (k = 0; k < 3; k++) f[k] = F * e[k];
+        add_force(c, B_ROD, f, xt);
+        for (k = 0; k < 3; k++) f[k] = -f[k];
+        add_force(c, B_KNU, f, xs);
+        /* wheel-centre loads, ISO wheel axes turned with the knuckle's heading */
+        psi = knuckle_heading(c);
+        cps = cos(psi);
+        sps = sin(psi);
+        Fv[0] = cps * c->load_F[0] - sps * c->load_F[1];
+        Fv[1] = sps * c->load_F[0] + cps * c->load_F[1];
+        Fv[2] = c->load_F[2];
+        Mv[0] = cps * c->load_M[0] - sps * c->load_M[1];
+        Mv[1] = sps * c->load_M[0] + cps * c->load_M[1];
+        Mv[2] = c->load_M[2];
+        point_world(c, MBD_P_WHEEL_CENTRE, xs);
+        add_force(c, B_KNU, Fv, xs);
+        add_torque(c, B_KNU, Mv);
+        zwc[side] = xs[2] - c->p[MBD_P_WHEEL_CENTRE][2];
+    }
+    if (s->arb_N_per_mm > 0) { /* anti-roll bar: opposite vertical forces on the wheel centres */
+        double F = s->arb_N_per_mm * 1e3 * (zwc[0] - zwc[1]);
+        for (side = 0; side < 2; side++) {
+            corner *c = &a->c[side];
+            double x[3], f[3] = {0, 0, side ? F : -F};
+            point_world(c, MBD_P_WHEEL_CENTRE, x);
+            add_force(c, B_KNU, f, x);
+        }
+    }
+}
+
+/* Largest force and moment residual over the bodies: explicit forces plus joint reactions. */
+static void residual(mbd_axle *a, double *rf, double *rm)
+{
+    int side, k;
+    *rf = *rm = 0;
+    for (side = 0; side < 2; side++) {
+        corner *c = &a->c[side];
+        struct { dJointID j; dJointFeedback *fb; } js[4] = {
+            {c->ball_lca, &c->fb_lca}, {c->ball_tie_out, &c->fb_tie_out},
+            {c->ball_tie_in, &c->fb_tie_in}, {c->piston, &c->fb_piston}};
+        double F[B_NB][3], M[B_NB][3];
+        memcpy(F, c->F, sizeof F);
+        memcpy(M, c->M, sizeof M);
+        for (k = 0; k < 4; k++) {
+            int q, i;
+            for (q = 0; q < 2; q++) {
+                dBodyID b = dJointGetBody(js[k].j, q);
+                const dReal *f = q ? js[k].fb->f2 : js[k].fb->f1, *t = q ? js[k].fb->t2 : js[k].fb->t1;
+                for (i = 0; i < B_NB; i++)
+                    if (b == c->b[i]) {
+                        int d;
+                        for (d = 0; d < 3; d++) {
+                            F[i][d] += f[d];
+                            M[i][d] += t[d];
+                        }
+                    }
+            }
+        }
+        for (k = 0; k < B_NB; k++) {
+            *rf = fmax(*rf, vnorm(F[k]));
+            *rm = fmax(*rm, vnorm(M[k]));
+        }
+    }
+}
+
+void mbd_axle_free(mbd_axle **ap)
+{
+    if (!ap || !*ap) return;
+    if ((*ap)->world) dWorldDestroy((*ap)->world);
+    sq_free(*ap);
+    *ap = NULL;
+}
+
+static dBodyID make_body(dWorldID w, const double *pos)
+{
+    dBodyID b = dBodyCreate(w);
+    dMass m;
+    /* fictitious inertia: the equilibrium does not depend on it */
+    dMassSetSphereTotal(&m, 1.0, 0.1);
+    dBodySetMass(b, &m);
+    dBodySetPosition(b, pos[0], pos[1], pos[2]);
+    return b;
+}
+
+int mbd_axle_new(const mbd_config *cfg, mbd_axle **out, sq_error *err)
+{
+    const mbd_susp *s = &cfg->susp;
+    mbd_axle *a;
+    int side, p, k, rc;
+    *out = NULL;
+    if ((rc = mbd_check_hardpoints(cfg, err)) != SQ_OK) return rc;
+    if (!ode_started) {
+        dInitODE2(0);
+        dSetErrorHandler(ode_message);
+        dSetDebugHandler(ode_message);
+        dSetMessageHandler(ode_message);
+        ode_started = 1;
+    }
+    a = sq_calloc(1, sizeof *a);
+    if (!a) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    a->cfg = cfg;
+    a->world = dWorldCreate();
+    dWorldSetGravity(a->world, 0, 0, 0); /* K&C rig: the loads are the wheel-centre loads */
+    dWorldSetERP(a->world, 0.2);
+    dWorldSetCFM(a->world, 1e-10);
+    dWorldSetLinearDamping(a->world, s->damping);
+    dWorldSetAngularDamping(a->world, s->damping);
+    {
+        double rpos[3] = {0.5 * (s->p[MBD_P_TIEROD_INNER][0] + s->p[MBD_P_TIEROD_INNER][0]), 0,
+                          s->p[MBD_P_TIEROD_INNER][2]};
+        a->rack = make_body(a->world, rpos);
+        a->rack_slider = dJointCreateSlider(a->world, 0);
+        dJointAttach(a->rack_slider, a->rack, 0);
+        dJointSetSliderAxis(a->rack_slider, 0, 1, 0);
+        dJointSetSliderParam(a->rack_slider, dParamLoStop, 0);
+        dJointSetSliderParam(a->rack_slider, dParamHiStop, 0);
+        dJointSetFeedback(a->rack_slider, &a->fb_rack);
+    }
+    for (side = 0; side < 2; side++) {
+        corner *c = &a->c[side];
+        double cen[B_NB][3] = {{0}}, axis[3];
+        int cnt[B_NB] = {0};
+        for (p = 0; p < MBD_NPOINTS; p++) {
+            for (k = 0; k < 3; k++) c->p[p][k] = s->p[p][k] * (k == 1 && side ? -1 : 1);
+            for (k = 0; k < 3; k++) cen[owner[p]][k] += c->p[p][k];
+            cnt[owner[p]]++;
+        }
+        for (k = 0; k < B_NB; k++) {
+            int d;
+            for (d = 0; d < 3; d++) cen[k][d] /= cnt[k];
+            c->b[k] = make_body(a->world, cen[k]);
+        }
+        for (p = 0; p < MBD_NPOINTS; p++)
+            for (k = 0; k < 3; k++) c->loc[p][k] = c->p[p][k] - cen[owner[p]][k];
+        c->ball_lca = dJointCreateBall(a->world, 0);
+        dJointAttach(c->ball_lca, c->b[B_LCA], c->b[B_KNU]);
+        dJointSetBallAnchor(c->ball_lca, c->p[MBD_P_LCA_OUTER][0], c->p[MBD_P_LCA_OUTER][1], c->p[MBD_P_LCA_OUTER][2]);
+        dJointSetFeedback(c->ball_lca, &c->fb_lca);
+        c->ball_tie_out = dJointCreateBall(a->world, 0);
+        dJointAttach(c->ball_tie_out, c->b[B_TIE], c->b[B_KNU]);
+        dJointSetBallAnchor(c->ball_tie_out, c->p[MBD_P_TIEROD_OUTER][0], c->p[MBD_P_TIEROD_OUTER][1], c->p[MBD_P_TIEROD_OUTER][2]);
+        dJointSetFeedback(c->ball_tie_out, &c->fb_tie_out);
+        c->ball_tie_in = dJointCreateBall(a->world, 0);
+        dJointAttach(c->ball_tie_in, c->b[B_TIE], a->rack);
+        dJointSetBallAnchor(c->ball_tie_in, c->p[MBD_P_TIEROD_INNER][0], c->p[MBD_P_TIEROD_INNER][1], c->p[MBD_P_TIEROD_INNER][2]);
+        dJointSetFeedback(c->ball_tie_in, &c->fb_tie_in);
+        /* strut: the rod slides and turns in the tube along the axis clamp -> top */
+        vsub(c->p[MBD_P_STRUT_TOP], c->p[MBD_P_STRUT_KNUCKLE], axis);
+        c->piston = dJointCreatePiston(a->world, 0);
+        dJointAttach(c->piston, c->b[B_KNU], c->b[B_ROD]);
+        dJointSetPistonAnchor(c->piston, c->p[MBD_P_STRUT_DAMPING][0], c->p[MBD_P_STRUT_DAMPING][1], c->p[MBD_P_STRUT_DAMPING][2]);
+        dJointSetPistonAxis(c->piston, axis[0], axis[1], axis[2]);
+        dJointSetPistonParam(c->piston, dParamLoStop, -s->bump_clearance_mm * 1e-3);
+        dJointSetPistonParam(c->piston, dParamHiStop, s->bump_clearance_mm * 1e-3);
+        dJointSetFeedback(c->piston, &c->fb_piston);
+        {
+            double d[3];
+            vsub(c->p[MBD_P_STRUT_TOP], c->p[MBD_P_STRUT_SPRING], d);
+            c->L0 = vnorm(d);
+        }
+    }
+    *out = a;
+    return SQ_OK;
+}
+
+/* Quasi-static equilibrium for one input: rack travel ramped in, loads applied, damped stepping
+ * until the residual on every body is below tolerance. */
+int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, sq_error *err)
+{
+    const mbd_susp *s = &a->cfg->susp;
+    double rack = -s->rack_mm_per_rev * 1e-3 * in->steering_wheel_angle_deg / 360.0;
+    double rf = HUGE_VAL, rm = HUGE_VAL, start = a->rack_target;
+    long step, ramp = 4000;
+    int side, k;
+    memset(res, 0, sizeof *res);
+    for (side = 0; side < 2; side++)
+        for (k = 0; k < 3; k++) {
+            a->c[side].load_F[k] = in->F[side][k];
+            a->c[side].load_M[k] = in->M[side][k];
+        }
+    for (step = 0; step < s->max_steps; step++) {
+        if (step <= ramp) { /* steer in small increments: the linkage follows without shocks */
+            a->rack_target = start + (rack - start) * (double)step / (double)ramp;
+            dJointSetSliderParam(a->rack_slider, dParamLoStop, a->rack_target);
+            dJointSetSliderParam(a->rack_slider, dParamHiStop, a->rack_target);
+        }
+        apply_forces(a);
+        dWorldStep(a->world, s->dt);
+        if (step > ramp && step % 200 == 0) {
+            residual(a, &rf, &rm);
+            if (!isfinite(rf) || !isfinite(rm))
+                return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "suspension", NULL, NULL,
+                                    "the ODE model diverged after %ld steps (a singular joint "
+                                    "layout or a time step too large for the bushing rates)", step);
+            if (rf < s->f_tol && rm < s->m_tol) break;
+        }
+    }
+    res->steps = step;
+    res->residual_force = rf;
+    res->residual_moment = rm;
+    if (step >= s->max_steps)
+        return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "suspension", NULL, NULL,
+                            "no equilibrium after %ld steps: residual %.3g N, %.3g N m (tolerance "
+                            "%g N, %g N m)", step, rf, rm, s->f_tol, s->m_tol);
+    /* results */
+    for (side = 0; side < 2; side++) {
+        corner *c = &a->c[side];
+        mbd_corner_result *o = &res->side[side];
+        int p;
+        double th[B_NB][3];
+        apply_forces(a); /* the wrenches of the final state */
+        for (k = 0; k < B_NB; k++) body_rotvec(c->b[k], th[k]);
+        for (p = 0; p < MBD_NPOINTS; p++) {
+            double x[3];
+            point_world(c, p, x);
+            memcpy(o->p0[p], c->p[p], sizeof o->p0[p]);
+            vsub(x, c->p[p], o->u_rigid[p]);
+            memcpy(o->rot_rigid[p], th[owner[p]], sizeof o->rot_rigid[p]);
+        }
+        memcpy(o->knuckle_rot, th[B_KNU], sizeof o->knuckle_rot);
+        o->toe = knuckle_heading(c);
+        {
+            const dReal *R = dBodyGetRotation(c->b[B_KNU]);
+            double ys = side ? -1 : 1; /* outboard: +y left, -y right; camber > 0: top outward */
+            o->camber = -ys * asin(fmax(-1.0, fmin(1.0, R[9]))); /* R[9]: z of the body y axis */
+        }
+        /* wrenches on the parts at their connection points (vehicle frame) */
+        for (k = 0; k < 6; k++) {
+            o->wrench[MBD_P_LCA_FRONT][k] = c->w_bush[0][k];
+            o->wrench[MBD_P_LCA_REAR][k] = c->w_bush[1][k];
+            o->wrench[MBD_P_STRUT_TOP][k] = c->w_bush[2][k];
+        }
+        for (k = 0; k < 3; k++) {
+            /* joint feedback f1 acts on body 1 of each joint */
+            o->wrench[MBD_P_LCA_OUTER][k] = c->fb_lca.f2[k];        /* on the knuckle */
+            o->wrench[MBD_P_TIEROD_OUTER][k] = c->fb_tie_out.f2[k]; /* on the knuckle */
+            o->wrench[MBD_P_TIEROD_INNER][k] = c->fb_tie_in.f1[k];  /* on the tie rod */
+            o->wrench[MBD_P_STRUT_DAMPING][k] = c->fb_piston.f1[k]; /* on the knuckle (tube) */
+            o->wrench[MBD_P_STRUT_DAMPING][3 + k] = c->fb_piston.t1[k];
+            o->tierod_force[k] = c->fb_tie_out.f1[k];               /* on the tie rod, outer */
+            o->lca_ball_on_lca[k] = c->fb_lca.f1[k];
+        }
+        o->spring_force = c->spring_force;
+        {
+            double xs[3], xt[3], d[3];
+            point_world(c, MBD_P_STRUT_SPRING, xs);
+            point_world(c, MBD_P_STRUT_TOP, xt);
+            vsub(xt, xs, d);
+            o->spring_length = vnorm(d);
+        }
+    }
+    res->rack_travel = a->rack_target;
+    res->brake_My[0] = in->M[0][1];
+    res->brake_My[1] = in->M[1][1];
+    res->rack_force = a->fb_rack.f1[1];
+    return SQ_OK;
+}
