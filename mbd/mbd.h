@@ -203,6 +203,9 @@ int mbd_axle_new(const mbd_config *cfg, mbd_axle **a, sq_error *err);
 /* Equilibrium for one input, starting from the axle's last state (continuation). */
 int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, sq_error *err);
 void mbd_axle_free(mbd_axle **a);
+/* One body on one bushing at the origin under (F, M): the bushing rig (u m, th rad). */
+int mbd_rig_bushing(const mbd_bushing *b, const double *F, const double *M, double *u, double *th,
+                    sq_error *err);
 /* New axle, one solve, freed: the equilibrium from the design position. */
 int mbd_axle_equilibrium(const mbd_config *cfg, const mbd_axle_input *in, mbd_axle_result *res,
                          sq_error *err);

@@ -409,3 +409,49 @@ int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, 
     res->rack_force = a->fb_rack.f1[1];
     return SQ_OK;
 }
+
+/* One body held to the ground by one bushing at the origin, loaded by (F, M): the bushing rig.
+ * Returns the equilibrium displacement and rotation (same bushing code as the axle). */
+int mbd_rig_bushing(const mbd_bushing *bu, const double *F, const double *M, double *u,
+                    double *th, sq_error *err)
+{
+    corner c;
+    dWorldID w;
+    double zero[3] = {0, 0, 0}, wr[6];
+    long step;
+    int k;
+    if (!ode_started) {
+        dInitODE2(0);
+        dSetErrorHandler(ode_message);
+        dSetDebugHandler(ode_message);
+        dSetMessageHandler(ode_message);
+        ode_started = 1;
+    }
+    memset(&c, 0, sizeof c);
+    w = dWorldCreate();
+    dWorldSetGravity(w, 0, 0, 0);
+    dWorldSetLinearDamping(w, 0.02);
+    dWorldSetAngularDamping(w, 0.02);
+    c.b[B_LCA] = make_body(w, zero);
+    for (step = 0; step < 2000000; step++) {
+        double rf = 0, rm = 0;
+        memset(c.F, 0, sizeof c.F);
+        memset(c.M, 0, sizeof c.M);
+        bushing(&c, B_LCA, MBD_P_LCA_FRONT, bu, 1, wr);
+        point_world(&c, MBD_P_LCA_FRONT, u); /* the load acts at the bushing centre */
+        add_force(&c, B_LCA, F, u);
+        add_torque(&c, B_LCA, M);
+        for (k = 0; k < 3; k++) {
+            rf += c.F[B_LCA][k] * c.F[B_LCA][k];
+            rm += c.M[B_LCA][k] * c.M[B_LCA][k];
+        }
+        if (step > 100 && sqrt(rf) < 1e-6 * (vnorm(F) + 1) && sqrt(rm) < 1e-6 * (vnorm(M) + 1)) break;
+        dWorldStep(w, 1e-4);
+    }
+    point_world(&c, MBD_P_LCA_FRONT, u);
+    body_rotvec(c.b[B_LCA], th);
+    dWorldDestroy(w);
+    if (step >= 2000000)
+        return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "bushing rig", NULL, NULL, "no equilibrium");
+    return SQ_OK;
+}
