@@ -244,3 +244,26 @@ Test(cli, condense_writes_the_versioned_file, .timeout = 120)
                         out, sizeof out, err, sizeof err), 1);
     cr_expect(strstr(err, "condense.couplings = ROOT, expected the CONSTRAINT NAME of a *COUPLING") != NULL, "%s", err);
 }
+
+Test(cli, mbd_and_kc_json_formats, .timeout = 120)
+{
+    char dbuf[1024], args[2048], path[1300];
+    const char *dir = th_tmpdir("mbd", dbuf);
+    snprintf(args, sizeof args, "mbd vehicle_configs/compact_ehps.yaml --case right_480_measured --json --quiet --out '%s'", dir);
+    cr_assert_eq(th_run(args, out, sizeof out, err, sizeof err), 0, "%s", err);
+    cr_expect(strstr(out, "\"format\": \"squeal.mbd/1\"") != NULL);
+    cr_expect(strstr(out, "\"name\": \"strut_knuckle\"") != NULL && strstr(out, "\"elastic_displacement_mm\"") != NULL);
+    cr_expect(strstr(out, "\"loads_source\": \"measured\"") != NULL);
+    snprintf(path, sizeof path, "%s/mbd_table2.csv", dir);
+    cr_expect(th_exists(path), "Table 2 CSV");
+    snprintf(args, sizeof args, "kc vehicle_configs/compact_ehps.yaml --json --quiet --out '%s/kc'", dir);
+    cr_assert_eq(th_run(args, out, sizeof out, err, sizeof err), 0, "%s", err);
+    cr_expect(strstr(out, "\"format\": \"squeal.kc/1\"") != NULL);
+    cr_expect(strstr(out, "\"roll_stiffness_Nm_per_deg\": ") != NULL && strstr(out, "\"vertical_rate_N_per_mm\": {") != NULL &&
+              strstr(out, "\"steering_ratio\": {") != NULL);
+    snprintf(path, sizeof path, "%s/kc/kc_travel.png", dir);
+    cr_expect(th_exists(path));
+    cr_expect_eq(th_run("kc vehicle_configs/compact_ehps.yaml --set suspension.hardpoints.strut_top_m=[-0.03,0.57]",
+                        out, sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "suspension.hardpoints.strut_top_m = 2 values, expected a list of 3 numbers") != NULL, "%s", err);
+}
