@@ -124,7 +124,7 @@ Test(vehicle, full_ackermann_geometry)
 {
     mbd_config c = load((const char *const[]){"steering.ackermann_fraction=1"}, 1);
     mbd_state s = steady(&c, 360, 10);
-    double t = 1.48, L = 2.60;
+    double t = 1.45, L = 2.60;
     cr_expect(fabs(1 / tan(s.delta_right) - 1 / tan(s.delta_left) - t / L) < 1e-12,
               "left turn: right wheel is outer");
     mbd_config_free(&c);
