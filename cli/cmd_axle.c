@@ -14,17 +14,9 @@ int cmd_mbd(const cli_opts *o)
     sq_json j;
     sq_error_clear(&err);
     if ((rc = mbd_config_load(o->pos[0], o->sets, o->nsets, &cfg, &err)) != SQ_OK) return cli_fail(&err, rc);
-    if (o->case_name) {
-        int k = mbd_case_find(&cfg, o->case_name);
-        if (k < 0) {
-            sq_error_set(&err, SQ_ERR_INPUT, o->pos[0], 0, 0, "--case", o->case_name,
-                         "the name of a load case in the config", NULL);
-            mbd_config_free(&cfg);
-            return cli_fail(&err, SQ_ERR_INPUT);
-        }
-        idx[n++] = k;
-    } else {
-        for (i = 0; i < cfg.n_cases; i++) idx[n++] = i;
+    if ((rc = mbd_case_select(&cfg, o->case_name, idx, &n, &err)) != SQ_OK) {
+        mbd_config_free(&cfg);
+        return cli_fail(&err, rc);
     }
     res = sq_calloc((size_t)n, sizeof *res);
     if (!res) {

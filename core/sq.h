@@ -270,4 +270,10 @@ typedef struct sq_ode_problem {
 
 int sq_ode_dopri(const sq_ode_problem *p, sq_error *err);
 
+/* 3-vectors: c = a - b, a . b, |a|, c = a x b (c may alias a or b). */
+void sq_v3_sub(const double *a, const double *b, double *c);
+double sq_v3_dot(const double *a, const double *b);
+double sq_v3_norm(const double *a);
+void sq_v3_cross(const double *a, const double *b, double *c);
+
 #endif

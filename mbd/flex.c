@@ -8,18 +8,6 @@
 #include <stdio.h>
 #include <string.h>
 
-static void vsub(const double *a, const double *b, double *c)
-{
-    c[0] = a[0] - b[0]; c[1] = a[1] - b[1]; c[2] = a[2] - b[2];
-}
-static double vdot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static double vnorm(const double *a) { return sqrt(vdot(a, a)); }
-static void vcross(const double *a, const double *b, double *c)
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 int mbd_check_hardpoints(const mbd_config *cfg, sq_error *err)
 {
@@ -29,8 +17,8 @@ int mbd_check_hardpoints(const mbd_config *cfg, sq_error *err)
     for (i = 0; i < MBD_NPOINTS; i++)
         for (j = 0; j < i; j++) {
             double d[3];
-            vsub(s->p[i], s->p[j], d);
-            if (vnorm(d) < 1e-3) {
+            sq_v3_sub(s->p[i], s->p[j], d);
+            if (sq_v3_norm(d) < 1e-3) {
                 snprintf(ent, sizeof ent, "suspension.hardpoints.%s_m", mbd_point_names[i]);
                 return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, ent, NULL, NULL,
                                     "coincides with %s (closer than 1 mm)", mbd_point_names[j]);
@@ -46,30 +34,30 @@ int mbd_check_hardpoints(const mbd_config *cfg, sq_error *err)
         const double *a = s->p[MBD_P_STRUT_KNUCKLE], *b = s->p[MBD_P_STRUT_TOP];
         double ax[3], L;
         int q[2] = {MBD_P_STRUT_SPRING, MBD_P_STRUT_DAMPING};
-        vsub(b, a, ax);
-        L = vnorm(ax);
+        sq_v3_sub(b, a, ax);
+        L = sq_v3_norm(ax);
         for (i = 0; i < 2; i++) {
             double d[3], t, off[3];
-            vsub(s->p[q[i]], a, d);
-            t = vdot(d, ax) / (L * L);
+            sq_v3_sub(s->p[q[i]], a, d);
+            t = sq_v3_dot(d, ax) / (L * L);
             for (j = 0; j < 3; j++) off[j] = d[j] - t * ax[j];
             snprintf(ent, sizeof ent, "suspension.hardpoints.%s_m", mbd_point_names[q[i]]);
-            if (vnorm(off) > 0.01 * L)
+            if (sq_v3_norm(off) > 0.01 * L)
                 return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, ent, NULL, NULL,
                                     "lies %.1f mm off the strut axis strut_knuckle -> strut_top",
-                                    1e3 * vnorm(off));
+                                    1e3 * sq_v3_norm(off));
             if (t <= 0 || t >= 1)
                 return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, ent, NULL, NULL,
                                     "is not between strut_knuckle and strut_top on the strut axis");
         }
         {
             double d[3];
-            vsub(s->p[MBD_P_STRUT_TOP], s->p[MBD_P_STRUT_DAMPING], d);
-            if (s->bump_clearance_mm * 1e-3 >= vnorm(d))
+            sq_v3_sub(s->p[MBD_P_STRUT_TOP], s->p[MBD_P_STRUT_DAMPING], d);
+            if (s->bump_clearance_mm * 1e-3 >= sq_v3_norm(d))
                 return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "suspension.strut.travel_mm", NULL, NULL,
                                     "the strut travel (%g mm) exceeds the rod length above the guide "
                                     "(%.0f mm): the strut is longer than its travel allows",
-                                    s->bump_clearance_mm, 1e3 * vnorm(d));
+                                    s->bump_clearance_mm, 1e3 * sq_v3_norm(d));
         }
     }
     { /* the tie rod must reach: its inner end must lie inboard of the outer */
@@ -79,11 +67,11 @@ int mbd_check_hardpoints(const mbd_config *cfg, sq_error *err)
     }
     { /* steering lever: the tie rod must not point through the kingpin axis (singular steering) */
         double k[3], r[3], c[3], tr[3], lever;
-        vsub(s->p[MBD_P_STRUT_TOP], s->p[MBD_P_LCA_OUTER], k);
-        vsub(s->p[MBD_P_TIEROD_OUTER], s->p[MBD_P_LCA_OUTER], r);
-        vsub(s->p[MBD_P_TIEROD_OUTER], s->p[MBD_P_TIEROD_INNER], tr);
-        vcross(k, r, c);
-        lever = fabs(vdot(c, tr)) / (vnorm(k) * vnorm(tr));
+        sq_v3_sub(s->p[MBD_P_STRUT_TOP], s->p[MBD_P_LCA_OUTER], k);
+        sq_v3_sub(s->p[MBD_P_TIEROD_OUTER], s->p[MBD_P_LCA_OUTER], r);
+        sq_v3_sub(s->p[MBD_P_TIEROD_OUTER], s->p[MBD_P_TIEROD_INNER], tr);
+        sq_v3_cross(k, r, c);
+        lever = fabs(sq_v3_dot(c, tr)) / (sq_v3_norm(k) * sq_v3_norm(tr));
         if (lever < 0.02)
             return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "suspension.hardpoints.tierod_outer_m",
                                 NULL, NULL, "the steering lever about the kingpin axis is %.1f mm "
@@ -105,14 +93,14 @@ static void arm_init(arm *a, const double *A, const double *B, const mbd_beam *b
     double t[3] = {0, 0, 1}, n;
     int i;
     memcpy(a->A, A, sizeof a->A);
-    vsub(B, A, a->e);
-    a->L = vnorm(a->e);
+    sq_v3_sub(B, A, a->e);
+    a->L = sq_v3_norm(a->e);
     for (i = 0; i < 3; i++) a->e[i] /= a->L;
     if (fabs(a->e[2]) > 0.9) { t[0] = 1; t[2] = 0; }
-    vcross(a->e, t, a->n1);
-    n = vnorm(a->n1);
+    sq_v3_cross(a->e, t, a->n1);
+    n = sq_v3_norm(a->n1);
     for (i = 0; i < 3; i++) a->n1[i] /= n;
-    vcross(a->e, a->n1, a->n2);
+    sq_v3_cross(a->e, a->n1, a->n2);
     a->b = b;
 }
 
@@ -124,18 +112,18 @@ static void arm_load(const arm *a, const double *P, const double *f, const doubl
     double E = a->b->E_GPa * 1e9, G = a->b->G_GPa * 1e9, A = a->b->area_mm2 * 1e-6;
     double EI = a->b->E_GPa * 1e9 * a->b->I_mm4 * 1e-12, GJ = G * a->b->J_mm4 * 1e-12;
     int i, k;
-    vsub(P, a->A, d);
-    s = vdot(d, a->e);
+    sq_v3_sub(P, a->A, d);
+    s = sq_v3_dot(d, a->e);
     if (s < 0) s = 0;
     if (s > a->L) s = a->L;
     for (i = 0; i < 3; i++) off[i] = d[i] - s * a->e[i];
-    vcross(off, f, mm); /* the offset of P from the axis adds a moment */
+    sq_v3_cross(off, f, mm); /* the offset of P from the axis adds a moment */
     for (i = 0; i < 3; i++) mm[i] += m[i];
     {
         const double *ax[3] = {a->e, a->n1, a->n2};
         for (k = 0; k < 3; k++) {
-            fl[k] = vdot(f, ax[k]);
-            ml[k] = vdot(mm, ax[k]);
+            fl[k] = sq_v3_dot(f, ax[k]);
+            ml[k] = sq_v3_dot(mm, ax[k]);
         }
     }
     /* axial and torsion */
@@ -334,26 +322,26 @@ int mbd_flex_apply(const mbd_config *cfg, mbd_axle_result *res, sq_error *err)
         }
         { /* the strut tube's load on the knuckle, moved to the clamp: piston reaction + spring */
             double r[3], m[3], e[3], fs[3];
-            vsub(P[MBD_P_STRUT_TOP], P[MBD_P_STRUT_SPRING], e);
-            for (k = 0; k < 3; k++) fs[k] = -o->spring_force * e[k] / vnorm(e);
+            sq_v3_sub(P[MBD_P_STRUT_TOP], P[MBD_P_STRUT_SPRING], e);
+            for (k = 0; k < 3; k++) fs[k] = -o->spring_force * e[k] / sq_v3_norm(e);
             for (k = 0; k < 3; k++) W[MBD_P_STRUT_KNUCKLE][k] = o->wrench[MBD_P_STRUT_DAMPING][k] + fs[k];
-            vsub(P[MBD_P_STRUT_DAMPING], P[MBD_P_STRUT_KNUCKLE], r);
-            vcross(r, o->wrench[MBD_P_STRUT_DAMPING], m);
+            sq_v3_sub(P[MBD_P_STRUT_DAMPING], P[MBD_P_STRUT_KNUCKLE], r);
+            sq_v3_cross(r, o->wrench[MBD_P_STRUT_DAMPING], m);
             for (k = 0; k < 3; k++) W[MBD_P_STRUT_KNUCKLE][3 + k] = m[k] + o->wrench[MBD_P_STRUT_DAMPING][3 + k];
-            vsub(P[MBD_P_STRUT_SPRING], P[MBD_P_STRUT_KNUCKLE], r);
-            vcross(r, fs, m);
+            sq_v3_sub(P[MBD_P_STRUT_SPRING], P[MBD_P_STRUT_KNUCKLE], r);
+            sq_v3_cross(r, fs, m);
             for (k = 0; k < 3; k++) W[MBD_P_STRUT_KNUCKLE][3 + k] += m[k];
         }
         { /* brake torque about the spindle: a force pair on the caliper bolts, My / |r| along y x r */
             double cm[3], r[3], y[3], t[3], n, My = res->brake_My[side];
             for (k = 0; k < 3; k++) cm[k] = 0.5 * (P[MBD_P_CALIPER_UPPER][k] + P[MBD_P_CALIPER_LOWER][k]);
-            vsub(cm, P[MBD_P_WHEEL_CENTRE], r);
+            sq_v3_sub(cm, P[MBD_P_WHEEL_CENTRE], r);
             /* spindle axis: +y turned by the knuckle rotation (small-angle form is enough here) */
             y[0] = -o->knuckle_rot[2];
             y[1] = 1;
             y[2] = o->knuckle_rot[0];
-            vcross(y, r, t);
-            n = vnorm(r);
+            sq_v3_cross(y, r, t);
+            n = sq_v3_norm(r);
             for (k = 0; k < 3; k++) {
                 double f = n > 0 ? 0.5 * My / (n * n) * t[k] : 0;
                 W[MBD_P_CALIPER_UPPER][k] = f;
@@ -387,9 +375,9 @@ int mbd_flex_apply(const mbd_config *cfg, mbd_axle_result *res, sq_error *err)
             for (q = 0; q < 3; q++) {
                 double d[3], x, w[3];
                 int p = pts[q];
-                vsub(P[p], P[MBD_P_STRUT_KNUCKLE], d);
-                x = vdot(d, a.e);
-                vcross(o->rot_el[MBD_P_STRUT_KNUCKLE], d, w);
+                sq_v3_sub(P[p], P[MBD_P_STRUT_KNUCKLE], d);
+                x = sq_v3_dot(d, a.e);
+                sq_v3_cross(o->rot_el[MBD_P_STRUT_KNUCKLE], d, w);
                 for (k = 0; k < 3; k++) {
                     o->u_el[p][k] += o->u_el[MBD_P_STRUT_KNUCKLE][k] + w[k];
                     o->rot_el[p][k] += o->rot_el[MBD_P_STRUT_KNUCKLE][k];

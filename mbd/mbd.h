@@ -110,6 +110,8 @@ int mbd_config_load(const char *path, const char *const *sets, int nsets, mbd_co
                     sq_error *err);
 void mbd_config_free(mbd_config *cfg);
 int mbd_case_find(const mbd_config *cfg, const char *name); /* index or -1 */
+/* The case named (--case NAME) or, for NULL, all of them, into idx[MBD_MAX_CASES]. */
+int mbd_case_select(const mbd_config *cfg, const char *name, int *idx, int *n, sq_error *err);
 
 /* Six-axis load at a wheel centre: force on the wheel from the road, moved to the centre. */
 typedef struct mbd_wheel_load {

@@ -47,18 +47,17 @@ static void ode_message(int num, const char *msg, va_list ap)
     (void)num; (void)msg; (void)ap; /* ODE's messages are not ours to print */
 }
 
-static void vsub(const double *a, const double *b, double *c)
+/* ODE is initialised once, with its message handlers silenced (libraries never print). */
+static void ode_start(void)
 {
-    c[0] = a[0] - b[0]; c[1] = a[1] - b[1]; c[2] = a[2] - b[2];
+    if (ode_started) return;
+    dInitODE2(0);
+    dSetErrorHandler(ode_message);
+    dSetDebugHandler(ode_message);
+    dSetMessageHandler(ode_message);
+    ode_started = 1;
 }
-static double vdot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static double vnorm(const double *a) { return sqrt(vdot(a, a)); }
-static void vcross(const double *a, const double *b, double *c)
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
+
 
 /* world position of the body point of p */
 static void point_world(const corner *c, int p, double *x)
@@ -86,7 +85,7 @@ static void add_force(corner *c, int k, const double *f, const double *x)
     const dReal *cg = dBodyGetPosition(c->b[k]);
     double r[3] = {x[0] - cg[0], x[1] - cg[1], x[2] - cg[2]}, m[3];
     dBodyAddForceAtPos(c->b[k], f[0], f[1], f[2], x[0], x[1], x[2]);
-    vcross(r, f, m);
+    sq_v3_cross(r, f, m);
     c->F[k][0] += f[0]; c->F[k][1] += f[1]; c->F[k][2] += f[2];
     c->M[k][0] += m[0]; c->M[k][1] += m[1]; c->M[k][2] += m[2];
 }
@@ -105,7 +104,7 @@ static void bushing(corner *c, int k, int p, const mbd_bushing *bu, double side,
     dVector3 vp;
     int i;
     point_world(c, p, x);
-    vsub(x, c->p[p], d);
+    sq_v3_sub(x, c->p[p], d);
     dBodyGetRelPointVel(c->b[k], c->loc[p][0], c->loc[p][1], c->loc[p][2], vp);
     for (i = 0; i < 3; i++) f[i] = -bu->k[i] * d[i] - bu->c * vp[i];
     body_rotvec(c->b[k], th);
@@ -143,8 +142,8 @@ static void apply_forces(mbd_axle *a)
         /* coil spring: lower seat on the tube (knuckle), upper seat at the top mount (rod) */
         point_world(c, MBD_P_STRUT_SPRING, xs);
         point_world(c, MBD_P_STRUT_TOP, xt);
-        vsub(xt, xs, e);
-        L = vnorm(e);
+        sq_v3_sub(xt, xs, e);
+        L = sq_v3_norm(e);
         for (k = 0; k < 3; k++) e[k] /= L;
         dBodyGetRelPointVel(c->b[B_ROD], c->loc[MBD_P_STRUT_TOP][0], c->loc[MBD_P_STRUT_TOP][1], c->loc[MBD_P_STRUT_TOP][2], vt);
         dBodyGetRelPointVel(c->b[B_KNU], c->loc[MBD_P_STRUT_SPRING][0], c->loc[MBD_P_STRUT_SPRING][1], c->loc[MBD_P_STRUT_SPRING][2], vs);
@@ -211,8 +210,8 @@ static void residual(mbd_axle *a, double *rf, double *rm)
             }
         }
         for (k = 0; k < B_NB; k++) {
-            *rf = fmax(*rf, vnorm(F[k]));
-            *rm = fmax(*rm, vnorm(M[k]));
+            *rf = fmax(*rf, sq_v3_norm(F[k]));
+            *rm = fmax(*rm, sq_v3_norm(M[k]));
         }
     }
 }
@@ -243,13 +242,7 @@ int mbd_axle_new(const mbd_config *cfg, mbd_axle **out, sq_error *err)
     int side, p, k, rc;
     *out = NULL;
     if ((rc = mbd_check_hardpoints(cfg, err)) != SQ_OK) return rc;
-    if (!ode_started) {
-        dInitODE2(0);
-        dSetErrorHandler(ode_message);
-        dSetDebugHandler(ode_message);
-        dSetMessageHandler(ode_message);
-        ode_started = 1;
-    }
+    ode_start();
     a = sq_calloc(1, sizeof *a);
     if (!a) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     a->cfg = cfg;
@@ -299,7 +292,7 @@ int mbd_axle_new(const mbd_config *cfg, mbd_axle **out, sq_error *err)
         dJointSetBallAnchor(c->ball_tie_in, c->p[MBD_P_TIEROD_INNER][0], c->p[MBD_P_TIEROD_INNER][1], c->p[MBD_P_TIEROD_INNER][2]);
         dJointSetFeedback(c->ball_tie_in, &c->fb_tie_in);
         /* strut: the rod slides and turns in the tube along the axis clamp -> top */
-        vsub(c->p[MBD_P_STRUT_TOP], c->p[MBD_P_STRUT_KNUCKLE], axis);
+        sq_v3_sub(c->p[MBD_P_STRUT_TOP], c->p[MBD_P_STRUT_KNUCKLE], axis);
         c->piston = dJointCreatePiston(a->world, 0);
         dJointAttach(c->piston, c->b[B_KNU], c->b[B_ROD]);
         dJointSetPistonAnchor(c->piston, c->p[MBD_P_STRUT_DAMPING][0], c->p[MBD_P_STRUT_DAMPING][1], c->p[MBD_P_STRUT_DAMPING][2]);
@@ -309,8 +302,8 @@ int mbd_axle_new(const mbd_config *cfg, mbd_axle **out, sq_error *err)
         dJointSetFeedback(c->piston, &c->fb_piston);
         {
             double d[3];
-            vsub(c->p[MBD_P_STRUT_TOP], c->p[MBD_P_STRUT_SPRING], d);
-            c->L0 = vnorm(d);
+            sq_v3_sub(c->p[MBD_P_STRUT_TOP], c->p[MBD_P_STRUT_SPRING], d);
+            c->L0 = sq_v3_norm(d);
         }
     }
     *out = a;
@@ -368,7 +361,7 @@ int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, 
             double x[3];
             point_world(c, p, x);
             memcpy(o->p0[p], c->p[p], sizeof o->p0[p]);
-            vsub(x, c->p[p], o->u_rigid[p]);
+            sq_v3_sub(x, c->p[p], o->u_rigid[p]);
             memcpy(o->rot_rigid[p], th[owner[p]], sizeof o->rot_rigid[p]);
         }
         memcpy(o->knuckle_rot, th[B_KNU], sizeof o->knuckle_rot);
@@ -399,8 +392,8 @@ int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, 
             double xs[3], xt[3], d[3];
             point_world(c, MBD_P_STRUT_SPRING, xs);
             point_world(c, MBD_P_STRUT_TOP, xt);
-            vsub(xt, xs, d);
-            o->spring_length = vnorm(d);
+            sq_v3_sub(xt, xs, d);
+            o->spring_length = sq_v3_norm(d);
         }
     }
     res->rack_travel = a->rack_target;
@@ -420,13 +413,7 @@ int mbd_rig_bushing(const mbd_bushing *bu, const double *F, const double *M, dou
     double zero[3] = {0, 0, 0}, wr[6];
     long step;
     int k;
-    if (!ode_started) {
-        dInitODE2(0);
-        dSetErrorHandler(ode_message);
-        dSetDebugHandler(ode_message);
-        dSetMessageHandler(ode_message);
-        ode_started = 1;
-    }
+    ode_start();
     memset(&c, 0, sizeof c);
     w = dWorldCreate();
     dWorldSetGravity(w, 0, 0, 0);
@@ -445,7 +432,7 @@ int mbd_rig_bushing(const mbd_bushing *bu, const double *F, const double *M, dou
             rf += c.F[B_LCA][k] * c.F[B_LCA][k];
             rm += c.M[B_LCA][k] * c.M[B_LCA][k];
         }
-        if (step > 100 && sqrt(rf) < 1e-6 * (vnorm(F) + 1) && sqrt(rm) < 1e-6 * (vnorm(M) + 1)) break;
+        if (step > 100 && sqrt(rf) < 1e-6 * (sq_v3_norm(F) + 1) && sqrt(rm) < 1e-6 * (sq_v3_norm(M) + 1)) break;
         dWorldStep(w, 1e-4);
     }
     point_world(&c, MBD_P_LCA_FRONT, u);

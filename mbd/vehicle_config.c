@@ -188,6 +188,22 @@ int mbd_case_find(const mbd_config *cfg, const char *name)
     return -1;
 }
 
+int mbd_case_select(const mbd_config *cfg, const char *name, int *idx, int *n, sq_error *err)
+{
+    int i;
+    *n = 0;
+    if (name) {
+        int k = mbd_case_find(cfg, name);
+        if (k < 0)
+            return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "--case", name,
+                                "the name of a load case in the config", NULL);
+        idx[(*n)++] = k;
+        return SQ_OK;
+    }
+    for (i = 0; i < cfg->n_cases; i++) idx[(*n)++] = i;
+    return SQ_OK;
+}
+
 static int bad(sq_error *err, const sq_doc *doc, const char *key, double v, const char *expected,
                const char *what)
 {
