@@ -330,18 +330,34 @@ fail:
     return fe_inp_nomem(r);
 }
 
+/* A new property record for the element set named by ELSET=, at the keyword's line; *p NULL on
+ * error (reported). */
+static int new_prop(reader *r, const kw *k, const char *allowed, fe_etype type, rawprop **p)
+{
+    int rc;
+    *p = NULL;
+    if ((rc = fe_inp_check_params(r, k, allowed)) != SQ_OK) return rc;
+    GROW(r->props, r->nprops, r->capprops, 1, fail);
+    *p = &r->props[r->nprops];
+    memset(*p, 0, sizeof **p);
+    if ((rc = fe_inp_need_param(r, k, "ELSET", (*p)->elset.name, sizeof (*p)->elset.name, 1)) != SQ_OK) {
+        *p = NULL;
+        return rc;
+    }
+    (*p)->elset.file = r->cur_file;
+    (*p)->elset.line = r->cur_line;
+    (*p)->type = type;
+    return SQ_OK;
+fail:
+    return fe_inp_nomem(r);
+}
+
 int fe_inp_kw_spring(reader *r, const kw *k)
 {
     rawprop *p;
     int rc, n;
-    if ((rc = fe_inp_check_params(r, k, "ELSET")) != SQ_OK) return rc;
-    GROW(r->props, r->nprops, r->capprops, 1, fail);
-    p = &r->props[r->nprops];
-    memset(p, 0, sizeof *p);
-    if ((rc = fe_inp_need_param(r, k, "ELSET", p->elset.name, sizeof p->elset.name, 1)) != SQ_OK) return rc;
-    p->elset.file = r->cur_file;
-    p->elset.line = r->cur_line;
-    p->type = FE_NTYPES; /* SPRINGA or SPRING2, from the elements */
+    /* type FE_NTYPES: SPRINGA or SPRING2, from the elements */
+    if ((rc = new_prop(r, k, "ELSET", FE_NTYPES, &p)) != SQ_OK) return rc;
     p->dof1 = p->dof2 = -1;
     /* first data line: "dof1, dof2" (SPRING2) or blank (SPRINGA; the reader drops blanks, so a
      * single number line is the stiffness) */
@@ -366,8 +382,6 @@ int fe_inp_kw_spring(reader *r, const kw *k)
     }
     r->nprops++;
     return SQ_OK;
-fail:
-    return fe_inp_nomem(r);
 }
 
 int fe_inp_kw_mass(reader *r, const kw *k)
@@ -375,38 +389,21 @@ int fe_inp_kw_mass(reader *r, const kw *k)
     rawprop *p;
     double v[4];
     int rc, n;
-    if ((rc = fe_inp_check_params(r, k, "ELSET")) != SQ_OK) return rc;
-    GROW(r->props, r->nprops, r->capprops, 1, fail);
-    p = &r->props[r->nprops];
-    memset(p, 0, sizeof *p);
-    if ((rc = fe_inp_need_param(r, k, "ELSET", p->elset.name, sizeof p->elset.name, 1)) != SQ_OK) return rc;
-    p->elset.file = r->cur_file;
-    p->elset.line = r->cur_line;
-    p->type = FE_MASS;
+    if ((rc = new_prop(r, k, "ELSET", FE_MASS, &p)) != SQ_OK) return rc;
     if ((rc = fe_inp_read_values(r, v, 4, &n)) != SQ_OK) return rc;
     if (n != 1 || !(v[0] > 0)) return fe_inp_rd_err(r, "*MASS: expected one mass > 0");
     p->k = v[0];
     p->have_k = 1;
     r->nprops++;
     return SQ_OK;
-fail:
-    return fe_inp_nomem(r);
 }
 
 int fe_inp_kw_connector_section(reader *r, const kw *k)
 {
     rawprop *p;
     int rc;
-    if ((rc = fe_inp_check_params(r, k, "ELSET,BEHAVIOR")) != SQ_OK) return rc;
-    GROW(r->props, r->nprops, r->capprops, 1, fail);
-    p = &r->props[r->nprops];
-    memset(p, 0, sizeof *p);
-    if ((rc = fe_inp_need_param(r, k, "ELSET", p->elset.name, sizeof p->elset.name, 1)) != SQ_OK ||
-        (rc = fe_inp_need_param(r, k, "BEHAVIOR", p->behavior, sizeof p->behavior, 1)) != SQ_OK)
-        return rc;
-    p->elset.file = r->cur_file;
-    p->elset.line = r->cur_line;
-    p->type = FE_CONN3D2;
+    if ((rc = new_prop(r, k, "ELSET,BEHAVIOR", FE_CONN3D2, &p)) != SQ_OK) return rc;
+    if ((rc = fe_inp_need_param(r, k, "BEHAVIOR", p->behavior, sizeof p->behavior, 1)) != SQ_OK) return rc;
     if ((rc = fe_inp_next_line(r)) > 0) {
         if (r->line[0] == '*') fe_inp_push_back(r);
         else if (strncasecmp(r->line, "BUSHING", 7) != 0)
@@ -416,8 +413,6 @@ int fe_inp_kw_connector_section(reader *r, const kw *k)
     if (rc < 0) return rc;
     r->nprops++;
     return SQ_OK;
-fail:
-    return fe_inp_nomem(r);
 }
 
 int fe_inp_kw_connector_behavior(reader *r, const kw *k)
