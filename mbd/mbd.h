@@ -72,6 +72,8 @@ typedef struct mbd_bushing {
     double kr[3];         /* rotational rates about x, y, z, N m/rad */
     double c;             /* translational damping, N s/m (dynamics only) */
     int nk, nkr;
+    double table[3][16];  /* optional nonlinear rate per axis: deflection mm, force N pairs */
+    int ntable[3];        /* 0: linear rate k */
 } mbd_bushing;
 
 typedef struct mbd_beam {  /* section of a slender part, for its elastic compliance */
@@ -85,6 +87,7 @@ typedef struct mbd_susp {
     mbd_bushing lca_front, lca_rear, top_mount;
     double spring_rate_N_per_mm, spring_preload_N, damper_Ns_per_m, bump_clearance_mm;
     double rack_mm_per_rev;   /* c-factor: rack travel per steering-wheel revolution */
+    double rack_housing_N_per_mm; /* lateral rate of the rack housing mounts (0: rigid) */
     double arb_N_per_mm;      /* anti-roll bar rate at the wheel centres, per mm of travel difference */
     mbd_beam lca, tierod, strut, knuckle; /* flexible parts */
     char *knuckle_condensed;  /* squeal.condensed/1 file for the knuckle (optional) */

@@ -33,6 +33,7 @@ struct mbd_axle {
     dJointFeedback fb_rack;
     corner c[2];
     double rack_target;    /* m, along y */
+    double rack_force;     /* housing spring force on the rack, N (compliant housing) */
     const mbd_config *cfg;
 };
 
@@ -96,6 +97,18 @@ static void add_torque(corner *c, int k, const double *m)
     c->M[k][0] += m[0]; c->M[k][1] += m[1]; c->M[k][2] += m[2];
 }
 
+/* Restoring force of one bushing axis at deflection d (m): linear k d, or the table's force
+ * (pairs of mm, N) interpolated, extrapolated with the end slopes. */
+static double bushing_axis(const mbd_bushing *bu, int ax, double d)
+{
+    const double *t = bu->table[ax];
+    int n = bu->ntable[ax] / 2, q;
+    double x = 1e3 * d;
+    if (n < 2) return bu->k[ax] * d;
+    for (q = 0; q < n - 2 && x > t[2 * q + 2]; q++) {}
+    return t[2 * q + 1] + (t[2 * q + 3] - t[2 * q + 1]) * (x - t[2 * q]) / (t[2 * q + 2] - t[2 * q]);
+}
+
 /* bushing between body point p of part k and the chassis (rates in chassis axes) */
 static void bushing(corner *c, int k, int p, const mbd_bushing *bu, double side, double *w)
 {
@@ -106,7 +119,7 @@ static void bushing(corner *c, int k, int p, const mbd_bushing *bu, double side,
     point_world(c, p, x);
     sq_v3_sub(x, c->p[p], d);
     dBodyGetRelPointVel(c->b[k], c->loc[p][0], c->loc[p][1], c->loc[p][2], vp);
-    for (i = 0; i < 3; i++) f[i] = -bu->k[i] * d[i] - bu->c * vp[i];
+    for (i = 0; i < 3; i++) f[i] = -bushing_axis(bu, i, d[i]) - bu->c * vp[i];
     body_rotvec(c->b[k], th);
     v = dBodyGetAngularVel(c->b[k]);
     for (i = 0; i < 3; i++) m[i] = -bu->kr[i] * th[i] - 0.01 * bu->kr[i] * v[i];
@@ -214,6 +227,8 @@ static void residual(mbd_axle *a, double *rf, double *rm)
             *rm = fmax(*rm, sq_v3_norm(M[k]));
         }
     }
+    if (a->cfg->susp.rack_housing_N_per_mm > 0) /* the rack: housing spring against both tie rods */
+        *rf = fmax(*rf, fabs(a->rack_force + a->c[0].fb_tie_in.f2[1] + a->c[1].fb_tie_in.f2[1]));
 }
 
 void mbd_axle_free(mbd_axle **ap)
@@ -259,8 +274,10 @@ int mbd_axle_new(const mbd_config *cfg, mbd_axle **out, sq_error *err)
         a->rack_slider = dJointCreateSlider(a->world, 0);
         dJointAttach(a->rack_slider, a->rack, 0);
         dJointSetSliderAxis(a->rack_slider, 0, 1, 0);
-        dJointSetSliderParam(a->rack_slider, dParamLoStop, 0);
-        dJointSetSliderParam(a->rack_slider, dParamHiStop, 0);
+        if (s->rack_housing_N_per_mm <= 0) { /* rigid housing: the rack sits at its stops */
+            dJointSetSliderParam(a->rack_slider, dParamLoStop, 0);
+            dJointSetSliderParam(a->rack_slider, dParamHiStop, 0);
+        }
         dJointSetFeedback(a->rack_slider, &a->fb_rack);
     }
     for (side = 0; side < 2; side++) {
@@ -328,10 +345,17 @@ int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, 
     for (step = 0; step < s->max_steps; step++) {
         if (step <= ramp) { /* steer in small increments: the linkage follows without shocks */
             a->rack_target = start + (rack - start) * (double)step / (double)ramp;
-            dJointSetSliderParam(a->rack_slider, dParamLoStop, a->rack_target);
-            dJointSetSliderParam(a->rack_slider, dParamHiStop, a->rack_target);
+            if (s->rack_housing_N_per_mm <= 0) {
+                dJointSetSliderParam(a->rack_slider, dParamLoStop, a->rack_target);
+                dJointSetSliderParam(a->rack_slider, dParamHiStop, a->rack_target);
+            }
         }
         apply_forces(a);
+        if (s->rack_housing_N_per_mm > 0) { /* compliant housing: a spring to the steered position */
+            const dReal *rp = dBodyGetPosition(a->rack);
+            a->rack_force = -s->rack_housing_N_per_mm * 1e3 * (rp[1] - a->rack_target);
+            dBodyAddForce(a->rack, 0, a->rack_force, 0);
+        }
         dWorldStep(a->world, s->dt);
         if (step > ramp && step % 200 == 0) {
             residual(a, &rf, &rm);
@@ -399,7 +423,7 @@ int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, 
     res->rack_travel = a->rack_target;
     res->brake_My[0] = in->M[0][1];
     res->brake_My[1] = in->M[1][1];
-    res->rack_force = a->fb_rack.f1[1];
+    res->rack_force = s->rack_housing_N_per_mm > 0 ? a->rack_force : a->fb_rack.f1[1];
     return SQ_OK;
 }
 

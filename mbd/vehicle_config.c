@@ -29,7 +29,13 @@ const char *const mbd_point_names[MBD_NPOINTS] = {
     {"suspension." name ".rotational_Nm_per_rad", SQ_T_VEC, "N m/rad", 0, 1e10, 0, U(f.kr),     \
      U(f.nkr), 3, 3, krdef, NULL, NULL, "[krx, kry, krz]"},                                      \
     {"suspension." name ".damping_Ns_per_m", SQ_T_NUM, "N s/m", 0, 1e7, 0, U(f.c), 0, 0, 0, "500",\
-     NULL, NULL, "translational damping (dynamics only)"}
+     NULL, NULL, "translational damping (dynamics only)"},                                       \
+    {"suspension." name ".table_x_mm_N", SQ_T_VEC, "mm, N", -1e7, 1e7, 0, U(f.table[0]),         \
+     U(f.ntable[0]), 4, 16, NULL, NULL, NULL, "nonlinear x rate: deflection, force pairs"},      \
+    {"suspension." name ".table_y_mm_N", SQ_T_VEC, "mm, N", -1e7, 1e7, 0, U(f.table[1]),         \
+     U(f.ntable[1]), 4, 16, NULL, NULL, NULL, "nonlinear y rate: deflection, force pairs"},      \
+    {"suspension." name ".table_z_mm_N", SQ_T_VEC, "mm, N", -1e7, 1e7, 0, U(f.table[2]),         \
+     U(f.ntable[2]), 4, 16, NULL, NULL, NULL, "nonlinear z rate: deflection, force pairs"}
 #define BEAM(name, f, E, G, A, I, J)                                                           \
     {"suspension.flexible." name ".E_GPa", SQ_T_NUM, "GPa", 0, 1000, SQ_LO_OPEN, U(f.E_GPa), 0, 0, 0, E, \
      NULL, NULL, "Young's modulus"},                                                           \
@@ -138,6 +144,8 @@ static const sq_key keys[] = {
      NULL, NULL, "usable strut travel each way from the design position"},
     {"suspension.steering.rack_travel_mm_per_rev", SQ_T_NUM, "mm/rev", 0, 500, POS,
      U(rack_mm_per_rev), 0, 0, 0, NULL, NULL, NULL, "rack c-factor"},
+    {"suspension.steering.rack_housing_N_per_mm", SQ_T_NUM, "N/mm", 0, 1e6, 0,
+     U(rack_housing_N_per_mm), 0, 0, 0, "0", NULL, NULL, "rack housing mount rate along y (0: rigid)"},
     {"suspension.anti_roll_bar.rate_N_per_mm", SQ_T_NUM, "N/mm", 0, 1000, 0, U(arb_N_per_mm), 0, 0,
      0, "0", NULL, NULL, "force per mm of left-right wheel-centre travel difference"},
     BEAM("lower_control_arm", lca, "210", "80", "600", "6.0e4", "1.0e5"),
@@ -237,6 +245,25 @@ static int check(mbd_config *c, const sq_doc *doc, sq_error *err)
     if (kphi <= v->sprung_mass_kg * 9.80665 * h)
         return bad(err, doc, "roll.stiffness_front_Nm_per_deg", v->roll_stiffness_front_Nm_per_deg,
                    "front + rear > m2 g h", "the sprung mass would roll over under gravity");
+    {
+        const mbd_bushing *bs[3] = {&c->susp.lca_front, &c->susp.lca_rear, &c->susp.top_mount};
+        const char *names[3] = {"bushings.lca_front", "bushings.lca_rear", "top_mount"};
+        int b, ax, q;
+        for (b = 0; b < 3; b++)
+            for (ax = 0; ax < 3; ax++) {
+                const double *t = bs[b]->table[ax];
+                int n = bs[b]->ntable[ax];
+                char path[96];
+                snprintf(path, sizeof path, "suspension.%s.table_%c_mm_N", names[b], "xyz"[ax]);
+                if (n == 0) continue;
+                if (n % 2)
+                    return sq_doc_error(doc, err, path, NULL, "deflection, force pairs (an even count)", NULL);
+                for (q = 2; q < n; q += 2)
+                    if (!(t[q] > t[q - 2]) || !(t[q + 1] > t[q - 1]))
+                        return sq_doc_error(doc, err, path, NULL,
+                                            "deflections and forces both increasing (a positive rate)", NULL);
+            }
+    }
     for (i = 0; i < c->n_cases; i++)
         for (j = 0; j < i; j++)
             if (strcmp(c->cases[i].name, c->cases[j].name) == 0) {

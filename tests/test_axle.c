@@ -37,7 +37,7 @@ static mbd_axle_result solve(const mbd_config *c, double swa, double Fz)
 /* A single anisotropic bushing under a force and a moment deflects by F/k and M/kr per axis. */
 Test(axle, single_bushing_gives_force_over_rate)
 {
-    mbd_bushing b = {{2.0e6, 5.0e5, 1.0e7}, {300, 1200, 40}, 200, 3, 3};
+    mbd_bushing b = {{2.0e6, 5.0e5, 1.0e7}, {300, 1200, 40}, 200, 3, 3, {{0}}, {0}};
     double F[3] = {300, -200, 900}, M[3] = {0.6, -1.2, 0.04}, u[3], th[3];
     int i;
     cr_assert_eq(mbd_rig_bushing(&b, F, M, u, th, NULL), SQ_OK);
@@ -45,6 +45,38 @@ Test(axle, single_bushing_gives_force_over_rate)
         cr_expect(fabs(u[i] - F[i] / b.k[i]) < 1e-3 * fabs(F[i] / b.k[i]), "u[%d] %g vs F/k %g", i, u[i], F[i] / b.k[i]);
         cr_expect(fabs(th[i] - M[i] / b.kr[i]) < 5e-3 * fabs(M[i] / b.kr[i]), "th[%d] %g vs M/kr %g", i, th[i], M[i] / b.kr[i]);
     }
+}
+
+/* A tabulated (nonlinear) bushing axis: the deflection is the table inverted at the force. */
+Test(axle, tabulated_bushing_follows_its_table)
+{
+    mbd_bushing b = {{1e6, 1e6, 1e6}, {100, 100, 100}, 200, 3, 3, {{0}}, {0}};
+    /* z: 0 N at 0 mm, 1000 N at 1 mm, 5000 N at 2 mm (progressive); -3000 N at -1 mm */
+    const double tz[8] = {-1, -3000, 0, 0, 1, 1000, 2, 5000};
+    double F[3] = {0, 0, 3000}, M[3] = {0, 0, 0}, u[3], th[3];
+    memcpy(b.table[2], tz, sizeof tz);
+    b.ntable[2] = 8;
+    cr_assert_eq(mbd_rig_bushing(&b, F, M, u, th, NULL), SQ_OK);
+    /* 3000 N lies between 1000 N (1 mm) and 5000 N (2 mm): 1.5 mm */
+    cr_expect(fabs(u[2] - 1.5e-3) < 1e-3 * 1.5e-3, "z %g m", u[2]);
+    F[2] = -1500;
+    cr_assert_eq(mbd_rig_bushing(&b, F, M, u, th, NULL), SQ_OK);
+    cr_expect(fabs(u[2] + 0.5e-3) < 1e-3 * 0.5e-3, "z %g m", u[2]);
+}
+
+/* A compliant rack housing adds to the aligning-torque compliance steer and leaves the
+ * unloaded steering ratio alone. */
+Test(axle, rack_housing_compliance_adds_compliance_steer, .timeout = 120)
+{
+    mbd_config a = load(NULL, 0), b = load((const char *const[]){"suspension.steering.rack_housing_N_per_mm=2000"}, 1);
+    mbd_kc ka, kb;
+    cr_assert_eq(mbd_kc_run(&a, &ka, NULL, NULL), SQ_OK);
+    cr_assert_eq(mbd_kc_run(&b, &kb, NULL, NULL), SQ_OK);
+    cr_expect(fabs(kb.at_compliance_steer) > fabs(ka.at_compliance_steer) * 1.05, "%g vs %g",
+              kb.at_compliance_steer, ka.at_compliance_steer);
+    cr_expect(fabs(kb.steering_ratio[0] - ka.steering_ratio[0]) < 0.02 * ka.steering_ratio[0]);
+    mbd_config_free(&a);
+    mbd_config_free(&b);
 }
 
 /* With near-rigid bushings and top mount (and no rotational rates) the coil spring is the only
@@ -205,6 +237,18 @@ static const struct bad bad_cases[] = {
     {"suspension.hardpoints.tierod_outer_m=[0.0, 0.64, 0.40]", "tierod_outer_m: the steering lever about the kingpin axis"},
     {"suspension.hardpoints.wheel_centre_m=[0, -0.7, 0.29]", "wheel_centre_m, expected y > 0 (left side)"},
 };
+
+Test(axle, decreasing_bushing_table_is_rejected)
+{
+    mbd_config c;
+    sq_error e;
+    char msg[1024];
+    const char *sets[] = {"suspension.bushings.lca_rear.table_z_mm_N=[0, 0, 1, 1000, 2, 500]"};
+    sq_error_clear(&e);
+    cr_expect_eq(mbd_config_load(CFG, sets, 1, &c, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "suspension.bushings.lca_rear.table_z_mm_N, expected deflections and forces both increasing") != NULL, "%s", msg);
+}
 
 Test(axle, bad_hardpoints_name_the_point)
 {
