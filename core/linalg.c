@@ -50,3 +50,20 @@ int sq_dense_solve(int n, int nrhs, double *A, double *B, sq_error *err)
                             "LAPACK dgesv: argument %d is invalid", (int)-info);
     return SQ_OK;
 }
+
+int sq_dense_sym_geneig(int n, double *K, double *M, double *w, sq_error *err)
+{
+    lapack_int info;
+    if (n <= 0 || !K || !M || !w)
+        return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL,
+                            "sq_dense_sym_geneig: bad argument");
+    /* K v = w M v, M = L L^T; eigenvectors (M-orthonormal) overwrite K row-major by columns */
+    info = LAPACKE_dsygv(LAPACK_ROW_MAJOR, 1, 'V', 'U', n, K, n, M, n, w);
+    if (info > n)
+        return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "dsygv", NULL, NULL,
+                            "the mass matrix is not positive definite (minor %d)", (int)(info - n));
+    if (info != 0)
+        return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "dsygv", NULL, NULL,
+                            "LAPACK dsygv failed with info = %d", (int)info);
+    return SQ_OK;
+}

@@ -287,4 +287,46 @@ typedef struct fe_vtu_field {
 int fe_vtu_write(const char *path, const fe_mesh *m, const fe_dofmap *map,
                  const fe_vtu_field *fields, int nfields, sq_error *err);
 
+/* ---------------------------------------------------------------------------------------------
+ * Friction linearisation and complex eigenvalue analysis (fe/cea.c).
+ * ------------------------------------------------------------------------------------------- */
+#define FE_MAX_MASTER 8
+
+/* A closed contact point, linearised: gap g = n . (u_s - sum_j w_j u_j) (n: the master's outward
+ * normal, towards the slave); normal force on the slave -kn g n; friction on the slave along the
+ * master's sliding direction t (relative to the slave): -mu kn g t. Hence
+ *   K_n = kn a_n b^T (symmetric),  K_f = mu kn a_t b^T (unsymmetric),
+ * with b = [n; -w_j n] the gap gradient and a_t = [t; -w_j t]. */
+typedef struct fe_contact_pair {
+    fe_int slave;                   /* internal node */
+    int nm;                         /* master nodes */
+    fe_int master[FE_MAX_MASTER];
+    double w[FE_MAX_MASTER];        /* master shape weights at the slave's projection */
+    double n[3], t[3];              /* unit normal and sliding direction */
+    double kn;                      /* normal contact stiffness, N/m */
+} fe_contact_pair;
+
+/* Adds the contact normal stiffness K_n of the pairs to K (through the DOF map): K <- K + K_n. */
+int fe_contact_add_normal(fe_csc **K, const fe_dofmap *map, const fe_contact_pair *p, int np,
+                          sq_error *err);
+
+typedef struct fe_cea_opts {
+    double rayleigh_alpha;          /* C = alpha M + beta K (modal: alpha + beta w^2), 1/s */
+    double rayleigh_beta;           /* s */
+    double modal_zeta;              /* added modal damping ratio 2 zeta w, - */
+} fe_cea_opts;
+
+typedef struct fe_cea_mode {
+    double freq_hz;                 /* Im(lambda) / 2 pi */
+    double real_per_s;              /* Re(lambda), > 0 growing */
+    double damping_ratio;           /* zeta = -Re(lambda) / |lambda| */
+    int unstable;                   /* Re(lambda) > 1e-9 |lambda| */
+} fe_cea_mode;
+
+/* Complex modes at friction mu on the real-mode basis md (of K + K_n, M): the modal friction
+ * stiffness k_f = Phi^T K_f Phi and damping, then the 2m x 2m state-space eigenproblem
+ *   [[0, I], [-(W^2 + k_f), -c]]; out[] receives up to 2m modes sorted by frequency. */
+int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np,
+                 double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout, sq_error *err);
+
 #endif

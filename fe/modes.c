@@ -34,6 +34,64 @@ static int cmp_idx(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* Small models: all modes by LAPACK dsygv on dense K, M. */
+static int dense_modes(const fe_system *sys, const fe_modes_opts *o, fe_modes *out, sq_error *err)
+{
+    fe_int n = sys->K->n, j, k;
+    double *K = sq_calloc((size_t)(n * n), sizeof *K), *M = sq_calloc((size_t)(n * n), sizeof *M);
+    double *w = sq_malloc((size_t)n * sizeof *w), *x = sq_malloc((size_t)n * sizeof *x);
+    double *y = sq_malloc((size_t)n * sizeof *y), *z = sq_malloc((size_t)n * sizeof *z);
+    int rc = SQ_OK, m = 0, i;
+    if (!K || !M || !w || !x || !y || !z) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
+    for (j = 0; j < n; j++)
+        for (k = sys->K->p[j]; k < sys->K->p[j + 1]; k++) {
+            K[sys->K->i[k] * n + j] = K[j * n + sys->K->i[k]] = sys->K->x[k];
+        }
+    for (j = 0; j < n; j++)
+        for (k = sys->M->p[j]; k < sys->M->p[j + 1]; k++) {
+            M[sys->M->i[k] * n + j] = M[j * n + sys->M->i[k]] = sys->M->x[k];
+        }
+    if ((rc = sq_dense_sym_geneig((int)n, K, M, w, err)) != SQ_OK) goto done;
+    out->freq_hz = sq_malloc((size_t)n * sizeof *out->freq_hz);
+    out->omega2 = sq_malloc((size_t)n * sizeof *out->omega2);
+    out->residual = sq_malloc((size_t)n * sizeof *out->residual);
+    out->phi = sq_malloc((size_t)(n * n) * sizeof *out->phi);
+    if (!out->freq_hz || !out->omega2 || !out->residual || !out->phi) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
+    for (i = 0; i < (int)n && m < o->count; i++) {
+        double f = w[i] > 0 ? sqrt(w[i]) / (2 * SQ_PI) : 0, nr = 0, nk = 0;
+        if (f < o->f_min_hz || (o->f_max_hz > 0 && f > o->f_max_hz)) continue;
+        for (k = 0; k < n; k++) x[k] = K[k * n + i];
+        out->omega2[m] = w[i];
+        out->freq_hz[m] = f;
+        memcpy(out->phi + (size_t)m * (size_t)n, x, (size_t)n * sizeof *x);
+        fe_csc_symv(sys->K, x, y);
+        fe_csc_symv(sys->M, x, z);
+        for (k = 0; k < n; k++) {
+            nr += (y[k] - w[i] * z[k]) * (y[k] - w[i] * z[k]);
+            nk += y[k] * y[k];
+        }
+        out->residual[m] = nk > 0 ? sqrt(nr / nk) : sqrt(nr);
+        m++;
+    }
+    out->n = m;
+    out->nfree = n;
+done:
+    sq_free(K);
+    sq_free(M);
+    sq_free(w);
+    sq_free(x);
+    sq_free(y);
+    sq_free(z);
+    if (rc < 0) fe_modes_free(out);
+    return rc;
+}
+
 int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
                    const sq_progress *prog, sq_error *err)
 {
@@ -47,6 +105,7 @@ int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
     if (!sys->M) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no mass matrix");
     if (n < 2) return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, NULL, NULL, NULL,
                                    "the model has %lld free DOFs", (long long)n);
+    if (n <= 64) return dense_modes(sys, o, out, err); /* ARPACK needs nev < n; small models */
     nev = o->count;
     if (nev > n - 1) nev = (a_int)(n - 1);
     ncv = 2 * nev + 20;

@@ -1,0 +1,236 @@
+/* cea.c: friction linearisation of closed contact points and the complex eigenvalue analysis on
+ * the real modes (seed 002 eq. 3-5): modal friction stiffness, modal damping, state-space
+ * eigenproblem through LAPACK. */
+#include "fe.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Contact DOFs of a pair (full DOF numbers, translations) and the coefficients of b (gap
+ * gradient) and of the direction vector v (n or t) on them: returns the count (<= 3 (1 + nm)). */
+static int pair_vectors(const fe_contact_pair *p, const double *v, fe_int *dof, double *b, double *a)
+{
+    int k = 0, j, d;
+    for (d = 0; d < 3; d++, k++) {
+        dof[k] = 6 * p->slave + d;
+        b[k] = p->n[d];
+        a[k] = v[d];
+    }
+    for (j = 0; j < p->nm; j++)
+        for (d = 0; d < 3; d++, k++) {
+            dof[k] = 6 * p->master[j] + d;
+            b[k] = -p->w[j] * p->n[d];
+            a[k] = -p->w[j] * v[d];
+        }
+    return k;
+}
+
+int fe_contact_add_normal(fe_csc **Kp, const fe_dofmap *map, const fe_contact_pair *p, int np,
+                          sq_error *err)
+{
+    fe_csc *K = *Kp, *C = NULL;
+    fe_int n = K->n, j, k, q, *cnt = NULL, nz;
+    double *dense_col = NULL;
+    int i, a, b;
+    /* the extra entries: K_ab += T_ia (kn b_i b_j) T_jb over each pair's DOFs; gathered per column */
+    typedef struct { fe_int r, c; double v; } ent;
+    ent *e = NULL;
+    size_t ne = 0, cap = 0;
+    for (i = 0; i < np; i++) {
+        fe_int dof[3 * (FE_MAX_MASTER + 1)];
+        double bv[3 * (FE_MAX_MASTER + 1)], av[3 * (FE_MAX_MASTER + 1)];
+        int nd = pair_vectors(&p[i], p[i].n, dof, bv, av);
+        for (a = 0; a < nd; a++)
+            for (b = 0; b < nd; b++) {
+                double kab = p[i].kn * bv[a] * bv[b];
+                fe_int pa, pb;
+                if (kab == 0) continue;
+                for (pa = map->ptr[dof[a]]; pa < map->ptr[dof[a] + 1]; pa++)
+                    for (pb = map->ptr[dof[b]]; pb < map->ptr[dof[b] + 1]; pb++) {
+                        fe_int r = map->col[pa], c = map->col[pb];
+                        if (r > c) continue;
+                        if (ne == cap) {
+                            size_t nc = cap ? 2 * cap : 256;
+                            ent *t = sq_realloc(e, nc * sizeof *t);
+                            if (!t) goto nomem;
+                            e = t;
+                            cap = nc;
+                        }
+                        e[ne].r = r;
+                        e[ne].c = c;
+                        e[ne++].v = map->coef[pa] * kab * map->coef[pb];
+                    }
+            }
+    }
+    /* merge into a new CSC: column by column through a dense accumulator */
+    C = sq_calloc(1, sizeof *C);
+    cnt = sq_calloc((size_t)n + 1, sizeof *cnt);
+    dense_col = sq_calloc((size_t)n, sizeof *dense_col);
+    if (!C || !cnt || !dense_col) goto nomem;
+    for (k = 0; k < (fe_int)ne; k++) cnt[e[k].c + 1]++;
+    for (j = 0; j < n; j++) cnt[j + 1] += cnt[j];
+    {
+        fe_int *order = sq_malloc((ne ? ne : 1) * sizeof *order), *pos;
+        unsigned char *mark = sq_calloc((size_t)n, 1);
+        fe_int *rows = sq_malloc((size_t)n * sizeof *rows);
+        if (!order || !mark || !rows) {
+            sq_free(order);
+            sq_free(mark);
+            sq_free(rows);
+            goto nomem;
+        }
+        pos = sq_malloc((size_t)(n + 1) * sizeof *pos);
+        if (!pos) {
+            sq_free(order);
+            sq_free(mark);
+            sq_free(rows);
+            goto nomem;
+        }
+        memcpy(pos, cnt, (size_t)(n + 1) * sizeof *pos);
+        for (k = 0; k < (fe_int)ne; k++) order[pos[e[k].c]++] = k;
+        C->n = n;
+        C->p = sq_calloc((size_t)n + 1, sizeof *C->p);
+        C->i = sq_malloc((size_t)(K->nnz + (fe_int)ne + 1) * sizeof *C->i);
+        C->x = sq_malloc((size_t)(K->nnz + (fe_int)ne + 1) * sizeof *C->x);
+        if (!C->p || !C->i || !C->x) {
+            sq_free(order);
+            sq_free(mark);
+            sq_free(rows);
+            sq_free(pos);
+            goto nomem;
+        }
+        nz = 0;
+        for (j = 0; j < n; j++) {
+            fe_int nr = 0;
+            for (q = K->p[j]; q < K->p[j + 1]; q++) {
+                fe_int r = K->i[q];
+                if (!mark[r]) { mark[r] = 1; rows[nr++] = r; }
+                dense_col[r] += K->x[q];
+            }
+            for (q = cnt[j]; q < cnt[j + 1]; q++) {
+                const ent *t = &e[order[q]];
+                if (!mark[t->r]) { mark[t->r] = 1; rows[nr++] = t->r; }
+                dense_col[t->r] += t->v;
+            }
+            /* sorted rows */
+            {
+                fe_int x, y;
+                for (x = 1; x < nr; x++) {
+                    fe_int v = rows[x];
+                    for (y = x - 1; y >= 0 && rows[y] > v; y--) rows[y + 1] = rows[y];
+                    rows[y + 1] = v;
+                }
+            }
+            for (q = 0; q < nr; q++) {
+                C->i[nz] = rows[q];
+                C->x[nz++] = dense_col[rows[q]];
+                dense_col[rows[q]] = 0;
+                mark[rows[q]] = 0;
+            }
+            C->p[j + 1] = nz;
+        }
+        C->nnz = nz;
+        sq_free(order);
+        sq_free(mark);
+        sq_free(rows);
+        sq_free(pos);
+    }
+    sq_free(e);
+    sq_free(cnt);
+    sq_free(dense_col);
+    fe_csc_free(Kp);
+    *Kp = C;
+    return SQ_OK;
+nomem:
+    sq_free(e);
+    sq_free(cnt);
+    sq_free(dense_col);
+    fe_csc_free(&C);
+    return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+}
+
+/* Value of mode shape i on full DOF d: phi_full = T phi (no prescribed part: shapes). */
+static double shape_at(const fe_modes *md, const fe_dofmap *map, int i, fe_int d)
+{
+    const double *ph = md->phi + (size_t)i * (size_t)md->nfree;
+    double s = 0;
+    fe_int k;
+    for (k = map->ptr[d]; k < map->ptr[d + 1]; k++) s += map->coef[k] * ph[map->col[k]];
+    return s;
+}
+
+static int cmp_mode(const void *x, const void *y)
+{
+    const fe_cea_mode *a = x, *b = y;
+    if (a->freq_hz != b->freq_hz) return a->freq_hz < b->freq_hz ? -1 : 1;
+    return (a->real_per_s > b->real_per_s) - (a->real_per_s < b->real_per_s);
+}
+
+int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np,
+                 double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout, sq_error *err)
+{
+    int m = md->n, i, j, q, rc, cnt = 0;
+    size_t N = 2 * (size_t)m;
+    double *kf = NULL, *A = NULL, *bm = NULL, *am = NULL;
+    double complex *lam = NULL;
+    *nout = 0;
+    if (m < 1) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no real modes");
+    if (!(mu >= 0 && mu <= 2))
+        return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "mu", NULL, "in [0, 2]", "friction coefficient %g", mu);
+    kf = sq_calloc((size_t)m * m, sizeof *kf);
+    A = sq_calloc(N * N, sizeof *A);
+    bm = sq_malloc((size_t)m * sizeof *bm);
+    am = sq_malloc((size_t)m * sizeof *am);
+    lam = sq_malloc(N * sizeof *lam);
+    if (!kf || !A || !bm || !am || !lam) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
+    /* k_f = Phi^T K_f Phi = mu sum_pairs kn (a_t . phi_i)(b . phi_j) */
+    for (q = 0; q < np; q++) {
+        fe_int dof[3 * (FE_MAX_MASTER + 1)];
+        double bv[3 * (FE_MAX_MASTER + 1)], av[3 * (FE_MAX_MASTER + 1)];
+        int nd = pair_vectors(&p[q], p[q].t, dof, bv, av), d;
+        for (i = 0; i < m; i++) {
+            double sb = 0, sa = 0;
+            for (d = 0; d < nd; d++) {
+                double ph = shape_at(md, map, i, dof[d]);
+                sb += bv[d] * ph;
+                sa += av[d] * ph;
+            }
+            bm[i] = sb;
+            am[i] = sa;
+        }
+        for (i = 0; i < m; i++)
+            for (j = 0; j < m; j++) kf[i * m + j] += mu * p[q].kn * am[i] * bm[j];
+    }
+    /* A = [[0, I], [-(W^2 + k_f), -c]],  c = alpha + beta w^2 + 2 zeta w on the diagonal */
+    for (i = 0; i < m; i++) {
+        double w2 = md->omega2[i] > 0 ? md->omega2[i] : 0;
+        A[(size_t)i * N + (size_t)(m + i)] = 1.0;
+        for (j = 0; j < m; j++) A[(size_t)(m + i) * N + (size_t)j] = -kf[i * m + j] - (i == j ? w2 : 0);
+        A[(size_t)(m + i) * N + (size_t)(m + i)] =
+            -(o ? o->rayleigh_alpha + o->rayleigh_beta * w2 + 2 * o->modal_zeta * sqrt(w2) : 0);
+    }
+    if ((rc = sq_dense_eigvals((int)N, A, lam, err)) != SQ_OK) goto done;
+    for (i = 0; i < (int)N; i++) {
+        double re = creal(lam[i]), im = cimag(lam[i]), mag = cabs(lam[i]);
+        if (im < 0) continue;
+        out[cnt].freq_hz = im / (2 * SQ_PI);
+        out[cnt].real_per_s = re;
+        out[cnt].damping_ratio = mag > 0 ? -re / mag : 0;
+        out[cnt].unstable = re > 1e-9 * mag;
+        cnt++;
+    }
+    qsort(out, (size_t)cnt, sizeof *out, cmp_mode);
+    *nout = cnt;
+    rc = SQ_OK;
+done:
+    sq_free(kf);
+    sq_free(A);
+    sq_free(bm);
+    sq_free(am);
+    sq_free(lam);
+    return rc;
+}

@@ -1,0 +1,166 @@
+/* test_cea.c: friction linearisation and the modal CEA of the FE engine, on the two-DOF
+ * pad-on-belt model built from FE springs, a point mass and one contact pair: the critical mu
+ * and the eigenvalues against the closed form (the same formulas as the lumped model's test). */
+#include <criterion/criterion.h>
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "fe/fe.h"
+#include "helpers.h"
+
+typedef struct belt { double m, k1, a1, k2, a2, k3, c; } belt;
+
+/* The deck: pad node 1 with mass m, springs to anchors 2 and 3 along (cos a_i, sin a_i), a belt
+ * point 4 below it; everything but the pad's x and y is held. */
+static fe_mesh *belt_mesh(const belt *b)
+{
+    char dbuf[1024], text[2048], msg[1024];
+    const char *dir = th_tmpdir("belt", dbuf), *path;
+    fe_mesh *m = NULL;
+    sq_error e;
+    double a1 = b->a1 * SQ_PI / 180, a2 = b->a2 * SQ_PI / 180;
+    snprintf(text, sizeof text,
+             "*NODE\n1, 0, 0, 0\n2, %.15g, %.15g, 0\n3, %.15g, %.15g, 0\n4, 0, -0.01, 0\n"
+             "*ELEMENT, TYPE=SPRINGA, ELSET=S1\n1, 1, 2\n*ELEMENT, TYPE=SPRINGA, ELSET=S2\n2, 1, 3\n"
+             "*ELEMENT, TYPE=MASS, ELSET=PAD\n3, 1\n*SPRING, ELSET=S1\n%.15g\n*SPRING, ELSET=S2\n%.15g\n"
+             "*MASS, ELSET=PAD\n%.15g\n*BOUNDARY\n2, 1, 3\n3, 1, 3\n4, 1, 3\n1, 3, 3\n",
+             0.1 * cos(a1), 0.1 * sin(a1), 0.1 * cos(a2), 0.1 * sin(a2), b->k1, b->k2, b->m);
+    path = th_write(dir, "belt.inp", text);
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp(path, &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    return m;
+}
+
+/* Real modes of K + K_n and the contact pair: slave pad, master the belt point, n = +y, t = +x. */
+static void belt_setup(const belt *b, fe_mesh **m, fe_dofmap **map, fe_modes *md, fe_contact_pair *p)
+{
+    fe_system sys;
+    fe_modes_opts o;
+    *m = belt_mesh(b);
+    cr_assert_eq(fe_dofmap_build(*m, NULL, 0, map, NULL), SQ_OK);
+    cr_assert_eq((*map)->nfree, 2);
+    cr_assert_eq(fe_assemble(*m, *map, 1, NULL, &sys, NULL, NULL), SQ_OK);
+    memset(p, 0, sizeof *p);
+    p->slave = fe_mesh_node(*m, 1);
+    p->nm = 1;
+    p->master[0] = fe_mesh_node(*m, 4);
+    p->w[0] = 1;
+    p->n[1] = 1;
+    p->t[0] = 1;
+    p->kn = b->k3;
+    cr_assert_eq(fe_contact_add_normal(&sys.K, *map, p, 1, NULL), SQ_OK);
+    fe_modes_opts_defaults(&o);
+    o.count = 2;
+    cr_assert_eq(fe_modes_solve(&sys, &o, md, NULL, NULL), SQ_OK);
+    cr_assert_eq(md->n, 2);
+    fe_system_free(&sys);
+}
+
+/* closed form (tests/test_belt.c): D(mu) = (K11 - K22)^2 + 4 k12 (k12 + mu k3),
+ * critical where D = -2 c^2 (K11 + K22) / m */
+static double mu_closed(const belt *b)
+{
+    double a1 = b->a1 * SQ_PI / 180, a2 = b->a2 * SQ_PI / 180;
+    double K11 = b->k1 * cos(a1) * cos(a1) + b->k2 * cos(a2) * cos(a2);
+    double k12 = b->k1 * cos(a1) * sin(a1) + b->k2 * cos(a2) * sin(a2);
+    double K22 = b->k1 * sin(a1) * sin(a1) + b->k2 * sin(a2) * sin(a2) + b->k3;
+    double target = -2 * b->c * b->c * (K11 + K22) / b->m;
+    return (target - (K11 - K22) * (K11 - K22) - 4 * k12 * k12) / (4 * k12 * b->k3);
+}
+
+static double critical_mu(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p,
+                          const fe_cea_opts *o)
+{
+    double lo = 0, hi = 2;
+    int it;
+    for (it = 0; it < 80; it++) {
+        double mid = 0.5 * (lo + hi);
+        fe_cea_mode modes[4];
+        int n, k, un = 0;
+        cr_assert_eq(fe_cea_solve(md, map, p, 1, mid, o, modes, &n, NULL), SQ_OK);
+        for (k = 0; k < n; k++) un |= modes[k].unstable;
+        if (un) hi = mid;
+        else lo = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+Test(fe_cea, pad_on_belt_from_fe_elements_gives_closed_form_critical_mu)
+{
+    belt b = {1.0, 1.0e6, 30, 2.0e6, 150, 2.0e6, 0};
+    fe_mesh *m;
+    fe_dofmap *map;
+    fe_modes md;
+    fe_contact_pair p;
+    fe_cea_opts o = {0, 0, 0};
+    double mu_x = mu_closed(&b), mu_c;
+    belt_setup(&b, &m, &map, &md, &p);
+    mu_c = critical_mu(&md, map, &p, &o);
+    cr_expect(fabs(mu_c - mu_x) < 1e-6 * mu_x, "undamped mu_c %.10f vs closed form %.10f", mu_c, mu_x);
+    /* mass-proportional damping C = alpha M = c I with c = alpha m: the damped closed form */
+    b.c = 25;
+    o.rayleigh_alpha = b.c / b.m;
+    mu_c = critical_mu(&md, map, &p, &o);
+    mu_x = mu_closed(&b);
+    cr_expect(fabs(mu_c - mu_x) < 1e-6 * mu_x, "damped mu_c %.10f vs closed form %.10f", mu_c, mu_x);
+    fe_modes_free(&md);
+    fe_dofmap_free(&map);
+    fe_mesh_free(&m);
+}
+
+Test(fe_cea, pad_on_belt_eigenvalues_match_closed_form)
+{
+    belt b = {0.4, 8e5, 40, 1.5e6, 135, 1.2e6, 0};
+    fe_mesh *m;
+    fe_dofmap *map;
+    fe_modes md;
+    fe_contact_pair p;
+    fe_cea_opts o = {0, 0, 0};
+    fe_cea_mode modes[4];
+    int n, i, j;
+    double mu = 0.9, a1 = b.a1 * SQ_PI / 180, a2 = b.a2 * SQ_PI / 180;
+    double K11 = b.k1 * cos(a1) * cos(a1) + b.k2 * cos(a2) * cos(a2);
+    double k12 = b.k1 * cos(a1) * sin(a1) + b.k2 * cos(a2) * sin(a2);
+    double K22 = b.k1 * sin(a1) * sin(a1) + b.k2 * sin(a2) * sin(a2) + b.k3;
+    double complex disc = csqrt((K11 - K22) * (K11 - K22) + 4 * k12 * (k12 + mu * b.k3));
+    double complex kap[2] = {0.5 * (K11 + K22 - disc), 0.5 * (K11 + K22 + disc)};
+    belt_setup(&b, &m, &map, &md, &p);
+    cr_assert_eq(fe_cea_solve(&md, map, &p, 1, mu, &o, modes, &n, NULL), SQ_OK);
+    cr_assert_eq(n, 2);
+    for (i = 0; i < 2; i++) { /* undamped: lambda = +- i sqrt(kappa / m) */
+        double complex lam = I * csqrt(kap[i] / b.m);
+        int found = 0;
+        if (cimag(lam) < 0) lam = -lam;
+        for (j = 0; j < 2; j++)
+            if (fabs(modes[j].freq_hz - cimag(lam) / (2 * SQ_PI)) < 1e-8 * cabs(lam) &&
+                fabs(fabs(modes[j].real_per_s) - fabs(creal(lam))) < 1e-8 * cabs(lam))
+                found = 1;
+        cr_expect(found, "closed-form lambda %g%+gi not found", creal(lam), cimag(lam));
+    }
+    { /* flutter exactly when the discriminant is negative */
+        double D = (K11 - K22) * (K11 - K22) + 4 * k12 * (k12 + mu * b.k3);
+        cr_expect((modes[0].unstable || modes[1].unstable) == (D < 0), "D = %g", D);
+    }
+    fe_modes_free(&md);
+    fe_dofmap_free(&map);
+    fe_mesh_free(&m);
+}
+
+Test(fe_cea, friction_outside_range_is_an_error)
+{
+    fe_modes md = {0};
+    double w2 = 1, ph[1] = {1}, f = 1;
+    fe_cea_mode modes[2];
+    int n;
+    sq_error e;
+    md.n = 1;
+    md.nfree = 1;
+    md.omega2 = &w2;
+    md.freq_hz = &f;
+    md.phi = ph;
+    sq_error_clear(&e);
+    cr_expect_eq(fe_cea_solve(&md, NULL, NULL, 0, 2.5, NULL, modes, &n, &e), SQ_ERR_INPUT);
+    cr_expect(strstr(e.expected, "[0, 2]") != NULL);
+}
