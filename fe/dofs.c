@@ -206,110 +206,6 @@ static int distributing(builder *b, const fe_coupling *c)
 
 /* ---- ties: slave nodes follow the master face they project on ---------------------------- */
 
-/* Face shape functions on (r, s): quad (4/8 nodes, [-1,1]^2) or triangle (3/6, area coords). */
-static void face_shape(int nn, double r, double s, double *N, double *dr, double *ds)
-{
-    if (nn == 4 || nn == 8) {
-        static const double c[8][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}, {0, -1}, {1, 0}, {0, 1}, {-1, 0}};
-        int a;
-        for (a = 0; a < nn; a++) {
-            double ra = c[a][0], sa = c[a][1];
-            if (nn == 4 || a < 4) {
-                double base = 0.25 * (1 + r * ra) * (1 + s * sa);
-                N[a] = base;
-                dr[a] = 0.25 * ra * (1 + s * sa);
-                ds[a] = 0.25 * sa * (1 + r * ra);
-                if (nn == 8) {
-                    double q = r * ra + s * sa - 1;
-                    N[a] = base * q;
-                    dr[a] = 0.25 * ra * (1 + s * sa) * q + base * ra;
-                    ds[a] = 0.25 * sa * (1 + r * ra) * q + base * sa;
-                }
-            } else if (ra == 0) {
-                N[a] = 0.5 * (1 - r * r) * (1 + s * sa);
-                dr[a] = -r * (1 + s * sa);
-                ds[a] = 0.5 * (1 - r * r) * sa;
-            } else {
-                N[a] = 0.5 * (1 - s * s) * (1 + r * ra);
-                dr[a] = 0.5 * (1 - s * s) * ra;
-                ds[a] = -s * (1 + r * ra);
-            }
-        }
-        return;
-    }
-    {
-        double L[3] = {1 - r - s, r, s}, dLr[3] = {-1, 1, 0}, dLs[3] = {-1, 0, 1};
-        int a;
-        if (nn == 3) {
-            for (a = 0; a < 3; a++) { N[a] = L[a]; dr[a] = dLr[a]; ds[a] = dLs[a]; }
-            return;
-        }
-        for (a = 0; a < 3; a++) {
-            N[a] = L[a] * (2 * L[a] - 1);
-            dr[a] = (4 * L[a] - 1) * dLr[a];
-            ds[a] = (4 * L[a] - 1) * dLs[a];
-        }
-        { /* mid-side 4:(1,2) 5:(2,3) 6:(3,1) */
-            static const int mid[3][2] = {{0, 1}, {1, 2}, {2, 0}};
-            for (a = 0; a < 3; a++) {
-                int i = mid[a][0], j = mid[a][1];
-                N[3 + a] = 4 * L[i] * L[j];
-                dr[3 + a] = 4 * (dLr[i] * L[j] + L[i] * dLr[j]);
-                ds[3 + a] = 4 * (dLs[i] * L[j] + L[i] * dLs[j]);
-            }
-        }
-    }
-}
-
-/* Closest point of p on a face (Newton on the face coordinates, clamped); returns distance. */
-static double project(const double *xf, int nn, const double *p, double *N)
-{
-    double r = nn == 3 || nn == 6 ? 1.0 / 3 : 0, s = r, dr[8], ds[8];
-    int it, a;
-    for (it = 0; it < 30; it++) {
-        double x[3] = {0, 0, 0}, tr[3] = {0, 0, 0}, ts[3] = {0, 0, 0}, d[3], A, B, C, f1, f2, det, dR, dS;
-        face_shape(nn, r, s, N, dr, ds);
-        for (a = 0; a < nn; a++) {
-            int i;
-            for (i = 0; i < 3; i++) {
-                x[i] += N[a] * xf[3 * a + i];
-                tr[i] += dr[a] * xf[3 * a + i];
-                ts[i] += ds[a] * xf[3 * a + i];
-            }
-        }
-        for (a = 0; a < 3; a++) d[a] = p[a] - x[a];
-        A = tr[0] * tr[0] + tr[1] * tr[1] + tr[2] * tr[2];
-        B = tr[0] * ts[0] + tr[1] * ts[1] + tr[2] * ts[2];
-        C = ts[0] * ts[0] + ts[1] * ts[1] + ts[2] * ts[2];
-        f1 = d[0] * tr[0] + d[1] * tr[1] + d[2] * tr[2];
-        f2 = d[0] * ts[0] + d[1] * ts[1] + d[2] * ts[2];
-        det = A * C - B * B;
-        if (!(det > 0)) break;
-        dR = (C * f1 - B * f2) / det;
-        dS = (A * f2 - B * f1) / det;
-        r += dR;
-        s += dS;
-        if (nn == 4 || nn == 8) {
-            r = r < -1 ? -1 : r > 1 ? 1 : r;
-            s = s < -1 ? -1 : s > 1 ? 1 : s;
-        } else {
-            if (r < 0) r = 0;
-            if (s < 0) s = 0;
-            if (r + s > 1) { double t = r + s; r /= t; s /= t; }
-        }
-        if (fabs(dR) + fabs(dS) < 1e-12) break;
-    }
-    face_shape(nn, r, s, N, dr, ds);
-    {
-        double x[3] = {0, 0, 0};
-        int i;
-        for (a = 0; a < nn; a++)
-            for (i = 0; i < 3; i++) x[i] += N[a] * xf[3 * a + i];
-        return sqrt((p[0] - x[0]) * (p[0] - x[0]) + (p[1] - x[1]) * (p[1] - x[1]) +
-                    (p[2] - x[2]) * (p[2] - x[2]));
-    }
-}
-
 static int tie(builder *b, const fe_tie *t, fe_int *n_tied)
 {
     const fe_mesh *m = b->m;
@@ -341,7 +237,7 @@ static int tie(builder *b, const fe_tie *t, fe_int *n_tied)
             int nn = fe_face_nodes(m, ms->faces[f].elem, ms->faces[f].face, fn), a;
             double d;
             for (a = 0; a < nn; a++) memcpy(xf + 3 * a, m->x + 3 * fn[a], 3 * sizeof(double));
-            d = project(xf, nn, m->x + 3 * s, N);
+            d = fe_face_project(xf, nn, m->x + 3 * s, N);
             if (d < bestd) {
                 bestd = d;
                 best = f;

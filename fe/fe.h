@@ -329,4 +329,54 @@ typedef struct fe_cea_mode {
 int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np,
                  double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout, sq_error *err);
 
+/* ---------------------------------------------------------------------------------------------
+ * Contact: node-to-surface, small sliding, penalty, active set (fe/contact.c).
+ * ------------------------------------------------------------------------------------------- */
+typedef struct fe_contact_set {
+    int np;
+    fe_contact_pair *pairs;  /* [np] one per slave node that projects on the master surface */
+    double *g0;              /* [np] initial gap along n, m (< 0: overclosed) */
+    double *area;            /* [np] tributary area of the slave node, m^2 */
+} fe_contact_set;
+
+/* Pairs every node of the slave surface with its closest master face within `search` (m);
+ * kn = penalty (Pa/m) x tributary area; t = the master's sliding direction, the rotation
+ * direction axis_dir x (x - axis_point) of a rotating master (NULL axis: t = 0). */
+int fe_contact_build(const fe_mesh *m, int slave_surf, int master_surf, double penalty,
+                     double search, const double *axis_point, const double *axis_dir,
+                     fe_contact_set *cs, sq_error *err);
+void fe_contact_set_free(fe_contact_set *cs);
+
+/* Adds the nodal forces of a uniform pressure p (Pa, > 0 pushes into the faces) on a surface. */
+int fe_surface_pressure(const fe_mesh *m, int surf, double p, double *f_full, sq_error *err);
+
+typedef struct fe_contact_result {
+    double *u;               /* [nfull] displacements */
+    double *force;           /* [np] normal force, N (>= 0) */
+    double *pressure;        /* [np] Pa */
+    unsigned char *active;   /* [np] */
+    int nactive, iterations;
+    fe_system sys;           /* K + K_n of the final active set, M if requested */
+} fe_contact_result;
+
+/* Linear elastic bodies in frictionless penalty contact: solve, update the active set (gap < 0),
+ * repeat until it does not change (at most 50 times). With with_mass, res->sys also gets M, for
+ * the modes of the pressed system. */
+int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *cs,
+                     const double *f_ext, int with_mass, fe_contact_result *res,
+                     const sq_progress *prog, sq_error *err);
+void fe_contact_result_free(fe_contact_result *r);
+
+typedef struct fe_pressure_stats {
+    double normal_force;     /* N */
+    double mean_pressure;    /* over the nominal (slave) area, Pa */
+    double sq;               /* sqrt(sum A (p - pbar)^2 / sum A), Pa (seed 001 eq. 9) */
+    double contact_ratio;    /* closed area / nominal area */
+    double centre[3];        /* centre of pressure, m */
+    double nominal_area;     /* m^2 */
+} fe_pressure_stats;
+
+void fe_contact_stats(const fe_mesh *m, const fe_contact_set *cs, const fe_contact_result *r,
+                      fe_pressure_stats *st);
+
 #endif

@@ -17,4 +17,10 @@ void fe_shape(fe_etype t, const double *xi, double *N, double *dN);
 int fe_check_held(const fe_mesh *m, const fe_dofmap *map, sq_error *err);
 /* "node 12 DOF 3 of part DISC" for a free DOF index. */
 void fe_describe_free(const fe_mesh *m, const fe_dofmap *map, fe_int col, char *buf, size_t n);
+/* Face shape functions on (r, s) for 3, 4, 6 or 8 nodes; closest point of p on a face (xf the
+ * face nodes) with the shape weights N there, returns the distance. */
+void fe_face_shape(int nn, double r, double s, double *N, double *dr, double *ds);
+double fe_face_project(const double *xf, int nn, const double *p, double *N);
+/* Area of face `face` of element e, and its outward unit normal. */
+double fe_face_area_normal(const fe_mesh *m, fe_int e, int face, double *n);
 #endif
