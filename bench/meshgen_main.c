@@ -1,5 +1,6 @@
 /* meshgen_main.c: writes a structured test mesh (.inp) -- used by bench/ scripts.
- * usage: meshgen TYPE SHAPE(brick|annulus|bracket) n0 n1 n2 a b c E nu rho > mesh.inp */
+ * usage: meshgen TYPE SHAPE(brick|annulus|bracket) n0 n1 n2 a b c E nu rho > mesh.inp
+ *        meshgen disc_pad > disc_pad.inp   (the disc-pad CEA benchmark of data/meshes) */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +10,10 @@
 int main(int argc, char **argv)
 {
     mg_spec s;
+    if (argc == 2 && !strcmp(argv[1], "disc_pad")) { /* the disc-pad CEA benchmark */
+        mg_disc_pad d = {0.07, 0.14, 0.012, 0.095, 0.135, 50, 0.010, 0.005, 4, 64, 2, 3, 8, 2, 1};
+        return mg_write_disc_pad(stdout, &d) > 0 ? 0 : 1;
+    }
     if (argc != 12) {
         fprintf(stderr, "usage: meshgen TYPE brick|annulus|bracket n0 n1 n2 a b c E nu rho\n");
         return 1;

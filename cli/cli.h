@@ -41,5 +41,6 @@ int cmd_modes(const cli_opts *o);
 int cmd_condense(const cli_opts *o);
 int cmd_mbd(const cli_opts *o);
 int cmd_kc(const cli_opts *o);
+int cmd_cea(const cli_opts *o);
 
 #endif

@@ -61,6 +61,16 @@ static const cli_command commands[] = {
      "  --out DIR   kc.json, kc_travel.csv, kc_travel.png\n"
      "  --json      the JSON result (format squeal.kc/1) on stdout",
      cmd_kc},
+    {"cea", "Disc-pad complex eigenvalue analysis: pressed contact, Sq, unstable modes over mu.",
+     "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--json] [--quiet]",
+     "Any .inp whose surfaces name the disc's rubbing face, the pad's friction face and the pressure\n"
+     "face: brake pressure, frictionless penalty contact solved by an active set, the pad pressure\n"
+     "(Sq, contact ratio, normal force, centre of pressure), real modes of K + K_n, and for each mu\n"
+     "the friction stiffness mu k_n t n^T projected on them and the state-space eigenvalues.\n\n"
+     "  --out DIR   cea.json, cea_modes.csv, pad_pressure.csv\n"
+     "  --json      the JSON result (format squeal.cea/1) on stdout\n\n"
+     "Example: squeal cea vehicle_configs/benchmarks/disc_pad.yaml",
+     cmd_cea},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

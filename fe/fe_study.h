@@ -27,6 +27,41 @@ typedef struct fe_study {
 } fe_study;
 
 extern const sq_schema fe_study_schema;
+extern const sq_schema fe_study_bc_schema;
 int fe_study_load(const char *path, const char *const *sets, int nsets, fe_study *s, sq_error *err);
 void fe_study_free(fe_study *s);
+/* After the schema fill: the mesh path against the config's directory, the mesh read in SI, the
+ * study's boundary conditions checked against its node sets (marks from doc). */
+int fe_study_resolve(fe_study *s, const char *config_path, const sq_doc *doc, sq_error *err);
+
+/* The disc-pad CEA study (squeal cea). */
+typedef struct fe_cea_study {
+    fe_study base;           /* mesh, units, boundary */
+    char *master, *slave, *press;
+    double pressure_MPa, penalty, search;
+    double axis_point[3], axis_dir[3];
+    int n_axis_point, n_axis_dir;
+    double mu[64];
+    int n_mu;
+    fe_modes_opts modes;
+    fe_cea_opts cea;
+} fe_cea_study;
+
+typedef struct fe_cea_run {
+    fe_int dof;
+    double applied_force;    /* resultant of the brake pressure, N */
+    fe_contact_set cs;
+    fe_contact_result contact;
+    fe_pressure_stats stats;
+    fe_modes modes;          /* real modes of K + K_n, M */
+    int nmu;
+    fe_cea_mode *cmodes[64]; /* per mu */
+    int ncmodes[64];
+} fe_cea_run;
+
+extern const sq_schema fe_cea_schema;
+int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_cea_study *s, sq_error *err);
+void fe_cea_study_free(fe_cea_study *s);
+int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err);
+void fe_cea_run_free(fe_cea_run *r);
 #endif

@@ -20,8 +20,8 @@ static const sq_key bc_keys[] = {
     {"value", SQ_T_NUM, "mesh units", -1e9, 1e9, 0, B(value), 0, 0, 0, "0", NULL, NULL,
      "prescribed value (length in the mesh's unit, or rad)"},
 };
-static const sq_schema bc_schema = {"boundary", bc_keys, sizeof bc_keys / sizeof bc_keys[0],
-                                    sizeof(fe_study_bc)};
+const sq_schema fe_study_bc_schema = {"boundary", bc_keys, sizeof bc_keys / sizeof bc_keys[0],
+                                     sizeof(fe_study_bc)};
 
 static const sq_key keys[] = {
     {"mesh.inp", SQ_T_STR, "", 0, 0, SQ_REQ, S(inp), 0, 0, 0, NULL, NULL, NULL,
@@ -36,7 +36,7 @@ static const sq_key keys[] = {
      "drop modes above (0: no limit)"},
     {"modes.shift_hz", SQ_T_NUM, "Hz", 1e-6, 1e6, 0, S(modes.shift_hz), 0, 0, 0, "1", NULL, NULL,
      "shift sigma = -(2 pi shift)^2 of the Lanczos iteration (handles free-free models)"},
-    {"boundary", SQ_T_LIST, "", 0, 0, 0, S(bcs), S(nbc), 0, 1000, NULL, NULL, &bc_schema,
+    {"boundary", SQ_T_LIST, "", 0, 0, 0, S(bcs), S(nbc), 0, 1000, NULL, NULL, &fe_study_bc_schema,
      "boundary conditions added to the .inp's"},
     {"condense.couplings", SQ_T_STR, "", 0, 0, 0, S(couplings), 0, 0, 0, NULL, NULL, NULL,
      "comma-separated CONSTRAINT NAMEs of the kinematic couplings to condense onto"},
@@ -56,15 +56,9 @@ void fe_study_free(fe_study *s)
     fe_mesh_free(&s->mesh);
 }
 
-int fe_study_load(const char *path, const char *const *sets, int nsets, fe_study *s, sq_error *err)
+int fe_study_resolve(fe_study *s, const char *path, const sq_doc *doc, sq_error *err)
 {
-    sq_doc *doc = NULL;
-    int rc, i;
-    memset(s, 0, sizeof *s);
-    if ((rc = sq_doc_load_file(path, &doc, err)) != SQ_OK) return rc;
-    for (i = 0; i < nsets; i++)
-        if ((rc = sq_doc_override(doc, &fe_study_schema, sets[i], err)) != SQ_OK) goto done;
-    if ((rc = sq_schema_fill(&fe_study_schema, sq_doc_root(doc), "", s, err)) != SQ_OK) goto done;
+    int rc = SQ_OK, i;
     { /* mesh path relative to the config */
         const char *slash = strrchr(path, '/');
         if (s->inp[0] == '/' || !slash)
@@ -79,10 +73,10 @@ int fe_study_load(const char *path, const char *const *sets, int nsets, fe_study
             char p[64];
             snprintf(p, sizeof p, "boundary.%d.dofs", i);
             rc = sq_doc_error(doc, err, p, NULL, "[first, last] integers with first <= last", NULL);
-            goto done;
+            return rc;
         }
     }
-    if ((rc = fe_mesh_read_inp(s->inp_path, &s->mesh, err)) != SQ_OK) goto done;
+    if ((rc = fe_mesh_read_inp(s->inp_path, &s->mesh, err)) != SQ_OK) return rc;
     fe_mesh_to_si(s->mesh, (fe_units)s->units);
     for (i = 0; i < s->nbc; i++) {
         fe_study_bc *b = &s->bcs[i];
@@ -91,7 +85,7 @@ int fe_study_load(const char *path, const char *const *sets, int nsets, fe_study
             char p[64];
             snprintf(p, sizeof p, "boundary.%d.nset", i);
             rc = sq_doc_error(doc, err, p, b->nset, "a node set of the mesh", NULL);
-            goto done;
+            return rc;
         }
         x->nset = b->nset;
         x->node_label = -1;
@@ -99,6 +93,19 @@ int fe_study_load(const char *path, const char *const *sets, int nsets, fe_study
         x->last = b->ndofs == 2 ? (int)b->dofs[1] : x->first;
         x->value = b->value * (s->units == FE_UNITS_MM_N_T_S && x->first <= 3 ? 1e-3 : 1.0);
     }
+    return rc;
+}
+
+int fe_study_load(const char *path, const char *const *sets, int nsets, fe_study *s, sq_error *err)
+{
+    sq_doc *doc = NULL;
+    int rc, i;
+    memset(s, 0, sizeof *s);
+    if ((rc = sq_doc_load_file(path, &doc, err)) != SQ_OK) return rc;
+    for (i = 0; i < nsets; i++)
+        if ((rc = sq_doc_override(doc, &fe_study_schema, sets[i], err)) != SQ_OK) goto done;
+    if ((rc = sq_schema_fill(&fe_study_schema, sq_doc_root(doc), "", s, err)) != SQ_OK) goto done;
+    rc = fe_study_resolve(s, path, doc, err);
 done:
     sq_doc_free(&doc);
     if (rc != SQ_OK) fe_study_free(s);

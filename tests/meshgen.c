@@ -186,3 +186,97 @@ long mg_write(FILE *f, const mg_spec *s)
     free(g.id);
     return g.next;
 }
+
+/* One structured block of C3D8I cells in cylindrical coordinates: r in [r0, r1], theta in
+ * [t0, t1] (rad; periodic when full), z in [z0, z1]; node labels from nbase + 1, element labels
+ * from ebase + 1. Element (i, j, k) has label ebase + 1 + (k nt + j) nr + i. */
+typedef struct cyl_block {
+    double r0, r1, t0, t1, z0, z1;
+    int nr, nt, nz, periodic;
+    long nbase, ebase;
+} cyl_block;
+
+static long cyl_node(const cyl_block *b, int i, int j, int k)
+{
+    int ntn = b->periodic ? b->nt : b->nt + 1;
+    if (b->periodic) j %= b->nt;
+    return b->nbase + 1 + ((long)k * ntn + j) * (b->nr + 1) + i;
+}
+
+static void cyl_write(FILE *f, const cyl_block *b, const char *elset, int k0, int k1)
+{
+    int i, j, k, ntn = b->periodic ? b->nt : b->nt + 1;
+    (void)ntn;
+    fprintf(f, "*ELEMENT, TYPE=C3D8I, ELSET=%s\n", elset);
+    for (k = k0; k < k1; k++)
+        for (j = 0; j < b->nt; j++)
+            for (i = 0; i < b->nr; i++)
+                fprintf(f, "%ld, %ld, %ld, %ld, %ld, %ld, %ld, %ld, %ld\n",
+                        b->ebase + 1 + ((long)k * b->nt + j) * b->nr + i, cyl_node(b, i, j, k),
+                        cyl_node(b, i + 1, j, k), cyl_node(b, i + 1, j + 1, k), cyl_node(b, i, j + 1, k),
+                        cyl_node(b, i, j, k + 1), cyl_node(b, i + 1, j, k + 1),
+                        cyl_node(b, i + 1, j + 1, k + 1), cyl_node(b, i, j + 1, k + 1));
+}
+
+static void cyl_nodes(FILE *f, const cyl_block *b)
+{
+    int i, j, k, ntn = b->periodic ? b->nt : b->nt + 1;
+    for (k = 0; k <= b->nz; k++)
+        for (j = 0; j < ntn; j++)
+            for (i = 0; i <= b->nr; i++) {
+                double r = b->r0 + (b->r1 - b->r0) * i / b->nr, t = b->t0 + (b->t1 - b->t0) * j / b->nt;
+                double x = r * cos(t), y = r * sin(t), z = b->z0 + (b->z1 - b->z0) * k / b->nz;
+                if (fabs(x) < 1e-13) x = 0;
+                if (fabs(y) < 1e-13) y = 0;
+                fprintf(f, "%ld, %.13g, %.13g, %.13g\n", cyl_node(b, i, j, k), x, y, z);
+            }
+}
+
+long mg_write_disc_pad(FILE *f, const mg_disc_pad *s)
+{
+    const double pi = 3.14159265358979323846, half = 0.5 * s->pa * pi / 180;
+    cyl_block d = {s->ri, s->ro, 0, 2 * pi, 0, s->h, s->nr, s->nt, s->nz, 1, 0, 0};
+    cyl_block p = {s->pr0, s->pr1, -half, half, s->h, s->h + s->tl + s->tb, s->pr, s->pt, s->pl + s->pb, 0,
+                   1000000, 1000000};
+    int i, j, cnt = 0;
+    /* the pad's z levels: pl lining layers over tl, pb backplate layers over tb */
+    fprintf(f, "** disc-pad benchmark: build/meshgen-style structured C3D8I, SI units\n*NODE\n");
+    cyl_nodes(f, &d);
+    {
+        int i2, j2, k2, ntn = p.nt + 1;
+        for (k2 = 0; k2 <= p.nz; k2++) {
+            double z = k2 <= s->pl ? s->h + s->tl * k2 / s->pl : s->h + s->tl + s->tb * (k2 - s->pl) / s->pb;
+            for (j2 = 0; j2 < ntn; j2++)
+                for (i2 = 0; i2 <= p.nr; i2++) {
+                    double r = p.r0 + (p.r1 - p.r0) * i2 / p.nr, t = p.t0 + (p.t1 - p.t0) * j2 / p.nt;
+                    fprintf(f, "%ld, %.13g, %.13g, %.13g\n", cyl_node(&p, i2, j2, k2), r * cos(t), r * sin(t), z);
+                }
+        }
+    }
+    cyl_write(f, &d, "EDISC", 0, d.nz);
+    cyl_write(f, &p, "ELINING", 0, s->pl);
+    cyl_write(f, &p, "EBACK", s->pl, s->pl + s->pb);
+    fprintf(f, "*ELSET, ELSET=EDISC_TOP\n");
+    for (j = 0; j < d.nt; j++)
+        for (i = 0; i < d.nr; i++) fprintf(f, "%ld\n", d.ebase + 1 + ((long)(d.nz - 1) * d.nt + j) * d.nr + i);
+    fprintf(f, "*ELSET, ELSET=EPAD_BOTTOM\n");
+    for (j = 0; j < p.nt; j++)
+        for (i = 0; i < p.nr; i++) fprintf(f, "%ld\n", p.ebase + 1 + (long)j * p.nr + i);
+    fprintf(f, "*ELSET, ELSET=EPAD_TOP\n");
+    for (j = 0; j < p.nt; j++)
+        for (i = 0; i < p.nr; i++) fprintf(f, "%ld\n", p.ebase + 1 + ((long)(p.nz - 1) * p.nt + j) * p.nr + i);
+    fprintf(f, "*SURFACE, NAME=SDISC\nEDISC_TOP, S2\n*SURFACE, NAME=SPAD\nEPAD_BOTTOM, S1\n"
+               "*SURFACE, NAME=SPADTOP\nEPAD_TOP, S2\n*NSET, NSET=NHUB\n");
+    for (i = 0; i <= d.nz; i++)
+        for (j = 0; j < d.nt; j++) fprintf(f, "%ld%s", cyl_node(&d, 0, j, i), (++cnt % 12) ? ", " : ",\n");
+    fprintf(f, "\n*NSET, NSET=NPADTOP\n");
+    cnt = 0;
+    for (j = 0; j <= p.nt; j++)
+        for (i = 0; i <= p.nr; i++) fprintf(f, "%ld%s", cyl_node(&p, i, j, p.nz), (++cnt % 12) ? ", " : ",\n");
+    fprintf(f, "\n*MATERIAL, NAME=GREY_IRON\n*ELASTIC\n1.15e11, 0.26\n*DENSITY\n7200\n"
+               "*MATERIAL, NAME=LINING\n*ELASTIC\n5.0e9, 0.25\n*DENSITY\n2500\n"
+               "*MATERIAL, NAME=STEEL\n*ELASTIC\n2.1e11, 0.3\n*DENSITY\n7850\n"
+               "*SOLID SECTION, ELSET=EDISC, MATERIAL=GREY_IRON\n*SOLID SECTION, ELSET=ELINING, MATERIAL=LINING\n"
+               "*SOLID SECTION, ELSET=EBACK, MATERIAL=STEEL\n");
+    return (long)(d.nr + 1) * d.nt * (d.nz + 1) + (long)(p.nr + 1) * (p.nt + 1) * (p.nz + 1);
+}

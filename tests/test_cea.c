@@ -164,3 +164,58 @@ Test(fe_cea, friction_outside_range_is_an_error)
     cr_expect_eq(fe_cea_solve(&md, NULL, NULL, 0, 2.5, NULL, modes, &n, &e), SQ_ERR_INPUT);
     cr_expect(strstr(e.expected, "[0, 2]") != NULL);
 }
+
+/* The disc-pad benchmark: the pad's contact forces carry the brake pressure's resultant (0.5 %);
+ * at mu = 0 the complex modes are the real modes of the pressed system, none unstable. */
+#include "fe/fe_study.h"
+
+Test(fe_cea, disc_pad_contact_balances_the_clamp_force_and_mu_zero_is_stable, .timeout = 120)
+{
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error e;
+    char msg[1024];
+    const char *sets[] = {"cea.mu=[0.0, 0.5]", "cea.modes=30"};
+    int k;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", sets, 2, &s, &e), SQ_OK,
+                 "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_expect(fabs(r.stats.normal_force - r.applied_force) < 0.005 * r.applied_force, "%g vs %g N",
+              r.stats.normal_force, r.applied_force);
+    /* 1 MPa on the backplate: the mean pad pressure is 1 MPa (same area top and bottom) */
+    cr_expect(fabs(r.stats.mean_pressure - 1e6) < 0.005e6, "mean %g Pa", r.stats.mean_pressure);
+    cr_expect(r.stats.contact_ratio > 0.5 && r.stats.contact_ratio <= 1.0);
+    cr_assert_eq(r.ncmodes[0], r.modes.n);
+    for (k = 0; k < r.ncmodes[0]; k++) {
+        cr_expect(!r.cmodes[0][k].unstable, "mode %d unstable at mu = 0", k);
+        cr_expect(fabs(r.cmodes[0][k].freq_hz - r.modes.freq_hz[k]) < 1e-6 * r.modes.freq_hz[k]);
+    }
+    {
+        int nu = 0;
+        for (k = 0; k < r.ncmodes[1]; k++) nu += r.cmodes[1][k].unstable;
+        cr_expect(nu > 0, "friction couples modes at mu = 0.5");
+    }
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+}
+
+Test(fe_cea, disc_pad_bad_inputs_name_the_key)
+{
+    fe_cea_study s;
+    sq_error e;
+    char msg[1024];
+    struct { const char *set, *expect; } cases[] = {
+        {"sets.pressure_surface=SBACK", "sets.pressure_surface = SBACK, expected a *SURFACE of the mesh"},
+        {"cea.mu=[0.3, 2.5]", "cea.mu[1] = 2.5, expected in [0, 2]"},
+        {"disc.axis_direction=[0, 0, 0]", "disc.axis_direction, expected a non-zero vector"},
+    };
+    size_t i;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        sq_error_clear(&e);
+        cr_expect_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", &cases[i].set, 1, &s, &e),
+                     SQ_ERR_INPUT, "case %zu accepted", i);
+        sq_error_format(&e, msg, sizeof msg);
+        cr_expect(strstr(msg, cases[i].expect) != NULL, "case %zu:\n  got      %s\n  expected %s", i, msg, cases[i].expect);
+    }
+}

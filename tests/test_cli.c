@@ -267,3 +267,17 @@ Test(cli, mbd_and_kc_json_formats, .timeout = 120)
                         out, sizeof out, err, sizeof err), 1);
     cr_expect(strstr(err, "suspension.hardpoints.strut_top_m = 2 values, expected a list of 3 numbers") != NULL, "%s", err);
 }
+
+Test(cli, cea_json_format, .timeout = 120)
+{
+    char dbuf[1024], args[2048], path[1300];
+    const char *dir = th_tmpdir("cea", dbuf);
+    snprintf(args, sizeof args, "cea vehicle_configs/benchmarks/disc_pad.yaml --json --quiet --out '%s' --set cea.mu=[0.4]", dir);
+    cr_assert_eq(th_run(args, out, sizeof out, err, sizeof err), 0, "%s", err);
+    cr_expect(strstr(out, "\"format\": \"squeal.cea/1\"") != NULL && strstr(out, "\"dof\": ") != NULL);
+    cr_expect(strstr(out, "\"sq_Pa\": ") != NULL && strstr(out, "\"contact_ratio\": ") != NULL &&
+              strstr(out, "\"normal_force_N\": ") != NULL && strstr(out, "\"mean_pressure_Pa\": ") != NULL);
+    cr_expect(strstr(out, "\"cea\": [") != NULL && strstr(out, "\"unstable\": ") != NULL);
+    snprintf(path, sizeof path, "%s/pad_pressure.csv", dir);
+    cr_expect(th_exists(path));
+}

@@ -33,5 +33,6 @@ Test(docs, every_config_key_is_in_the_key_reference)
     check_schema(&lm_belt_schema, doc, "");
     check_schema(&mbd_vehicle_schema, doc, "");
     check_schema(&fe_study_schema, doc, "");
+    check_schema(&fe_cea_schema, doc, "");
     free(doc);
 }

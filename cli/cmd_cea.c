@@ -1,0 +1,144 @@
+/* cmd_cea.c: `squeal cea` -- the generic disc-pad study: pressed contact, Sq, real modes of the
+ * pressed system and complex eigenvalues over mu. */
+#include "cli.h"
+#include "../fe/fe.h"
+#include "../fe/fe_study.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static void run_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
+{
+    int i, k;
+    sq_json_object_begin(j, NULL);
+    sq_json_header(j, "squeal.cea/1");
+    sq_json_int(j, "dof", (long)r->dof);
+    sq_json_str(j, "damping_ratio_definition", "zeta = -Re(lambda)/|lambda| (Abaqus prints -2 Re/Im)");
+    sq_json_num(j, "applied_force_N", r->applied_force);
+    sq_json_array_begin(j, "pads");
+    sq_json_object_begin(j, NULL);
+    sq_json_str(j, "name", s->slave);
+    sq_json_num(j, "sq_Pa", r->stats.sq);
+    sq_json_num(j, "mean_pressure_Pa", r->stats.mean_pressure);
+    sq_json_num(j, "contact_ratio", r->stats.contact_ratio);
+    sq_json_num(j, "normal_force_N", r->stats.normal_force);
+    sq_json_nums(j, "centre_of_pressure_m", r->stats.centre, 3);
+    sq_json_num(j, "nominal_area_m2", r->stats.nominal_area);
+    sq_json_int(j, "contact_iterations", r->contact.iterations);
+    sq_json_object_end(j);
+    sq_json_array_end(j);
+    sq_json_array_begin(j, "real_modes_hz");
+    for (i = 0; i < r->modes.n; i++) sq_json_num(j, NULL, r->modes.freq_hz[i]);
+    sq_json_array_end(j);
+    sq_json_array_begin(j, "cea");
+    for (i = 0; i < r->nmu; i++) {
+        sq_json_object_begin(j, NULL);
+        sq_json_num(j, "mu", s->mu[i]);
+        sq_json_array_begin(j, "modes");
+        for (k = 0; k < r->ncmodes[i]; k++) {
+            const fe_cea_mode *md = &r->cmodes[i][k];
+            sq_json_object_begin(j, NULL);
+            sq_json_num(j, "freq_hz", md->freq_hz);
+            sq_json_num(j, "real_per_s", md->real_per_s);
+            sq_json_num(j, "damping_ratio", md->damping_ratio);
+            sq_json_bool(j, "unstable", md->unstable);
+            sq_json_object_end(j);
+        }
+        sq_json_array_end(j);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+    sq_json_config(j, "config", &fe_cea_schema, s);
+    sq_json_object_end(j);
+}
+
+static int outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, const char *json, sq_error *err)
+{
+    char path[4096];
+    sq_csv c;
+    int i, k, rc;
+    if ((rc = sq_mkdir_p(dir, err)) != SQ_OK) return rc;
+    if ((rc = sq_path_join(path, sizeof path, dir, "cea.json", err)) != SQ_OK) return rc;
+    if ((rc = sq_file_write_atomic(path, json, strlen(json), err)) != SQ_OK) return rc;
+    sq_csv_init(&c, "mu,mode,freq_hz,real_per_s,damping_ratio,unstable");
+    for (i = 0; i < r->nmu; i++)
+        for (k = 0; k < r->ncmodes[i]; k++) {
+            sq_csv_num(&c, s->mu[i]);
+            sq_csv_num(&c, k + 1);
+            sq_csv_num(&c, r->cmodes[i][k].freq_hz);
+            sq_csv_num(&c, r->cmodes[i][k].real_per_s);
+            sq_csv_num(&c, r->cmodes[i][k].damping_ratio);
+            sq_csv_num(&c, r->cmodes[i][k].unstable);
+            sq_csv_endrow(&c);
+        }
+    rc = sq_path_join(path, sizeof path, dir, "cea_modes.csv", err);
+    if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
+    sq_csv_free(&c);
+    if (rc != SQ_OK) return rc;
+    sq_csv_init(&c, "node,x_m,y_m,z_m,area_m2,pressure_Pa,closed");
+    for (i = 0; i < r->cs.np; i++) {
+        const double *x = s->base.mesh->x + 3 * r->cs.pairs[i].slave;
+        sq_csv_num(&c, (double)s->base.mesh->nlabel[r->cs.pairs[i].slave]);
+        sq_csv_num(&c, x[0]);
+        sq_csv_num(&c, x[1]);
+        sq_csv_num(&c, x[2]);
+        sq_csv_num(&c, r->cs.area[i]);
+        sq_csv_num(&c, r->contact.pressure[i]);
+        sq_csv_num(&c, r->contact.active[i]);
+        sq_csv_endrow(&c);
+    }
+    rc = sq_path_join(path, sizeof path, dir, "pad_pressure.csv", err);
+    if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
+    sq_csv_free(&c);
+    return rc;
+}
+
+int cmd_cea(const cli_opts *o)
+{
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error err;
+    sq_json j;
+    sq_progress prog = {cli_progress, (void *)o};
+    int rc, i, k;
+    sq_error_clear(&err);
+    if ((rc = fe_cea_study_load(o->pos[0], o->sets, o->nsets, &s, &err)) != SQ_OK) return cli_fail(&err, rc);
+    if ((rc = fe_cea_study_run(&s, &r, &prog, &err)) != SQ_OK) {
+        fe_cea_study_free(&s);
+        return cli_fail(&err, rc);
+    }
+    if (!o->quiet && r.applied_force > 0 &&
+        (r.stats.normal_force - r.applied_force) * (r.stats.normal_force - r.applied_force) >
+            1e-4 * r.applied_force * r.applied_force)
+        fprintf(stderr, "squeal: warning: contact force %.6g N does not balance the clamp force %.6g N\n",
+                r.stats.normal_force, r.applied_force);
+    sq_json_init(&j);
+    run_json(&s, &r, &j);
+    if (!sq_json_text(&j)) rc = sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    if (rc == SQ_OK && o->out) {
+        rc = outputs(o->out, &s, &r, sq_json_text(&j), &err);
+        if (rc == SQ_OK && !o->quiet) fprintf(stderr, "squeal: results written to %s/\n", o->out);
+    }
+    if (rc == SQ_OK) {
+        if (o->json) fputs(sq_json_text(&j), stdout);
+        else {
+            printf("squeal cea: %lld DOF, %d real modes up to %.0f Hz\n", (long long)r.dof, r.modes.n,
+                   r.modes.n ? r.modes.freq_hz[r.modes.n - 1] : 0.0);
+            printf("  pad %s: normal force %.1f N (clamp %.1f N), mean pressure %.4g Pa, Sq %.4g Pa, contact ratio %.3f\n",
+                   s.slave, r.stats.normal_force, r.applied_force, r.stats.mean_pressure, r.stats.sq, r.stats.contact_ratio);
+            for (i = 0; i < r.nmu; i++) {
+                int nu = 0;
+                for (k = 0; k < r.ncmodes[i]; k++) nu += r.cmodes[i][k].unstable;
+                printf("  mu = %.3f: %d unstable", s.mu[i], nu);
+                for (k = 0; k < r.ncmodes[i]; k++)
+                    if (r.cmodes[i][k].unstable)
+                        printf("  %.0f Hz (%+.1f 1/s)", r.cmodes[i][k].freq_hz, r.cmodes[i][k].real_per_s);
+                printf("\n");
+            }
+        }
+    }
+    sq_json_free(&j);
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+    return rc == SQ_OK ? 0 : cli_fail(&err, rc);
+}

@@ -1,0 +1,135 @@
+/* cea_study.c: the disc-pad CEA study (`squeal cea`): mesh with named sets, brake pressure,
+ * penalty contact, real modes of the pressed system, and the complex eigenvalues over mu. */
+#include "fe.h"
+#include "fe_study.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <string.h>
+
+#define C(f) offsetof(fe_cea_study, f)
+
+static const sq_key keys[] = {
+    {"mesh.inp", SQ_T_STR, "", 0, 0, SQ_REQ, C(base.inp), 0, 0, 0, NULL, NULL, NULL, ".inp file, relative to the config"},
+    {"mesh.units", SQ_T_ENUM, "", 0, 0, 0, C(base.units), 0, 0, 0, "SI", (const char *const[]){"SI", "mm-N-t-s", NULL}, NULL, "deck units"},
+    {"boundary", SQ_T_LIST, "", 0, 0, 0, C(base.bcs), C(base.nbc), 0, 1000, NULL, NULL, &fe_study_bc_schema, "boundary conditions"},
+    {"sets.disc_contact_surface", SQ_T_STR, "", 0, 0, 0, C(master), 0, 0, 0, "SDISC", NULL, NULL, "master: the disc's rubbing face"},
+    {"sets.pad_contact_surface", SQ_T_STR, "", 0, 0, 0, C(slave), 0, 0, 0, "SPAD", NULL, NULL, "slave: the lining's friction face"},
+    {"sets.pressure_surface", SQ_T_STR, "", 0, 0, 0, C(press), 0, 0, 0, "SPADTOP", NULL, NULL, "where the brake pressure acts"},
+    {"brake.pressure_MPa", SQ_T_NUM, "MPa", 0, 100, SQ_LO_OPEN, C(pressure_MPa), 0, 0, 0, "1.0", NULL, NULL, "pressure on the pressure surface"},
+    {"contact.penalty_Pa_per_m", SQ_T_NUM, "Pa/m", 0, 1e20, SQ_LO_OPEN, C(penalty), 0, 0, 0, "1e13", NULL, NULL, "normal contact stiffness per area"},
+    {"contact.search_m", SQ_T_NUM, "m", 0, 1, SQ_LO_OPEN, C(search), 0, 0, 0, "0.001", NULL, NULL, "pairing distance"},
+    {"disc.axis_point_m", SQ_T_VEC, "m", -10, 10, 0, C(axis_point), C(n_axis_point), 3, 3, "[0, 0, 0]", NULL, NULL, "a point on the disc axis"},
+    {"disc.axis_direction", SQ_T_VEC, "-", -1, 1, 0, C(axis_dir), C(n_axis_dir), 3, 3, "[0, 0, 1]", NULL, NULL, "rotation axis (right-hand rule gives the sliding direction)"},
+    {"cea.mu", SQ_T_VEC, "-", 0, 2, 0, C(mu), C(n_mu), 1, 64, "[0.2, 0.3, 0.4, 0.5]", NULL, NULL, "friction coefficients"},
+    {"cea.modes", SQ_T_INT, "-", 2, 2000, 0, C(modes.count), 0, 0, 0, "40", NULL, NULL, "real modes in the basis (upper bound)"},
+    {"cea.f_max_hz", SQ_T_NUM, "Hz", 0, 1e6, 0, C(modes.f_max_hz), 0, 0, 0, "16000", NULL, NULL, "real modes up to"},
+    {"damping.rayleigh_alpha_per_s", SQ_T_NUM, "1/s", 0, 1e6, 0, C(cea.rayleigh_alpha), 0, 0, 0, "0", NULL, NULL, "C = alpha M + beta K"},
+    {"damping.rayleigh_beta_s", SQ_T_NUM, "s", 0, 1, 0, C(cea.rayleigh_beta), 0, 0, 0, "0", NULL, NULL, ""},
+    {"damping.modal_ratio", SQ_T_NUM, "-", 0, 1, 0, C(cea.modal_zeta), 0, 0, 0, "0", NULL, NULL, "added modal damping ratio"},
+};
+
+const sq_schema fe_cea_schema = {"cea study", keys, sizeof keys / sizeof keys[0], sizeof(fe_cea_study)};
+
+void fe_cea_study_free(fe_cea_study *s)
+{
+    sq_schema_free(&fe_cea_schema, s);
+    fe_mesh_free(&s->base.mesh);
+}
+
+int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_cea_study *s,
+                      sq_error *err)
+{
+    sq_doc *doc = NULL;
+    int rc, i;
+    memset(s, 0, sizeof *s);
+    fe_modes_opts_defaults(&s->modes);
+    if ((rc = sq_doc_load_file(path, &doc, err)) != SQ_OK) return rc;
+    for (i = 0; i < nsets; i++)
+        if ((rc = sq_doc_override(doc, &fe_cea_schema, sets[i], err)) != SQ_OK) goto done;
+    if ((rc = sq_schema_fill(&fe_cea_schema, sq_doc_root(doc), "", s, err)) != SQ_OK) goto done;
+    if ((rc = fe_study_resolve(&s->base, path, doc, err)) != SQ_OK) goto done;
+    {
+        const char *names[3] = {s->master, s->slave, s->press};
+        const char *paths[3] = {"sets.disc_contact_surface", "sets.pad_contact_surface", "sets.pressure_surface"};
+        for (i = 0; i < 3; i++)
+            if (fe_mesh_surface(s->base.mesh, names[i]) < 0) {
+                rc = sq_doc_error(doc, err, paths[i], names[i], "a *SURFACE of the mesh", NULL);
+                goto done;
+            }
+    }
+    {
+        double n = sq_v3_norm(s->axis_dir);
+        if (!(n > 0)) {
+            rc = sq_doc_error(doc, err, "disc.axis_direction", NULL, "a non-zero vector", NULL);
+            goto done;
+        }
+        for (i = 0; i < 3; i++) s->axis_dir[i] /= n;
+    }
+    s->modes.shift_hz = 1.0;
+done:
+    sq_doc_free(&doc);
+    if (rc != SQ_OK) fe_cea_study_free(s);
+    return rc;
+}
+
+int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err)
+{
+    fe_mesh *m = s->base.mesh;
+    fe_dofmap *map = NULL;
+    double *f = NULL;
+    int rc, i;
+    memset(out, 0, sizeof *out);
+    if ((rc = fe_dofmap_build(m, s->base.extra, s->base.nbc, &map, err)) != SQ_OK) return rc;
+    f = sq_calloc((size_t)map->nfull, sizeof *f);
+    if (!f) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    if ((rc = fe_surface_pressure(m, fe_mesh_surface(m, s->press), s->pressure_MPa * 1e6, f, err)) != SQ_OK) goto done;
+    { /* the clamp force the pads must carry: the pressure's resultant */
+        fe_int k;
+        double F[3] = {0, 0, 0};
+        for (k = 0; k < m->nn; k++)
+            for (i = 0; i < 3; i++) F[i] += f[6 * k + i];
+        out->applied_force = sq_v3_norm(F);
+    }
+    if ((rc = fe_contact_build(m, fe_mesh_surface(m, s->slave), fe_mesh_surface(m, s->master), s->penalty,
+                               s->search, s->axis_point, s->axis_dir, &out->cs, err)) != SQ_OK) goto done;
+    sq_progress_report(prog, "contact", 0.0);
+    if ((rc = fe_contact_solve(m, map, &out->cs, f, 1, &out->contact, prog, err)) != SQ_OK) goto done;
+    fe_contact_stats(m, &out->cs, &out->contact, &out->stats);
+    sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
+    rc = fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
+    if (rc < 0) goto done;
+    out->nmu = s->n_mu;
+    for (i = 0; i < s->n_mu; i++) {
+        fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
+        int na = 0, q;
+        if (!act) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+        for (q = 0; q < out->cs.np; q++)
+            if (out->contact.active[q]) act[na++] = out->cs.pairs[q];
+        out->cmodes[i] = sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof **out->cmodes);
+        if (!out->cmodes[i]) { sq_free(act); rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+        rc = fe_cea_solve(&out->modes, map, act, na, s->mu[i], &s->cea, out->cmodes[i], &out->ncmodes[i], err);
+        sq_free(act);
+        if (rc != SQ_OK) goto done;
+        sq_progress_report(prog, "complex eigenvalues", (double)(i + 1) / s->n_mu);
+    }
+    out->dof = map->nfree;
+    rc = SQ_OK;
+done:
+    sq_free(f);
+    fe_dofmap_free(&map);
+    if (rc != SQ_OK) fe_cea_run_free(out);
+    return rc;
+}
+
+void fe_cea_run_free(fe_cea_run *r)
+{
+    int i;
+    if (!r) return;
+    fe_contact_set_free(&r->cs);
+    fe_contact_result_free(&r->contact);
+    fe_modes_free(&r->modes);
+    for (i = 0; i < 64; i++) sq_free(r->cmodes[i]);
+    memset(r, 0, sizeof *r);
+}
