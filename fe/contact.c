@@ -35,7 +35,7 @@ int fe_contact_build(const fe_mesh *m, int slave_surf, int master_surf, double p
 {
     const fe_surface *ss = &m->surf[slave_surf], *ms = &m->surf[master_surf];
     double *an = NULL;
-    fe_int k, f;
+    fe_int k;
     int rc = SQ_OK;
     memset(cs, 0, sizeof *cs);
     if (ss->node_based || ms->node_based || ms->n == 0 || ss->n == 0)
@@ -51,23 +51,10 @@ int fe_contact_build(const fe_mesh *m, int slave_surf, int master_surf, double p
     }
     node_areas(m, ss, an);
     for (k = 0; k < ss->nn; k++) {
-        fe_int s = ss->nodes[k], bestf = -1, bestfn[8];
-        double bestd = HUGE_VAL, bestN[8], N[8], xf[24], *x = m->x + 3 * s;
+        fe_int s = ss->nodes[k], bestf, bestfn[8];
+        double bestd, bestN[8], *x = m->x + 3 * s;
         int bestnn = 0;
-        for (f = 0; f < ms->n; f++) {
-            fe_int fn[8];
-            int nn = fe_face_nodes(m, ms->faces[f].elem, ms->faces[f].face, fn), a;
-            double d;
-            for (a = 0; a < nn; a++) memcpy(xf + 3 * a, m->x + 3 * fn[a], 3 * sizeof(double));
-            d = fe_face_project(xf, nn, x, N);
-            if (d < bestd) {
-                bestd = d;
-                bestf = f;
-                bestnn = nn;
-                memcpy(bestN, N, sizeof N);
-                memcpy(bestfn, fn, sizeof fn);
-            }
-        }
+        bestf = fe_surface_closest(m, ms, x, &bestd, bestN, bestfn, &bestnn);
         if (bestf < 0 || bestd > search) continue;
         {
             fe_contact_pair *p = &cs->pairs[cs->np];

@@ -227,25 +227,11 @@ static int tie(builder *b, const fe_tie *t, fe_int *n_tied)
     /* Abaqus's default position tolerance: 5% of the typical master face size */
     tol = t->tol > 0 ? t->tol : 0.05 * hsum / (double)(ms->n ? ms->n : 1);
     for (k = 0; k < ss->nn; k++) {
-        fe_int s = ss->nodes[k], best = -1;
-        double bestd = HUGE_VAL, bestN[8], N[8], xf[24];
-        fe_int bestfn[8];
+        fe_int s = ss->nodes[k], best, bestfn[8];
+        double bestd, bestN[8];
         int bestnn = 0;
         if (is_master[s]) continue;
-        for (f = 0; f < ms->n; f++) {
-            fe_int fn[8];
-            int nn = fe_face_nodes(m, ms->faces[f].elem, ms->faces[f].face, fn), a;
-            double d;
-            for (a = 0; a < nn; a++) memcpy(xf + 3 * a, m->x + 3 * fn[a], 3 * sizeof(double));
-            d = fe_face_project(xf, nn, m->x + 3 * s, N);
-            if (d < bestd) {
-                bestd = d;
-                best = f;
-                bestnn = nn;
-                memcpy(bestN, N, sizeof N);
-                memcpy(bestfn, fn, sizeof fn);
-            }
-        }
+        best = fe_surface_closest(m, ms, m->x + 3 * s, &bestd, bestN, bestfn, &bestnn);
         if (best < 0 || bestd > tol) continue; /* outside the tolerance: not tied (as Abaqus) */
         {
             int i, a;

@@ -139,3 +139,25 @@ double fe_face_area_normal(const fe_mesh *m, fe_int e, int face, double *n_out)
     for (k = 0; k < 3; k++) n_out[k] = (d < 0 ? -1 : 1) * (area > 0 ? nrm[k] / area : 0);
     return area;
 }
+
+fe_int fe_surface_closest(const fe_mesh *m, const fe_surface *ms, const double *x, double *dist,
+                          double *N, fe_int *fn, int *nn)
+{
+    fe_int f, best = -1, tfn[8];
+    double bestd = HUGE_VAL, tN[8], xf[24];
+    for (f = 0; f < ms->n; f++) {
+        int n = fe_face_nodes(m, ms->faces[f].elem, ms->faces[f].face, tfn), a;
+        double d;
+        for (a = 0; a < n; a++) memcpy(xf + 3 * a, m->x + 3 * tfn[a], 3 * sizeof(double));
+        d = fe_face_project(xf, n, x, tN);
+        if (d < bestd) {
+            bestd = d;
+            best = f;
+            *nn = n;
+            memcpy(N, tN, sizeof tN);
+            memcpy(fn, tfn, sizeof tfn);
+        }
+    }
+    *dist = bestd;
+    return best;
+}

@@ -21,6 +21,10 @@ void fe_describe_free(const fe_mesh *m, const fe_dofmap *map, fe_int col, char *
  * face nodes) with the shape weights N there, returns the distance. */
 void fe_face_shape(int nn, double r, double s, double *N, double *dr, double *ds);
 double fe_face_project(const double *xf, int nn, const double *p, double *N);
+/* The face of surface ms closest to x: its index (or -1), the distance, the shape weights N[8]
+ * at the projection, the face nodes fn[8] and their count. */
+fe_int fe_surface_closest(const fe_mesh *m, const fe_surface *ms, const double *x, double *dist,
+                          double *N, fe_int *fn, int *nn);
 /* Area of face `face` of element e, and its outward unit normal. */
 double fe_face_area_normal(const fe_mesh *m, fe_int e, int face, double *n);
 #endif
