@@ -3,6 +3,7 @@
 #include "cli.h"
 #include "../fe/fe.h"
 #include "../fe/fe_study.h"
+#include "../report/rp.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -90,6 +91,29 @@ static int outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
     rc = sq_path_join(path, sizeof path, dir, "pad_pressure.csv", err);
     if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
     sq_csv_free(&c);
+    if (rc != SQ_OK) return rc;
+    { /* pressure map of the pad face (seed 001 Figure 10 style), in the face's own plane x-y */
+        double *x = sq_malloc(3 * (size_t)r->cs.np * sizeof *x), *y, *pm;
+        char title[200];
+        rp_series sr;
+        rp_panel pn;
+        if (!x) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        y = x + r->cs.np;
+        pm = y + r->cs.np;
+        for (i = 0; i < r->cs.np; i++) {
+            const double *p = s->base.mesh->x + 3 * r->cs.pairs[i].slave;
+            x[i] = 1e3 * p[0];
+            y[i] = 1e3 * p[1];
+            pm[i] = 1e-6 * r->contact.pressure[i];
+        }
+        snprintf(title, sizeof title, "Contact pressure on %s at %.3g MPa: Sq %.3g MPa, contact ratio %.2f",
+                 s->slave, s->pressure_MPa, 1e-6 * r->stats.sq, r->stats.contact_ratio);
+        sr = (rp_series){"", x, y, (size_t)r->cs.np, 1, "points pt 5 ps 2.5 palette", pm};
+        pn = (rp_panel){title, "x [mm]", "y [mm]", 0, &sr, 1, 0, 1, "pressure [MPa]"};
+        rc = sq_path_join(path, sizeof path, dir, "pad_pressure.png", err);
+        if (rc == SQ_OK) rc = rp_plot(path, &pn, 1, 900, 700, err);
+        sq_free(x);
+    }
     return rc;
 }
 

@@ -76,14 +76,14 @@ static int plot_locus(const char *dir, const lm_config *cfg, const lm_result *re
                 snprintf(titles[ns], sizeof titles[ns], "mode %d, d = %g m", k + 1, cfg->d_list[j]);
             else
                 snprintf(titles[ns], sizeof titles[ns], "mode %d", k + 1);
-            fs[ns] = (rp_series){titles[ns], x, f, (size_t)nmu, 1, "linespoints pt 7 ps 0.5"};
-            rs[ns] = (rp_series){titles[ns], x, r, (size_t)nmu, 1, "linespoints pt 7 ps 0.5"};
+            fs[ns] = (rp_series){titles[ns], x, f, (size_t)nmu, 1, "linespoints pt 7 ps 0.5", NULL};
+            rs[ns] = (rp_series){titles[ns], x, r, (size_t)nmu, 1, "linespoints pt 7 ps 0.5", NULL};
             ns++;
         }
     pn[0] = (rp_panel){"Root locus: frequency against friction coefficient", "friction coefficient mu",
-                       "frequency [Hz]", 0, fs, ns, 0};
+                       "frequency [Hz]", 0, fs, ns, 0, 0, NULL};
     pn[1] = (rp_panel){"Real part (> 0: unstable, squeal)", "friction coefficient mu",
-                       "real part [1/s]", 0, rs, ns, 1};
+                       "real part [1/s]", 0, rs, ns, 1, 0, NULL};
     rc = sq_path_join(path, sizeof path, dir, "minimal_locus.png", err);
     if (rc == SQ_OK) rc = rp_plot(path, pn, 2, 1000, 900, err);
     sq_free(buf);
@@ -97,10 +97,10 @@ static int plot_transient(const char *dir, const lm_config *cfg, const lm_result
     const lm_transient *t = &res->tr;
     int drum = cfg->model == LM_DRUM_SHOE, rc;
     rp_series s1[2] = {
-        {drum ? "theta1" : "x", t->t, t->q, t->n, 0, "lines lw 1"},
-        {drum ? "theta2" : "y", t->t, t->q + 1, t->n, 0, "lines lw 1"},
+        {drum ? "theta1" : "x", t->t, t->q, t->n, 0, "lines lw 1", NULL},
+        {drum ? "theta2" : "y", t->t, t->q + 1, t->n, 0, "lines lw 1", NULL},
     };
-    rp_series sp = {"PSD of q1 (Welch, Hann)", t->psd_f, t->psd, t->n_psd, 1, "lines lw 1.5"};
+    rp_series sp = {"PSD of q1 (Welch, Hann)", t->psd_f, t->psd, t->n_psd, 1, "lines lw 1.5", NULL};
     rp_panel p;
     /* x advances by 1 in t[] and by 2 in q[]: plot from copies with a common stride */
     double *q1 = sq_malloc(2 * t->n * sizeof *q1);
@@ -120,7 +120,7 @@ static int plot_transient(const char *dir, const lm_config *cfg, const lm_result
     else
         snprintf(title, sizeof title, "Time history, mu = %g (limit cycle %.3g m)", cfg->mu,
                  t->limit_cycle);
-    p = (rp_panel){title, "time [s]", drum ? "rotation [rad]" : "displacement [m]", 0, s1, 2, 0};
+    p = (rp_panel){title, "time [s]", drum ? "rotation [rad]" : "displacement [m]", 0, s1, 2, 0, 0, NULL};
     rc = sq_path_join(path, sizeof path, dir, "minimal_time.png", err);
     if (rc == SQ_OK) rc = rp_plot(path, &p, 1, 1000, 500, err);
     sq_free(q1);
@@ -128,7 +128,7 @@ static int plot_transient(const char *dir, const lm_config *cfg, const lm_result
     snprintf(title, sizeof title, "Power spectral density, mu = %g (peak %.0f Hz)", cfg->mu,
              t->n_peaks ? t->peaks_hz[0] : NAN);
     p = (rp_panel){title, "frequency [Hz]", drum ? "PSD [rad^2/Hz]" : "PSD [m^2/Hz]", 1, &sp, 1,
-                   0};
+                   0, 0, NULL};
     rc = sq_path_join(path, sizeof path, dir, "minimal_psd.png", err);
     if (rc == SQ_OK) rc = rp_plot(path, &p, 1, 1000, 500, err);
     return rc;

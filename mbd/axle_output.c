@@ -150,10 +150,10 @@ int mbd_kc_outputs(const char *dir, const mbd_kc *k, const char *json, sq_error 
     if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
     sq_csv_free(&c);
     if (rc != SQ_OK) return rc;
-    s1[0] = (rp_series){"toe (left wheel, > 0 left)", tr, toe, (size_t)k->n_travel, 1, "linespoints pt 7 lw 2"};
-    s2[0] = (rp_series){"camber (left wheel, > 0 top out)", tr, cam, (size_t)k->n_travel, 1, "linespoints pt 7 lw 2"};
-    p[0] = (rp_panel){"Bump steer: toe against parallel wheel travel", "wheel-centre travel [mm] (> 0 up)", "toe [deg]", 0, s1, 1, 1};
-    p[1] = (rp_panel){"Camber against parallel wheel travel", "wheel-centre travel [mm] (> 0 up)", "camber [deg]", 0, s2, 1, 1};
+    s1[0] = (rp_series){"toe (left wheel, > 0 left)", tr, toe, (size_t)k->n_travel, 1, "linespoints pt 7 lw 2", NULL};
+    s2[0] = (rp_series){"camber (left wheel, > 0 top out)", tr, cam, (size_t)k->n_travel, 1, "linespoints pt 7 lw 2", NULL};
+    p[0] = (rp_panel){"Bump steer: toe against parallel wheel travel", "wheel-centre travel [mm] (> 0 up)", "toe [deg]", 0, s1, 1, 1, 0, NULL};
+    p[1] = (rp_panel){"Camber against parallel wheel travel", "wheel-centre travel [mm] (> 0 up)", "camber [deg]", 0, s2, 1, 1, 0, NULL};
     rc = sq_path_join(path, sizeof path, dir, "kc_travel.png", err);
     if (rc == SQ_OK) rc = rp_plot(path, p, 2, 900, 800, err);
     return rc;

@@ -125,14 +125,14 @@ int mbd_vehicle_write_outputs(const char *dir, const mbd_config *cfg, const mbd_
             ro[m] = st[i].phi / SQ_DEG;
             m++;
         }
-        s1[0] = (rp_series){"LTR from tyre loads (eq. 3)", x, l1, (size_t)m, 1, "linespoints pt 7 lw 2"};
-        s1[1] = (rp_series){"LTR from roll states, small angle (eq. 5)", x, l2, (size_t)m, 1, "linespoints pt 6 lw 1"};
-        s1[2] = (rp_series){"LTR from roll states, exact (eq. 4)", x, l3, (size_t)m, 1, "points pt 2 ps 1.5"};
-        s2[0] = (rp_series){"roll angle", x, ro, (size_t)m, 1, "linespoints pt 7 lw 2"};
+        s1[0] = (rp_series){"LTR from tyre loads (eq. 3)", x, l1, (size_t)m, 1, "linespoints pt 7 lw 2", NULL};
+        s1[1] = (rp_series){"LTR from roll states, small angle (eq. 5)", x, l2, (size_t)m, 1, "linespoints pt 6 lw 1", NULL};
+        s1[2] = (rp_series){"LTR from roll states, exact (eq. 4)", x, l3, (size_t)m, 1, "points pt 2 ps 1.5", NULL};
+        s2[0] = (rp_series){"roll angle", x, ro, (size_t)m, 1, "linespoints pt 7 lw 2", NULL};
         p[0] = (rp_panel){"Load transfer ratio against steering-wheel angle (> 0: load to the right)",
-                          "steering-wheel angle [deg] (> 0 left)", "LTR [-]", 0, s1, 3, 1};
+                          "steering-wheel angle [deg] (> 0 left)", "LTR [-]", 0, s1, 3, 1, 0, NULL};
         p[1] = (rp_panel){"Roll angle (> 0: right side down)", "steering-wheel angle [deg] (> 0 left)",
-                          "roll [deg]", 0, s2, 1, 1};
+                          "roll [deg]", 0, s2, 1, 1, 0, NULL};
         rc = sq_path_join(path, sizeof path, dir, "vehicle_ltr_roll.png", err);
         if (rc == SQ_OK && m > 0) rc = rp_plot(path, p, 2, 1000, 800, err);
         sq_free(buf);
@@ -167,16 +167,16 @@ int mbd_vehicle_write_outputs(const char *dir, const mbd_config *cfg, const mbd_
         snprintf(title, sizeof title, "Steer input (ramp %.2g s to %.0f deg) at %s",
                  cfg->tr.ramp_s, cfg->tr.steering_wheel_angle_deg,
                  cfg->cases[cfg->tr.case_index].name);
-        d[0] = (rp_series){"steering-wheel angle [deg]", h->t, h->sw, h->n, 1, "lines lw 2"};
-        a[0] = (rp_series){"yaw rate", h->t, buf, h->n, 1, "lines lw 2"};
-        b[0] = (rp_series){"lateral acceleration", h->t, h->ay, h->n, 1, "lines lw 2"};
-        c3[0] = (rp_series){"roll angle", h->t, buf + h->n, h->n, 1, "lines lw 2"};
-        d[1] = (rp_series){"LTR x 1000", h->t, buf + 2 * h->n, h->n, 1, "lines lw 2"};
+        d[0] = (rp_series){"steering-wheel angle [deg]", h->t, h->sw, h->n, 1, "lines lw 2", NULL};
+        a[0] = (rp_series){"yaw rate", h->t, buf, h->n, 1, "lines lw 2", NULL};
+        b[0] = (rp_series){"lateral acceleration", h->t, h->ay, h->n, 1, "lines lw 2", NULL};
+        c3[0] = (rp_series){"roll angle", h->t, buf + h->n, h->n, 1, "lines lw 2", NULL};
+        d[1] = (rp_series){"LTR x 1000", h->t, buf + 2 * h->n, h->n, 1, "lines lw 2", NULL};
         for (q = 0; q < h->n; q++) buf[2 * h->n + q] = 1000 * h->ltr[q];
-        p[0] = (rp_panel){title, "time [s]", "[deg], [-]", 0, d, 2, 1};
-        p[1] = (rp_panel){"Yaw rate", "time [s]", "yaw rate [deg/s]", 0, a, 1, 1};
-        p[2] = (rp_panel){"Lateral acceleration", "time [s]", "a_{y} [m/s^2]", 0, b, 1, 1};
-        p[3] = (rp_panel){"Roll angle", "time [s]", "roll [deg]", 0, c3, 1, 1};
+        p[0] = (rp_panel){title, "time [s]", "[deg], [-]", 0, d, 2, 1, 0, NULL};
+        p[1] = (rp_panel){"Yaw rate", "time [s]", "yaw rate [deg/s]", 0, a, 1, 1, 0, NULL};
+        p[2] = (rp_panel){"Lateral acceleration", "time [s]", "a_{y} [m/s^2]", 0, b, 1, 1, 0, NULL};
+        p[3] = (rp_panel){"Roll angle", "time [s]", "roll [deg]", 0, c3, 1, 1, 0, NULL};
         rc = sq_path_join(path, sizeof path, dir, "vehicle_transient.png", err);
         if (rc == SQ_OK) rc = rp_plot(path, p, 4, 1000, 1200, err);
         sq_free(buf);

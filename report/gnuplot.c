@@ -41,8 +41,10 @@ static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, i
             sq_buf_printf(b, "$d%d_%d << EOD\n", i, s);
             for (k = 0; k < r->n; k++)
                 if (isfinite(r->x[k * st]) && isfinite(r->y[k * st]) &&
-                    (!pp[i].logy || r->y[k * st] > 0))
-                    sq_buf_printf(b, "%.10g %.10g\n", r->x[k * st], r->y[k * st]);
+                    (!pp[i].logy || r->y[k * st] > 0)) {
+                    if (r->z) sq_buf_printf(b, "%.10g %.10g %.10g\n", r->x[k * st], r->y[k * st], r->z[k * st]);
+                    else sq_buf_printf(b, "%.10g %.10g\n", r->x[k * st], r->y[k * st]);
+                }
             sq_buf_puts(b, "EOD\n");
         }
     sq_buf_printf(b, "set terminal pngcairo size %d,%d enhanced font 'Sans,10'\nset output ", w, h);
@@ -59,9 +61,16 @@ static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, i
         put_quoted(b, p->ylabel ? p->ylabel : "");
         sq_buf_puts(b, p->logy ? "\nset logscale y\nset format y '10^{%T}'\n"
                                : "\nunset logscale y\nset format y '%g'\n");
+        sq_buf_puts(b, p->equal_axes ? "set size ratio -1\n" : "set size noratio\n");
+        if (p->cblabel) {
+            sq_buf_puts(b, "set palette rgbformulae 22,13,-31\nset cblabel ");
+            put_quoted(b, p->cblabel);
+            sq_buf_puts(b, "\n");
+        }
         sq_buf_puts(b, "plot ");
         for (s = 0; s < p->n_series; s++) {
-            sq_buf_printf(b, "%s$d%d_%d using 1:2 with %s title ", s ? ", " : "", i, s,
+            sq_buf_printf(b, "%s$d%d_%d using %s with %s title ", s ? ", " : "", i, s,
+                          p->series[s].z ? "1:2:3" : "1:2",
                           p->series[s].style ? p->series[s].style : "lines lw 2");
             put_quoted(b, p->series[s].title ? p->series[s].title : "");
         }

@@ -10,6 +10,7 @@ typedef struct rp_series {
     size_t n;
     size_t stride;      /* step between consecutive values of x and y (1 for plain arrays) */
     const char *style;  /* gnuplot "with" clause: "lines lw 2", "points pt 7 ps 0.6" */
+    const double *z;    /* optional colour value per point (palette), NULL for none */
 } rp_series;
 
 typedef struct rp_panel {
@@ -18,6 +19,8 @@ typedef struct rp_panel {
     const rp_series *series;
     int n_series;
     int zero_line;      /* draw y = 0 */
+    int equal_axes;     /* maps: one unit is the same length on x and y */
+    const char *cblabel; /* colour-bar label when a series has z */
 } rp_panel;
 
 /* Writes a PNG of panels stacked vertically (width x height px) to png_path, atomically
