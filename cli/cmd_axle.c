@@ -1,6 +1,7 @@
 /* cmd_axle.c: `squeal mbd` (the McPherson axle under each load case) and `squeal kc` (its K&C). */
 #include "cli.h"
 #include "../mbd/mbd.h"
+#include "../bridge/br.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -9,6 +10,7 @@ int cmd_mbd(const cli_opts *o)
 {
     mbd_config cfg;
     mbd_axle_result *res = NULL;
+    br_case *bc = NULL;
     int idx[MBD_MAX_CASES], n = 0, i, rc;
     sq_error err;
     sq_json j;
@@ -19,7 +21,10 @@ int cmd_mbd(const cli_opts *o)
         return cli_fail(&err, rc);
     }
     res = sq_calloc((size_t)n, sizeof *res);
-    if (!res) {
+    bc = sq_calloc((size_t)n, sizeof *bc);
+    if (!res || !bc) {
+        sq_free(res);
+        sq_free(bc);
         mbd_config_free(&cfg);
         return cli_fail(NULL, SQ_ERR_NOMEM);
     }
@@ -36,6 +41,9 @@ int cmd_mbd(const cli_opts *o)
         mbd_axle_input_of(&st, c->steering_wheel_angle_deg, &in);
         if (!o->quiet) fprintf(stderr, "squeal: mbd: case %s (%d of %d) ...\n", c->name, i + 1, n);
         if ((rc = mbd_axle_equilibrium(&cfg, &in, &res[i], &err)) != SQ_OK) goto done;
+        if ((rc = br_case_from_axle(c->name, c->steering_wheel_angle_deg, st.wheel[0].measured, &in,
+                                    &res[i], &bc[i], &err)) != SQ_OK)
+            goto done;
         sq_json_object_begin(&j, NULL);
         sq_json_str(&j, "name", c->name);
         sq_json_num(&j, "steering_wheel_angle_deg", c->steering_wheel_angle_deg);
@@ -60,6 +68,8 @@ int cmd_mbd(const cli_opts *o)
             if (cfg.cases[idx[i]].steering_wheel_angle_deg == -480 &&
                 (t2 < 0 || cfg.cases[idx[i]].n_measured[0] == 6))
                 t2 = i;
+        if ((rc = sq_path_join(path, sizeof path, o->out, "mbd.bridge", &err)) != SQ_OK) goto done;
+        if ((rc = br_write(path, bc, n, &err)) != SQ_OK) goto done;
         if (t2 >= 0) {
             if ((rc = sq_path_join(path, sizeof path, o->out, "mbd_table2.csv", &err)) != SQ_OK) goto done;
             if ((rc = mbd_table2_csv(path, &res[t2], &err)) != SQ_OK) goto done;
@@ -85,6 +95,7 @@ int cmd_mbd(const cli_opts *o)
 done:
     sq_json_free(&j);
     sq_free(res);
+    sq_free(bc);
     mbd_config_free(&cfg);
     return rc == SQ_OK ? 0 : cli_fail(&err, rc);
 }

@@ -50,7 +50,8 @@ static const cli_command commands[] = {
      "(dWorldStep) to the configured residual. Per connection point: design position, displacement\n"
      "(mm) and rotation (rad), their elastic part (flexible LCA, tie rod, strut, knuckle) and the\n"
      "joint or bushing wrench.\n\n"
-     "  --out DIR   mbd.json, and mbd_table2.csv (seed 001 Table 2 layout, seed values beside ours)\n"
+     "  --out DIR   mbd.json, mbd.bridge (squeal.bridge/1: vehicle and knuckle frames, for the FE),\n"
+     "              mbd_table2.csv (seed 001 Table 2 layout, seed values beside ours)\n"
      "  --json      the JSON result (format squeal.mbd/1) on stdout",
      cmd_mbd},
     {"kc", "Kinematics and compliance of the front axle (seed 001 Table 4).",

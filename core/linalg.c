@@ -67,3 +67,47 @@ int sq_dense_sym_geneig(int n, double *K, double *M, double *w, sq_error *err)
                             "LAPACK dsygv failed with info = %d", (int)info);
     return SQ_OK;
 }
+
+int sq_rigid_fit(int n, const double *p0, const double *p1, double *R, double *t, sq_error *err)
+{
+    double c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0}, H[9] = {0}, S[3], U[9], Vt[9], sup[2], d;
+    lapack_int info;
+    int i, a, b, k;
+    if (n < 3) return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "rigid fit", NULL, NULL,
+                                   "needs at least 3 points (has %d)", n);
+    for (i = 0; i < n; i++)
+        for (a = 0; a < 3; a++) {
+            c0[a] += p0[3 * i + a] / n;
+            c1[a] += p1[3 * i + a] / n;
+        }
+    /* H = sum (p0 - c0)(p1 - c1)^T */
+    for (i = 0; i < n; i++)
+        for (a = 0; a < 3; a++)
+            for (b = 0; b < 3; b++) H[3 * a + b] += (p0[3 * i + a] - c0[a]) * (p1[3 * i + b] - c1[b]);
+    info = LAPACKE_dgesvd(LAPACK_ROW_MAJOR, 'A', 'A', 3, 3, H, 3, S, U, 3, Vt, 3, sup);
+    if (info != 0) return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "dgesvd", NULL, NULL,
+                                       "LAPACK dgesvd failed with info = %d", (int)info);
+    if (S[1] < 1e-12 * S[0]) return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "rigid fit", NULL, NULL,
+                                                 "the points are collinear: no unique rotation");
+    /* R = V diag(1, 1, det(V U^T)) U^T */
+    {
+        double V[9], M[9];
+        for (a = 0; a < 3; a++)
+            for (b = 0; b < 3; b++) V[3 * a + b] = Vt[3 * b + a];
+        for (a = 0; a < 3; a++)
+            for (b = 0; b < 3; b++) {
+                double s = 0;
+                for (k = 0; k < 3; k++) s += V[3 * a + k] * U[3 * b + k];
+                M[3 * a + b] = s;
+            }
+        d = M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) + M[2] * (M[3] * M[7] - M[4] * M[6]);
+        for (a = 0; a < 3; a++)
+            for (b = 0; b < 3; b++) {
+                double s = 0;
+                for (k = 0; k < 3; k++) s += V[3 * a + k] * (k == 2 ? (d < 0 ? -1 : 1) : 1) * U[3 * b + k];
+                R[3 * a + b] = s;
+            }
+    }
+    for (a = 0; a < 3; a++) t[a] = c1[a] - (R[3 * a] * c0[0] + R[3 * a + 1] * c0[1] + R[3 * a + 2] * c0[2]);
+    return SQ_OK;
+}

@@ -278,5 +278,11 @@ void sq_v3_sub(const double *a, const double *b, double *c);
 double sq_v3_dot(const double *a, const double *b);
 double sq_v3_norm(const double *a);
 void sq_v3_cross(const double *a, const double *b, double *c);
+/* Rotation vector <-> rotation matrix (row-major 3x3, Rodrigues). */
+void sq_rotvec_to_matrix(const double *th, double *R);
+void sq_matrix_to_rotvec(const double *R, double *th);
+/* Best rigid motion (Kabsch, SVD through LAPACK) taking points p0[3n] to p1[3n]:
+ * p1 ~ R p0 + t. SQ_ERR_NUMERIC when the points are collinear (n < 3 or degenerate). */
+int sq_rigid_fit(int n, const double *p0, const double *p1, double *R, double *t, sq_error *err);
 
 #endif

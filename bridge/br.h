@@ -1,0 +1,45 @@
+/* br.h: the MBD -> FE bridge -- connection-point displacements per load case in the vehicle frame
+ * and in the knuckle frame with the knuckle's rigid motion removed (Kabsch), and the versioned
+ * exchange file (squeal.bridge/1, bridge/README.md). */
+#ifndef BR_H
+#define BR_H
+
+#include "../core/sq.h"
+#include "../mbd/mbd.h"
+
+#define BR_MAX_POINTS 64
+
+typedef struct br_point {
+    char name[32];
+    int side;              /* 0 left, 1 right */
+    double x0[3];          /* undeformed position, m, vehicle frame */
+    double u[3], rot[3];   /* displacement m and rotation vector rad, vehicle frame */
+    double uk[3], rotk[3]; /* the same in the knuckle frame, the knuckle's rigid motion removed */
+} br_point;
+
+typedef struct br_case {
+    char name[64];
+    double steering_wheel_angle_deg;
+    char loads_source[16];     /* "model" or "measured" */
+    double loads[2][6];        /* wheel-centre loads left, right: N, N m (ISO wheel axes) */
+    int np;
+    br_point pts[BR_MAX_POINTS];
+    double R[2][9], t[2][3];   /* knuckle rigid motion per side: x1 = R x0 + t */
+} br_case;
+
+/* The knuckle-frame values of every point of c from its vehicle-frame ones: the rigid motion is
+ * the best fit (Kabsch) of the knuckle's points on each side. */
+int br_knuckle_frame(br_case *c, sq_error *err);
+/* A case from the axle's equilibrium (both sides, every connection point). */
+int br_case_from_axle(const char *name, double swa_deg, int measured, const mbd_axle_input *in,
+                      const mbd_axle_result *r, br_case *c, sq_error *err);
+
+int br_write(const char *path, const br_case *cases, int n, sq_error *err);
+/* Reads a bridge file; rejects unknown lines, other units, newer versions, with the line. */
+int br_read(const char *path, br_case **cases, int *n, sq_error *err);
+/* Every name in `required` present on `side` of the case, else SQ_ERR_INPUT naming it. */
+int br_check_points(const br_case *c, int side, const char *const *required, int nreq,
+                    const char *file, sq_error *err);
+const br_point *br_find(const br_case *c, int side, const char *name);
+
+#endif
