@@ -1,6 +1,6 @@
 /* cea.c: friction linearisation of closed contact points and the complex eigenvalue analysis on
- * the real modes (seed 002 eq. 3-5): modal friction stiffness, modal damping, state-space
- * eigenproblem through LAPACK. */
+ * the real modes (seed 002 eq. 3-5): modal friction stiffness, friction damping from the slope of
+ * mu(v), modal damping, state-space eigenproblem through LAPACK. */
 #include "fe.h"
 
 #include <math.h>
@@ -172,18 +172,19 @@ int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair
 {
     int m = md->n, i, j, q, rc, cnt = 0;
     size_t N = 2 * (size_t)m;
-    double *kf = NULL, *A = NULL, *bm = NULL, *am = NULL;
+    double *kf = NULL, *A = NULL, *bm = NULL, *am = NULL, *cf = NULL;
     double complex *lam = NULL;
     *nout = 0;
     if (m < 1) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no real modes");
     if (!(mu >= 0 && mu <= 2))
         return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "mu", NULL, "in [0, 2]", "friction coefficient %g", mu);
     kf = sq_calloc((size_t)m * m, sizeof *kf);
+    cf = sq_calloc((size_t)m * m, sizeof *cf);
     A = sq_calloc(N * N, sizeof *A);
     bm = sq_malloc((size_t)m * sizeof *bm);
     am = sq_malloc((size_t)m * sizeof *am);
     lam = sq_malloc(N * sizeof *lam);
-    if (!kf || !A || !bm || !am || !lam) {
+    if (!kf || !cf || !A || !bm || !am || !lam) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
@@ -203,15 +204,22 @@ int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair
             am[i] = sa;
         }
         for (i = 0; i < m; i++)
-            for (j = 0; j < m; j++) kf[i * m + j] += mu * p[q].kn * am[i] * bm[j];
+            for (j = 0; j < m; j++) {
+                kf[i * m + j] += mu * p[q].kn * am[i] * bm[j];
+                /* friction damping: dF_t = -dmu/dv N0 (t . du_rel/dt) -> c_f = dmu/dv N0 a_t a_t^T */
+                cf[i * m + j] += p[q].dmu_dv * p[q].N0 * am[i] * am[j];
+            }
     }
     /* A = [[0, I], [-(W^2 + k_f), -c]],  c = alpha + beta w^2 + 2 zeta w on the diagonal */
     for (i = 0; i < m; i++) {
         double w2 = md->omega2[i] > 0 ? md->omega2[i] : 0;
         A[(size_t)i * N + (size_t)(m + i)] = 1.0;
-        for (j = 0; j < m; j++) A[(size_t)(m + i) * N + (size_t)j] = -kf[i * m + j] - (i == j ? w2 : 0);
-        A[(size_t)(m + i) * N + (size_t)(m + i)] =
-            -(o ? o->rayleigh_alpha + o->rayleigh_beta * w2 + 2 * o->modal_zeta * sqrt(w2) : 0);
+        for (j = 0; j < m; j++) {
+            A[(size_t)(m + i) * N + (size_t)j] = -kf[i * m + j] - (i == j ? w2 : 0);
+            A[(size_t)(m + i) * N + (size_t)(m + j)] = -cf[i * m + j];
+        }
+        A[(size_t)(m + i) * N + (size_t)(m + i)] -=
+            o ? o->rayleigh_alpha + o->rayleigh_beta * w2 + 2 * o->modal_zeta * sqrt(w2) : 0;
     }
     if ((rc = sq_dense_eigvals((int)N, A, lam, err)) != SQ_OK) goto done;
     for (i = 0; i < (int)N; i++) {
@@ -228,6 +236,7 @@ int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair
     rc = SQ_OK;
 done:
     sq_free(kf);
+    sq_free(cf);
     sq_free(A);
     sq_free(bm);
     sq_free(am);

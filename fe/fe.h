@@ -304,6 +304,8 @@ typedef struct fe_contact_pair {
     double w[FE_MAX_MASTER];        /* master shape weights at the slave's projection */
     double n[3], t[3];              /* unit normal and sliding direction */
     double kn;                      /* normal contact stiffness, N/m */
+    double N0;                      /* normal force at the operating point, N (friction damping) */
+    double dmu_dv;                  /* friction slope at the sliding speed, s/m: C_f = dmu/dv N0 a_t a_t^T */
 } fe_contact_pair;
 
 /* Adds the contact normal stiffness K_n of the pairs to K (through the DOF map): K <- K + K_n. */

@@ -219,3 +219,36 @@ Test(fe_cea, disc_pad_bad_inputs_name_the_key)
         cr_expect(strstr(msg, cases[i].expect) != NULL, "case %zu:\n  got      %s\n  expected %s", i, msg, cases[i].expect);
     }
 }
+
+/* Friction damping: with springs along x and y (no mode coupling: K is triangular) a falling
+ * friction curve adds dmu/dv N0 to the x damping, so the x mode has Re(lambda) = -(c + dmu/dv N0) / 2m
+ * and goes unstable once dmu/dv N0 < -c. */
+Test(fe_cea, friction_damping_from_the_slope_of_mu)
+{
+    belt b = {0.5, 4.0e5, 0, 9.0e5, 90, 1.0e6, 0};
+    fe_mesh *m;
+    fe_dofmap *map;
+    fe_modes md;
+    fe_contact_pair p;
+    fe_cea_opts o = {0, 0, 0};
+    fe_cea_mode modes[4];
+    const double c = 3.0, N0 = 200, slope = -0.05; /* s/m */
+    double fx = sqrt(b.k1 / b.m) / (2 * SQ_PI);
+    int n, k, found = 0;
+    belt_setup(&b, &m, &map, &md, &p);
+    o.rayleigh_alpha = c / b.m;
+    p.N0 = N0;
+    p.dmu_dv = slope;
+    cr_assert_eq(fe_cea_solve(&md, map, &p, 1, 0.4, &o, modes, &n, NULL), SQ_OK);
+    for (k = 0; k < n; k++)
+        if (fabs(modes[k].freq_hz - fx) < 0.01 * fx) {
+            double re = -(c + slope * N0) / (2 * b.m);
+            cr_expect(fabs(modes[k].real_per_s - re) < 1e-6 * fabs(re), "Re %g vs %g", modes[k].real_per_s, re);
+            cr_expect(modes[k].unstable, "falling friction: negative damping");
+            found = 1;
+        }
+    cr_expect(found, "x mode at %g Hz not found", fx);
+    fe_modes_free(&md);
+    fe_dofmap_free(&map);
+    fe_mesh_free(&m);
+}
