@@ -49,6 +49,7 @@ static void run_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
         sq_json_object_end(j);
     }
     sq_json_array_end(j);
+    sq_json_int(j, "stability_map_unstable_points", r->nmap);
     sq_json_config(j, "config", &fe_cea_schema, s);
     sq_json_object_end(j);
 }
@@ -113,6 +114,63 @@ static int outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
         rc = sq_path_join(path, sizeof path, dir, "pad_pressure.png", err);
         if (rc == SQ_OK) rc = rp_plot(path, &pn, 1, 900, 700, err);
         sq_free(x);
+        if (rc != SQ_OK) return rc;
+    }
+    { /* root locus: frequency and real part of every complex mode against mu */
+        int tot = 0, q = 0;
+        double *buf;
+        rp_series a1, a2;
+        rp_panel pl[2];
+        for (i = 0; i < r->nmu; i++) tot += r->ncmodes[i];
+        buf = sq_malloc(3 * (size_t)(tot ? tot : 1) * sizeof *buf);
+        if (!buf) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        for (i = 0; i < r->nmu; i++)
+            for (k = 0; k < r->ncmodes[i]; k++, q++) {
+                buf[q] = s->mu[i];
+                buf[tot + q] = r->cmodes[i][k].freq_hz;
+                buf[2 * tot + q] = r->cmodes[i][k].real_per_s;
+            }
+        a1 = (rp_series){"modes", buf, buf + tot, (size_t)tot, 1, "points pt 7 ps 0.8 palette", buf + 2 * tot};
+        a2 = (rp_series){"modes", buf, buf + 2 * tot, (size_t)tot, 1, "points pt 7 ps 0.8", NULL};
+        pl[0] = (rp_panel){"Root locus: frequency against mu (colour: real part)", "friction coefficient mu",
+                           "frequency [Hz]", 0, &a1, 1, 0, 0, "real part [1/s]"};
+        pl[1] = (rp_panel){"Real part (> 0: unstable)", "friction coefficient mu", "real part [1/s]", 0, &a2, 1, 1, 0, NULL};
+        rc = sq_path_join(path, sizeof path, dir, "root_locus.png", err);
+        if (rc == SQ_OK) rc = rp_plot(path, pl, 2, 1000, 900, err);
+        sq_free(buf);
+        if (rc != SQ_OK) return rc;
+    }
+    if (r->nmap > 0) { /* stability map: unstable modes over mu, pressure, speed (seed 002 Fig. 8) */
+        double *buf = sq_malloc(5 * (size_t)r->nmap * sizeof *buf);
+        rp_series m1, m2, m3;
+        rp_panel pl[3];
+        int q;
+        if (!buf) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        sq_csv_init(&c, "mu,pressure_MPa,speed_kmh,freq_hz,real_per_s,damping_ratio");
+        for (q = 0; q < r->nmap; q++) {
+            for (k = 0; k < 6; k++) sq_csv_num(&c, r->map[q][k]);
+            sq_csv_endrow(&c);
+            buf[q] = r->map[q][0];
+            buf[r->nmap + q] = r->map[q][1];
+            buf[2 * r->nmap + q] = r->map[q][2];
+            buf[3 * r->nmap + q] = r->map[q][3];
+            buf[4 * r->nmap + q] = r->map[q][5];
+        }
+        rc = sq_path_join(path, sizeof path, dir, "stability_map.csv", err);
+        if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
+        sq_csv_free(&c);
+        if (rc == SQ_OK) {
+            double *f = buf + 3 * r->nmap, *z = buf + 4 * r->nmap;
+            m1 = (rp_series){"", buf, f, (size_t)r->nmap, 1, "points pt 7 ps 1 palette", z};
+            m2 = (rp_series){"", buf + r->nmap, f, (size_t)r->nmap, 1, "points pt 7 ps 1 palette", z};
+            m3 = (rp_series){"", buf + 2 * r->nmap, f, (size_t)r->nmap, 1, "points pt 7 ps 1 palette", z};
+            pl[0] = (rp_panel){"Unstable modes against mu (colour: damping ratio)", "friction coefficient mu", "frequency [Hz]", 0, &m1, 1, 0, 0, "zeta"};
+            pl[1] = (rp_panel){"against brake pressure", "brake pressure [MPa]", "frequency [Hz]", 0, &m2, 1, 0, 0, "zeta"};
+            pl[2] = (rp_panel){"against vehicle speed", "speed [km/h]", "frequency [Hz]", 0, &m3, 1, 0, 0, "zeta"};
+            rc = sq_path_join(path, sizeof path, dir, "stability_map.png", err);
+            if (rc == SQ_OK) rc = rp_plot(path, pl, 3, 1000, 1300, err);
+        }
+        sq_free(buf);
     }
     return rc;
 }

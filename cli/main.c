@@ -68,7 +68,8 @@ static const cli_command commands[] = {
      "face: brake pressure, frictionless penalty contact solved by an active set, the pad pressure\n"
      "(Sq, contact ratio, normal force, centre of pressure), real modes of K + K_n, and for each mu\n"
      "the friction stiffness mu k_n t n^T projected on them and the state-space eigenvalues.\n\n"
-     "  --out DIR   cea.json, cea_modes.csv, pad_pressure.csv, pad_pressure.png (pressure map)\n"
+     "  --out DIR   cea.json, cea_modes.csv, pad_pressure.csv/png (pressure map), root_locus.png,\n"
+     "              stability_map.csv/png with map.enabled (unstable modes over mu, pressure, speed)\n"
      "  --json      the JSON result (format squeal.cea/1) on stdout\n\n"
      "Example: squeal cea vehicle_configs/benchmarks/disc_pad.yaml",
      cmd_cea},

@@ -28,6 +28,13 @@ static const sq_key keys[] = {
     {"damping.rayleigh_alpha_per_s", SQ_T_NUM, "1/s", 0, 1e6, 0, C(cea.rayleigh_alpha), 0, 0, 0, "0", NULL, NULL, "C = alpha M + beta K"},
     {"damping.rayleigh_beta_s", SQ_T_NUM, "s", 0, 1, 0, C(cea.rayleigh_beta), 0, 0, 0, "0", NULL, NULL, ""},
     {"damping.modal_ratio", SQ_T_NUM, "-", 0, 1, 0, C(cea.modal_zeta), 0, 0, 0, "0", NULL, NULL, "added modal damping ratio"},
+    {"friction.static_excess", SQ_T_NUM, "-", 0, 2, 0, C(dmu_static), 0, 0, 0, "0", NULL, NULL, "mu(v) = mu + excess exp(-v / v_s)"},
+    {"friction.stribeck_velocity_m_per_s", SQ_T_NUM, "m/s", 0, 100, SQ_LO_OPEN, C(v_stribeck), 0, 0, 0, "0.01", NULL, NULL, "v_s"},
+    {"disc.speed_kmh", SQ_T_NUM, "km/h", 0, 300, 0, C(speed_kmh), 0, 0, 0, "10", NULL, NULL, "vehicle speed (sliding speed omega r)"},
+    {"disc.rolling_radius_m", SQ_T_NUM, "m", 0, 2, SQ_LO_OPEN, C(rolling_radius), 0, 0, 0, "0.3", NULL, NULL, "omega = speed / rolling radius"},
+    {"map.enabled", SQ_T_BOOL, "", 0, 0, 0, C(map), 0, 0, 0, "false", NULL, NULL, "compute the stability map"},
+    {"map.pressure_MPa", SQ_T_VEC, "MPa", 0, 100, 0, C(map_p), C(n_map_p), 1, 64, "[0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6]", NULL, NULL, "seed 002 Table 1: 4-16 bar step 2"},
+    {"map.speed_kmh", SQ_T_VEC, "km/h", 0, 300, 0, C(map_v), C(n_map_v), 1, 256, "[0.04, 0.076, 0.112, 0.148, 0.184, 0.22, 0.256, 0.292, 0.328, 0.364, 0.4]", NULL, NULL, "seed 002 Table 1 range, coarser step"},
 };
 
 const sq_schema fe_cea_schema = {"cea study", keys, sizeof keys / sizeof keys[0], sizeof(fe_cea_study)};
@@ -74,6 +81,50 @@ done:
     return rc;
 }
 
+/* Sliding speed of pair q at vehicle speed v (km/h): omega r with omega = v / rolling radius. */
+static double slide_speed(const fe_cea_study *s, const fe_mesh *m, const fe_contact_pair *p, double v_kmh)
+{
+    double r[3], a[3], omega = v_kmh / 3.6 / s->rolling_radius;
+    sq_v3_sub(m->x + 3 * p->slave, s->axis_point, r);
+    sq_v3_cross(s->axis_dir, r, a);
+    return omega * sq_v3_norm(a);
+}
+
+/* The active pairs with the friction state of (pressure, speed): N0 scales with the pressure
+ * (linear contact, same active set), mu(v) and its slope at each point's sliding speed; returns
+ * the count. */
+static int operating_pairs(const fe_cea_study *s, const fe_cea_run *r, double p_MPa, double v_kmh,
+                           fe_contact_pair *act)
+{
+    int na = 0, q;
+    for (q = 0; q < r->cs.np; q++) {
+        fe_contact_pair *a;
+        double vs, e;
+        if (!r->contact.active[q]) continue;
+        a = &act[na++];
+        *a = r->cs.pairs[q];
+        a->N0 = r->contact.force[q] * p_MPa / s->pressure_MPa;
+        vs = slide_speed(s, s->base.mesh, a, v_kmh);
+        e = s->dmu_static > 0 ? exp(-vs / s->v_stribeck) : 0;
+        a->dmu_dv = -s->dmu_static / s->v_stribeck * e;
+    }
+    return na;
+}
+
+/* mu at the operating point: the configured (kinetic) mu plus the static excess at the mean speed */
+static double mu_at(const fe_cea_study *s, const fe_cea_run *r, double mu, double v_kmh)
+{
+    double sum = 0;
+    int q, n = 0;
+    if (s->dmu_static <= 0) return mu;
+    for (q = 0; q < r->cs.np; q++)
+        if (r->contact.active[q]) {
+            sum += exp(-slide_speed(s, s->base.mesh, &r->cs.pairs[q], v_kmh) / s->v_stribeck);
+            n++;
+        }
+    return mu + s->dmu_static * (n ? sum / n : 0);
+}
+
 int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err)
 {
     fe_mesh *m = s->base.mesh;
@@ -103,16 +154,54 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     out->nmu = s->n_mu;
     for (i = 0; i < s->n_mu; i++) {
         fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
-        int na = 0, q;
+        int na;
         if (!act) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-        for (q = 0; q < out->cs.np; q++)
-            if (out->contact.active[q]) act[na++] = out->cs.pairs[q];
+        na = operating_pairs(s, out, s->pressure_MPa, s->speed_kmh, act);
         out->cmodes[i] = sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof **out->cmodes);
         if (!out->cmodes[i]) { sq_free(act); rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-        rc = fe_cea_solve(&out->modes, map, act, na, s->mu[i], &s->cea, out->cmodes[i], &out->ncmodes[i], err);
+        rc = fe_cea_solve(&out->modes, map, act, na, mu_at(s, out, s->mu[i], s->speed_kmh), &s->cea,
+                          out->cmodes[i], &out->ncmodes[i], err);
         sq_free(act);
         if (rc != SQ_OK) goto done;
         sq_progress_report(prog, "complex eigenvalues", (double)(i + 1) / s->n_mu);
+    }
+    if (s->map) { /* the stability map: every unstable mode over (mu, p, v) */
+        fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
+        fe_cea_mode *cm = sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof *cm);
+        int a, b, c, k, ncm, cap = 1024;
+        out->map = sq_malloc((size_t)cap * sizeof *out->map);
+        if (!act || !cm || !out->map) {
+            sq_free(act);
+            sq_free(cm);
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            goto done;
+        }
+        for (a = 0; a < s->n_mu && rc == SQ_OK; a++)
+            for (b = 0; b < s->n_map_p && rc == SQ_OK; b++)
+                for (c = 0; c < s->n_map_v && rc == SQ_OK; c++) {
+                    int na = operating_pairs(s, out, s->map_p[b], s->map_v[c], act);
+                    rc = fe_cea_solve(&out->modes, map, act, na, mu_at(s, out, s->mu[a], s->map_v[c]), &s->cea, cm, &ncm, err);
+                    for (k = 0; rc == SQ_OK && k < ncm; k++) {
+                        if (!cm[k].unstable) continue;
+                        if (out->nmap == cap) {
+                            void *np2 = sq_realloc(out->map, (size_t)(2 * cap) * sizeof *out->map);
+                            if (!np2) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); break; }
+                            out->map = np2;
+                            cap *= 2;
+                        }
+                        out->map[out->nmap][0] = s->mu[a];
+                        out->map[out->nmap][1] = s->map_p[b];
+                        out->map[out->nmap][2] = s->map_v[c];
+                        out->map[out->nmap][3] = cm[k].freq_hz;
+                        out->map[out->nmap][4] = cm[k].real_per_s;
+                        out->map[out->nmap][5] = cm[k].damping_ratio;
+                        out->nmap++;
+                    }
+                }
+        sq_free(act);
+        sq_free(cm);
+        if (rc != SQ_OK) goto done;
+        sq_progress_report(prog, "stability map", 1.0);
     }
     out->dof = map->nfree;
     rc = SQ_OK;
@@ -131,5 +220,6 @@ void fe_cea_run_free(fe_cea_run *r)
     fe_contact_result_free(&r->contact);
     fe_modes_free(&r->modes);
     for (i = 0; i < 64; i++) sq_free(r->cmodes[i]);
+    sq_free(r->map);
     memset(r, 0, sizeof *r);
 }

@@ -45,6 +45,12 @@ typedef struct fe_cea_study {
     int n_mu;
     fe_modes_opts modes;
     fe_cea_opts cea;
+    /* friction against sliding speed: mu(v) = mu + dmu exp(-v / v_s) (dmu = 0: constant) */
+    double dmu_static, v_stribeck;
+    double speed_kmh, rolling_radius; /* vehicle speed, km/h; the wheel's rolling radius, m */
+    /* stability map: pressures and speeds (the mu list is cea.mu) */
+    double map_p[64], map_v[256];
+    int n_map_p, n_map_v, map;
 } fe_cea_study;
 
 typedef struct fe_cea_run {
@@ -57,6 +63,9 @@ typedef struct fe_cea_run {
     int nmu;
     fe_cea_mode *cmodes[64]; /* per mu */
     int ncmodes[64];
+    /* stability map: unstable modes over (mu, pressure, speed) */
+    int nmap;
+    double (*map)[6];        /* mu, pressure MPa, speed km/h, freq Hz, real 1/s, zeta */
 } fe_cea_run;
 
 extern const sq_schema fe_cea_schema;

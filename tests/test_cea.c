@@ -252,3 +252,39 @@ Test(fe_cea, friction_damping_from_the_slope_of_mu)
     fe_dofmap_free(&map);
     fe_mesh_free(&m);
 }
+
+static int map_count(const fe_cea_run *r, double p, double v)
+{
+    int q, n = 0;
+    for (q = 0; q < r->nmap; q++)
+        if (r->map[q][1] == p && r->map[q][2] == v) n++;
+    return n;
+}
+
+/* The stability map: with a constant mu the linear contact makes the unstable set independent of
+ * pressure and speed; with a falling mu(v) the low speed has at least as many unstable modes. */
+Test(fe_cea, stability_map_over_pressure_and_speed, .timeout = 120)
+{
+    const char *flat[] = {"cea.mu=[0.3]", "cea.modes=20", "map.enabled=true", "map.pressure_MPa=[0.5, 1.5]",
+                          "map.speed_kmh=[0.04, 0.4]", "damping.modal_ratio=0.02"};
+    const char *falling[] = {"cea.mu=[0.3]", "cea.modes=20", "map.enabled=true", "map.pressure_MPa=[0.5, 1.5]",
+                             "map.speed_kmh=[0.04, 0.4]", "damping.modal_ratio=0.02",
+                             "friction.static_excess=0.15", "friction.stribeck_velocity_m_per_s=0.005"};
+    fe_cea_study s;
+    fe_cea_run r;
+    int n0;
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", flat, 6, &s, NULL), SQ_OK);
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, NULL), SQ_OK);
+    n0 = map_count(&r, 0.5, 0.04);
+    cr_expect(map_count(&r, 1.5, 0.04) == n0 && map_count(&r, 0.5, 0.4) == n0 && map_count(&r, 1.5, 0.4) == n0,
+              "constant mu: the unstable set depends on p or v");
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", falling, 8, &s, NULL), SQ_OK);
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, NULL), SQ_OK);
+    cr_expect(map_count(&r, 1.5, 0.04) >= map_count(&r, 1.5, 0.4), "falling friction: low speed less stable");
+    cr_expect(map_count(&r, 1.5, 0.04) > n0, "negative friction damping adds unstable modes (%d vs %d)",
+              map_count(&r, 1.5, 0.04), n0);
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+}
