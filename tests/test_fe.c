@@ -433,3 +433,43 @@ Test(fe_input, broken_decks_give_one_clear_error)
         fe_mesh_free(&m);
     }
 }
+
+/* Every allocation of reading a deck, building its DOF map and solving it statically can fail:
+ * each failure is reported as SQ_ERR_NOMEM (or the error of the step it broke) without a crash or
+ * a leak (LeakSanitizer). */
+Test(fe_input, every_allocation_failure_is_reported, .timeout = 120)
+{
+    char dbuf[1024], path[1200];
+    const char *dir = th_tmpdir("oom", dbuf);
+    mg_spec s = {"C3D8", {2, 1, 1}, 0, 1.0, 0.5, 0.5, 2.0e11, 0.3, 7800, 0};
+    FILE *f;
+    long k;
+    int ok = 0;
+    snprintf(path, sizeof path, "%s/mesh.inp", dir);
+    f = fopen(path, "w");
+    cr_assert_not_null(f);
+    mg_write(f, &s);
+    fputs("*BOUNDARY\nNX0, 1, 3\n", f);
+    fclose(f);
+    for (k = 0; k < 2000 && !ok; k++) {
+        fe_mesh *m = NULL;
+        fe_dofmap *map = NULL;
+        fe_static_result r;
+        sq_error e;
+        int rc;
+        sq_error_clear(&e);
+        sq_alloc_fail_after(k);
+        rc = fe_mesh_read_inp(path, &m, &e);
+        if (rc == SQ_OK) rc = fe_dofmap_build(m, NULL, 0, &map, &e);
+        if (rc == SQ_OK) {
+            rc = fe_static_solve(m, map, NULL, &r, NULL, &e);
+            if (rc == SQ_OK) fe_static_result_free(&r);
+        }
+        sq_alloc_fail_after(-1);
+        if (rc == SQ_OK) ok = 1;
+        else cr_expect(rc == SQ_ERR_NOMEM, "allocation %ld: status %d (%s)", k, rc, e.what);
+        fe_dofmap_free(&map);
+        fe_mesh_free(&m);
+    }
+    cr_expect(ok, "never succeeded");
+}
