@@ -473,3 +473,63 @@ Test(fe_input, every_allocation_failure_is_reported, .timeout = 120)
     }
     cr_expect(ok, "never succeeded");
 }
+
+/* mm-N-t-s decks: the same disc in millimetres, MPa and t/mm^3 gives the SI frequencies. */
+Test(fe_input, mm_n_t_s_deck_gives_the_si_frequencies, .timeout = 120)
+{
+    char dbuf[1024];
+    const char *dir = th_tmpdir("units", dbuf);
+    mg_spec si = {"C3D8I", {3, 24, 1}, 1, 0.07, 0.14, 0.012, 1.15e11, 0.26, 7200, 0};
+    mg_spec mm = {"C3D8I", {3, 24, 1}, 1, 70, 140, 12, 1.15e5, 0.26, 7.2e-9, 0};
+    fe_mesh *a = read_spec(dir, &si, NULL), *b;
+    fe_modes ma, mb;
+    int k;
+    ma = modes_of(a, "NINNER", 8);
+    b = read_spec(dir, &mm, NULL);
+    fe_mesh_to_si(b, FE_UNITS_MM_N_T_S);
+    mb = modes_of(b, "NINNER", 8);
+    for (k = 0; k < 8; k++)
+        cr_expect(fabs(ma.freq_hz[k] - mb.freq_hz[k]) < 1e-8 * ma.freq_hz[k], "mode %d: %g vs %g Hz", k + 1,
+                  ma.freq_hz[k], mb.freq_hz[k]);
+    fe_modes_free(&ma);
+    fe_modes_free(&mb);
+    fe_mesh_free(&a);
+    fe_mesh_free(&b);
+}
+
+/* Orthotropic material in a rotated orientation: a block under uniform tension along global x
+ * stretches by sigma / E where E is the modulus of the local axis lying along x (local 2 here). */
+Test(fe_input, orthotropic_block_follows_its_orientation)
+{
+    char dbuf[1024], text[2048], msg[1024];
+    const char *dir = th_tmpdir("ortho", dbuf), *path;
+    fe_mesh *m = NULL;
+    fe_dofmap *map = NULL;
+    fe_static_result r;
+    sq_error e;
+    double *f;
+    const double E1 = 9e9, E2 = 3e9, sigma = 1e6;
+    snprintf(text, sizeof text,
+             "*NODE\n1, 0, 0, 0\n2, 1, 0, 0\n3, 1, 1, 0\n4, 0, 1, 0\n5, 0, 0, 1\n6, 1, 0, 1\n7, 1, 1, 1\n8, 0, 1, 1\n"
+             "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n"
+             "*MATERIAL, NAME=LINING\n*ELASTIC, TYPE=ENGINEERING CONSTANTS\n"
+             "%g, %g, 1.5e9, 0.25, 0.2, 0.2, 1.2e9, 0.8e9,\n0.7e9\n"
+             "*ORIENTATION, NAME=ROT, SYSTEM=RECTANGULAR\n0, 1, 0, -1, 0, 0\n"
+             "*SOLID SECTION, ELSET=E, MATERIAL=LINING, ORIENTATION=ROT\n"
+             "*NSET, NSET=X0\n1, 4, 5, 8\n*NSET, NSET=Y0\n1, 2, 5, 6\n*NSET, NSET=Z0\n1, 2, 3, 4\n"
+             "*ELSET, ELSET=EFACE\n1\n*SURFACE, NAME=SX1\nEFACE, S4\n"
+             "*BOUNDARY\nX0, 1, 1\nY0, 2, 2\nZ0, 3, 3\n", E1, E2);
+    path = th_write(dir, "ortho.inp", text);
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp(path, &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_dofmap_build(m, NULL, 0, &map, NULL), SQ_OK);
+    f = sq_calloc((size_t)map->nfull, sizeof *f);
+    cr_assert_eq(fe_surface_pressure(m, fe_mesh_surface(m, "SX1"), -sigma, f, NULL), SQ_OK); /* tension */
+    cr_assert_eq(fe_static_solve(m, map, f, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    /* local 1 = global y, local 2 = -global x: the x stretch is sigma / E2 */
+    cr_expect(fabs(r.u[6 * fe_mesh_node(m, 7)] - sigma / E2) < 1e-9 * sigma / E2, "u_x %g vs %g", r.u[6 * fe_mesh_node(m, 7)], sigma / E2);
+    sq_free(f);
+    fe_static_result_free(&r);
+    fe_dofmap_free(&map);
+    fe_mesh_free(&m);
+}
