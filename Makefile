@@ -25,6 +25,8 @@ CLI_SRC := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c) tests/helpers.c tests/meshgen.c
 HDRS    := $(wildcard */*.h)
 
+MESHES  := $(BUILD)/meshes/knuckle_mesh.inp
+
 REL_OBJ := $(patsubst %.c,$(BUILD)/rel/%.o,$(LIB_SRC) $(CLI_SRC))
 SAN_LIB := $(patsubst %.c,$(BUILD)/san/%.o,$(LIB_SRC))
 SAN_CLI := $(patsubst %.c,$(BUILD)/san/%.o,$(CLI_SRC))
@@ -32,7 +34,7 @@ SAN_TST := $(patsubst %.c,$(BUILD)/san/%.o,$(TEST_SRC))
 
 .PHONY: all deps demo check test bench clean
 
-all: $(BUILD)/squeal $(BUILD)/meshgen
+all: $(BUILD)/squeal $(BUILD)/meshgen $(MESHES)
 
 deps:
 	@sh scripts/install-deps.sh
@@ -58,13 +60,18 @@ $(BUILD)/meshgen: bench/meshgen_main.c tests/meshgen.c tests/meshgen.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS_REL) bench/meshgen_main.c tests/meshgen.c -o $@ -lm
 
+# meshes from Gmsh recipes (.geo), made at build time
+$(BUILD)/meshes/%_mesh.inp: data/meshes/%.geo
+	@mkdir -p $(dir $@)
+	gmsh -3 $< -format inp -o $@ > $@.log 2>&1 || (cat $@.log; exit 1)
+
 DEMO_OUT := $(BUILD)/demo
 demo: deps $(BUILD)/squeal
 	$(BUILD)/squeal minimal vehicle_configs/drum_shoe_2dof.yaml --out $(DEMO_OUT)
 	@echo
 	@echo "Report: $(DEMO_OUT)/ (minimal.json, minimal_*.csv, minimal_locus.png, minimal_time.png, minimal_psd.png)"
 
-test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests $(BUILD)/meshgen
+test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests $(BUILD)/meshgen $(MESHES)
 	SQUEAL_BIN=$(BUILD)/san/squeal SQUEAL_TMP=$(BUILD)/san/tmp \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	$(BUILD)/san/squeal_tests --jobs 2

@@ -268,7 +268,28 @@ typedef struct acc {
     fe_int *col;
     double *c;
     double g;
+    fe_int np, capp;      /* prescribed DOFs reached, with their coefficients */
+    fe_int *pcol;
+    double *pc;
 } acc;
+
+static int acc_add_p(acc *a, fe_int dof, double c)
+{
+    if (a->np == a->capp) {
+        fe_int nc = a->capp ? 2 * a->capp : 16;
+        fe_int *p = sq_realloc(a->pcol, (size_t)nc * sizeof *p);
+        double *q;
+        if (!p) return SQ_ERR_NOMEM;
+        a->pcol = p;
+        q = sq_realloc(a->pc, (size_t)nc * sizeof *q);
+        if (!q) return SQ_ERR_NOMEM;
+        a->pc = q;
+        a->capp = nc;
+    }
+    a->pcol[a->np] = dof;
+    a->pc[a->np++] = c;
+    return SQ_OK;
+}
 
 static int acc_add(acc *a, fe_int col, double c)
 {
@@ -300,6 +321,7 @@ static int expand(builder *b, const fe_int *free_of, fe_int d, double coef, acc 
         return acc_add(a, free_of[d], coef) == SQ_OK ? SQ_OK : NOMEM(b);
     case K_FIXED:
         a->g += coef * b->val[d];
+        if (depth > 0 && acc_add_p(a, d, coef) != SQ_OK) return NOMEM(b);
         return SQ_OK;
     case K_DEP: {
         const rel *r = &b->rels[b->relof[d]];
@@ -334,6 +356,9 @@ void fe_dofmap_free(fe_dofmap **mp)
     sq_free(m->kind);
     sq_free(m->free_of);
     sq_free(m->full_of);
+    sq_free(m->pptr);
+    sq_free(m->pdof);
+    sq_free(m->pcoef);
     sq_free(m);
     *mp = NULL;
 }
@@ -457,7 +482,14 @@ int fe_dofmap_build(const fe_mesh *m, const fe_bc_extra *extra, int nextra, fe_d
         if (map->free_of[i] >= 0) map->full_of[map->free_of[i]] = i;
     /* expansion of every full DOF */
     {
-        fe_int cap = nfree + 64;
+        fe_int cap = nfree + 64, pcap = 64, pnz = 0;
+        map->pptr = sq_malloc((size_t)(b.nfull + 1) * sizeof *map->pptr);
+        map->pdof = sq_malloc((size_t)pcap * sizeof *map->pdof);
+        map->pcoef = sq_malloc((size_t)pcap * sizeof *map->pcoef);
+        if (!map->pptr || !map->pdof || !map->pcoef) {
+            rc = NOMEM(&b);
+            goto done;
+        }
         map->col = sq_malloc((size_t)cap * sizeof *map->col);
         map->coef = sq_malloc((size_t)cap * sizeof *map->coef);
         if (!map->col || !map->coef) {
@@ -467,7 +499,9 @@ int fe_dofmap_build(const fe_mesh *m, const fe_bc_extra *extra, int nextra, fe_d
         for (i = 0; i < b.nfull; i++) {
             fe_int j, w = 0;
             map->ptr[i] = nnz;
+            map->pptr[i] = pnz;
             a.n = 0;
+            a.np = 0;
             a.g = 0;
             if ((rc = expand(&b, map->free_of, i, 1.0, &a, 0)) != SQ_OK) goto done;
             /* merge duplicate columns */
@@ -510,8 +544,24 @@ int fe_dofmap_build(const fe_mesh *m, const fe_bc_extra *extra, int nextra, fe_d
                 map->coef[nnz++] = a.c[j];
             }
             map->g[i] = a.g;
+            if (pnz + a.np > pcap) {
+                fe_int nc = 2 * (pnz + a.np);
+                fe_int *p = sq_realloc(map->pdof, (size_t)nc * sizeof *p);
+                double *q;
+                if (!p) { rc = NOMEM(&b); goto done; }
+                map->pdof = p;
+                q = sq_realloc(map->pcoef, (size_t)nc * sizeof *q);
+                if (!q) { rc = NOMEM(&b); goto done; }
+                map->pcoef = q;
+                pcap = nc;
+            }
+            for (j = 0; j < a.np; j++) {
+                map->pdof[pnz] = a.pcol[j];
+                map->pcoef[pnz++] = a.pc[j];
+            }
         }
         map->ptr[b.nfull] = nnz;
+        map->pptr[b.nfull] = pnz;
     }
     map->used = b.used;
     map->kind = b.kind;
@@ -519,6 +569,8 @@ int fe_dofmap_build(const fe_mesh *m, const fe_bc_extra *extra, int nextra, fe_d
 done:
     sq_free(a.col);
     sq_free(a.c);
+    sq_free(a.pcol);
+    sq_free(a.pc);
     builder_free(&b);
     if (rc != SQ_OK) {
         fe_dofmap_free(&map);

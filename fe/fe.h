@@ -167,6 +167,9 @@ typedef struct fe_dofmap {
     unsigned char *used;  /* [nfull] DOF carries stiffness or a constraint */
     unsigned char *kind;  /* [nfull] 0 unused, 1 free, 2 prescribed, 3 dependent (coupling/tie) */
     fe_int *free_of;      /* [nfull] free index of an independent full DOF, -1 otherwise */
+    fe_int *pptr;         /* [nfull+1] into pdof/pcoef: the prescribed DOFs a dependent DOF */
+    fe_int *pdof;         /*   depends on (coupling to a prescribed reference node), for reactions */
+    double *pcoef;
     fe_int *full_of;      /* [nfree] full DOF of a free index */
 } fe_dofmap;
 

@@ -131,6 +131,16 @@ int fe_static_solve(const fe_mesh *m, const fe_dofmap *map, const double *f_ext,
     }
     fe_expand(map, sys.f, res->u);
     if ((rc = fe_internal_force(m, map, res->u, res->reaction, err)) != SQ_OK) goto done;
+    { /* forces on dependent DOFs that hang on prescribed ones (couplings to a prescribed
+       * reference node) are carried by those: r_i += c_di (K u - f)_d */
+        fe_int q;
+        for (i = 0; i < map->nfull; i++) {
+            double rd;
+            if (map->pptr[i] == map->pptr[i + 1]) continue;
+            rd = res->reaction[i] - (f_ext ? f_ext[i] : 0);
+            for (q = map->pptr[i]; q < map->pptr[i + 1]; q++) res->reaction[map->pdof[q]] += map->pcoef[q] * rd;
+        }
+    }
     for (i = 0; i < map->nfull; i++)
         res->reaction[i] = map->kind[i] == 2 ? res->reaction[i] - (f_ext ? f_ext[i] : 0) : 0;
     sq_progress_report(prog, "static solution", 1.0);

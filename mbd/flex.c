@@ -212,7 +212,7 @@ static int knuckle_from_file(const mbd_config *cfg, mbd_corner_result *o, int si
 {
     fe_condensed c;
     int rc, ref = -1, i, j, n, map[16];
-    double *K = NULL, *X = NULL;
+    double *K = NULL, *X = NULL, Rk[9];
     if ((rc = fe_condensed_read(cfg->susp.knuckle_condensed, &c, err)) != SQ_OK) return rc;
     for (i = 0; i < c.nref; i++) {
         map[i] = -1;
@@ -231,6 +231,7 @@ static int knuckle_from_file(const mbd_config *cfg, mbd_corner_result *o, int si
         goto done;
     }
     n = 6 * (c.nref - 1);
+    sq_rotvec_to_matrix(o->knuckle_rot, Rk); /* the file is in the knuckle's design frame */
     K = sq_malloc((size_t)n * n * sizeof *K);
     X = sq_calloc((size_t)n, sizeof *X);
     if (!K || !X) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
@@ -245,8 +246,13 @@ static int knuckle_from_file(const mbd_config *cfg, mbd_corner_result *o, int si
                     for (b = 0; b < 6; b++) K[(r + a) * n + cc + b] = c.K[(6 * i + a) * 6 * c.nref + 6 * q + b];
                     cc += 6;
                 }
-                /* mirrored geometry on the right: the file is the left knuckle; y flips */
-                X[r + a] = W[map[i]][a] * ((side && (a == 1 || a == 3 || a == 5)) ? -1 : 1);
+                /* into the knuckle frame (R^T), then mirrored on the right: the file is the left
+                 * knuckle; y flips for forces, x and z for moments */
+                {
+                    int blk = a < 3 ? 0 : 3, c3 = a % 3;
+                    double wl = Rk[c3] * W[map[i]][blk] + Rk[3 + c3] * W[map[i]][blk + 1] + Rk[6 + c3] * W[map[i]][blk + 2];
+                    X[r + a] = wl * ((side && (a == 1 || a == 3 || a == 5)) ? -1 : 1);
+                }
             }
             r += 6;
         }
@@ -254,10 +260,17 @@ static int knuckle_from_file(const mbd_config *cfg, mbd_corner_result *o, int si
         r = 0;
         for (i = 0; i < c.nref; i++) {
             if (i == ref) continue;
-            for (a = 0; a < 3; a++) {
-                double sg = (side && a == 1) ? -1 : 1, sr = (side && a != 1) ? -1 : 1;
-                o->u_el[map[i]][a] = sg * X[r + a];
-                o->rot_el[map[i]][a] = sr * X[r + 3 + a];
+            {
+                double ul[3], tl[3];
+                for (a = 0; a < 3; a++) {
+                    double sg = (side && a == 1) ? -1 : 1, sr = (side && a != 1) ? -1 : 1;
+                    ul[a] = sg * X[r + a];
+                    tl[a] = sr * X[r + 3 + a];
+                }
+                for (a = 0; a < 3; a++) { /* back to the vehicle frame */
+                    o->u_el[map[i]][a] = Rk[3 * a] * ul[0] + Rk[3 * a + 1] * ul[1] + Rk[3 * a + 2] * ul[2];
+                    o->rot_el[map[i]][a] = Rk[3 * a] * tl[0] + Rk[3 * a + 1] * tl[1] + Rk[3 * a + 2] * tl[2];
+                }
             }
             r += 6;
         }
@@ -348,6 +361,7 @@ int mbd_flex_apply(const mbd_config *cfg, mbd_axle_result *res, sq_error *err)
                 W[MBD_P_CALIPER_LOWER][k] = f;
             }
         }
+        memcpy(o->flex_load, W, sizeof W);
         if (s->knuckle_condensed && *s->knuckle_condensed) {
             int rc = knuckle_from_file(cfg, o, side, (const double (*)[6])W, err);
             if (rc != SQ_OK) return rc;

@@ -191,6 +191,7 @@ typedef struct mbd_corner_result {
     double camber;                    /* rad, > 0 top outward */
     double spring_force, spring_length; /* N (compression > 0), m */
     double tierod_force[3];           /* on the tie rod at its outer ball, N */
+    double flex_load[MBD_NPOINTS][6]; /* the loads on the knuckle's points its elastic solve used */
     double lca_ball_on_lca[3];        /* on the LCA at the ball joint, N */
 } mbd_corner_result;
 

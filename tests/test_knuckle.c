@@ -1,0 +1,103 @@
+/* test_knuckle.c: one knuckle in both models -- the FE knuckle mesh condensed onto its
+ * connection points is the MBD's flexible knuckle; imposing the MBD's knuckle-frame elastic
+ * displacements on the FE knuckle alone (wheel centre held) gives reactions equal to the MBD's
+ * joint wrenches on the knuckle (seed 001 conclusion 1). */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "bridge/br.h"
+#include "fe/fe.h"
+#include "helpers.h"
+
+#define KNUCKLE "data/meshes/knuckle.inp"
+
+static const char *const pts[6] = {"wheel_centre", "lca_outer", "tierod_outer", "strut_knuckle",
+                                   "caliper_mount_upper", "caliper_mount_lower"};
+
+Test(knuckle, fe_reactions_match_the_mbd_wrenches, .timeout = 180)
+{
+    char dbuf[1024], file[1200], set[1400], msg[1024];
+    fe_mesh *m = NULL;
+    fe_condensed c;
+    mbd_config cfg;
+    mbd_state st;
+    mbd_axle_input in;
+    mbd_axle_result r;
+    sq_error e;
+    int k, i, mp[6];
+    double Rk[9];
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp(KNUCKLE, &m, &e), SQ_OK, "%s (run make first: the mesh is built)", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_condense(m, pts, 6, NULL, 0, &c, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    snprintf(file, sizeof file, "%s/knuckle.condensed", th_tmpdir("knuckle", dbuf));
+    cr_assert_eq(fe_condensed_write(file, &c, KNUCKLE, NULL), SQ_OK);
+    fe_condensed_free(&c);
+    /* the MBD with this knuckle: the seed's 480 deg case */
+    snprintf(set, sizeof set, "suspension.flexible.knuckle.condensed_file=%s", file);
+    {
+        const char *sets[1] = {set};
+        cr_assert_eq(mbd_config_load("vehicle_configs/compact_ehps.yaml", sets, 1, &cfg, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    }
+    k = mbd_case_find(&cfg, "right_480_measured");
+    cr_assert_eq(mbd_vehicle_steady(&cfg, &cfg.cases[k], &st, NULL), SQ_OK);
+    mbd_axle_input_of(&st, -480, &in);
+    cr_assert_eq(mbd_axle_equilibrium(&cfg, &in, &r, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    sq_rotvec_to_matrix(r.side[0].knuckle_rot, Rk);
+    for (i = 0; i < 6; i++) {
+        int q;
+        mp[i] = -1;
+        for (q = 0; q < MBD_NPOINTS; q++)
+            if (!strcmp(mbd_point_names[q], pts[i])) mp[i] = q;
+        cr_assert(mp[i] >= 0);
+    }
+    { /* FE: hold the wheel centre, impose the knuckle-frame elastic motion of the other five */
+        fe_bc_extra bc[36];
+        fe_dofmap *map = NULL;
+        fe_static_result sr;
+        int nb = 0;
+        for (i = 0; i < 6; i++) {
+            const fe_coupling *cp = fe_mesh_coupling(m, pts[i]);
+            double ul[3], tl[3];
+            int a, d;
+            cr_assert_not_null(cp);
+            for (a = 0; a < 3; a++) { /* R^T: vehicle -> knuckle design frame */
+                ul[a] = Rk[a] * r.side[0].u_el[mp[i]][0] + Rk[3 + a] * r.side[0].u_el[mp[i]][1] + Rk[6 + a] * r.side[0].u_el[mp[i]][2];
+                tl[a] = Rk[a] * r.side[0].rot_el[mp[i]][0] + Rk[3 + a] * r.side[0].rot_el[mp[i]][1] + Rk[6 + a] * r.side[0].rot_el[mp[i]][2];
+            }
+            for (d = 0; d < 6; d++) {
+                bc[nb].nset = NULL;
+                bc[nb].node_label = m->nlabel[cp->ref];
+                bc[nb].first = bc[nb].last = d + 1;
+                bc[nb].value = i == 0 ? 0 : (d < 3 ? ul[d] : tl[d - 3]);
+                nb++;
+            }
+        }
+        cr_assert_eq(fe_dofmap_build(m, bc, nb, &map, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        cr_assert_eq(fe_static_solve(m, map, NULL, &sr, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        for (i = 1; i < 6; i++) { /* reaction at the point vs the MBD's wrench on the knuckle (knuckle frame) */
+            const fe_coupling *cp = fe_mesh_coupling(m, pts[i]);
+            const double *rf = sr.reaction + 6 * cp->ref;
+            double W[3], nw, nd = 0;
+            int a;
+            for (a = 0; a < 3; a++) W[a] = 0;
+            {
+                /* the wrench the flexible-knuckle solve used (joint loads, strut clamp, brake pair) */
+                double Wv[3];
+                int q = mp[i];
+                memcpy(Wv, r.side[0].flex_load[q], sizeof Wv);
+                for (a = 0; a < 3; a++) W[a] = Rk[a] * Wv[0] + Rk[3 + a] * Wv[1] + Rk[6 + a] * Wv[2];
+            }
+            nw = sq_v3_norm(W);
+            for (a = 0; a < 3; a++) nd += (rf[a] - W[a]) * (rf[a] - W[a]);
+            cr_log_info("%s: FE reaction |%.1f| N, MBD wrench |%.1f| N", pts[i], sq_v3_norm(rf), nw);
+            cr_expect(sqrt(nd) < 0.05 * nw + 1e-6, "%s: FE reaction (%g, %g, %g) vs MBD (%g, %g, %g) N", pts[i],
+                      rf[0], rf[1], rf[2], W[0], W[1], W[2]);
+        }
+        fe_static_result_free(&sr);
+        fe_dofmap_free(&map);
+    }
+    mbd_config_free(&cfg);
+    fe_mesh_free(&m);
+}
