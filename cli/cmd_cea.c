@@ -140,6 +140,38 @@ static int outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
         sq_free(buf);
         if (rc != SQ_OK) return rc;
     }
+    { /* VTU: the contact pressure (as p n on the pad nodes) and the unstable complex modes */
+        const fe_mesh *m = s->base.mesh;
+        double *pf = sq_calloc((size_t)r->dofs->nfull, sizeof *pf);
+        fe_vtu_field fl[1 + 2 * 16];
+        char names[2 * 16][64];
+        int q, nf = 1;
+        if (!pf) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        for (q = 0; q < r->cs.np; q++)
+            for (k = 0; k < 3; k++) pf[6 * r->cs.pairs[q].slave + k] = r->contact.pressure[q] * r->cs.pairs[q].n[k];
+        fl[0].name = "contact_pressure_Pa";
+        fl[0].u_full = pf;
+        rc = sq_path_join(path, sizeof path, dir, "cea_pressure.vtu", err);
+        if (rc == SQ_OK) rc = fe_vtu_write(path, m, r->dofs, fl, 1, err);
+        for (i = 0; rc == SQ_OK && i < r->nmu; i++) {
+            char fname[64];
+            if (!r->shape[i] || r->nshape[i] == 0) continue;
+            nf = 0;
+            for (q = 0; q < r->nshape[i]; q++) {
+                snprintf(names[2 * q], sizeof names[0], "mode_%.0fHz_%+.0f_per_s_re", r->shape_freq[i][q], r->shape_real[i][q]);
+                snprintf(names[2 * q + 1], sizeof names[0], "mode_%.0fHz_%+.0f_per_s_im", r->shape_freq[i][q], r->shape_real[i][q]);
+                fl[nf].name = names[2 * q];
+                fl[nf++].u_full = r->shape[i] + (size_t)q * 2 * r->dofs->nfull;
+                fl[nf].name = names[2 * q + 1];
+                fl[nf++].u_full = r->shape[i] + (size_t)q * 2 * r->dofs->nfull + r->dofs->nfull;
+            }
+            snprintf(fname, sizeof fname, "cea_modes_mu%.3f.vtu", s->mu[i]);
+            rc = sq_path_join(path, sizeof path, dir, fname, err);
+            if (rc == SQ_OK) rc = fe_vtu_write(path, m, r->dofs, fl, nf, err);
+        }
+        sq_free(pf);
+        if (rc != SQ_OK) return rc;
+    }
     if (r->nmap > 0) { /* stability map: unstable modes over mu, pressure, speed (seed 002 Fig. 8) */
         double *buf = sq_malloc(5 * (size_t)r->nmap * sizeof *buf);
         rp_series m1, m2, m3;

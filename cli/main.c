@@ -69,7 +69,8 @@ static const cli_command commands[] = {
      "(Sq, contact ratio, normal force, centre of pressure), real modes of K + K_n, and for each mu\n"
      "the friction stiffness mu k_n t n^T projected on them and the state-space eigenvalues.\n\n"
      "  --out DIR   cea.json, cea_modes.csv, pad_pressure.csv/png (pressure map), root_locus.png,\n"
-     "              stability_map.csv/png with map.enabled (unstable modes over mu, pressure, speed)\n"
+     "              stability_map.csv/png with map.enabled (unstable modes over mu, pressure, speed),\n"
+     "              cea_pressure.vtu, cea_modes_mu*.vtu (unstable complex modes, real and imaginary)\n"
      "  --json      the JSON result (format squeal.cea/1) on stdout\n\n"
      "Example: squeal cea vehicle_configs/benchmarks/disc_pad.yaml",
      cmd_cea},

@@ -111,3 +111,36 @@ int sq_rigid_fit(int n, const double *p0, const double *p1, double *R, double *t
     for (a = 0; a < 3; a++) t[a] = c1[a] - (R[3 * a] * c0[0] + R[3 * a + 1] * c0[1] + R[3 * a + 2] * c0[2]);
     return SQ_OK;
 }
+
+int sq_dense_eigvecs(int n, double *A, double complex *lambda, double complex *V, sq_error *err)
+{
+    double *wr, *wi, *vr;
+    lapack_int info;
+    int i, j;
+    if (n <= 0 || !A || !lambda || !V)
+        return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "sq_dense_eigvecs: bad argument");
+    wr = sq_malloc((2 * (size_t)n + (size_t)n * n) * sizeof *wr);
+    if (!wr) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    wi = wr + n;
+    vr = wi + n;
+    info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', n, A, n, wr, wi, NULL, 1, vr, n);
+    if (info != 0) {
+        sq_free(wr);
+        return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "dgeev", NULL, NULL, "LAPACK dgeev failed with info = %d", (int)info);
+    }
+    for (j = 0; j < n; j++) {
+        lambda[j] = wr[j] + I * wi[j];
+        if (wi[j] != 0 && j + 1 < n) { /* a conjugate pair: columns j (re) and j+1 (im) */
+            for (i = 0; i < n; i++) {
+                V[i * n + j] = vr[i * n + j] + I * vr[i * n + j + 1];
+                V[i * n + j + 1] = vr[i * n + j] - I * vr[i * n + j + 1];
+            }
+            lambda[j + 1] = wr[j + 1] + I * wi[j + 1];
+            j++;
+        } else {
+            for (i = 0; i < n; i++) V[i * n + j] = vr[i * n + j];
+        }
+    }
+    sq_free(wr);
+    return SQ_OK;
+}

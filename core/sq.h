@@ -246,6 +246,8 @@ void sq_progress_report(const sq_progress *p, const char *stage, double fraction
  * ------------------------------------------------------------------------------------------- */
 /* Eigenvalues of the general n x n matrix A (A is overwritten). */
 int sq_dense_eigvals(int n, double *A, double complex *lambda, sq_error *err);
+/* Eigenvalues and right eigenvectors: column j of V (row-major n x n) belongs to lambda[j]. */
+int sq_dense_eigvecs(int n, double *A, double complex *lambda, double complex *V, sq_error *err);
 /* Symmetric-definite K v = w M v: ascending w[n], K overwritten by the M-orthonormal
  * eigenvectors (column j of the row-major matrix is vector j), M by its Cholesky factor. */
 int sq_dense_sym_geneig(int n, double *K, double *M, double *w, sq_error *err);

@@ -170,6 +170,13 @@ static int cmp_mode(const void *x, const void *y)
 int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np,
                  double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout, sq_error *err)
 {
+    return fe_cea_solve_vectors(md, map, p, np, mu, o, out, nout, NULL, err);
+}
+
+int fe_cea_solve_vectors(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p,
+                         int np, double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout,
+                         double complex *qv, sq_error *err)
+{
     int m = md->n, i, j, q, rc, cnt = 0;
     size_t N = 2 * (size_t)m;
     double *kf = NULL, *A = NULL, *bm = NULL, *am = NULL, *cf = NULL;
@@ -221,7 +228,18 @@ int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair
         A[(size_t)(m + i) * N + (size_t)(m + i)] -=
             o ? o->rayleigh_alpha + o->rayleigh_beta * w2 + 2 * o->modal_zeta * sqrt(w2) : 0;
     }
-    if ((rc = sq_dense_eigvals((int)N, A, lam, err)) != SQ_OK) goto done;
+    if (qv) {
+        double complex *V = sq_malloc(N * N * sizeof *V);
+        size_t c, r2;
+        if (!V) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+        rc = sq_dense_eigvecs((int)N, A, lam, V, err);
+        for (c = 0; rc == SQ_OK && c < N; c++)
+            for (r2 = 0; r2 < (size_t)m; r2++) qv[c * (size_t)m + r2] = V[r2 * N + c];
+        sq_free(V);
+        if (rc != SQ_OK) goto done;
+    } else if ((rc = sq_dense_eigvals((int)N, A, lam, err)) != SQ_OK) {
+        goto done;
+    }
     for (i = 0; i < (int)N; i++) {
         double re = creal(lam[i]), im = cimag(lam[i]), mag = cabs(lam[i]);
         if (im < 0) continue;
@@ -229,6 +247,7 @@ int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair
         out[cnt].real_per_s = re;
         out[cnt].damping_ratio = mag > 0 ? -re / mag : 0;
         out[cnt].unstable = re > 1e-9 * mag;
+        out[cnt].index = i;
         cnt++;
     }
     qsort(out, (size_t)cnt, sizeof *out, cmp_mode);

@@ -3,6 +3,7 @@
 #include "fe.h"
 #include "fe_study.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -32,6 +33,7 @@ static const sq_key keys[] = {
     {"friction.stribeck_velocity_m_per_s", SQ_T_NUM, "m/s", 0, 100, SQ_LO_OPEN, C(v_stribeck), 0, 0, 0, "0.01", NULL, NULL, "v_s"},
     {"disc.speed_kmh", SQ_T_NUM, "km/h", 0, 300, 0, C(speed_kmh), 0, 0, 0, "10", NULL, NULL, "vehicle speed (sliding speed omega r)"},
     {"disc.rolling_radius_m", SQ_T_NUM, "m", 0, 2, SQ_LO_OPEN, C(rolling_radius), 0, 0, 0, "0.3", NULL, NULL, "omega = speed / rolling radius"},
+    {"output.vtu_modes", SQ_T_INT, "-", 0, 16, 0, C(vtu_modes), 0, 0, 0, "6", NULL, NULL, "unstable complex modes per mu to VTU"},
     {"map.enabled", SQ_T_BOOL, "", 0, 0, 0, C(map), 0, 0, 0, "false", NULL, NULL, "compute the stability map"},
     {"map.pressure_MPa", SQ_T_VEC, "MPa", 0, 100, 0, C(map_p), C(n_map_p), 1, 64, "[0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6]", NULL, NULL, "seed 002 Table 1: 4-16 bar step 2"},
     {"map.speed_kmh", SQ_T_VEC, "km/h", 0, 300, 0, C(map_v), C(n_map_v), 1, 256, "[0.04, 0.076, 0.112, 0.148, 0.184, 0.22, 0.256, 0.292, 0.328, 0.364, 0.4]", NULL, NULL, "seed 002 Table 1 range, coarser step"},
@@ -165,6 +167,59 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         if (rc != SQ_OK) goto done;
         sq_progress_report(prog, "complex eigenvalues", (double)(i + 1) / s->n_mu);
     }
+    if (s->vtu_modes > 0) { /* complex shapes of the unstable modes: Phi q, real and imaginary */
+        int nm = out->modes.n;
+        fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
+        fe_cea_mode *cm = sq_malloc(2 * (size_t)(nm ? nm : 1) * sizeof *cm);
+        double complex *q = sq_malloc(4 * (size_t)nm * (size_t)nm * sizeof *q);
+        double *re = sq_malloc((size_t)map->nfree * sizeof *re), *im = sq_malloc((size_t)map->nfree * sizeof *im);
+        int a, k, ncm;
+        if (!act || !cm || !q || !re || !im) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        }
+        for (a = 0; rc == SQ_OK && a < s->n_mu; a++) {
+            int na = operating_pairs(s, out, s->pressure_MPa, s->speed_kmh, act), kept = 0;
+            rc = fe_cea_solve_vectors(&out->modes, map, act, na, mu_at(s, out, s->mu[a], s->speed_kmh), &s->cea,
+                                      cm, &ncm, q, err);
+            if (rc != SQ_OK) break;
+            out->shape[a] = sq_calloc((size_t)s->vtu_modes * 2 * (size_t)map->nfull, sizeof **out->shape);
+            if (!out->shape[a]) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); break; }
+            for (k = 0; k < ncm && kept < s->vtu_modes; k++) {
+                fe_int f2, i2;
+                double *ur, *ui, nrm = 0;
+                if (!cm[k].unstable || cm[k].freq_hz <= 0) continue;
+                for (f2 = 0; f2 < map->nfree; f2++) {
+                    double complex v = 0;
+                    for (i2 = 0; i2 < nm; i2++) v += q[(size_t)cm[k].index * nm + i2] * out->modes.phi[(size_t)i2 * map->nfree + f2];
+                    re[f2] = creal(v);
+                    im[f2] = cimag(v);
+                    nrm = fmax(nrm, cabs(v));
+                }
+                for (f2 = 0; nrm > 0 && f2 < map->nfree; f2++) {
+                    re[f2] /= nrm;
+                    im[f2] /= nrm;
+                }
+                ur = out->shape[a] + (size_t)kept * 2 * map->nfull;
+                ui = ur + map->nfull;
+                fe_expand(map, re, ur);
+                fe_expand(map, im, ui);
+                for (f2 = 0; f2 < map->nfull; f2++) { /* shapes, not the prescribed offsets */
+                    ur[f2] -= map->g[f2];
+                    ui[f2] -= map->g[f2];
+                }
+                out->shape_freq[a][kept] = cm[k].freq_hz;
+                out->shape_real[a][kept] = cm[k].real_per_s;
+                kept++;
+            }
+            out->nshape[a] = kept;
+        }
+        sq_free(act);
+        sq_free(cm);
+        sq_free(q);
+        sq_free(re);
+        sq_free(im);
+        if (rc != SQ_OK) goto done;
+    }
     if (s->map) { /* the stability map: every unstable mode over (mu, p, v) */
         fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
         fe_cea_mode *cm = sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof *cm);
@@ -204,6 +259,8 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         sq_progress_report(prog, "stability map", 1.0);
     }
     out->dof = map->nfree;
+    out->dofs = map;
+    map = NULL;
     rc = SQ_OK;
 done:
     sq_free(f);
@@ -219,7 +276,11 @@ void fe_cea_run_free(fe_cea_run *r)
     fe_contact_set_free(&r->cs);
     fe_contact_result_free(&r->contact);
     fe_modes_free(&r->modes);
-    for (i = 0; i < 64; i++) sq_free(r->cmodes[i]);
+    for (i = 0; i < 64; i++) {
+        sq_free(r->cmodes[i]);
+        sq_free(r->shape[i]);
+    }
     sq_free(r->map);
+    fe_dofmap_free(&r->dofs);
     memset(r, 0, sizeof *r);
 }

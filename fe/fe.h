@@ -326,6 +326,7 @@ typedef struct fe_cea_mode {
     double real_per_s;              /* Re(lambda), > 0 growing */
     double damping_ratio;           /* zeta = -Re(lambda) / |lambda| */
     int unstable;                   /* Re(lambda) > 1e-9 |lambda| */
+    int index;                      /* its column in the state-space eigenvectors */
 } fe_cea_mode;
 
 /* Complex modes at friction mu on the real-mode basis md (of K + K_n, M): the modal friction
@@ -333,6 +334,11 @@ typedef struct fe_cea_mode {
  *   [[0, I], [-(W^2 + k_f), -c]]; out[] receives up to 2m modes sorted by frequency. */
 int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np,
                  double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout, sq_error *err);
+/* The same, also returning the complex modal coordinates q (m per mode, the first half of each
+ * state-space eigenvector, indexed by fe_cea_mode.index): q[(size_t)index * m + i]. */
+int fe_cea_solve_vectors(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p,
+                         int np, double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout,
+                         double complex *q, sq_error *err);
 
 /* ---------------------------------------------------------------------------------------------
  * Contact: node-to-surface, small sliding, penalty, active set (fe/contact.c).

@@ -51,6 +51,7 @@ typedef struct fe_cea_study {
     /* stability map: pressures and speeds (the mu list is cea.mu) */
     double map_p[64], map_v[256];
     int n_map_p, n_map_v, map;
+    int vtu_modes;           /* unstable complex modes per mu written to VTU (0: none) */
 } fe_cea_study;
 
 typedef struct fe_cea_run {
@@ -66,6 +67,10 @@ typedef struct fe_cea_run {
     /* stability map: unstable modes over (mu, pressure, speed) */
     int nmap;
     double (*map)[6];        /* mu, pressure MPa, speed km/h, freq Hz, real 1/s, zeta */
+    fe_dofmap *dofs;         /* the DOF map of the study (for shapes) */
+    int nshape[64];          /* unstable complex mode shapes kept per mu */
+    double *shape[64];       /* [nshape * 2 * nfull]: real, imaginary parts on the full DOFs */
+    double shape_freq[64][16], shape_real[64][16];
 } fe_cea_run;
 
 extern const sq_schema fe_cea_schema;

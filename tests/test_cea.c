@@ -288,3 +288,45 @@ Test(fe_cea, stability_map_over_pressure_and_speed, .timeout = 120)
     fe_cea_run_free(&r);
     fe_cea_study_free(&s);
 }
+
+/* The complex modal coordinates solve the modal quadratic eigenproblem:
+ * (lambda^2 I + lambda C + W^2 + k_f) q = 0, with k_f = mu kn (a_t.phi_i)(b.phi_j). */
+Test(fe_cea, complex_mode_vectors_solve_the_quadratic_eigenproblem)
+{
+    belt b = {1.0, 1.0e6, 30, 2.0e6, 150, 2.0e6, 0};
+    fe_mesh *m;
+    fe_dofmap *map;
+    fe_modes md;
+    fe_contact_pair p;
+    fe_cea_opts o = {5.0, 0, 0};
+    fe_cea_mode modes[4];
+    double complex q[16];
+    int n, k, checked = 0;
+    const double mu = 0.5;
+    belt_setup(&b, &m, &map, &md, &p);
+    cr_assert_eq(fe_cea_solve_vectors(&md, map, &p, 1, mu, &o, modes, &n, q, NULL), SQ_OK);
+    for (k = 0; k < n; k++) {
+        double complex lam = modes[k].real_per_s + I * 2 * SQ_PI * modes[k].freq_hz, r[2], *qq = q + 2 * modes[k].index;
+        double kf[4], am[2], bm[2], res = 0, scale = 0;
+        int i, j;
+        for (i = 0; i < 2; i++) { /* the pair's projections: a_t = t (slave only), b = n */
+            const double *ph = md.phi + (size_t)i * md.nfree;
+            am[i] = ph[0];
+            bm[i] = ph[1];
+        }
+        for (i = 0; i < 2; i++)
+            for (j = 0; j < 2; j++) kf[2 * i + j] = mu * b.k3 * am[i] * bm[j];
+        for (i = 0; i < 2; i++) {
+            r[i] = (lam * lam + lam * o.rayleigh_alpha + md.omega2[i]) * qq[i];
+            for (j = 0; j < 2; j++) r[i] += kf[2 * i + j] * qq[j];
+            res += cabs(r[i]);
+            scale += cabs(lam * lam * qq[i]);
+        }
+        cr_expect(res < 1e-9 * scale, "mode %d: residual %g (scale %g)", k, res, scale);
+        checked++;
+    }
+    cr_expect_eq(checked, 2);
+    fe_modes_free(&md);
+    fe_dofmap_free(&map);
+    fe_mesh_free(&m);
+}
