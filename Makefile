@@ -74,6 +74,7 @@ demo: deps $(BUILD)/squeal
 test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests $(BUILD)/meshgen $(MESHES)
 	SQUEAL_BIN=$(BUILD)/san/squeal SQUEAL_TMP=$(BUILD)/san/tmp \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
 	$(BUILD)/san/squeal_tests --jobs 2
 
 check: deps
