@@ -353,3 +353,85 @@ int fe_internal_force(const fe_mesh *m, const fe_dofmap *map, const double *u, d
     sq_free(ke);
     return SQ_OK;
 }
+
+/* Modal gyroscopic matrix of the elements in es (all when NULL) spinning about the unit axis a, per
+ * unit spin rate: G = 2 * integral rho N^T [a x] N dV. For the solids and MASS elements the mass
+ * matrix is m_ab delta_pq (a, b nodes; p, q components), so G_(ap)(bq) = 2 m_ab [a x]_pq with m_ab
+ * read from the element's x-x mass block. g = Phi^T G Phi (m x m, row-major, skew-symmetric). */
+int fe_gyro_modal(const fe_mesh *m, const fe_dofmap *map, const fe_modes *md, const fe_set *es,
+                  const double axis[3], double *g, sq_error *err)
+{
+    int nm = md->n, i, j, rc = SQ_OK;
+    fe_int k, ne = es ? es->n : m->ne, d, nblk = 0, cap = 0;
+    double S[9] = {0, -axis[2], axis[1], axis[2], 0, -axis[0], -axis[1], axis[0], 0};
+    double *ke = sq_malloc(MAXED * MAXED * sizeof *ke), *me = sq_malloc(MAXED * MAXED * sizeof *me);
+    double *pf = sq_malloc((size_t)map->nfull * sizeof *pf), *y = sq_malloc((size_t)map->nfull * sizeof *y);
+    double *yr = sq_malloc((size_t)map->nfree * sizeof *yr), *mab = NULL;
+    fe_int dofs[MAXED], *na = NULL, *nb = NULL; /* node pairs (first full DOF) and 2 m_ab */
+    memset(g, 0, (size_t)nm * (size_t)nm * sizeof *g);
+    if (!ke || !me || !pf || !y || !yr) goto nomem;
+    for (k = 0; k < ne; k++) { /* the scalar mass blocks, once */
+        fe_int e = es ? es->items[k] : k;
+        int t = m->etype[e], nd, a, b;
+        if (!fe_is_solid(t) && t != FE_MASS) continue;
+        if ((nd = element(m, e, 1, ke, me, dofs, err)) < 0) {
+            rc = err && err->status ? err->status : SQ_ERR_INPUT;
+            goto done;
+        }
+        for (a = 0; a < nd / 3; a++)
+            for (b = 0; b < nd / 3; b++) {
+                double v = me[(size_t)(3 * a) * nd + 3 * b];
+                if (v == 0) continue;
+                if (nblk == cap) {
+                    fe_int c2 = cap ? 2 * cap : 4096;
+                    void *p1 = sq_realloc(na, (size_t)c2 * sizeof *na), *p2, *p3;
+                    if (!p1) goto nomem;
+                    na = p1;
+                    if (!(p2 = sq_realloc(nb, (size_t)c2 * sizeof *nb))) goto nomem;
+                    nb = p2;
+                    if (!(p3 = sq_realloc(mab, (size_t)c2 * sizeof *mab))) goto nomem;
+                    mab = p3;
+                    cap = c2;
+                }
+                na[nblk] = dofs[3 * a];
+                nb[nblk] = dofs[3 * b];
+                mab[nblk++] = 2 * v;
+            }
+    }
+    for (j = 0; j < nm; j++) { /* y = G_full T phi_j, then g_ij = phi_i^T T^T y */
+        int p, q;
+        for (d = 0; d < map->nfull; d++) {
+            double s = 0;
+            for (k = map->ptr[d]; k < map->ptr[d + 1]; k++)
+                s += map->coef[k] * md->phi[(size_t)j * md->nfree + map->col[k]];
+            pf[d] = s;
+        }
+        memset(y, 0, (size_t)map->nfull * sizeof *y);
+        for (k = 0; k < nblk; k++)
+            for (p = 0; p < 3; p++)
+                for (q = 0; q < 3; q++)
+                    if (S[3 * p + q] != 0) y[na[k] + p] += mab[k] * S[3 * p + q] * pf[nb[k] + q];
+        memset(yr, 0, (size_t)map->nfree * sizeof *yr);
+        for (d = 0; d < map->nfull; d++)
+            for (k = map->ptr[d]; k < map->ptr[d + 1]; k++) yr[map->col[k]] += map->coef[k] * y[d];
+        for (i = 0; i < nm; i++) {
+            const double *ph = md->phi + (size_t)i * md->nfree;
+            double s = 0;
+            for (d = 0; d < map->nfree; d++) s += ph[d] * yr[d];
+            g[(size_t)i * nm + j] = s;
+        }
+    }
+    goto done;
+nomem:
+    rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+done:
+    sq_free(ke);
+    sq_free(me);
+    sq_free(pf);
+    sq_free(y);
+    sq_free(yr);
+    sq_free(na);
+    sq_free(nb);
+    sq_free(mab);
+    return rc;
+}

@@ -223,7 +223,8 @@ int fe_cea_solve_vectors(const fe_modes *md, const fe_dofmap *map, const fe_cont
         A[(size_t)i * N + (size_t)(m + i)] = 1.0;
         for (j = 0; j < m; j++) {
             A[(size_t)(m + i) * N + (size_t)j] = -kf[i * m + j] - (i == j ? w2 : 0);
-            A[(size_t)(m + i) * N + (size_t)(m + j)] = -cf[i * m + j];
+            A[(size_t)(m + i) * N + (size_t)(m + j)] =
+                -cf[i * m + j] - (o && o->gyro ? o->omega * o->gyro[(size_t)i * m + j] : 0);
         }
         A[(size_t)(m + i) * N + (size_t)(m + i)] -=
             o ? o->rayleigh_alpha + o->rayleigh_beta * w2 + 2 * o->modal_zeta * sqrt(w2) : 0;

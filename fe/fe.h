@@ -319,7 +319,16 @@ typedef struct fe_cea_opts {
     double rayleigh_alpha;          /* C = alpha M + beta K (modal: alpha + beta w^2), 1/s */
     double rayleigh_beta;           /* s */
     double modal_zeta;              /* added modal damping ratio 2 zeta w, - */
+    const double *gyro;             /* modal gyroscopic matrix per unit spin (fe_gyro_modal), or NULL */
+    double omega;                   /* disc spin rate for gyro, rad/s */
 } fe_cea_opts;
+
+/* Modal gyroscopic matrix g = Phi^T G Phi (m x m, row-major, skew) per unit spin rate of the
+ * elements in es (NULL: all) about the unit axis: G = 2 int rho N^T [axis x] N dV. The CEA adds
+ * omega g to the modal damping (M u'' + (C + omega G) u' + K u = 0; the centrifugal stiffening,
+ * O(omega^2), is left out, as usual at braking speeds). */
+int fe_gyro_modal(const fe_mesh *m, const fe_dofmap *map, const fe_modes *md, const fe_set *es,
+                  const double axis[3], double *g, sq_error *err);
 
 typedef struct fe_cea_mode {
     double freq_hz;                 /* Im(lambda) / 2 pi */

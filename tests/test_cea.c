@@ -94,7 +94,7 @@ Test(fe_cea, pad_on_belt_from_fe_elements_gives_closed_form_critical_mu)
     fe_dofmap *map;
     fe_modes md;
     fe_contact_pair p;
-    fe_cea_opts o = {0, 0, 0};
+    fe_cea_opts o = {0, 0, 0, NULL, 0};
     double mu_x = mu_closed(&b), mu_c;
     belt_setup(&b, &m, &map, &md, &p);
     mu_c = critical_mu(&md, map, &p, &o);
@@ -117,7 +117,7 @@ Test(fe_cea, pad_on_belt_eigenvalues_match_closed_form)
     fe_dofmap *map;
     fe_modes md;
     fe_contact_pair p;
-    fe_cea_opts o = {0, 0, 0};
+    fe_cea_opts o = {0, 0, 0, NULL, 0};
     fe_cea_mode modes[4];
     int n, i, j;
     double mu = 0.9, a1 = b.a1 * SQ_PI / 180, a2 = b.a2 * SQ_PI / 180;
@@ -230,7 +230,7 @@ Test(fe_cea, friction_damping_from_the_slope_of_mu)
     fe_dofmap *map;
     fe_modes md;
     fe_contact_pair p;
-    fe_cea_opts o = {0, 0, 0};
+    fe_cea_opts o = {0, 0, 0, NULL, 0};
     fe_cea_mode modes[4];
     const double c = 3.0, N0 = 200, slope = -0.05; /* s/m */
     double fx = sqrt(b.k1 / b.m) / (2 * SQ_PI);
@@ -298,7 +298,7 @@ Test(fe_cea, complex_mode_vectors_solve_the_quadratic_eigenproblem)
     fe_dofmap *map;
     fe_modes md;
     fe_contact_pair p;
-    fe_cea_opts o = {5.0, 0, 0};
+    fe_cea_opts o = {5.0, 0, 0, NULL, 0};
     fe_cea_mode modes[4];
     double complex q[16];
     int n, k, checked = 0;
@@ -326,6 +326,49 @@ Test(fe_cea, complex_mode_vectors_solve_the_quadratic_eigenproblem)
         checked++;
     }
     cr_expect_eq(checked, 2);
+    fe_modes_free(&md);
+    fe_dofmap_free(&map);
+    fe_mesh_free(&m);
+}
+
+/* Gyroscopic term: a point mass on two equal orthogonal springs (the belt deck with a1 = 0, a2 = 90
+ * deg, no contact) spinning about z. Closed form of m u'' + 2 m Omega (z x u') + k u = 0: the two
+ * circular modes split to w = sqrt(w0^2 + Omega^2) -/+ Omega, undamped. */
+Test(fe_cea, gyroscopic_term_splits_a_point_mass_into_the_closed_form_whirl_pair)
+{
+    belt b = {0.5, 2.0e6, 0, 0, 90, 0, 0};
+    fe_mesh *m;
+    fe_dofmap *map;
+    fe_modes md;
+    fe_contact_pair p;
+    fe_cea_opts o = {0};
+    fe_cea_mode out[4];
+    double g[4], axis[3] = {0, 0, 1}, w0, Om = 300.0, hi, lo;
+    int n;
+    b.k2 = b.k1;
+    belt_setup(&b, &m, &map, &md, &p);
+    cr_assert_eq(fe_gyro_modal(m, map, &md, NULL, axis, g, NULL), SQ_OK);
+    /* skew, and |g12| = 2 (mass-normalised shapes of an isotropic pair) */
+    cr_assert_float_eq(g[0], 0, 1e-12);
+    cr_assert_float_eq(g[3], 0, 1e-12);
+    cr_assert_float_eq(g[1] + g[2], 0, 1e-12);
+    cr_assert_float_eq(fabs(g[1]), 2.0, 1e-12);
+    o.gyro = g;
+    o.omega = Om;
+    cr_assert_eq(fe_cea_solve(&md, map, &p, 0, 0.0, &o, out, &n, NULL), SQ_OK);
+    cr_assert_eq(n, 2);
+    w0 = sqrt(b.k1 / b.m);
+    lo = sqrt(w0 * w0 + Om * Om) - Om;
+    hi = sqrt(w0 * w0 + Om * Om) + Om;
+    cr_assert_float_eq(2 * SQ_PI * out[0].freq_hz, lo, 1e-8 * hi);
+    cr_assert_float_eq(2 * SQ_PI * out[1].freq_hz, hi, 1e-8 * hi);
+    cr_assert_float_eq(out[0].real_per_s, 0, 1e-8 * hi);
+    cr_assert_float_eq(out[1].real_per_s, 0, 1e-8 * hi);
+    /* switched off (omega = 0): the degenerate pair at w0 */
+    o.omega = 0;
+    cr_assert_eq(fe_cea_solve(&md, map, &p, 0, 0.0, &o, out, &n, NULL), SQ_OK);
+    cr_assert_float_eq(2 * SQ_PI * out[0].freq_hz, w0, 1e-8 * w0);
+    cr_assert_float_eq(2 * SQ_PI * out[1].freq_hz, w0, 1e-8 * w0);
     fe_modes_free(&md);
     fe_dofmap_free(&map);
     fe_mesh_free(&m);
