@@ -16,6 +16,8 @@ static void run_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_int(j, "dof", (long)r->dof);
     sq_json_str(j, "damping_ratio_definition", "zeta = -Re(lambda)/|lambda| (Abaqus prints -2 Re/Im)");
     sq_json_num(j, "applied_force_N", r->applied_force);
+    sq_json_num(j, "disc_spin_rad_per_s", s->speed_kmh / 3.6 / s->rolling_radius);
+    sq_json_bool(j, "gyroscopic", r->gyro != NULL);
     sq_json_array_begin(j, "pads");
     sq_json_object_begin(j, NULL);
     sq_json_str(j, "name", s->slave);

@@ -355,32 +355,52 @@ int fe_internal_force(const fe_mesh *m, const fe_dofmap *map, const double *u, d
 }
 
 /* Modal gyroscopic matrix of the elements in es (all when NULL) spinning about the unit axis a, per
- * unit spin rate: G = 2 * integral rho N^T [a x] N dV. For the solids and MASS elements the mass
- * matrix is m_ab delta_pq (a, b nodes; p, q components), so G_(ap)(bq) = 2 m_ab [a x]_pq with m_ab
- * read from the element's x-x mass block. g = Phi^T G Phi (m x m, row-major, skew-symmetric). */
+ * unit spin rate: G = 2 * integral rho N^T [a x] N dV, i.e. G_(ap)(bq) = 2 m_ab [a x]_pq with the
+ * scalar mass m_ab = int rho N_a N_b dV (a, b nodes; p, q components). C3D8I: its compatible
+ * field only (the bubbles' Coriolis coupling is left out; their inertia is in M). g = Phi^T G Phi (m x m, row-major, skew-symmetric). */
 int fe_gyro_modal(const fe_mesh *m, const fe_dofmap *map, const fe_modes *md, const fe_set *es,
                   const double axis[3], double *g, sq_error *err)
 {
     int nm = md->n, i, j, rc = SQ_OK;
     fe_int k, ne = es ? es->n : m->ne, d, nblk = 0, cap = 0;
     double S[9] = {0, -axis[2], axis[1], axis[2], 0, -axis[0], -axis[1], axis[0], 0};
-    double *ke = sq_malloc(MAXED * MAXED * sizeof *ke), *me = sq_malloc(MAXED * MAXED * sizeof *me);
+    double *me = sq_malloc(400 * sizeof *me);
     double *pf = sq_malloc((size_t)map->nfull * sizeof *pf), *y = sq_malloc((size_t)map->nfull * sizeof *y);
     double *yr = sq_malloc((size_t)map->nfree * sizeof *yr), *mab = NULL;
-    fe_int dofs[MAXED], *na = NULL, *nb = NULL; /* node pairs (first full DOF) and 2 m_ab */
+    fe_int *na = NULL, *nb = NULL; /* node pairs (first full DOF) and 2 m_ab */
     memset(g, 0, (size_t)nm * (size_t)nm * sizeof *g);
-    if (!ke || !me || !pf || !y || !yr) goto nomem;
+    if (!me || !pf || !y || !yr) goto nomem;
     for (k = 0; k < ne; k++) { /* the scalar mass blocks, once */
         fe_int e = es ? es->items[k] : k;
-        int t = m->etype[e], nd, a, b;
-        if (!fe_is_solid(t) && t != FE_MASS) continue;
-        if ((nd = element(m, e, 1, ke, me, dofs, err)) < 0) {
-            rc = err && err->status ? err->status : SQ_ERR_INPUT;
-            goto done;
+        int t = m->etype[e], n = (int)(m->eptr[e + 1] - m->eptr[e]), a, b, dd;
+        const fe_int *c = m->conn + m->eptr[e];
+        if (fe_is_solid(t)) {
+            double xe[3 * 20];
+            const fe_material *mt = &m->mat[m->sec[m->esec[e]].material];
+            if (!mt->has_rho) {
+                rc = sq_error_set(err, SQ_ERR_INPUT, m->path, mt->line, 0, NULL, NULL, NULL,
+                                  "material %s has no *DENSITY (needed for the gyroscopic term; element %lld)",
+                                  mt->name, (long long)m->elabel[e]);
+                goto done;
+            }
+            for (a = 0; a < n; a++)
+                for (dd = 0; dd < 3; dd++) xe[3 * a + dd] = m->x[3 * c[a] + dd];
+            if (fe_solid_scalar_mass((fe_etype)t, xe, mt->rho, me) != SQ_OK) {
+                rc = sq_error_set(err, SQ_ERR_INPUT, m->path, m->eline[e], 0, NULL, NULL, NULL,
+                                  "element %lld (%s) has a non-positive Jacobian (inverted or degenerate)",
+                                  (long long)m->elabel[e], fe_etype_name(t));
+                goto done;
+            }
+            if (t == FE_C3D8I) n = 8;
+        } else if (t == FE_MASS) {
+            n = 1;
+            me[0] = m->prop[m->esec[e]].k;
+        } else {
+            continue;
         }
-        for (a = 0; a < nd / 3; a++)
-            for (b = 0; b < nd / 3; b++) {
-                double v = me[(size_t)(3 * a) * nd + 3 * b];
+        for (a = 0; a < n; a++)
+            for (b = 0; b < n; b++) {
+                double v = me[a * n + b];
                 if (v == 0) continue;
                 if (nblk == cap) {
                     fe_int c2 = cap ? 2 * cap : 4096;
@@ -393,8 +413,8 @@ int fe_gyro_modal(const fe_mesh *m, const fe_dofmap *map, const fe_modes *md, co
                     mab = p3;
                     cap = c2;
                 }
-                na[nblk] = dofs[3 * a];
-                nb[nblk] = dofs[3 * b];
+                na[nblk] = 6 * c[a];
+                nb[nblk] = 6 * c[b];
                 mab[nblk++] = 2 * v;
             }
     }
@@ -425,7 +445,6 @@ int fe_gyro_modal(const fe_mesh *m, const fe_dofmap *map, const fe_modes *md, co
 nomem:
     rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
 done:
-    sq_free(ke);
     sq_free(me);
     sq_free(pf);
     sq_free(y);

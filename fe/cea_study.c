@@ -18,6 +18,7 @@ static const sq_key keys[] = {
     {"sets.disc_contact_surface", SQ_T_STR, "", 0, 0, 0, C(master), 0, 0, 0, "SDISC", NULL, NULL, "master: the disc's rubbing face"},
     {"sets.pad_contact_surface", SQ_T_STR, "", 0, 0, 0, C(slave), 0, 0, 0, "SPAD", NULL, NULL, "slave: the lining's friction face"},
     {"sets.pressure_surface", SQ_T_STR, "", 0, 0, 0, C(press), 0, 0, 0, "SPADTOP", NULL, NULL, "where the brake pressure acts"},
+    {"sets.disc_elements", SQ_T_STR, "", 0, 0, 0, C(disc_elset), 0, 0, 0, "EDISC", NULL, NULL, "the disc's elements (they spin: gyroscopic term)"},
     {"brake.pressure_MPa", SQ_T_NUM, "MPa", 0, 100, SQ_LO_OPEN, C(pressure_MPa), 0, 0, 0, "1.0", NULL, NULL, "pressure on the pressure surface"},
     {"contact.penalty_Pa_per_m", SQ_T_NUM, "Pa/m", 0, 1e20, SQ_LO_OPEN, C(penalty), 0, 0, 0, "1e13", NULL, NULL, "normal contact stiffness per area"},
     {"contact.search_m", SQ_T_NUM, "m", 0, 1, SQ_LO_OPEN, C(search), 0, 0, 0, "0.001", NULL, NULL, "pairing distance"},
@@ -32,6 +33,7 @@ static const sq_key keys[] = {
     {"friction.static_excess", SQ_T_NUM, "-", 0, 2, 0, C(dmu_static), 0, 0, 0, "0", NULL, NULL, "mu(v) = mu + excess exp(-v / v_s)"},
     {"friction.stribeck_velocity_m_per_s", SQ_T_NUM, "m/s", 0, 100, SQ_LO_OPEN, C(v_stribeck), 0, 0, 0, "0.01", NULL, NULL, "v_s"},
     {"disc.speed_kmh", SQ_T_NUM, "km/h", 0, 300, 0, C(speed_kmh), 0, 0, 0, "10", NULL, NULL, "vehicle speed (sliding speed omega r)"},
+    {"disc.gyroscopic", SQ_T_BOOL, "", 0, 0, 0, C(gyroscopic), 0, 0, 0, "false", NULL, NULL, "add the spinning disc's gyroscopic (Coriolis) matrix"},
     {"disc.rolling_radius_m", SQ_T_NUM, "m", 0, 2, SQ_LO_OPEN, C(rolling_radius), 0, 0, 0, "0.3", NULL, NULL, "omega = speed / rolling radius"},
     {"output.vtu_modes", SQ_T_INT, "-", 0, 16, 0, C(vtu_modes), 0, 0, 0, "6", NULL, NULL, "unstable complex modes per mu to VTU"},
     {"map.enabled", SQ_T_BOOL, "", 0, 0, 0, C(map), 0, 0, 0, "false", NULL, NULL, "compute the stability map"},
@@ -67,6 +69,10 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
                 rc = sq_doc_error(doc, err, paths[i], names[i], "a *SURFACE of the mesh", NULL);
                 goto done;
             }
+    }
+    if (s->gyroscopic && !fe_mesh_elset(s->base.mesh, s->disc_elset)) {
+        rc = sq_doc_error(doc, err, "sets.disc_elements", s->disc_elset, "an *ELSET of the mesh (disc.gyroscopic is on)", NULL);
+        goto done;
     }
     {
         double n = sq_v3_norm(s->axis_dir);
@@ -153,6 +159,15 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
     rc = fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
     if (rc < 0) goto done;
+    s->cea.gyro = NULL;
+    s->cea.omega = s->speed_kmh / 3.6 / s->rolling_radius;
+    if (s->gyroscopic && out->modes.n > 0) {
+        out->gyro = sq_malloc((size_t)out->modes.n * (size_t)out->modes.n * sizeof *out->gyro);
+        if (!out->gyro) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+        if ((rc = fe_gyro_modal(m, map, &out->modes, fe_mesh_elset(m, s->disc_elset), s->axis_dir, out->gyro,
+                                err)) != SQ_OK) goto done;
+        s->cea.gyro = out->gyro;
+    }
     out->nmu = s->n_mu;
     for (i = 0; i < s->n_mu; i++) {
         fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
@@ -235,7 +250,9 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             for (b = 0; b < s->n_map_p && rc == SQ_OK; b++)
                 for (c = 0; c < s->n_map_v && rc == SQ_OK; c++) {
                     int na = operating_pairs(s, out, s->map_p[b], s->map_v[c], act);
-                    rc = fe_cea_solve(&out->modes, map, act, na, mu_at(s, out, s->mu[a], s->map_v[c]), &s->cea, cm, &ncm, err);
+                    fe_cea_opts o = s->cea;
+                    o.omega = s->map_v[c] / 3.6 / s->rolling_radius;
+                    rc = fe_cea_solve(&out->modes, map, act, na, mu_at(s, out, s->mu[a], s->map_v[c]), &o, cm, &ncm, err);
                     for (k = 0; rc == SQ_OK && k < ncm; k++) {
                         if (!cm[k].unstable) continue;
                         if (out->nmap == cap) {
@@ -281,6 +298,7 @@ void fe_cea_run_free(fe_cea_run *r)
         sq_free(r->shape[i]);
     }
     sq_free(r->map);
+    sq_free(r->gyro);
     fe_dofmap_free(&r->dofs);
     memset(r, 0, sizeof *r);
 }

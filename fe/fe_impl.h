@@ -13,6 +13,8 @@ int fe_is_solid(int etype);
 
 /* Shape functions of a solid at natural point xi: N[n], dN[3n] (d/dxi, d/deta, d/dzeta). */
 void fe_shape(fe_etype t, const double *xi, double *N, double *dN);
+/* Scalar consistent mass m_ab = int rho N_a N_b dV of a solid (n x n; C3D8I: its C3D8 field). */
+int fe_solid_scalar_mass(fe_etype t, const double *xe, double rho, double *ms);
 /* Every part must be reached by a prescribed DOF (static runs); SQ_ERR_INPUT names the part. */
 int fe_check_held(const fe_mesh *m, const fe_dofmap *map, sq_error *err);
 /* "node 12 DOF 3 of part DISC" for a free DOF index. */

@@ -38,6 +38,8 @@ int fe_study_resolve(fe_study *s, const char *config_path, const sq_doc *doc, sq
 typedef struct fe_cea_study {
     fe_study base;           /* mesh, units, boundary */
     char *master, *slave, *press;
+    char *disc_elset;        /* the spinning elements (gyroscopic term) */
+    int gyroscopic;          /* add the disc's gyroscopic matrix at the disc speed */
     double pressure_MPa, penalty, search;
     double axis_point[3], axis_dir[3];
     int n_axis_point, n_axis_dir;
@@ -71,6 +73,7 @@ typedef struct fe_cea_run {
     int nshape[64];          /* unstable complex mode shapes kept per mu */
     double *shape[64];       /* [nshape * 2 * nfull]: real, imaginary parts on the full DOFs */
     double shape_freq[64][16], shape_real[64][16];
+    double *gyro;            /* [modes.n^2] modal gyroscopic matrix per rad/s, or NULL */
 } fe_cea_run;
 
 extern const sq_schema fe_cea_schema;

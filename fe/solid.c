@@ -389,8 +389,27 @@ int fe_solid_matrices(fe_etype t, const double *xe, const double *D, double rho,
     }
     symmetrize(m, ke);
     if (!me) return SQ_OK;
-    /* consistent mass, integrated exactly on undistorted elements */
-    memset(me, 0, (size_t)m * m * sizeof *me);
+    {
+        double ms[MAXN * MAXN];
+        int rc = fe_solid_scalar_mass(t, xe, rho, ms), d;
+        if (rc != SQ_OK) return rc;
+        memset(me, 0, (size_t)m * m * sizeof *me);
+        for (a = 0; a < n; a++)
+            for (b = 0; b < n; b++)
+                for (d = 0; d < 3; d++) me[(3 * a + d) * m + 3 * b + d] = ms[a * n + b];
+    }
+    return SQ_OK;
+}
+
+/* Scalar consistent mass m_ab = int rho N_a N_b dV (n x n), integrated exactly on undistorted
+ * elements; C3D8I gives that of its compatible (C3D8) field. */
+int fe_solid_scalar_mass(fe_etype t, const double *xe, double rho, double *ms)
+{
+    double xi[3 * MAXQ], w[MAXQ], N[MAXN], dN[3 * MAXN], Jinv[9];
+    int n, nq, q, a, b;
+    if (t == FE_C3D8I) t = FE_C3D8;
+    n = fe_etype_nodes(t);
+    memset(ms, 0, (size_t)n * n * sizeof *ms);
     nq = t == FE_C3D8 ? rule_hex(2, xi, w)
          : t == FE_C3D20 || t == FE_C3D20R ? rule_hex(3, xi, w)
                                            : rule_tet(t == FE_C3D4 ? 2 : 5, xi, w);
@@ -400,13 +419,8 @@ int fe_solid_matrices(fe_etype t, const double *xe, const double *D, double rho,
         det = jacobian(n, dN, xe, Jinv);
         if (!(det > 0)) return SQ_ERR_INPUT;
         for (a = 0; a < n; a++)
-            for (b = a; b < n; b++) {
-                double v = rho * w[q] * det * N[a] * N[b];
-                int d;
-                for (d = 0; d < 3; d++) me[(3 * a + d) * m + 3 * b + d] += v;
-            }
+            for (b = 0; b < n; b++) ms[a * n + b] += rho * w[q] * det * N[a] * N[b];
     }
-    symmetrize(m, me);
     return SQ_OK;
 }
 

@@ -373,3 +373,43 @@ Test(fe_cea, gyroscopic_term_splits_a_point_mass_into_the_closed_form_whirl_pair
     fe_dofmap_free(&map);
     fe_mesh_free(&m);
 }
+
+/* The gyroscopic matrix on the disc-pad benchmark: skew-symmetric, so at mu = 0 (K symmetric,
+ * positive definite) every complex mode stays neutral however fast the disc spins; a wrong-named
+ * disc element set is an error naming the key. */
+Test(fe_cea, disc_pad_gyroscopic_term_is_conservative, .timeout = 120)
+{
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error e;
+    char msg[1024];
+    const char *sets[] = {"cea.mu=[0.0]", "cea.modes=30", "disc.gyroscopic=true", "disc.speed_kmh=250"};
+    const char *bad[] = {"disc.gyroscopic=true", "sets.disc_elements=NOPE"};
+    int k, i, j, nm;
+    double gmax = 0, asym = 0;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", sets, 4, &s, &e), SQ_OK,
+                 "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_not_null(r.gyro);
+    nm = r.modes.n;
+    for (i = 0; i < nm; i++)
+        for (j = 0; j < nm; j++) {
+            gmax = fmax(gmax, fabs(r.gyro[i * nm + j]));
+            asym = fmax(asym, fabs(r.gyro[i * nm + j] + r.gyro[j * nm + i]));
+        }
+    cr_expect(gmax > 0.1, "the disc's modes couple (max |g| = %g)", gmax);
+    cr_expect(asym < 1e-10 * gmax, "skew to %g", asym / gmax);
+    cr_assert_eq(r.ncmodes[0], nm);
+    for (k = 0; k < nm; k++) {
+        double w = 2 * SQ_PI * r.cmodes[0][k].freq_hz;
+        cr_expect(fabs(r.cmodes[0][k].real_per_s) < 1e-8 * w, "mode %d: Re %g at %g Hz", k,
+                  r.cmodes[0][k].real_per_s, r.cmodes[0][k].freq_hz);
+    }
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+    sq_error_clear(&e);
+    cr_expect_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", bad, 2, &s, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "sets.disc_elements = NOPE, expected an *ELSET of the mesh") != NULL, "%s", msg);
+}

@@ -533,3 +533,42 @@ Test(fe_input, orthotropic_block_follows_its_orientation)
     fe_dofmap_free(&map);
     fe_mesh_free(&m);
 }
+
+/* Gyroscopic matrix of solids: for rigid translations e_p, e_p^T G e_q = 2 M [a x]_pq with M the
+ * body's mass rho a b c (closed form; distorted interior nodes keep the brick's volume), for any
+ * unit axis a. Checks the scalar mass, its assembly, the factor 2 and the sign. */
+Test(fe_gyro, rigid_translations_couple_through_twice_the_mass)
+{
+    const char *types[] = {"C3D8I", "C3D20", "C3D10"};
+    double axis[3] = {1.0 / 3, 2.0 / 3, 2.0 / 3};
+    double S[9] = {0, -axis[2], axis[1], axis[2], 0, -axis[0], -axis[1], axis[0], 0};
+    size_t t;
+    char dbuf[1024];
+    const char *dir = th_tmpdir("gyro", dbuf);
+    for (t = 0; t < sizeof types / sizeof types[0]; t++) {
+        mg_spec s = {types[t], {3, 2, 2}, 0, 0.3, 0.2, 0.1, 2.0e11, 0.3, 7800, 0.2};
+        fe_mesh *m = read_spec(dir, &s, NULL);
+        fe_dofmap *map = NULL;
+        fe_modes md;
+        double g[9], M = 7800 * 0.3 * 0.2 * 0.1;
+        fe_int f;
+        int p, q;
+        cr_assert_eq(fe_dofmap_build(m, NULL, 0, &map, NULL), SQ_OK);
+        memset(&md, 0, sizeof md);
+        md.n = 3;
+        md.nfree = map->nfree;
+        md.phi = calloc(3 * (size_t)map->nfree, sizeof *md.phi);
+        cr_assert_not_null(md.phi);
+        for (f = 0; f < map->nfree; f++)
+            for (p = 0; p < 3; p++)
+                if (map->full_of[f] % 6 == p) md.phi[(size_t)p * map->nfree + f] = 1;
+        cr_assert_eq(fe_gyro_modal(m, map, &md, fe_mesh_elset(m, "EALL"), axis, g, NULL), SQ_OK);
+        for (p = 0; p < 3; p++)
+            for (q = 0; q < 3; q++)
+                cr_expect(fabs(g[3 * p + q] - 2 * M * S[3 * p + q]) < 1e-10 * M, "%s g[%d][%d] = %.12g, expected %.12g",
+                          types[t], p, q, g[3 * p + q], 2 * M * S[3 * p + q]);
+        free(md.phi);
+        fe_dofmap_free(&map);
+        fe_mesh_free(&m);
+    }
+}
