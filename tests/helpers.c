@@ -1,6 +1,9 @@
 /* helpers.c: temporary files and subprocess runs for the tests. */
 #define _POSIX_C_SOURCE 200809L
 #include "helpers.h"
+#include "mbd_helpers.h"
+
+#include <criterion/criterion.h>
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -89,4 +92,14 @@ int th_exists(const char *path)
 {
     struct stat st;
     return stat(path, &st) == 0;
+}
+
+mbd_config th_vehicle_load(const char *const *sets, int n)
+{
+    mbd_config c;
+    sq_error e;
+    char msg[1024];
+    sq_error_clear(&e);
+    cr_assert_eq(mbd_config_load(TH_VEHICLE, sets, n, &c, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    return c;
 }

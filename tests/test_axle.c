@@ -7,18 +7,9 @@
 #include <string.h>
 
 #include "mbd/mbd.h"
+#include "mbd_helpers.h"
 
-#define CFG "vehicle_configs/compact_ehps.yaml"
 
-static mbd_config load(const char *const *sets, int n)
-{
-    mbd_config c;
-    sq_error e;
-    char msg[1024];
-    sq_error_clear(&e);
-    cr_assert_eq(mbd_config_load(CFG, sets, n, &c, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
-    return c;
-}
 
 static mbd_axle_result solve(const mbd_config *c, double swa, double Fz)
 {
@@ -68,7 +59,7 @@ Test(axle, tabulated_bushing_follows_its_table)
  * unloaded steering ratio alone. */
 Test(axle, rack_housing_compliance_adds_compliance_steer, .timeout = 120)
 {
-    mbd_config a = load(NULL, 0), b = load((const char *const[]){"suspension.steering.rack_housing_N_per_mm=2000"}, 1);
+    mbd_config a = th_vehicle_load(NULL, 0), b = th_vehicle_load((const char *const[]){"suspension.steering.rack_housing_N_per_mm=2000"}, 1);
     mbd_kc ka, kb;
     cr_assert_eq(mbd_kc_run(&a, &ka, NULL, NULL), SQ_OK);
     cr_assert_eq(mbd_kc_run(&b, &kb, NULL, NULL), SQ_OK);
@@ -92,7 +83,7 @@ Test(axle, wheel_rate_is_spring_rate_times_motion_ratio_squared, .timeout = 120)
                           "suspension.bushings.lca_rear.rotational_Nm_per_rad=[0, 0, 0]",
                           "suspension.top_mount.rotational_Nm_per_rad=[0, 0, 0]",
                           "suspension.solver.time_step_s=2e-5", "suspension.solver.max_steps=20000000"};
-    mbd_config c = load(sets, 8);
+    mbd_config c = th_vehicle_load(sets, 8);
     mbd_axle_result r[3];
     double z[3], L[3], mr01, mr12, dz, dmr, rate, hand;
     int i;
@@ -136,7 +127,7 @@ Test(axle, rigid_steer_gives_the_geometric_road_wheel_angle, .timeout = 120)
                           "suspension.top_mount.rotational_Nm_per_rad=[0, 0, 0]",
                           "suspension.spring.preload_N=0", "suspension.solver.time_step_s=2e-5",
                           "suspension.solver.max_steps=20000000"};
-    mbd_config c = load(sets, 9);
+    mbd_config c = th_vehicle_load(sets, 9);
     const double swa = 90, rack = -c.susp.rack_mm_per_rev * 1e-3 * swa / 360;
     const double *A = c.susp.p[MBD_P_LCA_OUTER], *B = c.susp.p[MBD_P_STRUT_TOP], *T = c.susp.p[MBD_P_TIEROD_OUTER];
     double k[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]}, n = sqrt(k[0] * k[0] + k[1] * k[1] + k[2] * k[2]);
@@ -169,9 +160,9 @@ Test(axle, rigid_steer_gives_the_geometric_road_wheel_angle, .timeout = 120)
 /* The equilibrium does not depend on the step or the damping: < 0.5 % when either is halved. */
 Test(axle, equilibrium_independent_of_step_and_damping, .timeout = 120)
 {
-    mbd_config a = load(NULL, 0);
-    mbd_config b = load((const char *const[]){"suspension.solver.time_step_s=5e-5"}, 1);
-    mbd_config d = load((const char *const[]){"suspension.solver.damping=0.01"}, 1);
+    mbd_config a = th_vehicle_load(NULL, 0);
+    mbd_config b = th_vehicle_load((const char *const[]){"suspension.solver.time_step_s=5e-5"}, 1);
+    mbd_config d = th_vehicle_load((const char *const[]){"suspension.solver.damping=0.01"}, 1);
     mbd_axle_result ra = solve(&a, -480, 4000), rb = solve(&b, -480, 4000), rd = solve(&d, -480, 4000);
     const double za = ra.side[0].u_rigid[MBD_P_WHEEL_CENTRE][2], rz = ra.side[0].knuckle_rot[2];
     cr_expect(ra.residual_force < a.susp.f_tol && ra.residual_moment < a.susp.m_tol);
@@ -190,7 +181,7 @@ Test(axle, equilibrium_independent_of_step_and_damping, .timeout = 120)
  * N/mm, steering ratio 0.06: within 10 %. */
 Test(axle, kc_matches_seed_table4_within_ten_percent, .timeout = 120)
 {
-    mbd_config c = load(NULL, 0);
+    mbd_config c = th_vehicle_load(NULL, 0);
     mbd_kc k;
     sq_error e;
     char msg[1024];
@@ -210,7 +201,7 @@ Test(axle, kc_matches_seed_table4_within_ten_percent, .timeout = 120)
  * loads; within +-0.03 rad. */
 Test(axle, seed_480_case_strut_rotation, .timeout = 120)
 {
-    mbd_config c = load(NULL, 0);
+    mbd_config c = th_vehicle_load(NULL, 0);
     int k = mbd_case_find(&c, "right_480_measured");
     mbd_state st;
     mbd_axle_input in;
@@ -245,7 +236,7 @@ Test(axle, decreasing_bushing_table_is_rejected)
     char msg[1024];
     const char *sets[] = {"suspension.bushings.lca_rear.table_z_mm_N=[0, 0, 1, 1000, 2, 500]"};
     sq_error_clear(&e);
-    cr_expect_eq(mbd_config_load(CFG, sets, 1, &c, &e), SQ_ERR_INPUT);
+    cr_expect_eq(mbd_config_load(TH_VEHICLE, sets, 1, &c, &e), SQ_ERR_INPUT);
     sq_error_format(&e, msg, sizeof msg);
     cr_expect(strstr(msg, "suspension.bushings.lca_rear.table_z_mm_N, expected deflections and forces both increasing") != NULL, "%s", msg);
 }
@@ -254,7 +245,7 @@ Test(axle, bad_hardpoints_name_the_point)
 {
     size_t i;
     for (i = 0; i < sizeof bad_cases / sizeof bad_cases[0]; i++) {
-        mbd_config c = load((const char *const[]){bad_cases[i].set}, 1);
+        mbd_config c = th_vehicle_load((const char *const[]){bad_cases[i].set}, 1);
         mbd_axle *a = NULL;
         sq_error e;
         char msg[1024];

@@ -8,6 +8,7 @@
 
 #include "bridge/br.h"
 #include "helpers.h"
+#include "mbd_helpers.h"
 
 static br_case rigid_case(void)
 {
@@ -17,7 +18,7 @@ static br_case rigid_case(void)
     mbd_config cfg;
     int side, p, k;
     memset(&c, 0, sizeof c);
-    cr_assert_eq(mbd_config_load("vehicle_configs/compact_ehps.yaml", NULL, 0, &cfg, NULL), SQ_OK);
+    cfg = th_vehicle_load(NULL, 0);
     sq_rotvec_to_matrix(th, R);
     snprintf(c.name, sizeof c.name, "rigid");
     snprintf(c.loads_source, sizeof c.loads_source, "model");
@@ -125,7 +126,7 @@ Test(bridge, knuckle_frame_removes_the_steer_of_the_480_case, .timeout = 120)
     br_case c;
     const br_point *p;
     int k;
-    cr_assert_eq(mbd_config_load("vehicle_configs/compact_ehps.yaml", NULL, 0, &cfg, NULL), SQ_OK);
+    cfg = th_vehicle_load(NULL, 0);
     k = mbd_case_find(&cfg, "right_480_measured");
     cr_assert_eq(mbd_vehicle_steady(&cfg, &cfg.cases[k], &st, NULL), SQ_OK);
     mbd_axle_input_of(&st, -480, &in);

@@ -10,6 +10,7 @@
 #include "bridge/br.h"
 #include "fe/fe.h"
 #include "helpers.h"
+#include "mbd_helpers.h"
 
 #define KNUCKLE "data/meshes/knuckle.inp"
 
@@ -38,7 +39,7 @@ Test(knuckle, fe_reactions_match_the_mbd_wrenches, .timeout = 180)
     snprintf(set, sizeof set, "suspension.flexible.knuckle.condensed_file=%s", file);
     {
         const char *sets[1] = {set};
-        cr_assert_eq(mbd_config_load("vehicle_configs/compact_ehps.yaml", sets, 1, &cfg, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        cfg = th_vehicle_load(sets, 1);
     }
     k = mbd_case_find(&cfg, "right_480_measured");
     cr_assert_eq(mbd_vehicle_steady(&cfg, &cfg.cases[k], &st, NULL), SQ_OK);

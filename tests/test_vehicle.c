@@ -10,19 +10,10 @@
 
 #include "helpers.h"
 #include "mbd/mbd.h"
+#include "mbd_helpers.h"
 
-#define CFG "vehicle_configs/compact_ehps.yaml"
 #define G 9.80665
 
-static mbd_config load(const char *const *sets, int n)
-{
-    mbd_config c;
-    sq_error e;
-    char msg[1024];
-    sq_error_clear(&e);
-    cr_assert_eq(mbd_config_load(CFG, sets, n, &c, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
-    return c;
-}
 
 static mbd_state steady(const mbd_config *c, double swa_deg, double speed_kmh)
 {
@@ -37,7 +28,7 @@ static mbd_state steady(const mbd_config *c, double swa_deg, double speed_kmh)
 
 Test(vehicle, straight_braking_is_symmetric_and_carries_the_weight)
 {
-    mbd_config c = load(NULL, 0);
+    mbd_config c = th_vehicle_load(NULL, 0);
     mbd_state s;
     double sum = 0;
     int w;
@@ -58,7 +49,7 @@ Test(vehicle, straight_braking_is_symmetric_and_carries_the_weight)
 /* Brake torque 2 mu p A r per wheel, deceleration = sum of brake forces / m. */
 Test(vehicle, brake_torque_and_deceleration_from_caliper_data)
 {
-    mbd_config c = load(NULL, 0);
+    mbd_config c = th_vehicle_load(NULL, 0);
     mbd_state s;
     double Tf = 2 * 0.42 * 1.0e6 * SQ_PI * 0.0285 * 0.0285 * 0.108;
     double Tr = 2 * 0.40 * 1.0e6 * SQ_PI * 0.017 * 0.017 * 0.095;
@@ -73,7 +64,7 @@ Test(vehicle, brake_torque_and_deceleration_from_caliper_data)
  * K = m (b/C_f - a/C_r) / L = m (b C_r - a C_f) / (L C_f C_r); a_y = u r. Three speeds. */
 Test(vehicle, steady_state_matches_closed_form_bicycle_model)
 {
-    mbd_config c = load(NULL, 0);
+    mbd_config c = th_vehicle_load(NULL, 0);
     const double speeds[3] = {10, 50, 90};
     const double L = 2.60, a = 1.02, b = L - a, m = 1300, Cf = 120000, Cr = 110000;
     double K = m * (b * Cr - a * Cf) / (L * Cf * Cr);
@@ -100,7 +91,7 @@ Test(vehicle, steady_state_matches_closed_form_bicycle_model)
  * state; a right turn moves load to the left wheels (Table 1: left Fz 4.04 kN > right 3.96). */
 Test(vehicle, ltr_forms_agree_and_right_turn_loads_the_left)
 {
-    mbd_config c = load(NULL, 0);
+    mbd_config c = th_vehicle_load(NULL, 0);
     int i;
     for (i = 1; i < c.n_cases; i++) {
         mbd_state s;
@@ -122,7 +113,7 @@ Test(vehicle, ltr_forms_agree_and_right_turn_loads_the_left)
 /* Ideal Ackermann: cot(delta_outer) - cot(delta_inner) = t / L. */
 Test(vehicle, full_ackermann_geometry)
 {
-    mbd_config c = load((const char *const[]){"steering.ackermann_fraction=1"}, 1);
+    mbd_config c = th_vehicle_load((const char *const[]){"steering.ackermann_fraction=1"}, 1);
     mbd_state s = steady(&c, 360, 10);
     double t = 1.45, L = 2.60;
     cr_expect(fabs(1 / tan(s.delta_right) - 1 / tan(s.delta_left) - t / L) < 1e-12,
@@ -132,7 +123,7 @@ Test(vehicle, full_ackermann_geometry)
 
 Test(vehicle, measured_loads_win_and_are_marked)
 {
-    mbd_config c = load(NULL, 0);
+    mbd_config c = th_vehicle_load(NULL, 0);
     int k = mbd_case_find(&c, "right_480_measured");
     mbd_state s;
     cr_assert(k >= 0);
@@ -147,7 +138,7 @@ Test(vehicle, measured_loads_win_and_are_marked)
 /* The ramp-steer response settles on the steady state of the same case. */
 Test(vehicle, transient_settles_on_the_steady_state, .timeout = 120)
 {
-    mbd_config c = load(NULL, 0);
+    mbd_config c = th_vehicle_load(NULL, 0);
     mbd_history h;
     mbd_state s;
     size_t e;
@@ -187,7 +178,7 @@ Test(vehicle, bad_vehicle_data_is_rejected_with_its_location)
         const char *sets[2] = {bad_cases[i].set, "roll.stiffness_rear_Nm_per_deg=0"};
         int n = strstr(bad_cases[i].set, "roll.") ? 2 : 1;
         sq_error_clear(&e);
-        cr_expect_eq(mbd_config_load(CFG, sets, n, &c, &e), SQ_ERR_INPUT, "case %zu accepted", i);
+        cr_expect_eq(mbd_config_load(TH_VEHICLE, sets, n, &c, &e), SQ_ERR_INPUT, "case %zu accepted", i);
         sq_error_format(&e, msg, sizeof msg);
         cr_expect(strstr(msg, bad_cases[i].expect) != NULL, "case %zu:\n  got      %s\n  expected %s",
                   i, msg, bad_cases[i].expect);
@@ -196,7 +187,7 @@ Test(vehicle, bad_vehicle_data_is_rejected_with_its_location)
 
 Test(vehicle, missing_key_is_named_with_its_section)
 {
-    char *buf = th_read(CFG), *p, out[16384];
+    char *buf = th_read(TH_VEHICLE), *p, out[16384];
     mbd_config c;
     sq_error e;
     sq_doc *d = NULL;
@@ -219,7 +210,7 @@ Test(vehicle, missing_key_is_named_with_its_section)
 /* A check across keys points at the key in the file. */
 Test(vehicle, cross_key_check_points_at_the_file_line)
 {
-    char *buf = th_read(CFG), *p, out[16384], path[64], msg[1024];
+    char *buf = th_read(TH_VEHICLE), *p, out[16384], path[64], msg[1024];
     mbd_config c;
     sq_error e;
     FILE *f;
