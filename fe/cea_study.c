@@ -137,6 +137,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
 {
     fe_mesh *m = s->base.mesh;
     fe_dofmap *map = NULL;
+    fe_cea_opts copt;
     double *f = NULL;
     int rc, i;
     memset(out, 0, sizeof *out);
@@ -159,14 +160,15 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
     rc = fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
     if (rc < 0) goto done;
-    s->cea.gyro = NULL;
-    s->cea.omega = s->speed_kmh / 3.6 / s->rolling_radius;
+    copt = s->cea; /* the study's damping plus this run's gyroscopic matrix */
+    copt.gyro = NULL;
+    copt.omega = s->speed_kmh / 3.6 / s->rolling_radius;
     if (s->gyroscopic && out->modes.n > 0) {
         out->gyro = sq_malloc((size_t)out->modes.n * (size_t)out->modes.n * sizeof *out->gyro);
         if (!out->gyro) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
         if ((rc = fe_gyro_modal(m, map, &out->modes, fe_mesh_elset(m, s->disc_elset), s->axis_dir, out->gyro,
                                 err)) != SQ_OK) goto done;
-        s->cea.gyro = out->gyro;
+        copt.gyro = out->gyro;
     }
     out->nmu = s->n_mu;
     for (i = 0; i < s->n_mu; i++) {
@@ -176,7 +178,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         na = operating_pairs(s, out, s->pressure_MPa, s->speed_kmh, act);
         out->cmodes[i] = sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof **out->cmodes);
         if (!out->cmodes[i]) { sq_free(act); rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-        rc = fe_cea_solve(&out->modes, map, act, na, mu_at(s, out, s->mu[i], s->speed_kmh), &s->cea,
+        rc = fe_cea_solve(&out->modes, map, act, na, mu_at(s, out, s->mu[i], s->speed_kmh), &copt,
                           out->cmodes[i], &out->ncmodes[i], err);
         sq_free(act);
         if (rc != SQ_OK) goto done;
@@ -194,7 +196,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         }
         for (a = 0; rc == SQ_OK && a < s->n_mu; a++) {
             int na = operating_pairs(s, out, s->pressure_MPa, s->speed_kmh, act), kept = 0;
-            rc = fe_cea_solve_vectors(&out->modes, map, act, na, mu_at(s, out, s->mu[a], s->speed_kmh), &s->cea,
+            rc = fe_cea_solve_vectors(&out->modes, map, act, na, mu_at(s, out, s->mu[a], s->speed_kmh), &copt,
                                       cm, &ncm, q, err);
             if (rc != SQ_OK) break;
             out->shape[a] = sq_calloc((size_t)s->vtu_modes * 2 * (size_t)map->nfull, sizeof **out->shape);
@@ -250,7 +252,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             for (b = 0; b < s->n_map_p && rc == SQ_OK; b++)
                 for (c = 0; c < s->n_map_v && rc == SQ_OK; c++) {
                     int na = operating_pairs(s, out, s->map_p[b], s->map_v[c], act);
-                    fe_cea_opts o = s->cea;
+                    fe_cea_opts o = copt;
                     o.omega = s->map_v[c] / 3.6 / s->rolling_radius;
                     rc = fe_cea_solve(&out->modes, map, act, na, mu_at(s, out, s->mu[a], s->map_v[c]), &o, cm, &ncm, err);
                     for (k = 0; rc == SQ_OK && k < ncm; k++) {
