@@ -11,6 +11,16 @@
 
 
 
+/* Overrides that make the LCA bushings and the top mount practically rigid (6e8 N/m, no
+ * rotational stiffness), so the geometry alone sets the kinematics. */
+#define RIGID_BUSHINGS                                                                              \
+    "suspension.bushings.lca_front.stiffness_N_per_m=[6e8, 6e8, 6e8]",                            \
+        "suspension.bushings.lca_rear.stiffness_N_per_m=[6e8, 6e8, 6e8]",                         \
+        "suspension.top_mount.stiffness_N_per_m=[6e8, 6e8, 6e8]",                                 \
+        "suspension.bushings.lca_front.rotational_Nm_per_rad=[0, 0, 0]",                          \
+        "suspension.bushings.lca_rear.rotational_Nm_per_rad=[0, 0, 0]",                           \
+        "suspension.top_mount.rotational_Nm_per_rad=[0, 0, 0]"
+
 static mbd_axle_result solve(const mbd_config *c, double swa, double Fz)
 {
     mbd_axle_input in;
@@ -76,14 +86,9 @@ Test(axle, rack_housing_compliance_adds_compliance_steer, .timeout = 120)
  * the second term being the preload's geometric stiffness. */
 Test(axle, wheel_rate_is_spring_rate_times_motion_ratio_squared, .timeout = 120)
 {
-    const char *sets[] = {"suspension.bushings.lca_front.stiffness_N_per_m=[6e8, 6e8, 6e8]",
-                          "suspension.bushings.lca_rear.stiffness_N_per_m=[6e8, 6e8, 6e8]",
-                          "suspension.top_mount.stiffness_N_per_m=[6e8, 6e8, 6e8]",
-                          "suspension.bushings.lca_front.rotational_Nm_per_rad=[0, 0, 0]",
-                          "suspension.bushings.lca_rear.rotational_Nm_per_rad=[0, 0, 0]",
-                          "suspension.top_mount.rotational_Nm_per_rad=[0, 0, 0]",
+    const char *sets[] = {RIGID_BUSHINGS,
                           "suspension.solver.time_step_s=2e-5", "suspension.solver.max_steps=20000000"};
-    mbd_config c = th_vehicle_load(sets, 8);
+    mbd_config c = th_vehicle_load(sets, (int)(sizeof sets / sizeof sets[0]));
     mbd_axle_result r[3];
     double z[3], L[3], mr01, mr12, dz, dmr, rate, hand;
     int i;
@@ -119,15 +124,10 @@ static void rotate(const double *p, const double *o, const double *k, double a, 
 
 Test(axle, rigid_steer_gives_the_geometric_road_wheel_angle, .timeout = 120)
 {
-    const char *sets[] = {"suspension.bushings.lca_front.stiffness_N_per_m=[6e8, 6e8, 6e8]",
-                          "suspension.bushings.lca_rear.stiffness_N_per_m=[6e8, 6e8, 6e8]",
-                          "suspension.top_mount.stiffness_N_per_m=[6e8, 6e8, 6e8]",
-                          "suspension.bushings.lca_front.rotational_Nm_per_rad=[0, 0, 0]",
-                          "suspension.bushings.lca_rear.rotational_Nm_per_rad=[0, 0, 0]",
-                          "suspension.top_mount.rotational_Nm_per_rad=[0, 0, 0]",
+    const char *sets[] = {RIGID_BUSHINGS,
                           "suspension.spring.preload_N=0", "suspension.solver.time_step_s=2e-5",
                           "suspension.solver.max_steps=20000000"};
-    mbd_config c = th_vehicle_load(sets, 9);
+    mbd_config c = th_vehicle_load(sets, (int)(sizeof sets / sizeof sets[0]));
     const double swa = 90, rack = -c.susp.rack_mm_per_rev * 1e-3 * swa / 360;
     const double *A = c.susp.p[MBD_P_LCA_OUTER], *B = c.susp.p[MBD_P_STRUT_TOP], *T = c.susp.p[MBD_P_TIEROD_OUTER];
     double k[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]}, n = sqrt(k[0] * k[0] + k[1] * k[1] + k[2] * k[2]);
