@@ -25,7 +25,11 @@ CLI_SRC := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c) tests/helpers.c tests/meshgen.c
 HDRS    := $(wildcard */*.h)
 
-MESHES  := $(BUILD)/meshes/knuckle_mesh.inp
+MESHES  := $(BUILD)/meshes/knuckle_mesh.inp $(BUILD)/meshes/corner_coarse.inp \
+           $(BUILD)/meshes/corner_medium.inp
+GEO_LEVEL_coarse := 0
+GEO_LEVEL_medium := 1
+GEO_LEVEL_fine   := 2
 
 REL_OBJ := $(patsubst %.c,$(BUILD)/rel/%.o,$(LIB_SRC) $(CLI_SRC))
 SAN_LIB := $(patsubst %.c,$(BUILD)/san/%.o,$(LIB_SRC))
@@ -61,9 +65,22 @@ $(BUILD)/meshgen: bench/meshgen_main.c tests/meshgen.c tests/meshgen.h
 	$(CC) $(CPPFLAGS) $(CFLAGS_REL) bench/meshgen_main.c tests/meshgen.c -o $@ -lm
 
 # meshes from Gmsh recipes (.geo), made at build time
-$(BUILD)/meshes/%_mesh.inp: data/meshes/%.geo
+$(BUILD)/meshes/%_mesh.inp: data/meshes/%.geo data/meshes/knuckle_body.geo
 	@mkdir -p $(dir $@)
 	gmsh -3 $< -format inp -o $@ > $@.log 2>&1 || (cat $@.log; exit 1)
+
+# the brake corner per mesh level: Gmsh, then solids + element-face surfaces (gmsh_post);
+# the fine level is made on demand (make $(BUILD)/meshes/corner_fine.inp, or make bench)
+$(BUILD)/gmsh_post: scripts/gmsh_post.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS_REL) $< -o $@
+
+$(BUILD)/meshes/corner_%.inp: data/meshes/corner.geo data/meshes/knuckle_body.geo $(BUILD)/gmsh_post
+	@mkdir -p $(dir $@)
+	gmsh -3 $< -setnumber level $(GEO_LEVEL_$*) -format inp -o $(BUILD)/meshes/corner_$*_gmsh.inp \
+	    > $@.log 2>&1 || (cat $@.log; exit 1)
+	$(BUILD)/gmsh_post $(BUILD)/meshes/corner_$*_gmsh.inp $@
+	@rm -f $(BUILD)/meshes/corner_$*_gmsh.inp
 
 DEMO_OUT := $(BUILD)/demo
 demo: deps $(BUILD)/squeal

@@ -43,4 +43,12 @@ int cmd_mbd(const cli_opts *o);
 int cmd_kc(const cli_opts *o);
 int cmd_cea(const cli_opts *o);
 
+/* The outputs of one CEA run into dir (cea.json, tables, pressure maps, root locus, VTU, map),
+ * shared by `squeal cea` and `squeal run`; and the pad force balance warning. */
+struct fe_cea_study;
+struct fe_cea_run;
+int cli_cea_outputs(const char *dir, const struct fe_cea_study *s, const struct fe_cea_run *r,
+                    const char *json, sq_error *err);
+void cli_cea_balance_warning(const struct fe_cea_study *s, const struct fe_cea_run *r);
+
 #endif

@@ -5,6 +5,7 @@
 #include "../fe/fe_study.h"
 #include "../report/rp.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -18,17 +19,20 @@ static void run_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_num(j, "applied_force_N", r->applied_force);
     sq_json_num(j, "disc_spin_rad_per_s", s->speed_kmh / 3.6 / s->rolling_radius);
     sq_json_bool(j, "gyroscopic", r->gyro != NULL);
-    sq_json_array_begin(j, "pads");
-    sq_json_object_begin(j, NULL);
-    sq_json_str(j, "name", s->slave);
-    sq_json_num(j, "sq_Pa", r->stats.sq);
-    sq_json_num(j, "mean_pressure_Pa", r->stats.mean_pressure);
-    sq_json_num(j, "contact_ratio", r->stats.contact_ratio);
-    sq_json_num(j, "normal_force_N", r->stats.normal_force);
-    sq_json_nums(j, "centre_of_pressure_m", r->stats.centre, 3);
-    sq_json_num(j, "nominal_area_m2", r->stats.nominal_area);
     sq_json_int(j, "contact_iterations", r->contact.iterations);
-    sq_json_object_end(j);
+    sq_json_array_begin(j, "pads");
+    for (i = 0; i < r->npads; i++) {
+        const fe_pressure_stats *st = &r->pad_stats[i];
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "name", s->pads[i].name);
+        sq_json_num(j, "sq_Pa", st->sq);
+        sq_json_num(j, "mean_pressure_Pa", st->mean_pressure);
+        sq_json_num(j, "contact_ratio", st->contact_ratio);
+        sq_json_num(j, "normal_force_N", st->normal_force);
+        sq_json_nums(j, "centre_of_pressure_m", st->centre, 3);
+        sq_json_num(j, "nominal_area_m2", st->nominal_area);
+        sq_json_object_end(j);
+    }
     sq_json_array_end(j);
     sq_json_array_begin(j, "real_modes_hz");
     for (i = 0; i < r->modes.n; i++) sq_json_num(j, NULL, r->modes.freq_hz[i]);
@@ -56,7 +60,30 @@ static void run_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_object_end(j);
 }
 
-static int outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, const char *json, sq_error *err)
+/* In-plane coordinates of pad p for its pressure map: tangential and radial about the disc axis
+ * through the pad's centre of pressure (mm). */
+static void pad_plane(const fe_cea_study *s, const fe_cea_run *r, int p, const double *x, double *t, double *rad)
+{
+    double c[3], rh[3], th[3], d[3], a;
+    int k;
+    sq_v3_sub(r->pad_stats[p].centre, s->axis_point, c);
+    a = sq_v3_dot(c, s->axis_dir);
+    for (k = 0; k < 3; k++) rh[k] = c[k] - a * s->axis_dir[k];
+    a = sq_v3_norm(rh);
+    if (!(a > 0)) { /* a pad on the axis: any normal */
+        double e[3] = {1, 0, 0};
+        if (fabs(s->axis_dir[0]) > 0.9) e[0] = 0, e[1] = 1;
+        sq_v3_cross(s->axis_dir, e, rh);
+        a = sq_v3_norm(rh);
+    }
+    for (k = 0; k < 3; k++) rh[k] /= a;
+    sq_v3_cross(s->axis_dir, rh, th);
+    sq_v3_sub(x, s->axis_point, d);
+    *t = 1e3 * sq_v3_dot(d, th);
+    *rad = 1e3 * sq_v3_dot(d, rh);
+}
+
+int cli_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, const char *json, sq_error *err)
 {
     char path[4096];
     sq_csv c;
@@ -79,9 +106,12 @@ static int outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
     if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
     sq_csv_free(&c);
     if (rc != SQ_OK) return rc;
-    sq_csv_init(&c, "node,x_m,y_m,z_m,area_m2,pressure_Pa,closed");
+    sq_csv_init(&c, "pad,node,x_m,y_m,z_m,area_m2,pressure_Pa,closed");
     for (i = 0; i < r->cs.np; i++) {
         const double *x = s->base.mesh->x + 3 * r->cs.pairs[i].slave;
+        int p = 0;
+        while (p + 1 < r->npads && i >= r->pad_first[p + 1]) p++;
+        sq_csv_str(&c, s->pads[p].name);
         sq_csv_num(&c, (double)s->base.mesh->nlabel[r->cs.pairs[i].slave]);
         sq_csv_num(&c, x[0]);
         sq_csv_num(&c, x[1]);
@@ -95,26 +125,30 @@ static int outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
     if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
     sq_csv_free(&c);
     if (rc != SQ_OK) return rc;
-    { /* pressure map of the pad face (seed 001 Figure 10 style), in the face's own plane x-y */
-        double *x = sq_malloc(3 * (size_t)r->cs.np * sizeof *x), *y, *pm;
-        char title[200];
-        rp_series sr;
-        rp_panel pn;
+    { /* pressure map of each pad (seed 001 Figure 10 style) in its own plane: tangential x radial */
+        double *x = sq_malloc(3 * (size_t)(r->cs.np ? r->cs.np : 1) * sizeof *x), *y, *pm;
+        char title[FE_MAX_PADS][200];
+        rp_series sr[FE_MAX_PADS];
+        rp_panel pn[FE_MAX_PADS];
+        int p;
         if (!x) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         y = x + r->cs.np;
         pm = y + r->cs.np;
-        for (i = 0; i < r->cs.np; i++) {
-            const double *p = s->base.mesh->x + 3 * r->cs.pairs[i].slave;
-            x[i] = 1e3 * p[0];
-            y[i] = 1e3 * p[1];
-            pm[i] = 1e-6 * r->contact.pressure[i];
+        for (p = 0; p < r->npads; p++) {
+            const fe_pressure_stats *st = &r->pad_stats[p];
+            int a = r->pad_first[p];
+            for (i = a; i < a + r->pad_np[p]; i++) {
+                pad_plane(s, r, p, s->base.mesh->x + 3 * r->cs.pairs[i].slave, &x[i], &y[i]);
+                pm[i] = 1e-6 * r->contact.pressure[i];
+            }
+            snprintf(title[p], sizeof title[p], "%s pad at %.3g MPa: Sq %.3g MPa, contact ratio %.2f, %.0f N",
+                     s->pads[p].name, s->pressure_MPa, 1e-6 * st->sq, st->contact_ratio, st->normal_force);
+            sr[p] = (rp_series){"", x + a, y + a, (size_t)r->pad_np[p], 1, "points pt 5 ps 2.5 palette", pm + a};
+            pn[p] = (rp_panel){title[p], "tangential (sliding direction) [mm]", "radius [mm]", 0, &sr[p], 1, 0, 1,
+                               "pressure [MPa]"};
         }
-        snprintf(title, sizeof title, "Contact pressure on %s at %.3g MPa: Sq %.3g MPa, contact ratio %.2f",
-                 s->slave, s->pressure_MPa, 1e-6 * r->stats.sq, r->stats.contact_ratio);
-        sr = (rp_series){"", x, y, (size_t)r->cs.np, 1, "points pt 5 ps 2.5 palette", pm};
-        pn = (rp_panel){title, "x [mm]", "y [mm]", 0, &sr, 1, 0, 1, "pressure [MPa]"};
         rc = sq_path_join(path, sizeof path, dir, "pad_pressure.png", err);
-        if (rc == SQ_OK) rc = rp_plot(path, &pn, 1, 900, 700, err);
+        if (rc == SQ_OK) rc = rp_plot(path, pn, r->npads, 900, 600 * r->npads, err);
         sq_free(x);
         if (rc != SQ_OK) return rc;
     }
@@ -209,6 +243,17 @@ static int outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
     return rc;
 }
 
+/* Every pad carries the clamp force (the pads' abutments and pins take the rest): warn when one
+ * misses it by more than 1 %. */
+void cli_cea_balance_warning(const fe_cea_study *s, const fe_cea_run *r)
+{
+    int i;
+    for (i = 0; i < r->npads && r->applied_force > 0; i++)
+        if (fabs(r->pad_stats[i].normal_force - r->applied_force) > 0.01 * r->applied_force)
+            fprintf(stderr, "squeal: warning: pad %s carries %.6g N, not the clamp force %.6g N\n", s->pads[i].name,
+                    r->pad_stats[i].normal_force, r->applied_force);
+}
+
 int cmd_cea(const cli_opts *o)
 {
     fe_cea_study s;
@@ -223,16 +268,12 @@ int cmd_cea(const cli_opts *o)
         fe_cea_study_free(&s);
         return cli_fail(&err, rc);
     }
-    if (!o->quiet && r.applied_force > 0 &&
-        (r.stats.normal_force - r.applied_force) * (r.stats.normal_force - r.applied_force) >
-            1e-4 * r.applied_force * r.applied_force)
-        fprintf(stderr, "squeal: warning: contact force %.6g N does not balance the clamp force %.6g N\n",
-                r.stats.normal_force, r.applied_force);
+    if (!o->quiet) cli_cea_balance_warning(&s, &r);
     sq_json_init(&j);
     run_json(&s, &r, &j);
     if (!sq_json_text(&j)) rc = sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     if (rc == SQ_OK && o->out) {
-        rc = outputs(o->out, &s, &r, sq_json_text(&j), &err);
+        rc = cli_cea_outputs(o->out, &s, &r, sq_json_text(&j), &err);
         if (rc == SQ_OK && !o->quiet) fprintf(stderr, "squeal: results written to %s/\n", o->out);
     }
     if (rc == SQ_OK) {
@@ -240,8 +281,10 @@ int cmd_cea(const cli_opts *o)
         else {
             printf("squeal cea: %lld DOF, %d real modes up to %.0f Hz\n", (long long)r.dof, r.modes.n,
                    r.modes.n ? r.modes.freq_hz[r.modes.n - 1] : 0.0);
-            printf("  pad %s: normal force %.1f N (clamp %.1f N), mean pressure %.4g Pa, Sq %.4g Pa, contact ratio %.3f\n",
-                   s.slave, r.stats.normal_force, r.applied_force, r.stats.mean_pressure, r.stats.sq, r.stats.contact_ratio);
+            for (i = 0; i < r.npads; i++)
+                printf("  pad %s: normal force %.1f N (clamp %.1f N), mean pressure %.4g Pa, Sq %.4g Pa, contact ratio %.3f\n",
+                       s.pads[i].name, r.pad_stats[i].normal_force, r.applied_force, r.pad_stats[i].mean_pressure,
+                       r.pad_stats[i].sq, r.pad_stats[i].contact_ratio);
             for (i = 0; i < r.nmu; i++) {
                 int nu = 0;
                 for (k = 0; k < r.ncmodes[i]; k++) nu += r.cmodes[i][k].unstable;

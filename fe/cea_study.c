@@ -8,8 +8,25 @@
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
+#include <strings.h>
 
 #define C(f) offsetof(fe_cea_study, f)
+#define P(f) offsetof(fe_cea_pad, f)
+#define N(f) offsetof(fe_cea_conn, f)
+
+static const sq_key pad_keys[] = {
+    {"name", SQ_T_STR, "", 0, 0, SQ_REQ, P(name), 0, 0, 0, NULL, NULL, NULL, "the pad's name in the reports"},
+    {"pad_surface", SQ_T_STR, "", 0, 0, SQ_REQ, P(pad_surface), 0, 0, 0, NULL, NULL, NULL, "slave: the lining's friction face"},
+    {"disc_surface", SQ_T_STR, "", 0, 0, SQ_REQ, P(disc_surface), 0, 0, 0, NULL, NULL, NULL, "master: the disc face it rubs on"},
+};
+static const sq_schema pad_schema = {"pad", pad_keys, sizeof pad_keys / sizeof pad_keys[0], sizeof(fe_cea_pad)};
+
+static const sq_key conn_keys[] = {
+    {"coupling", SQ_T_STR, "", 0, 0, SQ_REQ, N(coupling), 0, 0, 0, NULL, NULL, NULL, "CONSTRAINT NAME of a kinematic coupling"},
+    {"displacement_m", SQ_T_VEC, "m", -1, 1, 0, N(u), N(nu), 3, 3, "[0, 0, 0]", NULL, NULL, "its reference node's displacement"},
+    {"rotation_rad", SQ_T_VEC, "rad", -1, 1, 0, N(rot), N(nrot), 3, 3, "[0, 0, 0]", NULL, NULL, "and small rotation vector"},
+};
+static const sq_schema conn_schema = {"connection", conn_keys, sizeof conn_keys / sizeof conn_keys[0], sizeof(fe_cea_conn)};
 
 static const sq_key keys[] = {
     {"mesh.inp", SQ_T_STR, "", 0, 0, SQ_REQ, C(base.inp), 0, 0, 0, NULL, NULL, NULL, ".inp file, relative to the config"},
@@ -17,7 +34,9 @@ static const sq_key keys[] = {
     {"boundary", SQ_T_LIST, "", 0, 0, 0, C(base.bcs), C(base.nbc), 0, 1000, NULL, NULL, &fe_study_bc_schema, "boundary conditions"},
     {"sets.disc_contact_surface", SQ_T_STR, "", 0, 0, 0, C(master), 0, 0, 0, "SDISC", NULL, NULL, "master: the disc's rubbing face"},
     {"sets.pad_contact_surface", SQ_T_STR, "", 0, 0, 0, C(slave), 0, 0, 0, "SPAD", NULL, NULL, "slave: the lining's friction face"},
-    {"sets.pressure_surface", SQ_T_STR, "", 0, 0, 0, C(press), 0, 0, 0, "SPADTOP", NULL, NULL, "where the brake pressure acts"},
+    {"sets.pressure_surface", SQ_T_STR, "", 0, 0, 0, C(press), 0, 0, 0, "SPADTOP", NULL, NULL, "where the brake pressure acts (comma-separated: piston face, bore bottom)"},
+    {"pads", SQ_T_LIST, "", 0, 0, 0, C(pads), C(npads), 0, FE_MAX_PADS, NULL, NULL, &pad_schema, "pads (instead of sets.pad/disc_contact_surface)"},
+    {"connections", SQ_T_LIST, "", 0, 0, 0, C(conn), C(nconn), 0, FE_MAX_CONN, NULL, NULL, &conn_schema, "connection points held at prescribed displacements"},
     {"sets.disc_elements", SQ_T_STR, "", 0, 0, 0, C(disc_elset), 0, 0, 0, "EDISC", NULL, NULL, "the disc's elements (they spin: gyroscopic term)"},
     {"brake.pressure_MPa", SQ_T_NUM, "MPa", 0, 100, SQ_LO_OPEN, C(pressure_MPa), 0, 0, 0, "1.0", NULL, NULL, "pressure on the pressure surface"},
     {"contact.penalty_Pa_per_m", SQ_T_NUM, "Pa/m", 0, 1e20, SQ_LO_OPEN, C(penalty), 0, 0, 0, "1e13", NULL, NULL, "normal contact stiffness per area"},
@@ -45,6 +64,11 @@ const sq_schema fe_cea_schema = {"cea study", keys, sizeof keys / sizeof keys[0]
 
 void fe_cea_study_free(fe_cea_study *s)
 {
+    if (s->pads_owned) { /* the one pad made from sets.*: its strings are the study's */
+        sq_free(s->pads);
+        s->pads = NULL;
+        s->npads = 0;
+    }
     sq_schema_free(&fe_cea_schema, s);
     fe_mesh_free(&s->base.mesh);
 }
@@ -61,15 +85,76 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
         if ((rc = sq_doc_override(doc, &fe_cea_schema, sets[i], err)) != SQ_OK) goto done;
     if ((rc = sq_schema_fill(&fe_cea_schema, sq_doc_root(doc), "", s, err)) != SQ_OK) goto done;
     if ((rc = fe_study_resolve(&s->base, path, doc, err)) != SQ_OK) goto done;
-    {
-        const char *names[3] = {s->master, s->slave, s->press};
-        const char *paths[3] = {"sets.disc_contact_surface", "sets.pad_contact_surface", "sets.pressure_surface"};
-        for (i = 0; i < 3; i++)
-            if (fe_mesh_surface(s->base.mesh, names[i]) < 0) {
-                rc = sq_doc_error(doc, err, paths[i], names[i], "a *SURFACE of the mesh", NULL);
+    if (s->npads == 0) { /* the one-pad form */
+        s->pads = sq_calloc(1, sizeof *s->pads);
+        if (!s->pads) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+        s->pads_owned = 1;
+        s->npads = 1;
+        s->pads[0].name = s->slave;
+        s->pads[0].pad_surface = s->slave;
+        s->pads[0].disc_surface = s->master;
+    }
+    for (i = 0; i < s->npads; i++) {
+        char p[64];
+        const char *nm[2] = {s->pads[i].pad_surface, s->pads[i].disc_surface};
+        int k;
+        for (k = 0; k < 2; k++) {
+            if (fe_mesh_surface(s->base.mesh, nm[k]) >= 0) continue;
+            if (s->pads_owned) snprintf(p, sizeof p, "%s", k ? "sets.disc_contact_surface" : "sets.pad_contact_surface");
+            else snprintf(p, sizeof p, "pads.%d.%s", i, k ? "disc_surface" : "pad_surface");
+            rc = sq_doc_error(doc, err, p, nm[k], "a *SURFACE of the mesh", NULL);
+            goto done;
+        }
+    }
+    { /* pressure surfaces: a comma-separated list */
+        const char *q = s->press;
+        s->npress = 0;
+        while (*q) {
+            char name[80];
+            size_t n = strcspn(q, ",");
+            int sid;
+            const char *a = q, *b = q + n;
+            while (a < b && *a == ' ') a++;
+            while (b > a && b[-1] == ' ') b--;
+            snprintf(name, sizeof name, "%.*s", (int)(b - a), a);
+            q += n + (q[n] == ',');
+            if (!name[0]) continue;
+            if ((sid = fe_mesh_surface(s->base.mesh, name)) < 0 || s->npress == FE_MAX_PRESS) {
+                rc = sq_doc_error(doc, err, "sets.pressure_surface", name,
+                                  sid < 0 ? "a *SURFACE of the mesh" : "at most 8 surfaces", NULL);
                 goto done;
             }
+            s->press_surf[s->npress++] = sid;
+        }
+        if (s->npress == 0) {
+            rc = sq_doc_error(doc, err, "sets.pressure_surface", s->press, "one or more *SURFACE names", NULL);
+            goto done;
+        }
     }
+    for (i = 0; i < s->nconn; i++) { /* connection points: 6 prescribed DOFs on the reference node */
+        const fe_mesh *m = s->base.mesh;
+        int c, d;
+        for (c = 0; c < m->ncoup; c++)
+            if (!strcasecmp(m->coup[c].name, s->conn[i].coupling)) break;
+        if (c == m->ncoup || m->coup[c].distributing) {
+            char p[64];
+            snprintf(p, sizeof p, "connections.%d.coupling", i);
+            rc = sq_doc_error(doc, err, p, s->conn[i].coupling, "the CONSTRAINT NAME of a kinematic *COUPLING of the mesh", NULL);
+            goto done;
+        }
+        if (s->base.nbc + 6 > FE_MAX_STUDY_BC) {
+            rc = sq_doc_error(doc, err, "connections", NULL, "fewer boundary conditions and connections", NULL);
+            goto done;
+        }
+        for (d = 0; d < 6; d++) {
+            fe_bc_extra *x = &s->base.extra[s->base.nbc + 6 * i + d];
+            x->nset = NULL;
+            x->node_label = m->nlabel[m->coup[c].ref];
+            x->first = x->last = d + 1;
+            x->value = d < 3 ? s->conn[i].u[d] : s->conn[i].rot[d - 3];
+        }
+    }
+    s->nextra = s->base.nbc + 6 * s->nconn;
     if (s->gyroscopic && !fe_mesh_elset(s->base.mesh, s->disc_elset)) {
         rc = sq_doc_error(doc, err, "sets.disc_elements", s->disc_elset, "an *ELSET of the mesh (disc.gyroscopic is on)", NULL);
         goto done;
@@ -138,24 +223,47 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     fe_mesh *m = s->base.mesh;
     fe_dofmap *map = NULL;
     fe_cea_opts copt;
-    double *f = NULL;
+    double *f = NULL, *g = NULL;
     int rc, i;
     memset(out, 0, sizeof *out);
-    if ((rc = fe_dofmap_build(m, s->base.extra, s->base.nbc, &map, err)) != SQ_OK) return rc;
+    if ((rc = fe_dofmap_build(m, s->base.extra, s->nextra, &map, err)) != SQ_OK) return rc;
     f = sq_calloc((size_t)map->nfull, sizeof *f);
-    if (!f) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-    if ((rc = fe_surface_pressure(m, fe_mesh_surface(m, s->press), s->pressure_MPa * 1e6, f, err)) != SQ_OK) goto done;
-    { /* the clamp force the pads must carry: the pressure's resultant */
-        fe_int k;
+    g = sq_calloc((size_t)map->nfull, sizeof *g);
+    if (!f || !g) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    for (i = 0; i < s->npress; i++) { /* the clamp force: the mean resultant of the surfaces */
         double F[3] = {0, 0, 0};
+        fe_int k;
+        int d;
+        for (k = 0; k < map->nfull; k++) g[k] = 0;
+        if ((rc = fe_surface_pressure(m, s->press_surf[i], s->pressure_MPa * 1e6, g, err)) != SQ_OK) goto done;
         for (k = 0; k < m->nn; k++)
-            for (i = 0; i < 3; i++) F[i] += f[6 * k + i];
-        out->applied_force = sq_v3_norm(F);
+            for (d = 0; d < 3; d++) F[d] += g[6 * k + d];
+        for (k = 0; k < map->nfull; k++) f[k] += g[k];
+        out->applied_force += sq_v3_norm(F) / s->npress;
     }
-    if ((rc = fe_contact_build(m, fe_mesh_surface(m, s->slave), fe_mesh_surface(m, s->master), s->penalty,
-                               s->search, s->axis_point, s->axis_dir, &out->cs, err)) != SQ_OK) goto done;
+    for (i = 0; i < s->npads; i++) {
+        fe_contact_set one;
+        const fe_cea_pad *pd = &s->pads[i];
+        if ((rc = fe_contact_build(m, fe_mesh_surface(m, pd->pad_surface), fe_mesh_surface(m, pd->disc_surface), s->penalty,
+                                   s->search, s->axis_point, s->axis_dir, &one, err)) != SQ_OK) goto done;
+        if (one.np == 0) {
+            fe_contact_set_free(&one);
+            rc = sq_error_set(err, SQ_ERR_INPUT, m->path, 0, 0, pd->pad_surface, NULL, NULL,
+                              "pad %s: no node of %s lies within %g m of %s (contact.search_m): the pad "
+                              "never touches the disc", pd->name, pd->pad_surface, s->search, pd->disc_surface);
+            goto done;
+        }
+        out->pad_first[i] = out->cs.np;
+        out->pad_np[i] = one.np;
+        rc = fe_contact_append(&out->cs, &one, err);
+        fe_contact_set_free(&one);
+        if (rc != SQ_OK) goto done;
+    }
+    out->npads = s->npads;
     sq_progress_report(prog, "contact", 0.0);
     if ((rc = fe_contact_solve(m, map, &out->cs, f, 1, &out->contact, prog, err)) != SQ_OK) goto done;
+    for (i = 0; i < s->npads; i++)
+        fe_contact_stats_range(m, &out->cs, &out->contact, out->pad_first[i], out->pad_np[i], &out->pad_stats[i]);
     fe_contact_stats(m, &out->cs, &out->contact, &out->stats);
     sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
     rc = fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
@@ -283,6 +391,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     rc = SQ_OK;
 done:
     sq_free(f);
+    sq_free(g);
     fe_dofmap_free(&map);
     if (rc != SQ_OK) fe_cea_run_free(out);
     return rc;

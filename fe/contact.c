@@ -91,6 +91,24 @@ done:
     return rc;
 }
 
+int fe_contact_append(fe_contact_set *dst, const fe_contact_set *src, sq_error *err)
+{
+    size_t n = (size_t)dst->np + (size_t)src->np;
+    fe_contact_pair *p = sq_realloc(dst->pairs, (n ? n : 1) * sizeof *p);
+    double *g, *a;
+    if (p) dst->pairs = p;
+    g = p ? sq_realloc(dst->g0, (n ? n : 1) * sizeof *g) : NULL;
+    if (g) dst->g0 = g;
+    a = g ? sq_realloc(dst->area, (n ? n : 1) * sizeof *a) : NULL;
+    if (!a) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    dst->area = a;
+    memcpy(dst->pairs + dst->np, src->pairs, (size_t)src->np * sizeof *p);
+    memcpy(dst->g0 + dst->np, src->g0, (size_t)src->np * sizeof *g);
+    memcpy(dst->area + dst->np, src->area, (size_t)src->np * sizeof *a);
+    dst->np = (int)n;
+    return SQ_OK;
+}
+
 int fe_surface_pressure(const fe_mesh *m, int surf, double p, double *f, sq_error *err)
 {
     const fe_surface *s = &m->surf[surf];
@@ -275,10 +293,16 @@ done:
 void fe_contact_stats(const fe_mesh *m, const fe_contact_set *cs, const fe_contact_result *r,
                       fe_pressure_stats *st)
 {
+    fe_contact_stats_range(m, cs, r, 0, cs->np, st);
+}
+
+void fe_contact_stats_range(const fe_mesh *m, const fe_contact_set *cs, const fe_contact_result *r,
+                            int first, int n, fe_pressure_stats *st)
+{
     double A = 0, Ac = 0, F = 0, pbar, s2 = 0, c[3] = {0, 0, 0};
     int i, d;
     memset(st, 0, sizeof *st);
-    for (i = 0; i < cs->np; i++) {
+    for (i = first; i < first + n; i++) {
         A += cs->area[i];
         F += r->force[i];
         if (r->active[i]) Ac += cs->area[i];
@@ -286,7 +310,7 @@ void fe_contact_stats(const fe_mesh *m, const fe_contact_set *cs, const fe_conta
     }
     if (A <= 0) return;
     pbar = F / A; /* sum A p / sum A */
-    for (i = 0; i < cs->np; i++) s2 += cs->area[i] * (r->pressure[i] - pbar) * (r->pressure[i] - pbar);
+    for (i = first; i < first + n; i++) s2 += cs->area[i] * (r->pressure[i] - pbar) * (r->pressure[i] - pbar);
     st->normal_force = F;
     st->mean_pressure = pbar;
     st->sq = sqrt(s2 / A);

@@ -366,6 +366,8 @@ int fe_contact_build(const fe_mesh *m, int slave_surf, int master_surf, double p
                      double search, const double *axis_point, const double *axis_dir,
                      fe_contact_set *cs, sq_error *err);
 void fe_contact_set_free(fe_contact_set *cs);
+/* Appends src's pairs to dst (several pads in one set). */
+int fe_contact_append(fe_contact_set *dst, const fe_contact_set *src, sq_error *err);
 
 /* Adds the nodal forces of a uniform pressure p (Pa, > 0 pushes into the faces) on a surface. */
 int fe_surface_pressure(const fe_mesh *m, int surf, double p, double *f_full, sq_error *err);
@@ -398,5 +400,8 @@ typedef struct fe_pressure_stats {
 
 void fe_contact_stats(const fe_mesh *m, const fe_contact_set *cs, const fe_contact_result *r,
                       fe_pressure_stats *st);
+/* The same over the pairs first .. first + n - 1 (one pad of several). */
+void fe_contact_stats_range(const fe_mesh *m, const fe_contact_set *cs, const fe_contact_result *r,
+                            int first, int n, fe_pressure_stats *st);
 
 #endif

@@ -35,9 +35,29 @@ void fe_study_free(fe_study *s);
 int fe_study_resolve(fe_study *s, const char *config_path, const sq_doc *doc, sq_error *err);
 
 /* The disc-pad CEA study (squeal cea). */
+#define FE_MAX_PADS 8
+#define FE_MAX_CONN 16
+#define FE_MAX_PRESS 8
+
+typedef struct fe_cea_pad {  /* one pad's friction face on one disc face */
+    char *name, *pad_surface, *disc_surface;
+} fe_cea_pad;
+
+typedef struct fe_cea_conn { /* a connection point held at a displacement (the bridge's) */
+    char *coupling;          /* CONSTRAINT NAME of a kinematic coupling: its reference node */
+    double u[3], rot[3];     /* m, rad (small rotation vector) */
+    int nu, nrot;
+} fe_cea_conn;
+
 typedef struct fe_cea_study {
     fe_study base;           /* mesh, units, boundary */
-    char *master, *slave, *press;
+    char *master, *slave, *press; /* one-pad form (sets.*); press: comma-separated surfaces */
+    fe_cea_pad *pads;        /* [npads]: the pads list, or the one pad of sets.* */
+    int npads, pads_owned;
+    fe_cea_conn *conn;
+    int nconn;
+    int press_surf[FE_MAX_PRESS], npress; /* resolved pressure surfaces */
+    int nextra;              /* base.extra in use: boundary, then 6 per connection */
     char *disc_elset;        /* the spinning elements (gyroscopic term) */
     int gyroscopic;          /* add the disc's gyroscopic matrix at the disc speed */
     double pressure_MPa, penalty, search;
@@ -58,10 +78,13 @@ typedef struct fe_cea_study {
 
 typedef struct fe_cea_run {
     fe_int dof;
-    double applied_force;    /* resultant of the brake pressure, N */
-    fe_contact_set cs;
+    double applied_force;    /* clamp force: mean resultant of the pressure surfaces, N */
+    fe_contact_set cs;       /* every pad's pairs, pad by pad */
     fe_contact_result contact;
-    fe_pressure_stats stats;
+    int npads;
+    int pad_first[FE_MAX_PADS], pad_np[FE_MAX_PADS]; /* pairs of pad p in cs */
+    fe_pressure_stats pad_stats[FE_MAX_PADS];
+    fe_pressure_stats stats; /* all pads together */
     fe_modes modes;          /* real modes of K + K_n, M */
     int nmu;
     fe_cea_mode *cmodes[64]; /* per mu */

@@ -1,0 +1,36 @@
+# The default brake corner of the compact_ehps car (squeal cea; squeal run takes it for the FE
+# stage): data/meshes/corner.geo meshed by `make` at three levels -- corner_coarse.inp (tests),
+# corner_medium.inp (default), corner_fine.inp (convergence; make build/meshes/corner_fine.inp).
+#   squeal cea vehicle_configs/corner_compact_ehps.yaml --out build/corner
+#   squeal cea vehicle_configs/corner_compact_ehps.yaml --set mesh.inp=../data/meshes/corner_fine.inp
+mesh:
+  inp: ../data/meshes/corner_medium.inp
+  units: SI
+pads:
+  - {name: inner, pad_surface: PAD_IN, disc_surface: DISC_IN}    # piston side
+  - {name: outer, pad_surface: PAD_OUT, disc_surface: DISC_OUT}  # finger side
+sets:
+  pressure_surface: PISTON_BOTTOM, BORE_BOTTOM   # the fluid pushes the piston and the caliper apart
+  disc_elements: EDISC
+# the suspension's connection points on the knuckle, held (squeal run imposes the bridge's
+# knuckle-frame displacements here)
+connections:
+  - {coupling: lca_outer}
+  - {coupling: tierod_outer}
+  - {coupling: strut_knuckle}
+brake:
+  pressure_MPa: 1.0
+contact:
+  penalty_Pa_per_m: 1.0e13
+  search_m: 0.001
+disc:
+  axis_point_m: [0, 0.741, 0.290]     # wheel centre line, mid-disc
+  axis_direction: [0, 1, 0]           # forward driving: the wheels spin about +y
+  speed_kmh: 10
+  rolling_radius_m: 0.29
+cea:
+  mu: [0.2, 0.25, 0.3, 0.35, 0.4, 0.45]
+  modes: 400
+  f_max_hz: 16000
+damping:
+  modal_ratio: 0.0
