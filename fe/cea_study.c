@@ -246,13 +246,6 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         const fe_cea_pad *pd = &s->pads[i];
         if ((rc = fe_contact_build(m, fe_mesh_surface(m, pd->pad_surface), fe_mesh_surface(m, pd->disc_surface), s->penalty,
                                    s->search, s->axis_point, s->axis_dir, &one, err)) != SQ_OK) goto done;
-        if (one.np == 0) {
-            fe_contact_set_free(&one);
-            rc = sq_error_set(err, SQ_ERR_INPUT, m->path, 0, 0, pd->pad_surface, NULL, NULL,
-                              "pad %s: no node of %s lies within %g m of %s (contact.search_m): the pad "
-                              "never touches the disc", pd->name, pd->pad_surface, s->search, pd->disc_surface);
-            goto done;
-        }
         out->pad_first[i] = out->cs.np;
         out->pad_np[i] = one.np;
         rc = fe_contact_append(&out->cs, &one, err);
@@ -262,8 +255,15 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     out->npads = s->npads;
     sq_progress_report(prog, "contact", 0.0);
     if ((rc = fe_contact_solve(m, map, &out->cs, f, 1, &out->contact, prog, err)) != SQ_OK) goto done;
-    for (i = 0; i < s->npads; i++)
+    for (i = 0; i < s->npads; i++) {
         fe_contact_stats_range(m, &out->cs, &out->contact, out->pad_first[i], out->pad_np[i], &out->pad_stats[i]);
+        if (out->pad_stats[i].contact_ratio <= 0) {
+            rc = sq_error_set(err, SQ_ERR_INPUT, m->path, 0, 0, s->pads[i].pad_surface, NULL, NULL,
+                              "pad %s never closes on %s (the other pads carry the %.4g N clamp force)",
+                              s->pads[i].name, s->pads[i].disc_surface, out->applied_force);
+            goto done;
+        }
+    }
     fe_contact_stats(m, &out->cs, &out->contact, &out->stats);
     sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
     rc = fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
