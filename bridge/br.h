@@ -42,4 +42,16 @@ int br_check_points(const br_case *c, int side, const char *const *required, int
                     const char *file, sq_error *err);
 const br_point *br_find(const br_case *c, int side, const char *name);
 
+/* The FE corner's connections (couplings named after the knuckle's joints) take the case's
+ * knuckle-frame displacements of `side` (the right side mirrored onto the left model); a point
+ * the corner holds but the case lacks, or a knuckle joint of the case the corner does not hold,
+ * is an error naming it (file: the bridge file, for the message). */
+struct fe_cea_study;
+int br_apply_to_corner(const br_case *c, int side, const char *file, struct fe_cea_study *s, sq_error *err);
+/* Knuckle deflection angles (seed 001 Fig. 13) from the FE solution u (full DOFs): the outer
+ * flange's rotation (wheel_centre coupling) against the bracket mounts' (caliper_mount_upper,
+ * _lower), about x and z: a = {a_x1, a_z1, a_x2, a_z2}, rad. */
+struct fe_mesh;
+int br_knuckle_deflection(const struct fe_mesh *m, const double *u, double a[4], sq_error *err);
+
 #endif

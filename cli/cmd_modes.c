@@ -131,36 +131,14 @@ int cmd_condense(const cli_opts *o)
     fe_condensed c;
     sq_error err;
     sq_progress prog = {cli_progress, (void *)o};
-    char names[64][80], path[4096];
-    const char *list[64];
-    int rc, n = 0, i;
+    char path[4096];
+    int rc, i;
     sq_error_clear(&err);
     memset(&c, 0, sizeof c);
     if ((rc = fe_study_load(o->pos[0], o->sets, o->nsets, &s, &err)) != SQ_OK) return cli_fail(&err, rc);
-    if (!s.couplings || !*s.couplings) {
-        rc = sq_error_set(&err, SQ_ERR_INPUT, o->pos[0], 0, 0, "condense.couplings", NULL,
-                          "the coupling names to condense onto", NULL);
-        goto done;
-    }
-    { /* split the comma-separated names */
-        const char *p = s.couplings;
-        while (*p && n < 64) {
-            size_t len;
-            while (*p == ' ' || *p == ',') p++;
-            len = strcspn(p, ",");
-            while (len && p[len - 1] == ' ') len--;
-            if (len) {
-                snprintf(names[n], sizeof names[n], "%.*s", (int)len, p);
-                list[n] = names[n];
-                n++;
-            }
-            p += strcspn(p, ",");
-        }
-    }
-    if ((rc = fe_condense(s.mesh, list, n, s.extra, s.nbc, &c, &prog, &err)) != SQ_OK) goto done;
     if ((rc = sq_mkdir_p(o->out ? o->out : ".", &err)) != SQ_OK) goto done;
     if ((rc = sq_path_join(path, sizeof path, o->out ? o->out : ".", s.condensed_file, &err)) != SQ_OK) goto done;
-    if ((rc = fe_condensed_write(path, &c, s.inp_path, &err)) != SQ_OK) goto done;
+    if ((rc = fe_study_condense(&s, o->pos[0], path, &c, &prog, &err)) != SQ_OK) goto done;
     if (o->json) {
         sq_json j;
         sq_json_init(&j);

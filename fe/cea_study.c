@@ -133,7 +133,7 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
     }
     for (i = 0; i < s->nconn; i++) { /* connection points: 6 prescribed DOFs on the reference node */
         const fe_mesh *m = s->base.mesh;
-        int c, d;
+        int c;
         for (c = 0; c < m->ncoup; c++)
             if (!strcasecmp(m->coup[c].name, s->conn[i].coupling)) break;
         if (c == m->ncoup || m->coup[c].distributing) {
@@ -142,19 +142,14 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
             rc = sq_doc_error(doc, err, p, s->conn[i].coupling, "the CONSTRAINT NAME of a kinematic *COUPLING of the mesh", NULL);
             goto done;
         }
-        if (s->base.nbc + 6 > FE_MAX_STUDY_BC) {
+        if (s->base.nbc + 6 * (i + 1) > FE_MAX_STUDY_BC) {
             rc = sq_doc_error(doc, err, "connections", NULL, "fewer boundary conditions and connections", NULL);
             goto done;
         }
-        for (d = 0; d < 6; d++) {
-            fe_bc_extra *x = &s->base.extra[s->base.nbc + 6 * i + d];
-            x->nset = NULL;
-            x->node_label = m->nlabel[m->coup[c].ref];
-            x->first = x->last = d + 1;
-            x->value = d < 3 ? s->conn[i].u[d] : s->conn[i].rot[d - 3];
-        }
+        s->conn_ref[i] = m->nlabel[m->coup[c].ref];
     }
-    s->nextra = s->base.nbc + 6 * s->nconn;
+    fe_cea_study_update_connections(s);
+
     if (s->gyroscopic && !fe_mesh_elset(s->base.mesh, s->disc_elset)) {
         rc = sq_doc_error(doc, err, "sets.disc_elements", s->disc_elset, "an *ELSET of the mesh (disc.gyroscopic is on)", NULL);
         goto done;
@@ -172,6 +167,20 @@ done:
     sq_doc_free(&doc);
     if (rc != SQ_OK) fe_cea_study_free(s);
     return rc;
+}
+
+void fe_cea_study_update_connections(fe_cea_study *s)
+{
+    int i, d;
+    for (i = 0; i < s->nconn; i++)
+        for (d = 0; d < 6; d++) {
+            fe_bc_extra *x = &s->base.extra[s->base.nbc + 6 * i + d];
+            x->nset = NULL;
+            x->node_label = s->conn_ref[i];
+            x->first = x->last = d + 1;
+            x->value = d < 3 ? s->conn[i].u[d] : s->conn[i].rot[d - 3];
+        }
+    s->nextra = s->base.nbc + 6 * s->nconn;
 }
 
 /* Sliding speed of pair q at vehicle speed v (km/h): omega r with omega = v / rolling radius. */

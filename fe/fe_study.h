@@ -33,6 +33,10 @@ void fe_study_free(fe_study *s);
 /* After the schema fill: the mesh path against the config's directory, the mesh read in SI, the
  * study's boundary conditions checked against its node sets (marks from doc). */
 int fe_study_resolve(fe_study *s, const char *config_path, const sq_doc *doc, sq_error *err);
+/* Condenses the study's mesh onto its condense.couplings and writes the squeal.condensed/1 file
+ * path (c receives the result; free with fe_condensed_free). */
+int fe_study_condense(const fe_study *s, const char *config_path, const char *path, fe_condensed *c,
+                      const sq_progress *prog, sq_error *err);
 
 /* The disc-pad CEA study (squeal cea). */
 #define FE_MAX_PADS 8
@@ -57,6 +61,7 @@ typedef struct fe_cea_study {
     fe_cea_conn *conn;
     int nconn;
     int press_surf[FE_MAX_PRESS], npress; /* resolved pressure surfaces */
+    fe_int conn_ref[FE_MAX_CONN]; /* the connections' reference node labels */
     int nextra;              /* base.extra in use: boundary, then 6 per connection */
     char *disc_elset;        /* the spinning elements (gyroscopic term) */
     int gyroscopic;          /* add the disc's gyroscopic matrix at the disc speed */
@@ -103,5 +108,7 @@ extern const sq_schema fe_cea_schema;
 int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_cea_study *s, sq_error *err);
 void fe_cea_study_free(fe_cea_study *s);
 int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err);
+/* After changing conn[i].u / .rot (the pipeline's bridge values): the prescribed DOFs again. */
+void fe_cea_study_update_connections(fe_cea_study *s);
 void fe_cea_run_free(fe_cea_run *r);
 #endif

@@ -128,6 +128,16 @@ int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
     sq_progress_report(prog, "factorisation of K - sigma M (CHOLMOD)", 0.0);
     if ((rc = fe_chol_factor(sys->K, sys->M, sigma, &F, NULL, err)) != SQ_OK) goto done;
     sq_progress_report(prog, "factorisation of K - sigma M (CHOLMOD)", 1.0);
+    { /* a fixed starting vector (info = 1): the same modes whatever ARPACK ran before in this
+       * process, so a resumed study reproduces an uninterrupted one digit for digit */
+        unsigned long long x = 0x9E3779B97F4A7C15ull;
+        fe_int q;
+        for (q = 0; q < n; q++) {
+            x = x * 6364136223846793005ull + 1442695040888963407ull;
+            resid[q] = (double)(x >> 11) / 9007199254740992.0 - 0.5;
+        }
+        info = 1;
+    }
     iparam[0] = 1;    /* exact shifts */
     iparam[2] = 1000; /* maximum Arnoldi restarts */
     iparam[6] = 3;    /* shift-invert: OP = (K - sigma M)^-1 M, B = M */

@@ -111,3 +111,29 @@ done:
     if (rc != SQ_OK) fe_study_free(s);
     return rc;
 }
+
+int fe_study_condense(const fe_study *s, const char *config_path, const char *path, fe_condensed *c,
+                      const sq_progress *prog, sq_error *err)
+{
+    char names[64][80];
+    const char *list[64];
+    const char *p = s->couplings;
+    int rc, n = 0;
+    if (!p || !*p)
+        return sq_error_set(err, SQ_ERR_INPUT, config_path, 0, 0, "condense.couplings", NULL,
+                            "the coupling names to condense onto", NULL);
+    while (*p && n < 64) { /* the comma-separated names */
+        size_t len;
+        while (*p == ' ' || *p == ',') p++;
+        len = strcspn(p, ",");
+        while (len && p[len - 1] == ' ') len--;
+        if (len) {
+            snprintf(names[n], sizeof names[n], "%.*s", (int)len, p);
+            list[n] = names[n];
+            n++;
+        }
+        p += strcspn(p, ",");
+    }
+    if ((rc = fe_condense(s->mesh, list, n, s->extra, s->nbc, c, prog, err)) != SQ_OK) return rc;
+    return fe_condensed_write(path, c, s->inp_path, err);
+}

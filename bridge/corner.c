@@ -1,0 +1,75 @@
+/* corner.c: the bridge's knuckle-frame displacements as the FE corner's coupled boundary
+ * conditions, and the knuckle deflection angles of the FE solution (seed 001 Figure 13). */
+#include "br.h"
+#include "../fe/fe_study.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <strings.h>
+
+/* The suspension joints on the knuckle: the points the FE corner model must hold. */
+static const char *const knuckle_joints[] = {"lca_outer", "tierod_outer", "strut_knuckle"};
+
+int br_apply_to_corner(const br_case *c, int side, const char *file, fe_cea_study *s, sq_error *err)
+{
+    int i, k, j;
+    for (i = 0; i < s->nconn; i++) {
+        const br_point *p = br_find(c, side, s->conn[i].coupling);
+        char ent[128];
+        if (!p) {
+            snprintf(ent, sizeof ent, "point %s", s->conn[i].coupling);
+            return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, ent, NULL, NULL,
+                                "is missing from case %s (%s side); the FE corner holds it", c->name,
+                                side ? "right" : "left");
+        }
+        for (k = 0; k < 3; k++) {
+            s->conn[i].u[k] = p->uk[k];
+            s->conn[i].rot[k] = p->rotk[k];
+        }
+        if (side == 1) { /* the right corner on the left model: mirror y (rotations are axial) */
+            s->conn[i].u[1] = -s->conn[i].u[1];
+            s->conn[i].rot[0] = -s->conn[i].rot[0];
+            s->conn[i].rot[2] = -s->conn[i].rot[2];
+        }
+    }
+    for (j = 0; j < (int)(sizeof knuckle_joints / sizeof knuckle_joints[0]); j++) {
+        int held = 0;
+        if (!br_find(c, side, knuckle_joints[j])) continue;
+        for (i = 0; i < s->nconn; i++) held |= !strcasecmp(s->conn[i].coupling, knuckle_joints[j]);
+        if (!held) {
+            char ent[128];
+            snprintf(ent, sizeof ent, "point %s", knuckle_joints[j]);
+            return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, ent, NULL, NULL,
+                                "of case %s has no connection in the FE corner (its connections list)", c->name);
+        }
+    }
+    fe_cea_study_update_connections(s);
+    return SQ_OK;
+}
+
+/* Rotation vector of the reference node of coupling `name` in the solution u (full DOFs). */
+static int coupling_rotation(const fe_mesh *m, const double *u, const char *name, double rot[3], sq_error *err)
+{
+    int c, k;
+    for (c = 0; c < m->ncoup; c++)
+        if (!strcasecmp(m->coup[c].name, name)) break;
+    if (c == m->ncoup)
+        return sq_error_set(err, SQ_ERR_INPUT, m->path, 0, 0, name, NULL, "a *COUPLING of the corner mesh",
+                            "the knuckle deflection angles need this coupling");
+    for (k = 0; k < 3; k++) rot[k] = u[6 * m->coup[c].ref + 3 + k];
+    return SQ_OK;
+}
+
+int br_knuckle_deflection(const fe_mesh *m, const double *u, double a[4], sq_error *err)
+{
+    double fl[3], up[3], lo[3];
+    int rc;
+    if ((rc = coupling_rotation(m, u, "wheel_centre", fl, err)) != SQ_OK) return rc;
+    if ((rc = coupling_rotation(m, u, "caliper_mount_upper", up, err)) != SQ_OK) return rc;
+    if ((rc = coupling_rotation(m, u, "caliper_mount_lower", lo, err)) != SQ_OK) return rc;
+    a[0] = fl[0] - up[0]; /* a_x1, a_z1: the flange axis against the upper bracket mount */
+    a[1] = fl[2] - up[2];
+    a[2] = fl[0] - lo[0]; /* a_x2, a_z2: against the lower mount */
+    a[3] = fl[2] - lo[2];
+    return SQ_OK;
+}
