@@ -34,6 +34,12 @@ int cli_parse(const cli_command *cmd, int argc, char **argv, cli_opts *o);
 int cli_fail(const sq_error *err, int status);
 void cli_progress(void *ctx, const char *stage, double fraction);
 void cli_command_help(const cli_command *cmd);
+/* snprintf into a path buffer; a path that does not fit is an error (never a truncated name). */
+int cli_path(char *out, size_t n, sq_error *err, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
 
 int cmd_minimal(const cli_opts *o);
 int cmd_vehicle(const cli_opts *o);
@@ -50,5 +56,12 @@ struct fe_cea_run;
 int cli_cea_outputs(const char *dir, const struct fe_cea_study *s, const struct fe_cea_run *r,
                     const char *json, sq_error *err);
 void cli_cea_balance_warning(const struct fe_cea_study *s, const struct fe_cea_run *r);
+/* The squeal.cea/1 JSON of a run (an object). */
+void cli_cea_json(const struct fe_cea_study *s, const struct fe_cea_run *r, sq_json *j);
+/* Point x in pad p's plane: tangential (sliding) and radial coordinates about the disc axis, mm. */
+void cli_pad_plane(const struct fe_cea_study *s, const struct fe_cea_run *r, int p, const double *x,
+                   double *t, double *rad);
+int cmd_run(const cli_opts *o);
+int cmd_compare(const cli_opts *o);
 
 #endif

@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-static void run_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
+void cli_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
 {
     int i, k;
     sq_json_object_begin(j, NULL);
@@ -60,13 +60,19 @@ static void run_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_object_end(j);
 }
 
-/* In-plane coordinates of pad p for its pressure map: tangential and radial about the disc axis
- * through the pad's centre of pressure (mm). */
-static void pad_plane(const fe_cea_study *s, const fe_cea_run *r, int p, const double *x, double *t, double *rad)
+/* In-plane coordinates of pad p for its pressure map and centre of pressure: tangential
+ * (sliding) and radial about the disc axis, in the frame through the pad face's area centroid
+ * (so the centre of pressure moves in it), mm. */
+void cli_pad_plane(const fe_cea_study *s, const fe_cea_run *r, int p, const double *x, double *t, double *rad)
 {
-    double c[3], rh[3], th[3], d[3], a;
-    int k;
-    sq_v3_sub(r->pad_stats[p].centre, s->axis_point, c);
+    double c[3] = {0, 0, 0}, rh[3], th[3], d[3], a, A = 0;
+    int k, i;
+    for (i = r->pad_first[p]; i < r->pad_first[p] + r->pad_np[p]; i++) {
+        const double *xs = s->base.mesh->x + 3 * r->cs.pairs[i].slave;
+        for (k = 0; k < 3; k++) c[k] += r->cs.area[i] * xs[k];
+        A += r->cs.area[i];
+    }
+    for (k = 0; k < 3; k++) c[k] = A > 0 ? c[k] / A - s->axis_point[k] : 0;
     a = sq_v3_dot(c, s->axis_dir);
     for (k = 0; k < 3; k++) rh[k] = c[k] - a * s->axis_dir[k];
     a = sq_v3_norm(rh);
@@ -138,7 +144,7 @@ int cli_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r,
             const fe_pressure_stats *st = &r->pad_stats[p];
             int a = r->pad_first[p];
             for (i = a; i < a + r->pad_np[p]; i++) {
-                pad_plane(s, r, p, s->base.mesh->x + 3 * r->cs.pairs[i].slave, &x[i], &y[i]);
+                cli_pad_plane(s, r, p, s->base.mesh->x + 3 * r->cs.pairs[i].slave, &x[i], &y[i]);
                 pm[i] = 1e-6 * r->contact.pressure[i];
             }
             snprintf(title[p], sizeof title[p], "%s pad at %.3g MPa: Sq %.3g MPa, contact ratio %.2f, %.0f N",
@@ -270,7 +276,7 @@ int cmd_cea(const cli_opts *o)
     }
     if (!o->quiet) cli_cea_balance_warning(&s, &r);
     sq_json_init(&j);
-    run_json(&s, &r, &j);
+    cli_cea_json(&s, &r, &j);
     if (!sq_json_text(&j)) rc = sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     if (rc == SQ_OK && o->out) {
         rc = cli_cea_outputs(o->out, &s, &r, sq_json_text(&j), &err);

@@ -71,3 +71,15 @@ void cli_progress(void *ctx, const char *stage, double fraction)
     else if (fraction <= 0.0) fprintf(stderr, "squeal: %s ...\n", stage);
     else fprintf(stderr, "squeal: %s: %3.0f%%\n", stage, 100.0 * fraction);
 }
+
+int cli_path(char *out, size_t n, sq_error *err, const char *fmt, ...)
+{
+    va_list ap;
+    int k;
+    va_start(ap, fmt);
+    k = vsnprintf(out, n, fmt, ap);
+    va_end(ap);
+    if (k < 0 || (size_t)k >= n)
+        return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, out, NULL, NULL, "path longer than %zu characters", n - 1);
+    return SQ_OK;
+}

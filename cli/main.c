@@ -74,6 +74,31 @@ static const cli_command commands[] = {
      "  --json      the JSON result (format squeal.cea/1) on stdout\n\n"
      "Example: squeal cea vehicle_configs/benchmarks/disc_pad.yaml",
      cmd_cea},
+    {"run", "The whole pipeline per load case: vehicle -> MBD -> bridge -> FE corner (Sq, CEA) -> report.",
+     "CONFIG.yaml [--set key.path=VALUE]... [--case NAME] [--out DIR] [--resume] [--json] [--quiet]",
+     "CONFIG is a vehicle config (vehicle_configs/compact_ehps.yaml) whose pipeline.* keys name the FE\n"
+     "corner study and the knuckle condensation. The knuckle is condensed and given to the MBD (one\n"
+     "knuckle in both models); then for every load case: the vehicle's steady state, the McPherson\n"
+     "axle's equilibrium, the bridge file (knuckle-frame displacements), the FE corner with its\n"
+     "connection points at those displacements (contact, Sq, real modes, CEA over mu). Each case\n"
+     "ends with DIR/cases/NAME/case.json, written atomically; the report is built from those files.\n\n"
+     "  --set corner.KEY=V    override a key of the corner study (e.g. corner.mesh.inp=...)\n"
+     "  --set KEY=V           override a key of the vehicle config\n"
+     "  --case NAME           only this case\n"
+     "  --out DIR             the run directory (default squeal_run): report.html, report_*.csv,\n"
+     "                        report.json, plots, cases/NAME/ (bridge.txt, case.json, cea.json, maps, VTU)\n"
+     "  --resume              keep the cases DIR already has (an interrupted run carries on)\n"
+     "  --json                print report.json on stdout\n\n"
+     "Example: squeal run vehicle_configs/compact_ehps.yaml --out build/run",
+     cmd_run},
+    {"compare", "Two load cases side by side (straight against turning): pressure, Sq, modes, deflection.",
+     "CONFIG.yaml CASE_A CASE_B [--set key.path=VALUE]... [--out DIR] [--quiet]",
+     "Runs the two cases through the pipeline as `squeal run` does (cases already in DIR are kept)\n"
+     "and writes DIR/compare.html: LTR, roll, per pad Sq, mean pressure, contact ratio, normal\n"
+     "force, centre of pressure, the knuckle deflection angles, both pressure maps and the unstable\n"
+     "modes per mu.\n\n"
+     "Example: squeal compare vehicle_configs/compact_ehps.yaml straight right_480 --out build/run",
+     cmd_compare},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

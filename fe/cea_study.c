@@ -25,6 +25,7 @@ static const sq_key conn_keys[] = {
     {"coupling", SQ_T_STR, "", 0, 0, SQ_REQ, N(coupling), 0, 0, 0, NULL, NULL, NULL, "CONSTRAINT NAME of a kinematic coupling"},
     {"displacement_m", SQ_T_VEC, "m", -1, 1, 0, N(u), N(nu), 3, 3, "[0, 0, 0]", NULL, NULL, "its reference node's displacement"},
     {"rotation_rad", SQ_T_VEC, "rad", -1, 1, 0, N(rot), N(nrot), 3, 3, "[0, 0, 0]", NULL, NULL, "and small rotation vector"},
+    {"dofs", SQ_T_VEC, "-", 1, 6, 0, N(dofs), N(ndofs), 2, 2, "[1, 6]", NULL, NULL, "held DOFs [first, last]: [1, 3] a ball joint, [1, 6] a clamp"},
 };
 static const sq_schema conn_schema = {"connection", conn_keys, sizeof conn_keys / sizeof conn_keys[0], sizeof(fe_cea_conn)};
 
@@ -142,6 +143,13 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
             rc = sq_doc_error(doc, err, p, s->conn[i].coupling, "the CONSTRAINT NAME of a kinematic *COUPLING of the mesh", NULL);
             goto done;
         }
+        if (s->conn[i].dofs[0] != floor(s->conn[i].dofs[0]) || s->conn[i].dofs[1] != floor(s->conn[i].dofs[1]) ||
+            s->conn[i].dofs[1] < s->conn[i].dofs[0]) {
+            char p[64];
+            snprintf(p, sizeof p, "connections.%d.dofs", i);
+            rc = sq_doc_error(doc, err, p, NULL, "[first, last] integers in 1..6 with first <= last", NULL);
+            goto done;
+        }
         if (s->base.nbc + 6 * (i + 1) > FE_MAX_STUDY_BC) {
             rc = sq_doc_error(doc, err, "connections", NULL, "fewer boundary conditions and connections", NULL);
             goto done;
@@ -172,15 +180,16 @@ done:
 void fe_cea_study_update_connections(fe_cea_study *s)
 {
     int i, d;
+    int q = s->base.nbc;
     for (i = 0; i < s->nconn; i++)
-        for (d = 0; d < 6; d++) {
-            fe_bc_extra *x = &s->base.extra[s->base.nbc + 6 * i + d];
+        for (d = (int)s->conn[i].dofs[0] - 1; d < (int)s->conn[i].dofs[1]; d++) {
+            fe_bc_extra *x = &s->base.extra[q++];
             x->nset = NULL;
             x->node_label = s->conn_ref[i];
             x->first = x->last = d + 1;
             x->value = d < 3 ? s->conn[i].u[d] : s->conn[i].rot[d - 3];
         }
-    s->nextra = s->base.nbc + 6 * s->nconn;
+    s->nextra = q;
 }
 
 /* Sliding speed of pair q at vehicle speed v (km/h): omega r with omega = v / rolling radius. */

@@ -51,6 +51,8 @@ typedef struct fe_cea_conn { /* a connection point held at a displacement (the b
     char *coupling;          /* CONSTRAINT NAME of a kinematic coupling: its reference node */
     double u[3], rot[3];     /* m, rad (small rotation vector) */
     int nu, nrot;
+    double dofs[2];          /* held DOFs first..last: [1, 3] a ball joint, [1, 6] a clamp */
+    int ndofs;
 } fe_cea_conn;
 
 typedef struct fe_cea_study {

@@ -13,11 +13,11 @@ sets:
   pressure_surface: PISTON_BOTTOM, BORE_BOTTOM   # the fluid pushes the piston and the caliper apart
   disc_elements: EDISC
 # the suspension's connection points on the knuckle, held (squeal run imposes the bridge's
-# knuckle-frame displacements here)
+# knuckle-frame displacements here): the two ball joints in translation, the strut clamp in all six
 connections:
-  - {coupling: lca_outer}
-  - {coupling: tierod_outer}
-  - {coupling: strut_knuckle}
+  - {coupling: lca_outer, dofs: [1, 3]}
+  - {coupling: tierod_outer, dofs: [1, 3]}
+  - {coupling: strut_knuckle, dofs: [1, 6]}
 brake:
   pressure_MPa: 1.0
 contact:
@@ -30,7 +30,7 @@ disc:
   rolling_radius_m: 0.29
 cea:
   mu: [0.2, 0.25, 0.3, 0.35, 0.4, 0.45]
-  modes: 400
+  modes: 200                          # upper bound: the medium mesh has 148 modes below 16 kHz
   f_max_hz: 16000
 damping:
   modal_ratio: 0.0

@@ -1,0 +1,330 @@
+/* cmd_run.c: `squeal run` -- the whole pipeline per load case: vehicle model -> McPherson axle
+ * (MBD) -> bridge file -> FE corner (coupled connection points, contact, Sq, CEA over mu); one
+ * result file per case, written last and atomically (what --resume looks for); then the report
+ * (report.html, CSV, JSON) built from those files only, so a resumed run reports the same. */
+#include "cli.h"
+#include "run.h"
+#include "../mbd/mbd.h"
+#include "../bridge/br.h"
+#include "../fe/fe.h"
+#include "../fe/fe_study.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+
+/* path of rel against the directory of the file cfg (rel absolute: itself) */
+static void beside(const char *cfg, const char *rel, char *out, size_t n)
+{
+    const char *slash = strrchr(cfg, '/');
+    if (rel[0] == '/' || !slash) snprintf(out, n, "%s", rel);
+    else snprintf(out, n, "%.*s/%s", (int)(slash - cfg), cfg, rel);
+}
+
+int cli_run_case_done(const char *casedir)
+{
+    char path[4096];
+    sq_doc *doc = NULL;
+    sq_error e;
+    const sq_node *f;
+    int ok;
+    sq_error_clear(&e);
+    if (cli_path(path, sizeof path, &e, "%s/case.json", casedir) != SQ_OK) return 0;
+    if (sq_doc_load_file(path, &doc, &e) != SQ_OK) return 0;
+    f = sq_node_get(sq_doc_root(doc), "format");
+    ok = f && f->text && !strcmp(f->text, RUN_CASE_FORMAT);
+    sq_doc_free(&doc);
+    return ok;
+}
+
+typedef struct run_ctx {
+    const cli_opts *o;
+    const char *veh_sets[CLI_MAX_SETS], *corner_sets[CLI_MAX_SETS];
+    int nveh, ncorner;
+    mbd_config cfg;
+    int have_cfg;
+    fe_cea_study corner;
+    int have_corner;
+    char corner_path[4096], condensed[4096], bridge_in[4096], out[4096];
+    br_case *given;          /* cases of pipeline.bridge_file */
+    int ngiven;
+} run_ctx;
+
+/* The case's summary for the report: squeal.case/1. */
+static void case_json(const run_ctx *c, const br_case *bc, const mbd_case *mc, const mbd_state *st,
+                      const mbd_axle_result *ar, const fe_cea_run *r, const double defl[4], sq_json *j)
+{
+    const fe_cea_study *s = &c->corner;
+    int i, k, p;
+    sq_json_object_begin(j, NULL);
+    sq_json_header(j, RUN_CASE_FORMAT);
+    sq_json_str(j, "name", bc->name);
+    sq_json_num(j, "steering_wheel_angle_deg", bc->steering_wheel_angle_deg);
+    sq_json_str(j, "loads_source", bc->loads_source);
+    sq_json_str(j, "side", c->cfg.pipe.side ? "right" : "left");
+    sq_json_num(j, "speed_kmh", s->speed_kmh);
+    sq_json_num(j, "brake_pressure_MPa", s->pressure_MPa);
+    sq_json_bool(j, "from_mbd", mc != NULL);
+    if (mc) {
+        sq_json_object_begin(j, "vehicle");
+        sq_json_num(j, "ltr", st->ltr);
+        sq_json_num(j, "ltr_roll", st->ltr_roll_exact);
+        sq_json_num(j, "roll_deg", st->phi / SQ_DEG);
+        sq_json_num(j, "lateral_acceleration_m_per_s2", st->ay);
+        sq_json_num(j, "road_wheel_left_deg", ar->side[0].toe / SQ_DEG);
+        sq_json_num(j, "road_wheel_right_deg", ar->side[1].toe / SQ_DEG);
+        sq_json_object_end(j);
+    }
+    sq_json_array_begin(j, "connections");
+    for (i = 0; i < s->nconn; i++) {
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "coupling", s->conn[i].coupling);
+        sq_json_nums(j, "displacement_m", s->conn[i].u, 3);
+        sq_json_nums(j, "rotation_rad", s->conn[i].rot, 3);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+    sq_json_int(j, "dof", (long)r->dof);
+    sq_json_num(j, "clamp_force_N", r->applied_force);
+    sq_json_int(j, "real_modes", r->modes.n);
+    sq_json_num(j, "real_modes_max_hz", r->modes.n ? r->modes.freq_hz[r->modes.n - 1] : 0);
+    sq_json_array_begin(j, "pads");
+    for (p = 0; p < r->npads; p++) {
+        const fe_pressure_stats *ps = &r->pad_stats[p];
+        double t, rad;
+        cli_pad_plane(s, r, p, ps->centre, &t, &rad);
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "name", s->pads[p].name);
+        sq_json_num(j, "sq_Pa", ps->sq);
+        sq_json_num(j, "mean_pressure_Pa", ps->mean_pressure);
+        sq_json_num(j, "contact_ratio", ps->contact_ratio);
+        sq_json_num(j, "normal_force_N", ps->normal_force);
+        sq_json_nums(j, "centre_of_pressure_m", ps->centre, 3);
+        sq_json_num(j, "centre_tangential_mm", t);
+        sq_json_num(j, "centre_radial_mm", rad);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+    sq_json_object_begin(j, "knuckle_deflection_rad");
+    sq_json_num(j, "a_x1", defl[0]);
+    sq_json_num(j, "a_z1", defl[1]);
+    sq_json_num(j, "a_x2", defl[2]);
+    sq_json_num(j, "a_z2", defl[3]);
+    sq_json_object_end(j);
+    sq_json_array_begin(j, "cea");
+    for (i = 0; i < r->nmu; i++) {
+        sq_json_object_begin(j, NULL);
+        sq_json_num(j, "mu", s->mu[i]);
+        sq_json_array_begin(j, "unstable");
+        for (k = 0; k < r->ncmodes[i]; k++) {
+            const fe_cea_mode *md = &r->cmodes[i][k];
+            if (!md->unstable || md->freq_hz <= 0) continue;
+            sq_json_object_begin(j, NULL);
+            sq_json_num(j, "freq_hz", md->freq_hz);
+            sq_json_num(j, "real_per_s", md->real_per_s);
+            sq_json_num(j, "damping_ratio", md->damping_ratio);
+            sq_json_object_end(j);
+        }
+        sq_json_array_end(j);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+    sq_json_object_end(j);
+}
+
+/* One case: MBD (unless the case came from a bridge file), the bridge file written and read
+ * back, the FE corner, the case's outputs and last its case.json. */
+static int run_case(run_ctx *c, int i, int n, const mbd_case *mc, const br_case *given, sq_error *err)
+{
+    char dir[4096], path[4096];
+    mbd_state st;
+    mbd_axle_result ar;
+    br_case *bc = NULL, *rd = NULL;
+    fe_cea_run r;
+    sq_json j, cj;
+    double defl[4];
+    int rc, nrd = 0;
+    const char *name = mc ? mc->name : given->name;
+    sq_progress prog = {cli_progress, (void *)c->o};
+    memset(&r, 0, sizeof r);
+    sq_json_init(&j);
+    sq_json_init(&cj);
+    if ((rc = cli_path(dir, sizeof dir, err, "%s/cases/%s", c->out, name)) != SQ_OK) goto done;
+    if ((rc = sq_mkdir_p(dir, err)) != SQ_OK) goto done;
+    if (!(bc = sq_calloc(1, sizeof *bc))) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    if (mc) {
+        mbd_axle_input in;
+        if (!c->o->quiet) fprintf(stderr, "squeal: run: case %s (%d of %d): vehicle and MBD ...\n", name, i + 1, n);
+        if ((rc = mbd_vehicle_steady(&c->cfg, mc, &st, err)) != SQ_OK) goto done;
+        mbd_axle_input_of(&st, mc->steering_wheel_angle_deg, &in);
+        if ((rc = mbd_axle_equilibrium(&c->cfg, &in, &ar, err)) != SQ_OK) goto done;
+        if ((rc = br_case_from_axle(name, mc->steering_wheel_angle_deg, st.wheel[0].measured, &in, &ar, bc, err)) != SQ_OK)
+            goto done;
+        if ((rc = cli_path(path, sizeof path, err, "%s/table2.csv", dir)) != SQ_OK) goto done;
+        if ((rc = mbd_table2_csv(path, &ar, err)) != SQ_OK) goto done;
+        c->corner.pressure_MPa = mc->brake_pressure_MPa;
+        c->corner.speed_kmh = mc->speed_kmh;
+    } else {
+        *bc = *given;
+    }
+    /* the FE stage reads the bridge file, as it would one from another MBD code */
+    if ((rc = cli_path(path, sizeof path, err, "%s/bridge.txt", dir)) != SQ_OK) goto done;
+    if ((rc = br_write(path, bc, 1, err)) != SQ_OK) goto done;
+    if ((rc = br_read(path, &rd, &nrd, err)) != SQ_OK) goto done;
+    if ((rc = br_apply_to_corner(&rd[0], c->cfg.pipe.side, mc ? path : c->bridge_in, &c->corner, err)) != SQ_OK)
+        goto done;
+    if (!c->o->quiet) fprintf(stderr, "squeal: run: case %s (%d of %d): FE corner ...\n", name, i + 1, n);
+    if ((rc = fe_cea_study_run(&c->corner, &r, &prog, err)) != SQ_OK) goto done;
+    if (!c->o->quiet) cli_cea_balance_warning(&c->corner, &r);
+    if ((rc = br_knuckle_deflection(c->corner.base.mesh, r.contact.u, defl, err)) != SQ_OK) goto done;
+    cli_cea_json(&c->corner, &r, &j);
+    case_json(c, &rd[0], mc, &st, &ar, &r, defl, &cj);
+    if (!sq_json_text(&j) || !sq_json_text(&cj)) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    if ((rc = cli_cea_outputs(dir, &c->corner, &r, sq_json_text(&j), err)) != SQ_OK) goto done;
+    if ((rc = cli_path(path, sizeof path, err, "%s/case.json", dir)) != SQ_OK) goto done;
+    rc = sq_file_write_atomic(path, sq_json_text(&cj), strlen(sq_json_text(&cj)), err);
+done:
+    sq_json_free(&j);
+    sq_json_free(&cj);
+    fe_cea_run_free(&r);
+    sq_free(bc);
+    sq_free(rd);
+    return rc;
+}
+
+/* The pipeline over the selected cases (only[]: these names; none: all, or --case) into out;
+ * names[] receives the cases in order. */
+static int pipeline(const cli_opts *o, const char *out, const char *const *only, int nonly, int resume,
+                    const char **names, int *nout, run_ctx *c, sq_error *err)
+{
+    int rc = SQ_OK, i, j, n = 0, idx[MBD_MAX_CASES], ncand = 0;
+    for (i = 0; i < o->nsets; i++) { /* corner.KEY=V goes to the corner study */
+        if (!strncmp(o->sets[i], "corner.", 7)) c->corner_sets[c->ncorner++] = o->sets[i] + 7;
+        else c->veh_sets[c->nveh++] = o->sets[i];
+    }
+    snprintf(c->out, sizeof c->out, "%s", out);
+    if ((rc = mbd_config_load(o->pos[0], c->veh_sets, c->nveh, &c->cfg, err)) != SQ_OK) return rc;
+    c->have_cfg = 1;
+    beside(o->pos[0], c->cfg.pipe.corner_config, c->corner_path, sizeof c->corner_path);
+    if (c->cfg.pipe.bridge_file && *c->cfg.pipe.bridge_file) {
+        beside(o->pos[0], c->cfg.pipe.bridge_file, c->bridge_in, sizeof c->bridge_in);
+        if ((rc = br_read(c->bridge_in, &c->given, &c->ngiven, err)) != SQ_OK) return rc;
+        ncand = c->ngiven;
+    } else {
+        ncand = c->cfg.n_cases;
+    }
+    for (i = 0; i < ncand && n < MBD_MAX_CASES; i++) { /* the selection, in the file's order */
+        const char *nm = c->given ? c->given[i].name : c->cfg.cases[i].name;
+        int take = nonly == 0 && (!o->case_name || !strcmp(o->case_name, nm));
+        for (j = 0; j < nonly; j++) take |= !strcmp(only[j], nm);
+        if (take) {
+            idx[n] = i;
+            names[n++] = nm;
+        }
+    }
+    for (j = 0; j < nonly || (nonly == 0 && o->case_name && j == 0); j++) {
+        const char *want = nonly ? only[j] : o->case_name;
+        int found = 0;
+        for (i = 0; i < n; i++) found |= !strcmp(names[i], want);
+        if (!found)
+            return sq_error_set(err, SQ_ERR_INPUT, c->given ? c->bridge_in : o->pos[0], 0, 0, want, NULL,
+                                "the name of a load case", "no such case");
+    }
+    if ((rc = sq_mkdir_p(c->out, err)) != SQ_OK) return rc;
+    if (!c->given && c->cfg.pipe.knuckle_condense && *c->cfg.pipe.knuckle_condense) {
+        /* one knuckle in both models: the MBD takes the FE knuckle's condensed stiffness */
+        char kpath[4096];
+        fe_study ks;
+        fe_condensed kc;
+        sq_progress prog = {cli_progress, (void *)o};
+        beside(o->pos[0], c->cfg.pipe.knuckle_condense, kpath, sizeof kpath);
+        if ((rc = cli_path(c->condensed, sizeof c->condensed, err, "%s/knuckle.condensed", c->out)) != SQ_OK) return rc;
+        if (!o->quiet) fprintf(stderr, "squeal: run: condensing the knuckle (%s) ...\n", kpath);
+        memset(&kc, 0, sizeof kc);
+        if ((rc = fe_study_load(kpath, NULL, 0, &ks, err)) != SQ_OK) return rc;
+        rc = fe_study_condense(&ks, kpath, c->condensed, &kc, &prog, err);
+        fe_condensed_free(&kc);
+        fe_study_free(&ks);
+        if (rc != SQ_OK) return rc;
+        sq_free(c->cfg.susp.knuckle_condensed);
+        if (!(c->cfg.susp.knuckle_condensed = sq_strdup(c->condensed)))
+            return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    if ((rc = fe_cea_study_load(c->corner_path, c->corner_sets, c->ncorner, &c->corner, err)) != SQ_OK) return rc;
+    c->have_corner = 1;
+    for (i = 0; i < n; i++) {
+        char dir[4096];
+        if ((rc = cli_path(dir, sizeof dir, err, "%s/cases/%s", c->out, names[i])) != SQ_OK) return rc;
+        if (resume && cli_run_case_done(dir)) {
+            if (!o->quiet) fprintf(stderr, "squeal: run: case %s (%d of %d): done before, kept\n", names[i], i + 1, n);
+            continue;
+        }
+        if (c->given) rc = run_case(c, i, n, NULL, &c->given[idx[i]], err);
+        else rc = run_case(c, i, n, &c->cfg.cases[idx[i]], NULL, err);
+        if (rc != SQ_OK) return rc;
+    }
+    *nout = n;
+    return SQ_OK;
+}
+
+static void ctx_free(run_ctx *c)
+{
+    if (c->have_corner) fe_cea_study_free(&c->corner);
+    if (c->have_cfg) mbd_config_free(&c->cfg);
+    sq_free(c->given);
+}
+
+int cmd_run(const cli_opts *o)
+{
+    run_ctx c;
+    sq_error err;
+    int rc, n = 0;
+    const char *names[MBD_MAX_CASES];
+    const char *out = o->out ? o->out : "squeal_run";
+    memset(&c, 0, sizeof c);
+    sq_error_clear(&err);
+    c.o = o;
+    if ((rc = pipeline(o, out, NULL, 0, o->resume, names, &n, &c, &err)) == SQ_OK) {
+        if (!o->quiet) fprintf(stderr, "squeal: run: report ...\n");
+        rc = cli_run_report(out, o->pos[0], names, n, &c.cfg.pipe, &err);
+    }
+    if (rc == SQ_OK) {
+        if (o->json) {
+            char path[4096];
+            FILE *f;
+            int ch;
+            snprintf(path, sizeof path, "%s/report.json", out);
+            if ((f = fopen(path, "r")) != NULL) {
+                while ((ch = fgetc(f)) != EOF) putchar(ch);
+                fclose(f);
+            }
+        } else {
+            printf("squeal run: %d case%s; report: %s/report.html\n", n, n == 1 ? "" : "s", out);
+        }
+    }
+    ctx_free(&c);
+    return rc == SQ_OK ? 0 : cli_fail(&err, rc);
+}
+
+int cmd_compare(const cli_opts *o)
+{
+    run_ctx c;
+    sq_error err;
+    int rc, n = 0;
+    const char *names[MBD_MAX_CASES];
+    const char *out = o->out ? o->out : "squeal_compare";
+    memset(&c, 0, sizeof c);
+    sq_error_clear(&err);
+    c.o = o;
+    if (o->npos != 3) {
+        fprintf(stderr, "squeal: compare needs CONFIG CASE_A CASE_B\n");
+        return 1;
+    }
+    /* the cases already in out are reused: compare after run on the same directory is free */
+    rc = pipeline(o, out, o->pos + 1, 2, 1, names, &n, &c, &err);
+    if (rc == SQ_OK) rc = cli_run_compare(out, o->pos[1], o->pos[2], &err);
+    if (rc == SQ_OK) printf("squeal compare: %s against %s; report: %s/compare.html\n", o->pos[1], o->pos[2], out);
+    ctx_free(&c);
+    return rc == SQ_OK ? 0 : cli_fail(&err, rc);
+}

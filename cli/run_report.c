@@ -1,0 +1,444 @@
+/* run_report.c: the report of `squeal run` (and `squeal compare`), built only from the cases'
+ * case.json files: report.html (self-contained page, images beside it), the tables as CSV, all
+ * results as JSON, and the plots (gnuplot PNG): LTR and roll, Sq and contact ratio per pad,
+ * unstable modes and knuckle deflection angles against steering angle. */
+#include "cli.h"
+#include "run.h"
+#include "../report/rp.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static double num(const sq_node *root, const char *path, double dflt)
+{
+    const sq_node *n = sq_node_find(root, path);
+    char *end;
+    double v;
+    if (!n || n->kind != SQ_NODE_SCALAR || !n->text) return dflt;
+    v = strtod(n->text, &end);
+    return end == n->text ? dflt : v;
+}
+
+int cli_run_row_read(const char *casedir, run_row *row, sq_error *err)
+{
+    char path[4096], key[128];
+    sq_doc *doc = NULL;
+    const sq_node *root, *pads, *cea, *nm;
+    int rc, p, i, k;
+    memset(row, 0, sizeof *row);
+    if ((rc = cli_path(path, sizeof path, err, "%s/case.json", casedir)) != SQ_OK) return rc;
+    if ((rc = sq_doc_load_file(path, &doc, err)) != SQ_OK) return rc;
+    root = sq_doc_root(doc);
+    nm = sq_node_get(root, "name");
+    snprintf(row->name, sizeof row->name, "%s", nm && nm->text ? nm->text : "?");
+    row->swa = num(root, "steering_wheel_angle_deg", 0);
+    nm = sq_node_get(root, "loads_source");
+    row->measured = nm && nm->text && !strcmp(nm->text, "measured");
+    nm = sq_node_get(root, "from_mbd");
+    row->from_mbd = nm && nm->text && !strcmp(nm->text, "true");
+    row->ltr = num(root, "vehicle.ltr", NAN);
+    row->ltr_roll = num(root, "vehicle.ltr_roll", NAN);
+    row->roll_deg = num(root, "vehicle.roll_deg", NAN);
+    row->dof = (int)num(root, "dof", 0);
+    pads = sq_node_get(root, "pads");
+    row->npads = pads && pads->kind == SQ_NODE_SEQ ? (int)pads->n : 0;
+    if (row->npads > RUN_MAX_PADS) row->npads = RUN_MAX_PADS;
+    for (p = 0; p < row->npads; p++) {
+        const sq_node *pd = pads->kids[p], *pn = sq_node_get(pd, "name");
+        snprintf(row->pad[p], sizeof row->pad[p], "%s", pn && pn->text ? pn->text : "pad");
+        row->sq[p] = num(pd, "sq_Pa", NAN);
+        row->mean_p[p] = num(pd, "mean_pressure_Pa", NAN);
+        row->cr[p] = num(pd, "contact_ratio", NAN);
+        row->fn[p] = num(pd, "normal_force_N", NAN);
+        row->ct[p] = num(pd, "centre_tangential_mm", NAN);
+        row->crad[p] = num(pd, "centre_radial_mm", NAN);
+    }
+    for (i = 0; i < 4; i++) {
+        static const char *const d[4] = {"a_x1", "a_z1", "a_x2", "a_z2"};
+        snprintf(key, sizeof key, "knuckle_deflection_rad.%s", d[i]);
+        row->defl[i] = num(root, key, NAN);
+    }
+    cea = sq_node_get(root, "cea");
+    row->nmu = cea && cea->kind == SQ_NODE_SEQ ? (int)cea->n : 0;
+    if (row->nmu > RUN_MAX_MU) row->nmu = RUN_MAX_MU;
+    for (i = 0; i < row->nmu; i++) {
+        const sq_node *e = cea->kids[i], *u = sq_node_get(e, "unstable");
+        row->mu[i] = num(e, "mu", NAN);
+        row->nun[i] = u && u->kind == SQ_NODE_SEQ ? (int)u->n : 0;
+        if (row->nun[i] > RUN_MAX_UNSTABLE) row->nun[i] = RUN_MAX_UNSTABLE;
+        for (k = 0; k < row->nun[i]; k++) {
+            row->un[i][k][0] = num(u->kids[k], "freq_hz", NAN);
+            row->un[i][k][1] = num(u->kids[k], "real_per_s", NAN);
+            row->un[i][k][2] = num(u->kids[k], "damping_ratio", NAN);
+        }
+    }
+    sq_doc_free(&doc);
+    return SQ_OK;
+}
+
+/* the case the seed calls the squeal case: the largest steering angle, measured loads first */
+static int squeal_case(const run_row *rows, int n)
+{
+    int i, best = 0;
+    for (i = 1; i < n; i++) {
+        double a = fabs(rows[i].swa), b = fabs(rows[best].swa);
+        if (a > b + 1e-9 || (fabs(a - b) <= 1e-9 && rows[i].measured && !rows[best].measured)) best = i;
+    }
+    return best;
+}
+
+/* the unstable mode of row nearest the band centre at mu index m (-1: none) */
+static int nearest_in_band(const run_row *r, int m, const double band[2])
+{
+    double c = 0.5 * (band[0] + band[1]), bd = HUGE_VAL;
+    int k, best = -1;
+    for (k = 0; k < r->nun[m]; k++)
+        if (fabs(r->un[m][k][0] - c) < bd) {
+            bd = fabs(r->un[m][k][0] - c);
+            best = k;
+        }
+    return best;
+}
+
+static int plots(const char *dir, const run_row *rows, int n, sq_error *err)
+{
+    char path[4096];
+    double *x = sq_malloc((size_t)(n ? n : 1) * 24 * sizeof *x), *buf = NULL;
+    rp_series s[8];
+    rp_panel pl[3];
+    int i, p, rc = SQ_OK, np = rows[0].npads, tot = 0, q = 0, any_mbd = 0;
+    char lab[RUN_MAX_PADS][2][64];
+    if (!x) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    for (i = 0; i < n; i++) { /* columns: angle, ltr, roll, sq[4], cr[4], defl[4] */
+        double *c = x + 24 * i;
+        c[0] = -rows[i].swa; /* right turns are negative (ISO): plot the angle turned right */
+        c[1] = rows[i].ltr;
+        c[2] = rows[i].roll_deg;
+        for (p = 0; p < RUN_MAX_PADS; p++) {
+            c[3 + p] = p < rows[i].npads ? 1e-6 * rows[i].sq[p] : NAN;
+            c[7 + p] = p < rows[i].npads ? rows[i].cr[p] : NAN;
+        }
+        for (p = 0; p < 4; p++) c[11 + p] = 1e3 * rows[i].defl[p];
+        any_mbd |= rows[i].from_mbd;
+        for (p = 0; p < rows[i].nmu; p++) tot += rows[i].nun[p];
+    }
+    if (any_mbd) {
+        s[0] = (rp_series){"LTR (tyre loads, eq. 3)", x, x + 1, (size_t)n, 24, "linespoints pt 7 lw 2", NULL};
+        s[1] = (rp_series){"roll angle [deg]", x, x + 2, (size_t)n, 24, "linespoints pt 5 lw 2", NULL};
+        pl[0] = (rp_panel){"Load transfer ratio against steering angle", "steering-wheel angle, right [deg]", "LTR [-]", 0, &s[0], 1, 1, 0, NULL};
+        pl[1] = (rp_panel){"Roll angle (> 0: right side down)", "steering-wheel angle, right [deg]", "roll [deg]", 0, &s[1], 1, 1, 0, NULL};
+        if ((rc = sq_path_join(path, sizeof path, dir, "ltr_roll.png", err)) == SQ_OK) rc = rp_plot(path, pl, 2, 900, 800, err);
+        if (rc != SQ_OK) goto done;
+    }
+    for (p = 0; p < np && p < RUN_MAX_PADS; p++) {
+        snprintf(lab[p][0], sizeof lab[p][0], "Sq %s pad", rows[0].pad[p]);
+        snprintf(lab[p][1], sizeof lab[p][1], "contact ratio %s pad", rows[0].pad[p]);
+        s[p] = (rp_series){lab[p][0], x, x + 3 + p, (size_t)n, 24, "linespoints pt 7 lw 2", NULL};
+        s[4 + p] = (rp_series){lab[p][1], x, x + 7 + p, (size_t)n, 24, "linespoints pt 7 lw 2", NULL};
+    }
+    pl[0] = (rp_panel){"Pad pressure unevenness Sq against steering angle (seed 001 Fig. 11)", "steering-wheel angle, right [deg]", "Sq [MPa]", 0, s, np, 0, 0, NULL};
+    pl[1] = (rp_panel){"Contact ratio", "steering-wheel angle, right [deg]", "closed / nominal area [-]", 0, s + 4, np, 0, 0, NULL};
+    if ((rc = sq_path_join(path, sizeof path, dir, "sq.png", err)) == SQ_OK) rc = rp_plot(path, pl, 2, 900, 800, err);
+    if (rc != SQ_OK) goto done;
+    {
+        static const char *const dn[4] = {"a_x1 (flange vs upper mount, about x)", "a_z1 (about z)",
+                                          "a_x2 (flange vs lower mount, about x)", "a_z2 (about z)"};
+        for (p = 0; p < 4; p++) s[p] = (rp_series){dn[p], x, x + 11 + p, (size_t)n, 24, "linespoints pt 7 lw 2", NULL};
+        pl[0] = (rp_panel){"Knuckle deflection angles: outer flange against the bracket mounts (seed 001 Fig. 13)",
+                           "steering-wheel angle, right [deg]", "angle [mrad]", 0, s, 4, 1, 0, NULL};
+        if ((rc = sq_path_join(path, sizeof path, dir, "deflection.png", err)) == SQ_OK) rc = rp_plot(path, pl, 1, 900, 500, err);
+        if (rc != SQ_OK) goto done;
+    }
+    buf = sq_malloc(4 * (size_t)(tot ? tot : 1) * sizeof *buf);
+    if (!buf) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    for (i = 0; i < n; i++)
+        for (p = 0; p < rows[i].nmu; p++) {
+            int k;
+            for (k = 0; k < rows[i].nun[p]; k++, q++) {
+                buf[q] = -rows[i].swa;
+                buf[tot + q] = rows[i].un[p][k][0];
+                buf[2 * tot + q] = rows[i].un[p][k][1];
+                buf[3 * tot + q] = rows[i].mu[p];
+            }
+        }
+    s[0] = (rp_series){"unstable modes (all mu)", buf, buf + tot, (size_t)tot, 1, "points pt 7 ps 1 palette", buf + 3 * tot};
+    s[1] = (rp_series){"unstable modes (all mu)", buf, buf + 2 * tot, (size_t)tot, 1, "points pt 7 ps 1 palette", buf + 3 * tot};
+    pl[0] = (rp_panel){"Unstable modes against steering angle (colour: mu)", "steering-wheel angle, right [deg]", "frequency [Hz]", 0, &s[0], 1, 0, 0, "mu"};
+    pl[1] = (rp_panel){"Their real parts (growth rates)", "steering-wheel angle, right [deg]", "real part [1/s]", 0, &s[1], 1, 0, 0, "mu"};
+    if ((rc = sq_path_join(path, sizeof path, dir, "unstable.png", err)) == SQ_OK) rc = rp_plot(path, pl, 2, 900, 900, err);
+done:
+    sq_free(x);
+    sq_free(buf);
+    return rc;
+}
+
+/* the HTML of a CSV file as a table (the seed's Table 2 beside ours) */
+static void csv_table(sq_buf *h, const char *path)
+{
+    FILE *f = fopen(path, "r");
+    char line[4096];
+    int first = 1;
+    if (!f) {
+        sq_buf_printf(h, "<p>(no %s)</p>\n", path);
+        return;
+    }
+    sq_buf_puts(h, "<table>\n");
+    while (fgets(line, sizeof line, f)) {
+        char *tok, *save = NULL;
+        line[strcspn(line, "\r\n")] = 0;
+        sq_buf_puts(h, "<tr>");
+        for (tok = strtok_r(line, ",", &save); tok; tok = strtok_r(NULL, ",", &save))
+            sq_buf_printf(h, first ? "<th>%s</th>" : "<td>%s</td>", tok);
+        sq_buf_puts(h, "</tr>\n");
+        first = 0;
+    }
+    sq_buf_puts(h, "</table>\n");
+    fclose(f);
+}
+
+static const char *css =
+    "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}"
+    "table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #bbb;padding:3px 7px;"
+    "text-align:right}th{background:#eee}img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}"
+    "h2{border-bottom:2px solid #ccc;margin-top:2em}.note{color:#555}</style>\n";
+
+int cli_run_report(const char *dir, const char *config, const char *const *names, int n,
+                   const mbd_pipeline *pipe, sq_error *err)
+{
+    run_row *rows = sq_calloc((size_t)(n ? n : 1), sizeof *rows);
+    sq_buf h, js;
+    sq_csv c, u;
+    char path[4096];
+    int i, p, m, k, rc = SQ_OK, sc, lo = 0;
+    if (!rows) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    sq_buf_init(&h);
+    sq_buf_init(&js);
+    sq_csv_init(&c, "case,steering_wheel_angle_deg,ltr,roll_deg,pad,sq_Pa,mean_pressure_Pa,contact_ratio,normal_force_N,"
+                    "centre_tangential_mm,centre_radial_mm,a_x1_rad,a_z1_rad,a_x2_rad,a_z2_rad");
+    sq_csv_init(&u, "case,steering_wheel_angle_deg,mu,freq_hz,real_per_s,damping_ratio");
+    sq_buf_printf(&js, "{\"format\": \"squeal.report/1\", \"program\": \"squeal %s\", \"cases\": [\n", SQ_VERSION);
+    for (i = 0; i < n; i++) {
+        char cd[4096];
+        FILE *f;
+        if ((rc = cli_path(cd, sizeof cd, err, "%s/cases/%s", dir, names[i])) != SQ_OK) goto done;
+        if ((rc = cli_run_row_read(cd, &rows[i], err)) != SQ_OK) goto done;
+        if ((rc = cli_path(path, sizeof path, err, "%s/case.json", cd)) != SQ_OK) goto done;
+        if ((f = fopen(path, "r")) != NULL) { /* all results as JSON: the case files as they are */
+            char b[8192];
+            size_t got;
+            if (i) sq_buf_puts(&js, ",\n");
+            while ((got = fread(b, 1, sizeof b, f)) > 0) sq_buf_append(&js, b, got);
+            fclose(f);
+        }
+        for (p = 0; p < rows[i].npads; p++) {
+            const run_row *r = &rows[i];
+            sq_csv_str(&c, r->name);
+            sq_csv_num(&c, r->swa);
+            sq_csv_num(&c, r->ltr);
+            sq_csv_num(&c, r->roll_deg);
+            sq_csv_str(&c, r->pad[p]);
+            sq_csv_num(&c, r->sq[p]);
+            sq_csv_num(&c, r->mean_p[p]);
+            sq_csv_num(&c, r->cr[p]);
+            sq_csv_num(&c, r->fn[p]);
+            sq_csv_num(&c, r->ct[p]);
+            sq_csv_num(&c, r->crad[p]);
+            for (k = 0; k < 4; k++) sq_csv_num(&c, r->defl[k]);
+            sq_csv_endrow(&c);
+        }
+        for (m = 0; m < rows[i].nmu; m++)
+            for (k = 0; k < rows[i].nun[m]; k++) {
+                sq_csv_str(&u, rows[i].name);
+                sq_csv_num(&u, rows[i].swa);
+                sq_csv_num(&u, rows[i].mu[m]);
+                sq_csv_num(&u, rows[i].un[m][k][0]);
+                sq_csv_num(&u, rows[i].un[m][k][1]);
+                sq_csv_num(&u, rows[i].un[m][k][2]);
+                sq_csv_endrow(&u);
+            }
+        if (fabs(rows[i].swa) < fabs(rows[lo].swa)) lo = i;
+    }
+    sq_buf_puts(&js, "]}\n");
+    if (n == 0) goto done;
+    if ((rc = plots(dir, rows, n, err)) != SQ_OK) goto done;
+    sc = squeal_case(rows, n);
+    sq_buf_printf(&h, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>squeal report</title>\n%s</head><body>\n", css);
+    sq_buf_printf(&h, "<h1>Steering brake squeal: %s</h1>\n<p class=\"note\">squeal %s; config %s; %d load cases; "
+                      "FE corner %d DOF; the %s corner; squeal case <b>%s</b>. Tables: "
+                      "<a href=\"report_cases.csv\">report_cases.csv</a>, <a href=\"report_unstable.csv\">report_unstable.csv</a>; "
+                      "all results: <a href=\"report.json\">report.json</a>; per case: <code>cases/NAME/</code>.</p>\n",
+                  config, SQ_VERSION, config, n, rows[0].dof, "FE model's", rows[sc].name);
+    { /* what moved with steering, against seed 001's trend */
+        const run_row *a = &rows[lo], *b = &rows[sc];
+        int rising = 0, nua = 0, nub = 0;
+        sq_buf_puts(&h, "<h2>Summary</h2>\n<ul>\n");
+        for (p = 0; p < a->npads && p < b->npads; p++) {
+            rising += b->sq[p] > a->sq[p];
+            sq_buf_printf(&h, "<li>%s pad: Sq %.4g MPa (%s) &rarr; %.4g MPa (%s), %+.1f %%; contact ratio %.3f &rarr; %.3f; "
+                              "centre of pressure moves %+.2f mm tangentially, %+.2f mm radially.</li>\n",
+                          a->pad[p], 1e-6 * a->sq[p], a->name, 1e-6 * b->sq[p], b->name,
+                          100 * (b->sq[p] - a->sq[p]) / a->sq[p], a->cr[p], b->cr[p], b->ct[p] - a->ct[p], b->crad[p] - a->crad[p]);
+        }
+        sq_buf_printf(&h, "<li>Seed 001 (Fig. 11): Sq rises with the steering angle. Here it %s on %d of %d pads.</li>\n",
+                      rising == a->npads ? "rises" : rising ? "rises" : "does not rise", rising, a->npads);
+        for (m = 0; m < a->nmu; m++) nua += a->nun[m];
+        for (m = 0; m < b->nmu; m++) nub += b->nun[m];
+        sq_buf_printf(&h, "<li>Unstable modes over the %d friction coefficients: %d in %s, %d in %s.</li>\n", b->nmu, nua,
+                      a->name, nub, b->name);
+        {
+            double bestf = NAN, bestr = 0, bestmu = 0, c0 = 0.5 * (pipe->squeal_band_hz[0] + pipe->squeal_band_hz[1]);
+            for (m = 0; m < b->nmu; m++) {
+                int q = nearest_in_band(b, m, pipe->squeal_band_hz);
+                if (q >= 0 && (isnan(bestf) || fabs(b->un[m][q][0] - c0) < fabs(bestf - c0))) {
+                    bestf = b->un[m][q][0];
+                    bestr = b->un[m][q][1];
+                    bestmu = b->mu[m];
+                }
+            }
+            if (isnan(bestf))
+                sq_buf_printf(&h, "<li>No unstable mode in %s.</li>\n", b->name);
+            else
+                sq_buf_printf(&h, "<li>Measured squeal band (seed 001: 3289 Hz road test) %.0f&ndash;%.0f Hz: the nearest "
+                                  "unstable mode of %s is %.0f Hz (%+.1f 1/s at mu = %.2f), %s the band.</li>\n",
+                              pipe->squeal_band_hz[0], pipe->squeal_band_hz[1], b->name, bestf, bestr, bestmu,
+                              bestf >= pipe->squeal_band_hz[0] && bestf <= pipe->squeal_band_hz[1] ? "inside" : "outside");
+        }
+        sq_buf_puts(&h, "</ul>\n");
+    }
+    sq_buf_puts(&h, "<h2>Vehicle: load transfer and roll</h2>\n");
+    if (rows[0].from_mbd) sq_buf_puts(&h, "<img src=\"ltr_roll.png\" alt=\"LTR and roll against steering angle\">\n");
+    else sq_buf_puts(&h, "<p>(cases from a bridge file: no vehicle model)</p>\n");
+    sq_buf_puts(&h, "<table><tr><th>case</th><th>steering [deg]</th><th>LTR</th><th>LTR (roll)</th><th>roll [deg]</th>");
+    for (p = 0; p < rows[0].npads; p++)
+        sq_buf_printf(&h, "<th>Sq %s [MPa]</th><th>contact ratio %s</th>", rows[0].pad[p], rows[0].pad[p]);
+    sq_buf_puts(&h, "<th>a_x1 [mrad]</th><th>a_z1</th><th>a_x2</th><th>a_z2</th></tr>\n");
+    for (i = 0; i < n; i++) {
+        const run_row *r = &rows[i];
+        sq_buf_printf(&h, "<tr><td>%s</td><td>%.0f</td><td>%.4f</td><td>%.4f</td><td>%.3f</td>", r->name, r->swa, r->ltr,
+                      r->ltr_roll, r->roll_deg);
+        for (p = 0; p < r->npads; p++) sq_buf_printf(&h, "<td>%.4f</td><td>%.3f</td>", 1e-6 * r->sq[p], r->cr[p]);
+        for (k = 0; k < 4; k++) sq_buf_printf(&h, "<td>%.4f</td>", 1e3 * r->defl[k]);
+        sq_buf_puts(&h, "</tr>\n");
+    }
+    sq_buf_puts(&h, "</table>\n<h2>Pad pressure unevenness</h2>\n<img src=\"sq.png\" alt=\"Sq and contact ratio against steering angle\">\n");
+    sq_buf_puts(&h, "<h2>Pad pressure maps per steering angle (seed 001 Fig. 10)</h2>\n");
+    for (i = 0; i < n; i++)
+        sq_buf_printf(&h, "<h3>%s (%.0f deg)</h3>\n<img src=\"cases/%s/pad_pressure.png\" alt=\"pad pressure, %s\">\n",
+                      rows[i].name, rows[i].swa, rows[i].name, rows[i].name);
+    sq_buf_puts(&h, "<h2>Unstable modes against steering angle and mu</h2>\n<img src=\"unstable.png\" alt=\"unstable modes\">\n");
+    sq_buf_printf(&h, "<h3>At the squeal case %s (seed 001 Table 5 layout): per mu, the unstable mode nearest the "
+                      "band %.0f&ndash;%.0f Hz</h3>\n<table><tr><th>mu</th>", rows[sc].name, pipe->squeal_band_hz[0],
+                  pipe->squeal_band_hz[1]);
+    for (m = 0; m < rows[sc].nmu; m++) sq_buf_printf(&h, "<th>%.3g</th>", rows[sc].mu[m]);
+    {
+        static const char *const what[3] = {"frequency [Hz]", "real part [1/s]", "damping ratio"};
+        int w;
+        for (w = 0; w < 3; w++) {
+            sq_buf_printf(&h, "</tr>\n<tr><th>%s</th>", what[w]);
+            for (m = 0; m < rows[sc].nmu; m++) {
+                int q = nearest_in_band(&rows[sc], m, pipe->squeal_band_hz);
+                if (q < 0) sq_buf_puts(&h, "<td>-</td>");
+                else sq_buf_printf(&h, w == 2 ? "<td>%.4g</td>" : "<td>%.1f</td>", rows[sc].un[m][q][w]);
+            }
+        }
+        sq_buf_puts(&h, "</tr></table>\n");
+    }
+    sq_buf_printf(&h, "<h3>Every unstable mode of %s</h3>\n<table><tr><th>mu</th><th>frequency [Hz]</th><th>real part [1/s]</th>"
+                      "<th>damping ratio</th></tr>\n", rows[sc].name);
+    for (m = 0; m < rows[sc].nmu; m++)
+        for (k = 0; k < rows[sc].nun[m]; k++)
+            sq_buf_printf(&h, "<tr><td>%.3g</td><td>%.1f</td><td>%.1f</td><td>%.4g</td></tr>\n", rows[sc].mu[m],
+                          rows[sc].un[m][k][0], rows[sc].un[m][k][1], rows[sc].un[m][k][2]);
+    sq_buf_puts(&h, "</table>\n<h2>Knuckle deflection angles (seed 001 Fig. 13)</h2>\n"
+                    "<p class=\"note\">Rotation of the knuckle's outer flange (the hub bearing seat, coupling wheel_centre) "
+                    "relative to the bracket mounts (caliper_mount_upper: a_x1, a_z1; caliper_mount_lower: a_x2, a_z2), "
+                    "about the vehicle x and z axes, from the FE corner's static solution.</p>\n"
+                    "<img src=\"deflection.png\" alt=\"knuckle deflection angles\">\n");
+    sq_buf_printf(&h, "<h2>Connection points at %s (seed 001 Table 2; seed values beside ours)</h2>\n", rows[sc].name);
+    if ((rc = cli_path(path, sizeof path, err, "%s/cases/%s/table2.csv", dir, rows[sc].name)) != SQ_OK) goto done;
+    csv_table(&h, path);
+    sq_buf_puts(&h, "</body></html>\n");
+    if (h.failed || js.failed) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    if ((rc = sq_path_join(path, sizeof path, dir, "report_cases.csv", err)) != SQ_OK || (rc = sq_csv_write(&c, path, err)) != SQ_OK)
+        goto done;
+    if ((rc = sq_path_join(path, sizeof path, dir, "report_unstable.csv", err)) != SQ_OK || (rc = sq_csv_write(&u, path, err)) != SQ_OK)
+        goto done;
+    if ((rc = sq_path_join(path, sizeof path, dir, "report.json", err)) != SQ_OK ||
+        (rc = sq_file_write_atomic(path, js.data, js.len, err)) != SQ_OK)
+        goto done;
+    if ((rc = sq_path_join(path, sizeof path, dir, "report.html", err)) == SQ_OK) rc = sq_file_write_atomic(path, h.data, h.len, err);
+done:
+    sq_buf_free(&h);
+    sq_buf_free(&js);
+    sq_csv_free(&c);
+    sq_csv_free(&u);
+    sq_free(rows);
+    return rc;
+}
+
+int cli_run_compare(const char *dir, const char *a, const char *b, sq_error *err)
+{
+    run_row r[2];
+    const char *nm[2] = {a, b};
+    sq_buf h;
+    char path[4096];
+    int i, p, m, k, rc;
+    for (i = 0; i < 2; i++) {
+        char cd[4096];
+        if ((rc = cli_path(cd, sizeof cd, err, "%s/cases/%s", dir, nm[i])) != SQ_OK) return rc;
+        if ((rc = cli_run_row_read(cd, &r[i], err)) != SQ_OK) return rc;
+    }
+    sq_buf_init(&h);
+    sq_buf_printf(&h, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>squeal compare %s %s</title>\n%s</head><body>\n"
+                      "<h1>%s against %s</h1>\n<table><tr><th></th><th>%s (%.0f deg)</th><th>%s (%.0f deg)</th><th>change</th></tr>\n",
+                  a, b, css, a, b, a, r[0].swa, b, r[1].swa);
+    sq_buf_printf(&h, "<tr><th>LTR</th><td>%.4f</td><td>%.4f</td><td>%+.4f</td></tr>\n", r[0].ltr, r[1].ltr, r[1].ltr - r[0].ltr);
+    sq_buf_printf(&h, "<tr><th>roll [deg]</th><td>%.3f</td><td>%.3f</td><td>%+.3f</td></tr>\n", r[0].roll_deg, r[1].roll_deg,
+                  r[1].roll_deg - r[0].roll_deg);
+    for (p = 0; p < r[0].npads && p < r[1].npads; p++) {
+        double v[6][2];
+        static const char *const q[6] = {"Sq [MPa]", "mean pressure [MPa]", "contact ratio", "normal force [N]",
+                                         "centre of pressure, tangential [mm]", "centre of pressure, radial [mm]"};
+        for (i = 0; i < 2; i++) {
+            v[0][i] = 1e-6 * r[i].sq[p];
+            v[1][i] = 1e-6 * r[i].mean_p[p];
+            v[2][i] = r[i].cr[p];
+            v[3][i] = r[i].fn[p];
+            v[4][i] = r[i].ct[p];
+            v[5][i] = r[i].crad[p];
+        }
+        for (k = 0; k < 6; k++)
+            sq_buf_printf(&h, "<tr><th>%s pad: %s</th><td>%.4g</td><td>%.4g</td><td>%+.4g</td></tr>\n", r[0].pad[p], q[k],
+                          v[k][0], v[k][1], v[k][1] - v[k][0]);
+    }
+    for (k = 0; k < 4; k++) {
+        static const char *const d[4] = {"a_x1 [mrad]", "a_z1 [mrad]", "a_x2 [mrad]", "a_z2 [mrad]"};
+        sq_buf_printf(&h, "<tr><th>knuckle %s</th><td>%.4f</td><td>%.4f</td><td>%+.4f</td></tr>\n", d[k], 1e3 * r[0].defl[k],
+                      1e3 * r[1].defl[k], 1e3 * (r[1].defl[k] - r[0].defl[k]));
+    }
+    sq_buf_puts(&h, "</table>\n<h2>Pad pressure maps</h2>\n<table><tr>");
+    for (i = 0; i < 2; i++)
+        sq_buf_printf(&h, "<td style=\"text-align:center\">%s<br><img src=\"cases/%s/pad_pressure.png\" alt=\"%s\"></td>", nm[i],
+                      nm[i], nm[i]);
+    sq_buf_puts(&h, "</tr></table>\n<h2>Unstable modes</h2>\n<table><tr><th>mu</th>");
+    for (i = 0; i < 2; i++) sq_buf_printf(&h, "<th>%s: frequency [Hz] (real part [1/s])</th>", nm[i]);
+    sq_buf_puts(&h, "</tr>\n");
+    for (m = 0; m < r[0].nmu; m++) {
+        sq_buf_printf(&h, "<tr><td>%.3g</td>", r[0].mu[m]);
+        for (i = 0; i < 2; i++) {
+            sq_buf_puts(&h, "<td style=\"text-align:left\">");
+            for (k = 0; m < r[i].nmu && k < r[i].nun[m]; k++)
+                sq_buf_printf(&h, "%.0f (%+.0f) ", r[i].un[m][k][0], r[i].un[m][k][1]);
+            sq_buf_puts(&h, "</td>");
+        }
+        sq_buf_puts(&h, "</tr>\n");
+    }
+    sq_buf_puts(&h, "</table></body></html>\n");
+    if (h.failed) rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    else if ((rc = sq_path_join(path, sizeof path, dir, "compare.html", err)) == SQ_OK)
+        rc = sq_file_write_atomic(path, h.data, h.len, err);
+    sq_buf_free(&h);
+    return rc;
+}
