@@ -43,7 +43,8 @@ int br_check_points(const br_case *c, int side, const char *const *required, int
 const br_point *br_find(const br_case *c, int side, const char *name);
 
 /* The FE corner's connections (couplings named after the knuckle's joints) take the case's
- * knuckle-frame displacements of `side` (the right side mirrored onto the left model); a point
+ * knuckle-frame displacements of `side` (the right side mirrored onto the left model), and its
+ * hub (wheel_load.coupling, when set) the case's wheel-centre load without My; a point
  * the corner holds but the case lacks, or a knuckle joint of the case the corner does not hold,
  * is an error naming it (file: the bridge file, for the message). */
 struct fe_cea_study;

@@ -43,6 +43,19 @@ int br_apply_to_corner(const br_case *c, int side, const char *file, fe_cea_stud
                                 "of case %s has no connection in the FE corner (its connections list)", c->name);
         }
     }
+    if (s->wheel_coupling && *s->wheel_coupling) { /* the case's wheel-centre load on the hub */
+        const double *L = c->loads[side];
+        for (k = 0; k < 3; k++) {
+            s->wheel_F[k] = L[k];
+            s->wheel_M[k] = L[3 + k];
+        }
+        s->wheel_M[1] = 0; /* the brake torque: reacted through the pads, not in the frictionless static step */
+        if (side == 1) {
+            s->wheel_F[1] = -s->wheel_F[1];
+            s->wheel_M[0] = -s->wheel_M[0];
+            s->wheel_M[2] = -s->wheel_M[2];
+        }
+    }
     fe_cea_study_update_connections(s);
     return SQ_OK;
 }

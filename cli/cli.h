@@ -18,6 +18,8 @@ typedef struct cli_opts {
     int resume;       /* --resume */
     int help;         /* --help */
     int quiet;        /* --quiet: no progress */
+    int jobs;         /* --jobs N: cases run by N worker processes (squeal run) */
+    int worker;       /* --worker (internal): a worker of --jobs, no report */
 } cli_opts;
 
 typedef struct cli_command {

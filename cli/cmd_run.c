@@ -2,6 +2,7 @@
  * (MBD) -> bridge file -> FE corner (coupled connection points, contact, Sq, CEA over mu); one
  * result file per case, written last and atomically (what --resume looks for); then the report
  * (report.html, CSV, JSON) built from those files only, so a resumed run reports the same. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "cli.h"
 #include "run.h"
 #include "../mbd/mbd.h"
@@ -12,7 +13,12 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <limits.h>
+#include <spawn.h>
+#include <stdlib.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 /* path of rel against the directory of the file cfg (rel absolute: itself) */
 static void beside(const char *cfg, const char *rel, char *out, size_t n)
@@ -85,6 +91,13 @@ static void case_json(const run_ctx *c, const br_case *bc, const mbd_case *mc, c
         sq_json_object_end(j);
     }
     sq_json_array_end(j);
+    if (s->wheel_ref >= 0) {
+        sq_json_object_begin(j, "wheel_load");
+        sq_json_str(j, "coupling", s->wheel_coupling);
+        sq_json_nums(j, "force_N", s->wheel_F, 3);
+        sq_json_nums(j, "moment_Nm", s->wheel_M, 3);
+        sq_json_object_end(j);
+    }
     sq_json_int(j, "dof", (long)r->dof);
     sq_json_num(j, "clamp_force_N", r->applied_force);
     sq_json_int(j, "real_modes", r->modes.n);
@@ -196,7 +209,7 @@ done:
 /* The pipeline over the selected cases (only[]: these names; none: all, or --case) into out;
  * names[] receives the cases in order. */
 static int pipeline(const cli_opts *o, const char *out, const char *const *only, int nonly, int resume,
-                    const char **names, int *nout, run_ctx *c, sq_error *err)
+                    int run_cases, const char **names, int *nout, run_ctx *c, sq_error *err)
 {
     int rc = SQ_OK, i, j, n = 0, idx[MBD_MAX_CASES], ncand = 0;
     for (i = 0; i < o->nsets; i++) { /* corner.KEY=V goes to the corner study */
@@ -253,7 +266,8 @@ static int pipeline(const cli_opts *o, const char *out, const char *const *only,
     }
     if ((rc = fe_cea_study_load(c->corner_path, c->corner_sets, c->ncorner, &c->corner, err)) != SQ_OK) return rc;
     c->have_corner = 1;
-    for (i = 0; i < n; i++) {
+    *nout = n;
+    for (i = 0; run_cases && i < n; i++) {
         char dir[4096];
         if ((rc = cli_path(dir, sizeof dir, err, "%s/cases/%s", c->out, names[i])) != SQ_OK) return rc;
         if (resume && cli_run_case_done(dir)) {
@@ -264,7 +278,84 @@ static int pipeline(const cli_opts *o, const char *out, const char *const *only,
         else rc = run_case(c, i, n, &c->cfg.cases[idx[i]], NULL, err);
         if (rc != SQ_OK) return rc;
     }
-    *nout = n;
+    return SQ_OK;
+}
+
+/* --jobs: every unfinished case by a worker process (this program with --worker --case NAME on
+ * the same directory), at most `jobs` at a time, one BLAS thread each; the workers take the
+ * knuckle this process condensed. */
+static int spawn_workers(const cli_opts *o, const run_ctx *c, const char *const *names, int n, sq_error *err)
+{
+    extern char **environ;
+    char exe[4096], cond[4200], *argv[CLI_MAX_SETS + 24], **envp;
+    const char *sets[CLI_MAX_SETS + 4];
+    int i, k, ns = 0, nenv = 0, running = 0, next = 0, failed = -1, done = 0;
+    pid_t pid[MBD_MAX_CASES];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len <= 0) return sq_error_set(err, SQ_ERR_IO, "/proc/self/exe", 0, 0, NULL, NULL, NULL, "cannot find this program");
+    exe[len] = 0;
+    for (i = 0; i < o->nsets; i++) sets[ns++] = o->sets[i];
+    if (c->condensed[0]) {
+        char abs[4096];
+        if (!realpath(c->condensed, abs)) return sq_error_set(err, SQ_ERR_IO, c->condensed, 0, 0, NULL, NULL, NULL, "cannot resolve");
+        snprintf(cond, sizeof cond, "suspension.flexible.knuckle.condensed_file=%s", abs);
+        sets[ns++] = cond;
+        sets[ns++] = "pipeline.knuckle_condense=\"\"";
+    }
+    while (environ[nenv]) nenv++;
+    if (!(envp = sq_malloc((size_t)(nenv + 3) * sizeof *envp))) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    for (i = 0, k = 0; i < nenv; i++)
+        if (strncmp(environ[i], "OPENBLAS_NUM_THREADS=", 21) && strncmp(environ[i], "OMP_NUM_THREADS=", 16)) envp[k++] = environ[i];
+    envp[k++] = "OPENBLAS_NUM_THREADS=1";
+    envp[k++] = "OMP_NUM_THREADS=1";
+    envp[k] = NULL;
+    for (i = 0; i < n; i++) pid[i] = 0;
+    while (done < n) {
+        while (failed < 0 && running < o->jobs && next < n) {
+            int a = 0;
+            argv[a++] = exe;
+            argv[a++] = "run";
+            argv[a++] = (char *)o->pos[0];
+            argv[a++] = "--worker";
+            argv[a++] = "--quiet";
+            argv[a++] = "--case";
+            argv[a++] = (char *)names[next];
+            argv[a++] = "--out";
+            argv[a++] = (char *)c->out;
+            for (k = 0; k < ns; k++) {
+                argv[a++] = "--set";
+                argv[a++] = (char *)sets[k];
+            }
+            argv[a] = NULL;
+            if (posix_spawn(&pid[next], exe, NULL, NULL, argv, envp) != 0) {
+                failed = next;
+                break;
+            }
+            if (!o->quiet) fprintf(stderr, "squeal: run: case %s (%d of %d): started\n", names[next], next + 1, n);
+            running++;
+            next++;
+        }
+        if (running == 0) break;
+        {
+            int st;
+            pid_t w = wait(&st);
+            if (w < 0) break;
+            for (i = 0; i < next; i++)
+                if (pid[i] == w) break;
+            running--;
+            done++;
+            if (i < next && (!WIFEXITED(st) || WEXITSTATUS(st) != 0)) {
+                if (failed < 0) failed = i;
+            } else if (i < next && !o->quiet) {
+                fprintf(stderr, "squeal: run: case %s (%d of %d): done\n", names[i], i + 1, n);
+            }
+        }
+        if (failed >= 0 && running == 0) break;
+    }
+    sq_free(envp);
+    if (failed >= 0)
+        return sq_error_set(err, SQ_ERR_NUMERIC, c->out, 0, 0, names[failed], NULL, NULL,
+                            "the worker of this case failed (its error is above); --resume carries on");
     return SQ_OK;
 }
 
@@ -285,7 +376,26 @@ int cmd_run(const cli_opts *o)
     memset(&c, 0, sizeof c);
     sq_error_clear(&err);
     c.o = o;
-    if ((rc = pipeline(o, out, NULL, 0, o->resume, names, &n, &c, &err)) == SQ_OK) {
+    rc = pipeline(o, out, NULL, 0, o->resume, o->jobs <= 1 || o->worker, names, &n, &c, &err);
+    if (rc == SQ_OK && o->jobs > 1 && !o->worker) {
+        const char *todo[MBD_MAX_CASES];
+        int i, nt = 0;
+        for (i = 0; i < n; i++) {
+            char dir[4096];
+            if ((rc = cli_path(dir, sizeof dir, &err, "%s/cases/%s", out, names[i])) != SQ_OK) break;
+            if (o->resume && cli_run_case_done(dir)) {
+                if (!o->quiet) fprintf(stderr, "squeal: run: case %s: done before, kept\n", names[i]);
+                continue;
+            }
+            todo[nt++] = names[i];
+        }
+        if (rc == SQ_OK) rc = spawn_workers(o, &c, todo, nt, &err);
+    }
+    if (rc == SQ_OK && o->worker) {
+        ctx_free(&c);
+        return 0;
+    }
+    if (rc == SQ_OK) {
         if (!o->quiet) fprintf(stderr, "squeal: run: report ...\n");
         rc = cli_run_report(out, o->pos[0], names, n, &c.cfg.pipe, &err);
     }
@@ -322,7 +432,7 @@ int cmd_compare(const cli_opts *o)
         return 1;
     }
     /* the cases already in out are reused: compare after run on the same directory is free */
-    rc = pipeline(o, out, o->pos + 1, 2, 1, names, &n, &c, &err);
+    rc = pipeline(o, out, o->pos + 1, 2, 1, 1, names, &n, &c, &err);
     if (rc == SQ_OK) rc = cli_run_compare(out, o->pos[1], o->pos[2], &err);
     if (rc == SQ_OK) printf("squeal compare: %s against %s; report: %s/compare.html\n", o->pos[1], o->pos[2], out);
     ctx_free(&c);

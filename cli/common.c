@@ -2,6 +2,7 @@
 #include "cli.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void cli_command_help(const cli_command *c)
@@ -30,6 +31,14 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_opts *o)
             o->resume = 1;
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
             o->quiet = 1;
+        } else if (!strcmp(a, "--worker")) {
+            o->worker = 1;
+        } else if (!strcmp(a, "--jobs") || !strncmp(a, "--jobs=", 7)) {
+            const char *v = a[6] == '=' ? a + 7 : (i + 1 < argc ? argv[++i] : NULL);
+            char *end;
+            long n = v ? strtol(v, &end, 10) : 0;
+            if (!v || *end || n < 1 || n > 64) return usage_error(c, "--jobs needs a count 1..64", v);
+            o->jobs = (int)n;
         } else if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
             const char *v = a[5] == '=' ? a + 6 : (i + 1 < argc ? argv[++i] : NULL);
             if (!v) return usage_error(c, "--set needs key.path=VALUE", NULL);

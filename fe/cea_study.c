@@ -55,6 +55,10 @@ static const sq_key keys[] = {
     {"disc.speed_kmh", SQ_T_NUM, "km/h", 0, 300, 0, C(speed_kmh), 0, 0, 0, "10", NULL, NULL, "vehicle speed (sliding speed omega r)"},
     {"disc.gyroscopic", SQ_T_BOOL, "", 0, 0, 0, C(gyroscopic), 0, 0, 0, "false", NULL, NULL, "add the spinning disc's gyroscopic (Coriolis) matrix"},
     {"disc.rolling_radius_m", SQ_T_NUM, "m", 0, 2, SQ_LO_OPEN, C(rolling_radius), 0, 0, 0, "0.3", NULL, NULL, "omega = speed / rolling radius"},
+    {"wheel_load.coupling", SQ_T_STR, "", 0, 0, 0, C(wheel_coupling), 0, 0, 0, NULL, NULL, NULL, "kinematic coupling of the hub that takes the wheel-centre load (absent: none)"},
+    {"wheel_load.point_m", SQ_T_VEC, "m", -10, 10, 0, C(wheel_point), C(n_wheel_point), 3, 3, "[0, 0, 0]", NULL, NULL, "where the load is given (the wheel centre)"},
+    {"wheel_load.force_N", SQ_T_VEC, "N", -1e6, 1e6, 0, C(wheel_F), C(n_wheel_F), 3, 3, "[0, 0, 0]", NULL, NULL, "force of the road on the wheel"},
+    {"wheel_load.moment_Nm", SQ_T_VEC, "N m", -1e6, 1e6, 0, C(wheel_M), C(n_wheel_M), 3, 3, "[0, 0, 0]", NULL, NULL, "moment about the point (My, the brake torque, goes through the pads' friction: leave it 0)"},
     {"output.vtu_modes", SQ_T_INT, "-", 0, 16, 0, C(vtu_modes), 0, 0, 0, "6", NULL, NULL, "unstable complex modes per mu to VTU"},
     {"map.enabled", SQ_T_BOOL, "", 0, 0, 0, C(map), 0, 0, 0, "false", NULL, NULL, "compute the stability map"},
     {"map.pressure_MPa", SQ_T_VEC, "MPa", 0, 100, 0, C(map_p), C(n_map_p), 1, 64, "[0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6]", NULL, NULL, "seed 002 Table 1: 4-16 bar step 2"},
@@ -157,6 +161,19 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
         s->conn_ref[i] = m->nlabel[m->coup[c].ref];
     }
     fe_cea_study_update_connections(s);
+    s->wheel_ref = -1;
+    if (s->wheel_coupling && *s->wheel_coupling) {
+        const fe_mesh *m = s->base.mesh;
+        int c;
+        for (c = 0; c < m->ncoup; c++)
+            if (!strcasecmp(m->coup[c].name, s->wheel_coupling)) break;
+        if (c == m->ncoup || m->coup[c].distributing) {
+            rc = sq_doc_error(doc, err, "wheel_load.coupling", s->wheel_coupling,
+                              "the CONSTRAINT NAME of a kinematic *COUPLING of the mesh", NULL);
+            goto done;
+        }
+        s->wheel_ref = m->coup[c].ref;
+    }
 
     if (s->gyroscopic && !fe_mesh_elset(s->base.mesh, s->disc_elset)) {
         rc = sq_doc_error(doc, err, "sets.disc_elements", s->disc_elset, "an *ELSET of the mesh (disc.gyroscopic is on)", NULL);
@@ -258,6 +275,16 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             for (d = 0; d < 3; d++) F[d] += g[6 * k + d];
         for (k = 0; k < map->nfull; k++) f[k] += g[k];
         out->applied_force += sq_v3_norm(F) / s->npress;
+    }
+    if (s->wheel_ref >= 0) { /* the wheel-centre load, moved to the hub's reference node */
+        double r[3], rf[3];
+        int d;
+        sq_v3_sub(s->wheel_point, m->x + 3 * s->wheel_ref, r);
+        sq_v3_cross(r, s->wheel_F, rf);
+        for (d = 0; d < 3; d++) {
+            f[6 * s->wheel_ref + d] += s->wheel_F[d];
+            f[6 * s->wheel_ref + 3 + d] += s->wheel_M[d] + rf[d];
+        }
     }
     for (i = 0; i < s->npads; i++) {
         fe_contact_set one;

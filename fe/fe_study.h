@@ -64,6 +64,11 @@ typedef struct fe_cea_study {
     int nconn;
     int press_surf[FE_MAX_PRESS], npress; /* resolved pressure surfaces */
     fe_int conn_ref[FE_MAX_CONN]; /* the connections' reference node labels */
+    /* the wheel-centre load on the hub (the road on the tyre, moved to the wheel centre) */
+    char *wheel_coupling;    /* kinematic coupling whose reference node takes it (NULL: none) */
+    double wheel_point[3], wheel_F[3], wheel_M[3];
+    int n_wheel_point, n_wheel_F, n_wheel_M;
+    fe_int wheel_ref;        /* internal node, -1 none */
     int nextra;              /* base.extra in use: boundary, then 6 per connection */
     char *disc_elset;        /* the spinning elements (gyroscopic term) */
     int gyroscopic;          /* add the disc's gyroscopic matrix at the disc speed */

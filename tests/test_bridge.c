@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "bridge/br.h"
+#include "fe/fe_study.h"
 #include "helpers.h"
 #include "mbd_helpers.h"
 
@@ -138,4 +139,81 @@ Test(bridge, knuckle_frame_removes_the_steer_of_the_480_case, .timeout = 120)
     cr_expect(fabs(p->rotk[2]) < 0.01, "knuckle frame: %g rad", p->rotk[2]);
     cr_expect(sq_v3_norm(p->uk) < 1e-3, "knuckle frame displacement %g m", sq_v3_norm(p->uk));
     mbd_config_free(&cfg);
+}
+
+/* The coarse corner, cheap: a few modes and one mu (the plumbing, not the physics, is tested). */
+static const char *const corner_sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.modes=24",
+                                          "cea.f_max_hz=3000", "cea.mu=[0.4]", "output.vtu_modes=0"};
+#define NCORNER_SETS (int)(sizeof corner_sets / sizeof corner_sets[0])
+
+static double rel(double a, double b) { return fabs(a - b) / fmax(fabs(b), 1e-300); }
+
+/* A pure rigid motion of the knuckle (every connection point moved by one R, t) gives zero
+ * knuckle-frame displacements, so the FE corner with them is the unloaded corner: the same pad
+ * pressure, real modes and complex modes. */
+Test(bridge, rigid_knuckle_motion_leaves_the_fe_corner_unloaded, .timeout = 300)
+{
+    br_case c = rigid_case();
+    fe_cea_study s;
+    fe_cea_run r0, r1;
+    sq_error e;
+    char msg[512];
+    int i, k, p;
+    sq_error_clear(&e);
+    cr_assert_eq(br_knuckle_frame(&c, &e), SQ_OK);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", corner_sets, NCORNER_SETS, &s, &e), SQ_OK,
+                 "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s, &r0, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    for (i = 0; i < 2; i++) { /* both sides: the right one mirrored onto the left model */
+        cr_assert_eq(br_apply_to_corner(&c, i, "rigid.bridge", &s, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        for (k = 0; k < s.nconn; k++)
+            for (p = 0; p < 3; p++) {
+                cr_expect(fabs(s.conn[k].u[p]) < 1e-14, "%s u %g", s.conn[k].coupling, s.conn[k].u[p]);
+                cr_expect(fabs(s.conn[k].rot[p]) < 1e-12, "%s rot %g", s.conn[k].coupling, s.conn[k].rot[p]);
+            }
+        cr_assert_eq(fe_cea_study_run(&s, &r1, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        cr_assert_eq(r1.modes.n, r0.modes.n);
+        for (p = 0; p < r0.npads; p++) {
+            cr_expect(rel(r1.pad_stats[p].sq, r0.pad_stats[p].sq) < 1e-9, "pad %d Sq %.12g vs %.12g", p,
+                      r1.pad_stats[p].sq, r0.pad_stats[p].sq);
+            cr_expect(rel(r1.pad_stats[p].normal_force, r0.pad_stats[p].normal_force) < 1e-9);
+        }
+        for (k = 0; k < r0.modes.n; k++) cr_expect(rel(r1.modes.freq_hz[k], r0.modes.freq_hz[k]) < 1e-9, "mode %d", k);
+        cr_assert_eq(r1.ncmodes[0], r0.ncmodes[0]);
+        for (k = 0; k < r0.ncmodes[0]; k++) {
+            cr_expect(rel(r1.cmodes[0][k].freq_hz, r0.cmodes[0][k].freq_hz) < 1e-9, "complex mode %d", k);
+            cr_expect(fabs(r1.cmodes[0][k].real_per_s - r0.cmodes[0][k].real_per_s) < 1e-6 * fabs(r0.cmodes[0][k].freq_hz));
+        }
+        fe_cea_run_free(&r1);
+    }
+    fe_cea_run_free(&r0);
+    fe_cea_study_free(&s);
+}
+
+/* A point the corner holds but the case lacks, and a knuckle joint of the case the corner does not
+ * hold, are errors naming the point. */
+Test(bridge, points_the_fe_corner_and_the_case_do_not_share_are_named, .timeout = 120)
+{
+    br_case c = rigid_case(), d;
+    fe_cea_study s;
+    sq_error e;
+    char msg[512];
+    int i, n = 0;
+    cr_assert_eq(br_knuckle_frame(&c, NULL), SQ_OK);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", corner_sets, NCORNER_SETS, &s, NULL), SQ_OK);
+    d = c; /* drop tierod_outer from the case */
+    for (i = 0; i < c.np; i++)
+        if (strcmp(c.pts[i].name, "tierod_outer")) d.pts[n++] = c.pts[i];
+    d.np = n;
+    sq_error_clear(&e);
+    cr_expect_eq(br_apply_to_corner(&d, 0, "x.bridge", &s, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "x.bridge: point tierod_outer: is missing from case rigid (left side)") != NULL, "%s", msg);
+    s.nconn = 2; /* the corner no longer holds strut_knuckle, which the case has */
+    sq_error_clear(&e);
+    cr_expect_eq(br_apply_to_corner(&c, 0, "x.bridge", &s, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "point strut_knuckle: of case rigid has no connection in the FE corner") != NULL, "%s", msg);
+    s.nconn = 3;
+    fe_cea_study_free(&s);
 }

@@ -413,3 +413,72 @@ Test(fe_cea, disc_pad_gyroscopic_term_is_conservative, .timeout = 120)
     sq_error_format(&e, msg, sizeof msg);
     cr_expect(strstr(msg, "sets.disc_elements = NOPE, expected an *ELSET of the mesh") != NULL, "%s", msg);
 }
+
+/* The default brake corner (coarse mesh) at mu = 0.4, 1 MPa: each pad carries the clamp force (the
+ * piston's pressure resultant; the abutments and pins float axially) to 0.5 %, the clamp force is
+ * p x the meshed piston area (the faceted 57 mm circle: within 5 % of p pi d^2 / 4), the real modes
+ * reach 16 kHz before the mode count does, and friction destabilises modes in 1-16 kHz. */
+Test(fe_cea, default_corner_balances_the_clamp_force_and_reaches_16khz, .timeout = 900)
+{
+    const char *sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.mu=[0.4]", "cea.modes=170",
+                          "output.vtu_modes=0"};
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error e;
+    char msg[512];
+    int p, k, strong = 0;
+    const double clamp = 1e6 * 3.14159265358979 * 0.057 * 0.057 / 4;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 4, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_expect(fabs(r.applied_force - clamp) < 0.05 * clamp, "clamp force %g N vs p A %g N", r.applied_force, clamp);
+    cr_assert_eq(r.npads, 2);
+    for (p = 0; p < 2; p++) {
+        cr_expect(fabs(r.pad_stats[p].normal_force - r.applied_force) < 0.005 * r.applied_force, "pad %s: %g N vs %g N",
+                  s.pads[p].name, r.pad_stats[p].normal_force, r.applied_force);
+        cr_expect(r.pad_stats[p].contact_ratio > 0.5, "pad %s contact ratio %g", s.pads[p].name, r.pad_stats[p].contact_ratio);
+    }
+    cr_expect(r.modes.n < 170 && r.modes.freq_hz[r.modes.n - 1] > 15000, "%d modes up to %g Hz", r.modes.n,
+              r.modes.freq_hz[r.modes.n - 1]);
+    for (k = 0; k < r.ncmodes[0]; k++)
+        strong += r.cmodes[0][k].unstable && r.cmodes[0][k].real_per_s > 100 && r.cmodes[0][k].freq_hz > 1000 &&
+                  r.cmodes[0][k].freq_hz < 16000;
+    cr_expect(strong >= 1, "no mode in 1-16 kHz grows faster than 100 1/s at mu = 0.4");
+    cr_log_info("corner coarse: %lld DOF, clamp %.1f N, pads %.1f / %.1f N, Sq %.4g / %.4g Pa, %d modes to %.0f Hz, "
+                "%d strongly unstable", (long long)r.dof, r.applied_force, r.pad_stats[0].normal_force,
+                r.pad_stats[1].normal_force, r.pad_stats[0].sq, r.pad_stats[1].sq, r.modes.n,
+                r.modes.freq_hz[r.modes.n - 1], strong);
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+}
+
+/* The corner's bad input: a pressure face that does not exist, mu outside [0, 2], a connection
+ * that is no kinematic coupling, a pad facing a disc face it can never touch. */
+Test(fe_cea, corner_bad_input_is_named, .timeout = 300)
+{
+    static const struct { const char *set, *expect; } cases[] = {
+        {"sets.pressure_surface=PISTON_BOTTOM, NOPE", "sets.pressure_surface = NOPE, expected a *SURFACE of the mesh"},
+        {"cea.mu=[0.3, 2.5]", "cea.mu"},
+        {"connections=[{coupling: pin_up}]", "connections[0].coupling = pin_up, expected the CONSTRAINT NAME of a kinematic *COUPLING"},
+        {"pads=[{name: inner, pad_surface: PAD_IN, disc_surface: DISC_OUT}]", "no node of this contact surface lies within 0.001 m of DISC_OUT"},
+    };
+    size_t i;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const char *sets[2] = {"mesh.inp=../data/meshes/corner_coarse.inp", cases[i].set};
+        fe_cea_study s;
+        fe_cea_run r;
+        sq_error e;
+        char msg[512];
+        int rc;
+        sq_error_clear(&e);
+        rc = fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 2, &s, &e);
+        if (rc == SQ_OK) {
+            rc = fe_cea_study_run(&s, &r, NULL, &e);
+            fe_cea_study_free(&s);
+        }
+        cr_expect_eq(rc, SQ_ERR_INPUT, "case %zu accepted", i);
+        sq_error_format(&e, msg, sizeof msg);
+        cr_expect(strstr(msg, cases[i].expect) != NULL, "case %zu:\n  got      %s\n  expected %s", i, msg, cases[i].expect);
+    }
+}

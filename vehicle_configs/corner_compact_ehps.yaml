@@ -18,6 +18,11 @@ connections:
   - {coupling: lca_outer, dofs: [1, 3]}
   - {coupling: tierod_outer, dofs: [1, 3]}
   - {coupling: strut_knuckle, dofs: [1, 6]}
+# the road's load on the wheel, moved to the wheel centre, goes in at the hub (squeal run puts the
+# case's Fx, Fy, Fz, Mx, Mz here; My, the brake torque, is reacted through the pads' friction)
+wheel_load:
+  coupling: hub_bearing
+  point_m: [0, 0.725, 0.290]
 brake:
   pressure_MPa: 1.0
 contact:
