@@ -83,10 +83,14 @@ $(BUILD)/meshes/corner_%.inp: data/meshes/corner.geo data/meshes/knuckle_body.ge
 	@rm -f $(BUILD)/meshes/corner_$*_gmsh.inp
 
 DEMO_OUT := $(BUILD)/demo
-demo: deps $(BUILD)/squeal
-	$(BUILD)/squeal minimal vehicle_configs/drum_shoe_2dof.yaml --out $(DEMO_OUT)
+NPROC   := $(shell nproc 2>/dev/null || echo 1)
+# the default pipeline on the coarse corner (151 modes below 16 kHz), all cores; the medium
+# (default) and fine studies: see README.md
+demo: deps $(BUILD)/squeal $(MESHES)
+	$(BUILD)/squeal run vehicle_configs/compact_ehps.yaml --out $(DEMO_OUT) --jobs $(NPROC) \
+	    --set corner.mesh.inp=../data/meshes/corner_coarse.inp --set corner.cea.modes=170
 	@echo
-	@echo "Report: $(DEMO_OUT)/ (minimal.json, minimal_*.csv, minimal_locus.png, minimal_time.png, minimal_psd.png)"
+	@echo "Report: $(DEMO_OUT)/report.html (tables report_cases.csv, report_unstable.csv; all results report.json; per case cases/NAME/)"
 
 test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests $(BUILD)/meshgen $(MESHES)
 	SQUEAL_BIN=$(BUILD)/san/squeal SQUEAL_TMP=$(BUILD)/san/tmp \

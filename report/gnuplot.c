@@ -30,6 +30,21 @@ static void put_text(sq_buf *b, const char *s, int enhanced)
 static void put_quoted(sq_buf *b, const char *s) { put_text(b, s, 1); }
 static void put_path(sq_buf *b, const char *s) { put_text(b, s, 0); }
 
+/* a point gnuplot can draw */
+static int drawable(const rp_panel *p, const rp_series *r, size_t k)
+{
+    size_t st = r->stride ? r->stride : 1;
+    return isfinite(r->x[k * st]) && isfinite(r->y[k * st]) && (!p->logy || r->y[k * st] > 0);
+}
+
+static int has_points(const rp_panel *p, const rp_series *r)
+{
+    size_t k;
+    for (k = 0; k < r->n; k++)
+        if (drawable(p, r, k)) return 1;
+    return 0;
+}
+
 static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, int w, int h)
 {
     int i, s;
@@ -38,10 +53,10 @@ static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, i
         for (s = 0; s < pp[i].n_series; s++) {
             const rp_series *r = &pp[i].series[s];
             size_t st = r->stride ? r->stride : 1;
+            if (!has_points(&pp[i], r)) continue; /* gnuplot refuses an empty data block */
             sq_buf_printf(b, "$d%d_%d << EOD\n", i, s);
             for (k = 0; k < r->n; k++)
-                if (isfinite(r->x[k * st]) && isfinite(r->y[k * st]) &&
-                    (!pp[i].logy || r->y[k * st] > 0)) {
+                if (drawable(&pp[i], r, k)) {
                     if (r->z) sq_buf_printf(b, "%.10g %.10g %.10g\n", r->x[k * st], r->y[k * st], r->z[k * st]);
                     else sq_buf_printf(b, "%.10g %.10g\n", r->x[k * st], r->y[k * st]);
                 }
@@ -67,16 +82,26 @@ static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, i
             put_quoted(b, p->cblabel);
             sq_buf_puts(b, "\n");
         }
-        sq_buf_puts(b, "plot ");
-        for (s = 0; s < p->n_series; s++) {
-            sq_buf_printf(b, "%s$d%d_%d using %s with %s title ", s ? ", " : "", i, s,
-                          p->series[s].z ? "1:2:3" : "1:2",
-                          p->series[s].style ? p->series[s].style : "lines lw 2");
-            put_quoted(b, p->series[s].title ? p->series[s].title : "");
+        {
+            int drawn = 0;
+            for (s = 0; s < p->n_series; s++) drawn += has_points(p, &p->series[s]);
+            if (!drawn) { /* nothing to draw: an empty frame that says so */
+                sq_buf_puts(b, "set label 1 'no data' at graph 0.5, 0.5 center\nplot [0:1] [0:1] NaN notitle\n"
+                               "unset label 1\n");
+                continue;
+            }
+            sq_buf_puts(b, "plot ");
+            drawn = 0;
+            for (s = 0; s < p->n_series; s++) {
+                if (!has_points(p, &p->series[s])) continue;
+                sq_buf_printf(b, "%s$d%d_%d using %s with %s title ", drawn++ ? ", " : "", i, s,
+                              p->series[s].z ? "1:2:3" : "1:2",
+                              p->series[s].style ? p->series[s].style : "lines lw 2");
+                put_quoted(b, p->series[s].title ? p->series[s].title : "");
+            }
+            if (p->zero_line) sq_buf_puts(b, ", 0 with lines lc rgb 'black' dt 2 notitle");
+            sq_buf_puts(b, "\n");
         }
-        if (p->zero_line) sq_buf_puts(b, ", 0 with lines lc rgb 'black' dt 2 notitle");
-        if (p->n_series == 0) sq_buf_puts(b, "NaN notitle");
-        sq_buf_puts(b, "\n");
     }
     if (np > 1) sq_buf_puts(b, "unset multiplot\n");
     sq_buf_puts(b, "unset output\n");

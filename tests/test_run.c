@@ -1,0 +1,201 @@
+/* test_run.c: the whole pipeline (squeal run, squeal compare) on the coarse corner with three
+ * load cases and a few modes: a run killed after its first case and resumed gives the same result
+ * files as an uninterrupted run; the straight case reproduces `squeal cea` of the corner with the
+ * same connection displacements and wheel load; the report references only files that exist;
+ * a bad bridge file given as the cases' source is named. */
+#define _POSIX_C_SOURCE 200809L
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "core/sq.h"
+#include "helpers.h"
+
+/* three cases (straight, half a turn, the seed's 480 deg), the coarse corner, modes to 3 kHz */
+#define CASES "--set 'cases=[{name: straight, speed_kmh: 10, brake_pressure_MPa: 1.0, steering_wheel_angle_deg: 0}, " \
+              "{name: right_240, speed_kmh: 10, brake_pressure_MPa: 1.0, steering_wheel_angle_deg: -240}, " \
+              "{name: right_480, speed_kmh: 10, brake_pressure_MPa: 1.0, steering_wheel_angle_deg: -480}]'"
+#define CORNER "--set corner.mesh.inp=../data/meshes/corner_coarse.inp --set corner.cea.modes=24 " \
+               "--set corner.cea.f_max_hz=3000 --set corner.cea.mu=[0.3,0.45] --set corner.output.vtu_modes=0"
+#define RUN "run vehicle_configs/compact_ehps.yaml " CASES " " CORNER " --quiet"
+
+static const char *const case_names[3] = {"straight", "right_240", "right_480"};
+
+static char out[1 << 16], err[1 << 16];
+
+static void expect_same_file(const char *a, const char *b)
+{
+    char *x = th_read(a), *y = th_read(b);
+    cr_expect(x && y, "missing %s or %s", a, b);
+    if (x && y) cr_expect(strcmp(x, y) == 0, "%s and %s differ", a, b);
+    free(x);
+    free(y);
+}
+
+/* the numbers after each occurrence of key in a JSON text, in order */
+static int numbers_after(const char *text, const char *key, double *v, int max)
+{
+    int n = 0;
+    const char *p = text;
+    size_t k = strlen(key);
+    while (n < max && (p = strstr(p, key)) != NULL) {
+        p += k;
+        v[n++] = strtod(p, NULL);
+    }
+    return n;
+}
+
+Test(run, killed_and_resumed_gives_the_uninterrupted_results, .timeout = 900)
+{
+    char a[1024], b[1024], cmd[8192], pa[1200], pb[1200];
+    const char *bin = getenv("SQUEAL_BIN");
+    int i, rc;
+    if (!bin || !*bin) bin = "build/squeal";
+    cr_assert(th_tmpdir("run_a", a) && th_tmpdir("run_b", b));
+    snprintf(cmd, sizeof cmd, RUN " --out %s", a);
+    rc = th_run(cmd, out, sizeof out, err, sizeof err);
+    cr_assert_eq(rc, 0, "uninterrupted run failed: %s", err);
+    /* the same run, killed (SIGKILL) as soon as its first case is written */
+    snprintf(cmd, sizeof cmd,
+             "%s " RUN " --out %s >/dev/null 2>&1 & pid=$!; n=0; "
+             "while [ ! -f %s/cases/straight/case.json ] && [ $n -lt 3000 ]; do sleep 0.1; n=$((n+1)); done; "
+             "kill -9 $pid; wait $pid 2>/dev/null; exit 0",
+             bin, b, b);
+    cr_assert_eq(system(cmd), 0);
+    snprintf(pb, sizeof pb, "%s/cases/straight/case.json", b);
+    cr_assert(th_exists(pb), "the killed run wrote no case");
+    snprintf(pb, sizeof pb, "%s/report.json", b);
+    cr_expect(!th_exists(pb), "the killed run should not have reached its report");
+    snprintf(cmd, sizeof cmd, "run vehicle_configs/compact_ehps.yaml " CASES " " CORNER " --resume --out %s", b);
+    rc = th_run(cmd, out, sizeof out, err, sizeof err);
+    cr_assert_eq(rc, 0, "resumed run failed: %s", err);
+    cr_expect(strstr(err, "case straight (1 of 3): done before, kept") != NULL, "%s", err);
+    for (i = 0; i < 3; i++) {
+        snprintf(pa, sizeof pa, "%s/cases/%s/case.json", a, case_names[i]);
+        snprintf(pb, sizeof pb, "%s/cases/%s/case.json", b, case_names[i]);
+        expect_same_file(pa, pb);
+        snprintf(pa, sizeof pa, "%s/cases/%s/cea.json", a, case_names[i]);
+        snprintf(pb, sizeof pb, "%s/cases/%s/cea.json", b, case_names[i]);
+        expect_same_file(pa, pb);
+    }
+    snprintf(pa, sizeof pa, "%s/report.json", a);
+    snprintf(pb, sizeof pb, "%s/report.json", b);
+    expect_same_file(pa, pb);
+    snprintf(pa, sizeof pa, "%s/report_cases.csv", a);
+    snprintf(pb, sizeof pb, "%s/report_cases.csv", b);
+    expect_same_file(pa, pb);
+
+    { /* the report's images and links exist */
+        char *html, *p;
+        int nimg = 0;
+        snprintf(pa, sizeof pa, "%s/report.html", a);
+        html = th_read(pa);
+        cr_assert(html);
+        for (p = html; (p = strstr(p, "src=\"")) != NULL; nimg++) {
+            char rel[512], full[1600];
+            size_t n;
+            p += 5;
+            n = strcspn(p, "\"");
+            snprintf(rel, sizeof rel, "%.*s", (int)n, p);
+            snprintf(full, sizeof full, "%s/%s", a, rel);
+            cr_expect(th_exists(full), "report.html shows %s, which does not exist", rel);
+        }
+        /* LTR/roll, Sq, deflection, unstable modes + one pressure map per case */
+        cr_expect_eq(nimg, 4 + 3, "%d images", nimg);
+        cr_expect(strstr(html, "Table 5") && strstr(html, "Table 2") && strstr(html, "Fig. 13"), "a report section is missing");
+        free(html);
+    }
+
+    /* the straight case is `squeal cea` of the corner with the case's displacements and wheel load */
+    {
+        char *cj, *ce, *p, conn[4096] = "", set[8192];
+        double u[16], r[16], F[3], M[3], a1[64], b1[64];
+        int nu, nr, na, nb, k;
+        snprintf(pa, sizeof pa, "%s/cases/straight/case.json", a);
+        cj = th_read(pa);
+        cr_assert(cj);
+        nu = numbers_after(cj, "\"displacement_m\": [", u, 3);
+        cr_assert_eq(nu, 3);
+        /* rebuild the connections with the exact text of each value */
+        p = strstr(cj, "\"connections\"");
+        for (k = 0; k < 3; k++) {
+            char name[64], dofs[16], dsp[256], rot[256];
+            const char *q = strstr(p, "\"coupling\": \"") + 13;
+            size_t n = strcspn(q, "\"");
+            const char *d, *ro;
+            snprintf(name, sizeof name, "%.*s", (int)n, q);
+            snprintf(dofs, sizeof dofs, "%s", strcmp(name, "strut_knuckle") ? "[1, 3]" : "[1, 6]");
+            d = strchr(strstr(q, "\"displacement_m\""), '[');
+            snprintf(dsp, sizeof dsp, "%.*s", (int)(strchr(d, ']') - d + 1), d);
+            ro = strchr(strstr(q, "\"rotation_rad\""), '[');
+            snprintf(rot, sizeof rot, "%.*s", (int)(strchr(ro, ']') - ro + 1), ro);
+            snprintf(conn + strlen(conn), sizeof conn - strlen(conn), "%s{coupling: %s, dofs: %s, displacement_m: %s, rotation_rad: %s}",
+                     k ? ", " : "", name, dofs, dsp, rot);
+            p = (char *)ro;
+        }
+        for (k = 0; conn[k]; k++)
+            if (conn[k] == '\n') conn[k] = ' ';
+        nr = numbers_after(cj, "\"force_N\": [", F, 1) + numbers_after(cj, "\"moment_Nm\": [", M, 1);
+        cr_assert_eq(nr, 2);
+        {
+            const char *fq = strchr(strstr(cj, "\"force_N\""), '['), *mq = strchr(strstr(cj, "\"moment_Nm\""), '[');
+            char fs[256], ms[256];
+            snprintf(fs, sizeof fs, "%.*s", (int)(strchr(fq, ']') - fq + 1), fq);
+            snprintf(ms, sizeof ms, "%.*s", (int)(strchr(mq, ']') - mq + 1), mq);
+            for (k = 0; fs[k]; k++) if (fs[k] == '\n') fs[k] = ' ';
+            for (k = 0; ms[k]; k++) if (ms[k] == '\n') ms[k] = ' ';
+            snprintf(set, sizeof set,
+                     "cea vehicle_configs/corner_compact_ehps.yaml --set mesh.inp=../data/meshes/corner_coarse.inp "
+                     "--set cea.modes=24 --set cea.f_max_hz=3000 --set cea.mu=[0.3,0.45] --set output.vtu_modes=0 "
+                     "--set 'connections=[%s]' --set 'wheel_load.force_N=%s' --set 'wheel_load.moment_Nm=%s' --json --quiet",
+                     conn, fs, ms);
+        }
+        rc = th_run(set, out, sizeof out, err, sizeof err);
+        cr_assert_eq(rc, 0, "squeal cea failed: %s", err);
+        snprintf(pa, sizeof pa, "%s/cases/straight/cea.json", a);
+        ce = th_read(pa);
+        cr_assert(ce);
+        na = numbers_after(ce, "\"sq_Pa\": ", a1, 64);
+        nb = numbers_after(out, "\"sq_Pa\": ", b1, 64);
+        cr_expect(na == 2 && nb == 2, "%d / %d pads", na, nb);
+        for (k = 0; k < na && k < nb; k++) cr_expect(fabs(a1[k] - b1[k]) < 1e-9 * fabs(a1[k]), "Sq %.12g vs %.12g", a1[k], b1[k]);
+        na = numbers_after(ce, "\"freq_hz\": ", a1, 64);
+        nb = numbers_after(out, "\"freq_hz\": ", b1, 64);
+        cr_expect(na == nb && na > 10, "%d vs %d complex modes", na, nb);
+        for (k = 0; k < na && k < nb; k++) cr_expect(fabs(a1[k] - b1[k]) < 1e-9 * fabs(a1[k]) + 1e-9, "mode %d: %.12g vs %.12g Hz", k, a1[k], b1[k]);
+        (void)r;
+        free(cj);
+        free(ce);
+    }
+
+    /* compare: the cases are already in the directory */
+    snprintf(cmd, sizeof cmd, "compare vehicle_configs/compact_ehps.yaml straight right_480 " CASES " " CORNER " --quiet --out %s", a);
+    rc = th_run(cmd, out, sizeof out, err, sizeof err);
+    cr_assert_eq(rc, 0, "compare failed: %s", err);
+    snprintf(pa, sizeof pa, "%s/compare.html", a);
+    {
+        char *h = th_read(pa);
+        cr_assert(h);
+        cr_expect(strstr(h, "straight against right_480") && strstr(h, "cases/right_480/pad_pressure.png"), "compare.html");
+        free(h);
+    }
+}
+
+/* Cases from a bridge file: a version from the future is refused with the file and line. */
+Test(run, a_bridge_file_from_the_future_is_refused)
+{
+    char d[1024], cmd[4096];
+    const char *p;
+    cr_assert(th_tmpdir("run_bridge", d));
+    char cwd[2048];
+    p = th_write(d, "cases.bridge", "format squeal.bridge/2\nunits mm rad N N*m\n");
+    cr_assert(getcwd(cwd, sizeof cwd));
+    snprintf(cmd, sizeof cmd, "run vehicle_configs/compact_ehps.yaml --set pipeline.bridge_file=%s%s%s --out %s/o --quiet",
+             p[0] == '/' ? "" : cwd, p[0] == '/' ? "" : "/", p, d);
+    cr_expect_eq(th_run(cmd, out, sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "cases.bridge:1") != NULL, "%s", err);
+    cr_expect_eq(th_lines(err), 1, "%s", err);
+}
