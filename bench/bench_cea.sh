@@ -6,17 +6,23 @@
 # repeated on the *CHANGE FRICTION card: without it ccx falls back to 5.75e10 Pa/m, the slip needed
 # (mu p / slope, ~8 um) exceeds the imposed slide (~1 um), every point linearises as sticking and
 # all eigenvalues come out real. Prints the unstable modes of both, the time ratio and peak memory.
-# Usage: sh bench/bench_cea.sh [mu] [modes]   (from the repository root; `make bench` runs it)
+# The slide matters: a slipping point's friction force turns with the slip direction, which ccx
+# linearises as a tangential stiffness mu p / slip across the sliding direction (5e11 Pa/m per area
+# at 1 um: it stiffens the pads' shear); squeal's steady sliding has no such term (the direction
+# follows the sliding velocity, not a slip distance). A 100 um slide (1e-3 rad) makes it small.
+# Usage: sh bench/bench_cea.sh [mu] [modes] [hub rotation, rad] [stick slope, Pa/m]   (from the repository root)
 set -eu
 mu=${1:-0.5}
 modes=${2:-40}
+theta=${3:-1e-3}
+slope=${4:-1.0e13}
 mesh=data/meshes/disc_pad_coarse.inp
 dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
+[ -n "${KEEP:-}" ] && echo "keeping $dir" || trap 'rm -rf "$dir"' EXIT
 cp "$mesh" "$dir/mesh.inp"
 mueff=$(awk -v m="$mu" 'BEGIN{printf "%.6g", 0.95 * m}')
 # hub rotation by theta about z: u = theta (-y, x, 0) on the NHUB nodes
-awk -v th=1e-5 '
+awk -v th="$theta" '
     /^\*/ { insec = 0 }
     /^\*NODE/ { nodes = 1; next }
     /^\*/ { nodes = 0 }
@@ -27,12 +33,12 @@ awk -v th=1e-5 '
 ' "$mesh" | sort -n > "$dir/slide.txt"
 {
     printf '*INCLUDE, INPUT=mesh.inp\n*SURFACE INTERACTION, NAME=SI\n*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR\n1.0e13\n'
-    printf '*FRICTION\n%s, 1.0e13\n*CONTACT PAIR, INTERACTION=SI, TYPE=SURFACE TO SURFACE\nSPAD, SDISC\n' "$mu"
+    printf '*FRICTION\n%s, %s\n*CONTACT PAIR, INTERACTION=SI, TYPE=SURFACE TO SURFACE\nSPAD, SDISC\n' "$mu" "$slope"
     printf '*BOUNDARY\nNHUB, 1, 3\nNPADTOP, 1, 2\n'
     printf '*STEP, NLGEOM=NO\n*STATIC\n*DSLOAD\nSPADTOP, P, 1.0e6\n*END STEP\n'
     printf '*STEP, NLGEOM=NO\n*STATIC\n*BOUNDARY\n'
     cat "$dir/slide.txt"
-    printf '*END STEP\n*STEP, PERTURBATION\n*CHANGE FRICTION, INTERACTION=SI\n*FRICTION\n%s, 1.0e13\n' "$mueff"
+    printf '*END STEP\n*STEP, PERTURBATION\n*CHANGE FRICTION, INTERACTION=SI\n*FRICTION\n%s, %s\n' "$mueff" "$slope"
     printf '*FREQUENCY\n%s\n*END STEP\n' "$modes"
 } > "$dir/ccx.inp"
 /usr/bin/time -f "%e %M" -o "$dir/t_ours" build/squeal cea vehicle_configs/benchmarks/disc_pad.yaml \
@@ -41,7 +47,7 @@ awk -v th=1e-5 '
 read -r ts ms < "$dir/t_ours"
 read -r tc mc < "$dir/t_ccx"
 dof=$(grep -m1 '"dof"' "$dir/ours.json" | tr -dc '0-9')
-echo "disc-pad friction CEA, mu_eff = $mueff, $modes real modes; squeal $dof DOF"
+echo "disc-pad friction CEA, mu_eff = $mueff, $modes real modes, hub turned $theta rad; squeal $dof DOF"
 echo "  CalculiX unstable (Hz, growth 1/s):"
 awk '/E I G E N V A L U E   O U T P U T/{f=1;next} /P A R T I C/{f=0} f&&NF==4&&$4+0<0{printf "    %.1f  %.1f\n", $3, -$4}' "$dir/ccx.dat"
 echo "  squeal unstable (Hz, growth 1/s):"

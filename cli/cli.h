@@ -58,6 +58,8 @@ struct fe_cea_run;
 int cli_cea_outputs(const char *dir, const struct fe_cea_study *s, const struct fe_cea_run *r,
                     const char *json, sq_error *err);
 void cli_cea_balance_warning(const struct fe_cea_study *s, const struct fe_cea_run *r);
+/* The "pads" array of a run: per pad Sq, pressures, contact ratio, force, centre of pressure. */
+void cli_cea_pads_json(const struct fe_cea_study *s, const struct fe_cea_run *r, sq_json *j);
 /* The squeal.cea/1 JSON of a run (an object). */
 void cli_cea_json(const struct fe_cea_study *s, const struct fe_cea_run *r, sq_json *j);
 /* Point x in pad p's plane: tangential (sliding) and radial coordinates about the disc axis, mm. */

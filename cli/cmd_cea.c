@@ -9,6 +9,29 @@
 #include <stdio.h>
 #include <string.h>
 
+void cli_cea_pads_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
+{
+    int i;
+    sq_json_array_begin(j, "pads");
+    for (i = 0; i < r->npads; i++) {
+        const fe_pressure_stats *st = &r->pad_stats[i];
+        double t, rad;
+        cli_pad_plane(s, r, i, st->centre, &t, &rad);
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "name", s->pads[i].name);
+        sq_json_num(j, "sq_Pa", st->sq);
+        sq_json_num(j, "mean_pressure_Pa", st->mean_pressure);
+        sq_json_num(j, "contact_ratio", st->contact_ratio);
+        sq_json_num(j, "normal_force_N", st->normal_force);
+        sq_json_nums(j, "centre_of_pressure_m", st->centre, 3);
+        sq_json_num(j, "centre_tangential_mm", t);
+        sq_json_num(j, "centre_radial_mm", rad);
+        sq_json_num(j, "nominal_area_m2", st->nominal_area);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+}
+
 void cli_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
 {
     int i, k;
@@ -20,20 +43,7 @@ void cli_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_num(j, "disc_spin_rad_per_s", s->speed_kmh / 3.6 / s->rolling_radius);
     sq_json_bool(j, "gyroscopic", r->gyro != NULL);
     sq_json_int(j, "contact_iterations", r->contact.iterations);
-    sq_json_array_begin(j, "pads");
-    for (i = 0; i < r->npads; i++) {
-        const fe_pressure_stats *st = &r->pad_stats[i];
-        sq_json_object_begin(j, NULL);
-        sq_json_str(j, "name", s->pads[i].name);
-        sq_json_num(j, "sq_Pa", st->sq);
-        sq_json_num(j, "mean_pressure_Pa", st->mean_pressure);
-        sq_json_num(j, "contact_ratio", st->contact_ratio);
-        sq_json_num(j, "normal_force_N", st->normal_force);
-        sq_json_nums(j, "centre_of_pressure_m", st->centre, 3);
-        sq_json_num(j, "nominal_area_m2", st->nominal_area);
-        sq_json_object_end(j);
-    }
-    sq_json_array_end(j);
+    cli_cea_pads_json(s, r, j);
     sq_json_array_begin(j, "real_modes_hz");
     for (i = 0; i < r->modes.n; i++) sq_json_num(j, NULL, r->modes.freq_hz[i]);
     sq_json_array_end(j);

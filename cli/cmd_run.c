@@ -62,7 +62,7 @@ static void case_json(const run_ctx *c, const br_case *bc, const mbd_case *mc, c
                       const mbd_axle_result *ar, const fe_cea_run *r, const double defl[4], sq_json *j)
 {
     const fe_cea_study *s = &c->corner;
-    int i, k, p;
+    int i, k;
     sq_json_object_begin(j, NULL);
     sq_json_header(j, RUN_CASE_FORMAT);
     sq_json_str(j, "name", bc->name);
@@ -102,23 +102,7 @@ static void case_json(const run_ctx *c, const br_case *bc, const mbd_case *mc, c
     sq_json_num(j, "clamp_force_N", r->applied_force);
     sq_json_int(j, "real_modes", r->modes.n);
     sq_json_num(j, "real_modes_max_hz", r->modes.n ? r->modes.freq_hz[r->modes.n - 1] : 0);
-    sq_json_array_begin(j, "pads");
-    for (p = 0; p < r->npads; p++) {
-        const fe_pressure_stats *ps = &r->pad_stats[p];
-        double t, rad;
-        cli_pad_plane(s, r, p, ps->centre, &t, &rad);
-        sq_json_object_begin(j, NULL);
-        sq_json_str(j, "name", s->pads[p].name);
-        sq_json_num(j, "sq_Pa", ps->sq);
-        sq_json_num(j, "mean_pressure_Pa", ps->mean_pressure);
-        sq_json_num(j, "contact_ratio", ps->contact_ratio);
-        sq_json_num(j, "normal_force_N", ps->normal_force);
-        sq_json_nums(j, "centre_of_pressure_m", ps->centre, 3);
-        sq_json_num(j, "centre_tangential_mm", t);
-        sq_json_num(j, "centre_radial_mm", rad);
-        sq_json_object_end(j);
-    }
-    sq_json_array_end(j);
+    cli_cea_pads_json(s, r, j);
     sq_json_object_begin(j, "knuckle_deflection_rad");
     sq_json_num(j, "a_x1", defl[0]);
     sq_json_num(j, "a_z1", defl[1]);
@@ -366,6 +350,13 @@ static void ctx_free(run_ctx *c)
     sq_free(c->given);
 }
 
+static void ctx_init(run_ctx *c, const cli_opts *o, sq_error *err)
+{
+    memset(c, 0, sizeof *c);
+    sq_error_clear(err);
+    c->o = o;
+}
+
 int cmd_run(const cli_opts *o)
 {
     run_ctx c;
@@ -373,9 +364,7 @@ int cmd_run(const cli_opts *o)
     int rc, n = 0;
     const char *names[MBD_MAX_CASES];
     const char *out = o->out ? o->out : "squeal_run";
-    memset(&c, 0, sizeof c);
-    sq_error_clear(&err);
-    c.o = o;
+    ctx_init(&c, o, &err);
     rc = pipeline(o, out, NULL, 0, o->resume, o->jobs <= 1 || o->worker, names, &n, &c, &err);
     if (rc == SQ_OK && o->jobs > 1 && !o->worker) {
         const char *todo[MBD_MAX_CASES];
@@ -424,9 +413,7 @@ int cmd_compare(const cli_opts *o)
     int rc, n = 0;
     const char *names[MBD_MAX_CASES];
     const char *out = o->out ? o->out : "squeal_compare";
-    memset(&c, 0, sizeof c);
-    sq_error_clear(&err);
-    c.o = o;
+    ctx_init(&c, o, &err);
     if (o->npos != 3) {
         fprintf(stderr, "squeal: compare needs CONFIG CASE_A CASE_B\n");
         return 1;

@@ -39,29 +39,44 @@ int fe_contact_add_normal(fe_csc **Kp, const fe_dofmap *map, const fe_contact_pa
     size_t ne = 0, cap = 0;
     for (i = 0; i < np; i++) {
         fe_int dof[3 * (FE_MAX_MASTER + 1)];
-        double bv[3 * (FE_MAX_MASTER + 1)], av[3 * (FE_MAX_MASTER + 1)];
-        int nd = pair_vectors(&p[i], p[i].n, dof, bv, av);
-        for (a = 0; a < nd; a++)
-            for (b = 0; b < nd; b++) {
-                double kab = p[i].kn * bv[a] * bv[b];
-                fe_int pa, pb;
-                if (kab == 0) continue;
-                for (pa = map->ptr[dof[a]]; pa < map->ptr[dof[a] + 1]; pa++)
-                    for (pb = map->ptr[dof[b]]; pb < map->ptr[dof[b] + 1]; pb++) {
-                        fe_int r = map->col[pa], c = map->col[pb];
-                        if (r > c) continue;
-                        if (ne == cap) {
-                            size_t nc = cap ? 2 * cap : 256;
-                            ent *t = sq_realloc(e, nc * sizeof *t);
-                            if (!t) goto nomem;
-                            e = t;
-                            cap = nc;
+        double bv[3 * (FE_MAX_MASTER + 1)], av[3 * (FE_MAX_MASTER + 1)], dirs[3][3], kd[3];
+        int nd = 0, nk = 1, d;
+        memcpy(dirs[0], p[i].n, sizeof dirs[0]);
+        kd[0] = p[i].kn;
+        if (p[i].kt > 0) { /* sticking in the tangent plane: two directions across n */
+            double ax[3] = {1, 0, 0}, len;
+            if (fabs(p[i].n[0]) > 0.8) ax[0] = 0, ax[1] = 1;
+            sq_v3_cross(p[i].n, ax, dirs[1]);
+            len = sq_v3_norm(dirs[1]);
+            for (d = 0; d < 3; d++) dirs[1][d] /= len;
+            sq_v3_cross(p[i].n, dirs[1], dirs[2]);
+            kd[1] = kd[2] = p[i].kt;
+            nk = 3;
+        }
+        for (d = 0; d < nk; d++) {
+            nd = pair_vectors(&p[i], dirs[d], dof, bv, av);
+            for (a = 0; a < nd; a++)
+                for (b = 0; b < nd; b++) {
+                    double kab = kd[d] * bv[a] * bv[b];
+                    fe_int pa, pb;
+                    if (kab == 0) continue;
+                    for (pa = map->ptr[dof[a]]; pa < map->ptr[dof[a] + 1]; pa++)
+                        for (pb = map->ptr[dof[b]]; pb < map->ptr[dof[b] + 1]; pb++) {
+                            fe_int r = map->col[pa], c = map->col[pb];
+                            if (r > c) continue;
+                            if (ne == cap) {
+                                size_t nc = cap ? 2 * cap : 256;
+                                ent *t = sq_realloc(e, nc * sizeof *t);
+                                if (!t) goto nomem;
+                                e = t;
+                                cap = nc;
+                            }
+                            e[ne].r = r;
+                            e[ne].c = c;
+                            e[ne++].v = map->coef[pa] * kab * map->coef[pb];
                         }
-                        e[ne].r = r;
-                        e[ne].c = c;
-                        e[ne++].v = map->coef[pa] * kab * map->coef[pb];
-                    }
-            }
+                }
+        }
     }
     /* merge into a new CSC: column by column through a dense accumulator */
     C = sq_calloc(1, sizeof *C);

@@ -41,6 +41,7 @@ static const sq_key keys[] = {
     {"sets.disc_elements", SQ_T_STR, "", 0, 0, 0, C(disc_elset), 0, 0, 0, "EDISC", NULL, NULL, "the disc's elements (they spin: gyroscopic term)"},
     {"brake.pressure_MPa", SQ_T_NUM, "MPa", 0, 100, SQ_LO_OPEN, C(pressure_MPa), 0, 0, 0, "1.0", NULL, NULL, "pressure on the pressure surface"},
     {"contact.penalty_Pa_per_m", SQ_T_NUM, "Pa/m", 0, 1e20, SQ_LO_OPEN, C(penalty), 0, 0, 0, "1e13", NULL, NULL, "normal contact stiffness per area"},
+    {"contact.tangential_penalty_Pa_per_m", SQ_T_NUM, "Pa/m", 0, 1e20, 0, C(tpenalty), 0, 0, 0, "0", NULL, NULL, "tangential stick stiffness per area (0: the pads slide freely, steady braking; CalculiX's perturbation keeps its stick slope)"},
     {"contact.search_m", SQ_T_NUM, "m", 0, 1, SQ_LO_OPEN, C(search), 0, 0, 0, "0.001", NULL, NULL, "pairing distance"},
     {"disc.axis_point_m", SQ_T_VEC, "m", -10, 10, 0, C(axis_point), C(n_axis_point), 3, 3, "[0, 0, 0]", NULL, NULL, "a point on the disc axis"},
     {"disc.axis_direction", SQ_T_VEC, "-", -1, 1, 0, C(axis_dir), C(n_axis_dir), 3, 3, "[0, 0, 1]", NULL, NULL, "rotation axis (right-hand rule gives the sliding direction)"},
@@ -289,8 +290,10 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     for (i = 0; i < s->npads; i++) {
         fe_contact_set one;
         const fe_cea_pad *pd = &s->pads[i];
+        int k;
         if ((rc = fe_contact_build(m, fe_mesh_surface(m, pd->pad_surface), fe_mesh_surface(m, pd->disc_surface), s->penalty,
                                    s->search, s->axis_point, s->axis_dir, &one, err)) != SQ_OK) goto done;
+        for (k = 0; k < one.np; k++) one.pairs[k].kt = s->tpenalty * one.area[k];
         out->pad_first[i] = out->cs.np;
         out->pad_np[i] = one.np;
         rc = fe_contact_append(&out->cs, &one, err);

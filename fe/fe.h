@@ -307,11 +307,14 @@ typedef struct fe_contact_pair {
     double w[FE_MAX_MASTER];        /* master shape weights at the slave's projection */
     double n[3], t[3];              /* unit normal and sliding direction */
     double kn;                      /* normal contact stiffness, N/m */
+    double kt;                      /* tangential stick stiffness, N/m (0: free sliding; CalculiX's
+                                     * perturbation keeps its stick slope here) */
     double N0;                      /* normal force at the operating point, N (friction damping) */
     double dmu_dv;                  /* friction slope at the sliding speed, s/m: C_f = dmu/dv N0 a_t a_t^T */
 } fe_contact_pair;
 
-/* Adds the contact normal stiffness K_n of the pairs to K (through the DOF map): K <- K + K_n. */
+/* Adds the contact normal stiffness K_n of the pairs to K (through the DOF map): K <- K + K_n,
+ * and with kt > 0 the tangential stick stiffness kt (I - n n^T) on the same relative motion. */
 int fe_contact_add_normal(fe_csc **K, const fe_dofmap *map, const fe_contact_pair *p, int np,
                           sq_error *err);
 

@@ -72,7 +72,7 @@ typedef struct fe_cea_study {
     int nextra;              /* base.extra in use: boundary, then 6 per connection */
     char *disc_elset;        /* the spinning elements (gyroscopic term) */
     int gyroscopic;          /* add the disc's gyroscopic matrix at the disc speed */
-    double pressure_MPa, penalty, search;
+    double pressure_MPa, penalty, tpenalty, search;
     double axis_point[3], axis_dir[3];
     int n_axis_point, n_axis_dir;
     double mu[64];
