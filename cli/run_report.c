@@ -281,8 +281,19 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
                           a->pad[p], 1e-6 * a->sq[p], a->name, 1e-6 * b->sq[p], b->name,
                           100 * (b->sq[p] - a->sq[p]) / a->sq[p], a->cr[p], b->cr[p], b->ct[p] - a->ct[p], b->crad[p] - a->crad[p]);
         }
-        sq_buf_printf(&h, "<li>Seed 001 (Fig. 11): Sq rises with the steering angle. Here it %s on %d of %d pads.</li>\n",
-                      rising == a->npads ? "rises" : rising ? "rises" : "does not rise", rising, a->npads);
+        sq_buf_printf(&h, "<li>Seed 001 (Fig. 11): Sq rises with the steering angle. From %s to %s it rises on %d of %d pads.</li>\n",
+                      a->name, b->name, rising, a->npads);
+        { /* the sweep with the vehicle model's loads (no measured ones), if it is not the squeal case */
+            int hm = -1;
+            for (i = 0; i < n; i++)
+                if (!rows[i].measured && i != lo && (hm < 0 || fabs(rows[i].swa) > fabs(rows[hm].swa))) hm = i;
+            if (hm >= 0 && hm != sc) {
+                sq_buf_printf(&h, "<li>With the vehicle model's loads (%s to %s): Sq", a->name, rows[hm].name);
+                for (p = 0; p < a->npads && p < rows[hm].npads; p++)
+                    sq_buf_printf(&h, "%s %s %+.2f %%", p ? "," : "", a->pad[p], 100 * (rows[hm].sq[p] - a->sq[p]) / a->sq[p]);
+                sq_buf_puts(&h, ".</li>\n");
+            }
+        }
         for (m = 0; m < a->nmu; m++) nua += a->nun[m];
         for (m = 0; m < b->nmu; m++) nub += b->nun[m];
         sq_buf_printf(&h, "<li>Unstable modes over the %d friction coefficients: %d in %s, %d in %s.</li>\n", b->nmu, nua,
