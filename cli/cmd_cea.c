@@ -260,10 +260,14 @@ int cli_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r,
 }
 
 /* Every pad carries the clamp force (the pads' abutments and pins take the rest): warn when one
- * misses it by more than 1 %. */
+ * misses it by more than 1 %; and when the mode count, not f_max, ended the basis. */
 void cli_cea_balance_warning(const fe_cea_study *s, const fe_cea_run *r)
 {
     int i;
+    if (s->modes.f_max_hz > 0 && r->modes.n >= s->modes.count && r->modes.n > 0 &&
+        r->modes.freq_hz[r->modes.n - 1] < s->modes.f_max_hz)
+        fprintf(stderr, "squeal: warning: the basis stops at cea.modes = %d (%.0f Hz), below cea.f_max_hz = %.0f Hz: "
+                        "raise cea.modes\n", s->modes.count, r->modes.freq_hz[r->modes.n - 1], s->modes.f_max_hz);
     for (i = 0; i < r->npads && r->applied_force > 0; i++)
         if (fabs(r->pad_stats[i].normal_force - r->applied_force) > 0.01 * r->applied_force)
             fprintf(stderr, "squeal: warning: pad %s carries %.6g N, not the clamp force %.6g N\n", s->pads[i].name,

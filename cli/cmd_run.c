@@ -162,6 +162,7 @@ static int run_case(run_ctx *c, int i, int n, const mbd_case *mc, const br_case 
         if ((rc = mbd_table2_csv(path, &ar, err)) != SQ_OK) goto done;
         c->corner.pressure_MPa = mc->brake_pressure_MPa;
         c->corner.speed_kmh = mc->speed_kmh;
+        c->corner.static_mu = c->cfg.veh.front_pad_mu; /* the braking friction of the static step */
     } else {
         *bc = *given;
     }

@@ -42,6 +42,7 @@ static const sq_key keys[] = {
     {"brake.pressure_MPa", SQ_T_NUM, "MPa", 0, 100, SQ_LO_OPEN, C(pressure_MPa), 0, 0, 0, "1.0", NULL, NULL, "pressure on the pressure surface"},
     {"contact.penalty_Pa_per_m", SQ_T_NUM, "Pa/m", 0, 1e20, SQ_LO_OPEN, C(penalty), 0, 0, 0, "1e13", NULL, NULL, "normal contact stiffness per area"},
     {"contact.tangential_penalty_Pa_per_m", SQ_T_NUM, "Pa/m", 0, 1e20, 0, C(tpenalty), 0, 0, 0, "0", NULL, NULL, "tangential stick stiffness per area (0: the pads slide freely, steady braking; CalculiX's perturbation keeps its stick slope)"},
+    {"contact.friction_coefficient", SQ_T_NUM, "-", 0, 2, 0, C(static_mu), 0, 0, 0, "0", NULL, NULL, "sliding friction of the static contact step (0: frictionless; the CEA's mu list is separate)"},
     {"contact.search_m", SQ_T_NUM, "m", 0, 1, SQ_LO_OPEN, C(search), 0, 0, 0, "0.001", NULL, NULL, "pairing distance"},
     {"disc.axis_point_m", SQ_T_VEC, "m", -10, 10, 0, C(axis_point), C(n_axis_point), 3, 3, "[0, 0, 0]", NULL, NULL, "a point on the disc axis"},
     {"disc.axis_direction", SQ_T_VEC, "-", -1, 1, 0, C(axis_dir), C(n_axis_dir), 3, 3, "[0, 0, 1]", NULL, NULL, "rotation axis (right-hand rule gives the sliding direction)"},
@@ -301,6 +302,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         if (rc != SQ_OK) goto done;
     }
     out->npads = s->npads;
+    out->cs.mu = s->static_mu;
     sq_progress_report(prog, "contact", 0.0);
     if ((rc = fe_contact_solve(m, map, &out->cs, f, 1, &out->contact, prog, err)) != SQ_OK) goto done;
     for (i = 0; i < s->npads; i++) {

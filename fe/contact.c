@@ -176,9 +176,9 @@ int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_se
 {
     fe_system base;
     fe_contact_pair *act = NULL;
-    double *f0 = NULL, *rhs = NULL;
+    double *f0 = NULL, *rhs = NULL, *rhs0 = NULL, *uprev = NULL;
     fe_int k;
-    int rc, it, i, changed = 0;
+    int rc, it, i, changed = 0, fit;
     memset(res, 0, sizeof *res);
     if ((rc = fe_check_held(m, map, err)) != SQ_OK) return rc;
     if ((rc = fe_assemble(m, map, with_mass, f_ext, &base, prog, err)) != SQ_OK) return rc;
@@ -189,7 +189,9 @@ int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_se
     act = sq_malloc((size_t)cs->np * sizeof *act);
     f0 = sq_malloc((size_t)map->nfull * sizeof *f0);
     rhs = sq_malloc((size_t)(map->nfree ? map->nfree : 1) * sizeof *rhs);
-    if (!res->u || !res->force || !res->pressure || !res->active || !act || !f0 || !rhs) {
+    rhs0 = sq_malloc((size_t)(map->nfree ? map->nfree : 1) * sizeof *rhs0);
+    uprev = sq_calloc((size_t)(map->nfree ? map->nfree : 1), sizeof *uprev);
+    if (!res->u || !res->force || !res->pressure || !res->active || !act || !f0 || !rhs || !rhs0 || !uprev) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
@@ -221,7 +223,49 @@ int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_se
             for (q = map->ptr[k]; q < map->ptr[k + 1]; q++) rhs[map->col[q]] += map->coef[q] * f0[k];
         }
         rc = fe_chol_factor(K, NULL, 0, &F, &failed, err);
-        if (rc == SQ_OK) rc = fe_chol_solve(F, rhs, 1, err);
+        if (rc == SQ_OK && cs->mu > 0) { /* steady sliding: the friction of the closed points as loads */
+            memcpy(rhs0, rhs, (size_t)map->nfree * sizeof *rhs0);
+            rc = fe_chol_solve(F, rhs, 1, err);
+            for (fit = 0; rc == SQ_OK; fit++) {
+                double du = 0, un = 0;
+                fe_expand(map, rhs, res->u);
+                memset(f0, 0, (size_t)map->nfull * sizeof *f0);
+                for (i = 0; i < cs->np; i++) { /* mu N t on the pad, -w_j mu N t on the disc */
+                    const fe_contact_pair *p = &cs->pairs[i];
+                    double g, N;
+                    int d, j;
+                    if (!res->active[i]) continue;
+                    g = gap(cs, i, res->u);
+                    N = g < 0 ? -p->kn * g : 0;
+                    for (d = 0; d < 3; d++) {
+                        f0[6 * p->slave + d] += cs->mu * N * p->t[d];
+                        for (j = 0; j < p->nm; j++) f0[6 * p->master[j] + d] -= cs->mu * N * p->w[j] * p->t[d];
+                    }
+                }
+                memcpy(rhs, rhs0, (size_t)map->nfree * sizeof *rhs);
+                for (k = 0; k < map->nfull; k++) {
+                    fe_int q;
+                    if (f0[k] == 0) continue;
+                    for (q = map->ptr[k]; q < map->ptr[k + 1]; q++) rhs[map->col[q]] += map->coef[q] * f0[k];
+                }
+                if ((rc = fe_chol_solve(F, rhs, 1, err)) != SQ_OK) break;
+                for (k = 0; k < map->nfree; k++) {
+                    du = fmax(du, fabs(rhs[k] - uprev[k]));
+                    un = fmax(un, fabs(rhs[k]));
+                }
+                memcpy(uprev, rhs, (size_t)map->nfree * sizeof *uprev);
+                if (du <= 1e-10 * un) break;
+                if (fit == 200) {
+                    rc = sq_error_set(err, SQ_ERR_NUMERIC, m->path, 0, 0, "contact", NULL, NULL,
+                                      "the sliding-friction equilibrium (mu = %g) did not settle in 200 iterations "
+                                      "(last change %.3g of %.3g): friction may make the static state unstable",
+                                      cs->mu, du, un);
+                    break;
+                }
+            }
+        } else if (rc == SQ_OK) {
+            rc = fe_chol_solve(F, rhs, 1, err);
+        }
         fe_chol_free(&F);
         if (rc != SQ_OK) {
             if (failed >= 0 && err) {
@@ -286,6 +330,8 @@ done:
     sq_free(act);
     sq_free(f0);
     sq_free(rhs);
+    sq_free(rhs0);
+    sq_free(uprev);
     if (rc != SQ_OK) fe_contact_result_free(res);
     return rc;
 }

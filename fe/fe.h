@@ -360,6 +360,8 @@ typedef struct fe_contact_set {
     fe_contact_pair *pairs;  /* [np] one per slave node that projects on the master surface */
     double *g0;              /* [np] initial gap along n, m (< 0: overclosed) */
     double *area;            /* [np] tributary area of the slave node, m^2 */
+    double mu;               /* sliding friction of the static step (0: frictionless): every closed
+                              * point carries mu N t, the disc dragging the pad along t */
 } fe_contact_set;
 
 /* Pairs every node of the slave surface with its closest master face within `search` (m);
@@ -384,8 +386,10 @@ typedef struct fe_contact_result {
     fe_system sys;           /* K + K_n of the final active set, M if requested */
 } fe_contact_result;
 
-/* Linear elastic bodies in frictionless penalty contact: solve, update the active set (gap < 0),
- * repeat until it does not change (at most 50 times). With with_mass, res->sys also gets M, for
+/* Linear elastic bodies in penalty contact: solve, update the active set (gap < 0), repeat until
+ * it does not change (at most 50 times). With cs->mu > 0 each solve is the steady-sliding
+ * equilibrium: the friction mu N t of the closed points as loads, iterated on one factorisation
+ * to a fixed point (1e-10). With with_mass, res->sys also gets M, for
  * the modes of the pressed system. */
 int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *cs,
                      const double *f_ext, int with_mass, fe_contact_result *res,

@@ -73,6 +73,7 @@ typedef struct fe_cea_study {
     char *disc_elset;        /* the spinning elements (gyroscopic term) */
     int gyroscopic;          /* add the disc's gyroscopic matrix at the disc speed */
     double pressure_MPa, penalty, tpenalty, search;
+    double static_mu;        /* sliding friction of the static step (0: frictionless) */
     double axis_point[3], axis_dir[3];
     int n_axis_point, n_axis_dir;
     double mu[64];

@@ -11,6 +11,8 @@
 
 /* Two C3D8 blocks on [0,1]^2: bottom z in [0, 0.5] (n x n x 2 cells), top z in [0.5 + gap, 1 + gap]
  * (m x m x 2 cells), separate nodes; symmetry rollers on x = 0 and y = 0, bottom held in z. */
+static int top_held_at_top; /* the top block's x roller only on its top face (friction test) */
+
 static fe_mesh *blocks(int n, int mm, double gap)
 {
     static char text[1 << 18];
@@ -63,7 +65,7 @@ static fe_mesh *blocks(int n, int mm, double gap)
     k += (size_t)snprintf(text + k, sizeof text - k, "*NSET, NSET=NX0\n");
     for (b = 0; b < 2; b++) {
         int c = b ? mm : n;
-        for (l = 0; l <= 2; l++)
+        for (l = b && top_held_at_top ? 2 : 0; l <= 2; l++)
             for (j = 0; j <= c; j++) k += (size_t)snprintf(text + k, sizeof text - k, "%d\n", base[b] + (l * (c + 1) + j) * (c + 1) + 1);
     }
     k += (size_t)snprintf(text + k, sizeof text - k, "*NSET, NSET=NY0\n");
@@ -146,5 +148,48 @@ Test(contact, a_contact_that_never_closes_is_an_error)
     sq_error_format(&e, msg, sizeof msg);
     cr_expect(strstr(msg, "contact points closed") != NULL || strstr(msg, "never closes") != NULL, "%s", msg);
     fe_contact_set_free(&cs);
+    fe_mesh_free(&m);
+}
+
+/* Steady sliding friction in the static step: a block pressed on a block, the lower one dragging
+ * the upper along +x with mu N, the upper held in x only on its top face (0.5 above the contact).
+ * Soft contact springs (Winkler foundation, 1e9 Pa/m against blocks 2e11 Pa / 0.5 m: 0.25 %
+ * of the compliance) and a rigid-looking block: moment balance puts the centre of pressure at
+ * -mu h from the middle (towards the entry edge); the normal force is unchanged. */
+Test(contact, sliding_friction_moves_the_centre_of_pressure_by_mu_h)
+{
+    const double mu = 0.2, h = 0.5, p = 1e5;
+    const double ap[3] = {0.5, 0.5, -1e8}, ax[3] = {0, 1, 0}; /* t = +x to 1e-8 */
+    fe_mesh *m;
+    fe_dofmap *map = NULL;
+    fe_contact_set cs;
+    fe_contact_result r;
+    fe_pressure_stats st;
+    double *f;
+    sq_error e;
+    char msg[512];
+    int i;
+    top_held_at_top = 1;
+    m = blocks(8, 8, 0.0);
+    top_held_at_top = 0;
+    cr_assert_eq(fe_dofmap_build(m, NULL, 0, &map, NULL), SQ_OK);
+    f = sq_calloc((size_t)map->nfull, sizeof *f);
+    cr_assert_eq(fe_surface_pressure(m, fe_mesh_surface(m, "SPRESS"), p, f, NULL), SQ_OK);
+    cr_assert_eq(fe_contact_build(m, fe_mesh_surface(m, "SSLAVE"), fe_mesh_surface(m, "SMASTER"), 1e9, 0.01, ap, ax,
+                                  &cs, NULL), SQ_OK);
+    for (i = 0; i < cs.np; i++) cr_assert(cs.pairs[i].t[0] > 0.999, "sliding direction %g", cs.pairs[i].t[0]);
+    cs.mu = mu;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_contact_solve(m, map, &cs, f, 0, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    fe_contact_stats(m, &cs, &r, &st);
+    cr_expect_eq(r.nactive, cs.np, "the block lifts off (%d of %d closed)", r.nactive, cs.np);
+    cr_expect(fabs(st.normal_force - p) < 1e-7 * p, "normal force %.12g N", st.normal_force);
+    cr_expect(fabs((st.centre[0] - 0.5) - (-mu * h)) < 0.01 * mu * h, "centre of pressure x %.6g, expected %.6g",
+              st.centre[0], 0.5 - mu * h);
+    cr_expect(fabs(st.centre[1] - 0.5) < 1e-3, "centre of pressure y %.6g", st.centre[1]); /* no load across */
+    fe_contact_result_free(&r);
+    fe_contact_set_free(&cs);
+    sq_free(f);
+    fe_dofmap_free(&map);
     fe_mesh_free(&m);
 }

@@ -27,6 +27,7 @@ brake:
   pressure_MPa: 1.0
 contact:
   penalty_Pa_per_m: 1.0e13
+  friction_coefficient: 0.42          # braking: the pads slide (squeal run takes brake.front.pad_friction_coefficient)
   search_m: 0.001
 disc:
   axis_point_m: [0, 0.741, 0.290]     # wheel centre line, mid-disc
