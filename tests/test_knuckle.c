@@ -5,6 +5,7 @@
 #include <criterion/criterion.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "bridge/br.h"
@@ -101,4 +102,56 @@ Test(knuckle, fe_reactions_match_the_mbd_wrenches, .timeout = 180)
     }
     mbd_config_free(&cfg);
     fe_mesh_free(&m);
+}
+
+/* The sorted node coordinates of an element set's nodes. */
+static int cmp3(const void *a, const void *b)
+{
+    const double *x = a, *y = b;
+    int k;
+    for (k = 0; k < 3; k++)
+        if (fabs(x[k] - y[k]) > 1e-9) return x[k] < y[k] ? -1 : 1;
+    return 0;
+}
+
+static double *set_nodes(const fe_mesh *m, const char *elset, fe_int *n)
+{
+    const fe_set *s = fe_mesh_elset(m, elset);
+    unsigned char *mark = sq_calloc((size_t)m->nn, 1);
+    double *x;
+    fe_int i, k, q = 0;
+    cr_assert(s && mark);
+    for (i = 0; i < s->n; i++)
+        for (k = m->eptr[s->items[i]]; k < m->eptr[s->items[i] + 1]; k++) mark[m->conn[k]] = 1;
+    for (i = 0; i < m->nn; i++) q += mark[i];
+    x = sq_malloc((size_t)(3 * q) * sizeof *x);
+    for (i = 0, q = 0; i < m->nn; i++)
+        if (mark[i]) memcpy(x + 3 * q++, m->x + 3 * i, 3 * sizeof *x);
+    qsort(x, (size_t)q, 3 * sizeof *x, cmp3);
+    sq_free(mark);
+    *n = q;
+    return x;
+}
+
+/* One knuckle in both models: the knuckle the MBD condenses (knuckle.inp) and the default (medium)
+ * corner's knuckle are one Gmsh mesh of knuckle_body.geo -- the same nodes to 1e-9 m. */
+Test(knuckle, the_condensed_knuckle_is_the_corners_knuckle, .timeout = 120)
+{
+    fe_mesh *a = NULL, *b = NULL;
+    fe_int na, nb, i;
+    double *xa, *xb, worst = 0;
+    sq_error e;
+    char msg[512];
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp(KNUCKLE, &a, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_mesh_read_inp("data/meshes/corner_medium.inp", &b, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    xa = set_nodes(a, "KNUCKLE", &na);
+    xb = set_nodes(b, "KNUCKLE", &nb);
+    cr_assert_eq(na, nb, "%lld vs %lld knuckle nodes", (long long)na, (long long)nb);
+    for (i = 0; i < 3 * na; i++) worst = fmax(worst, fabs(xa[i] - xb[i]));
+    cr_expect(worst < 1e-9, "knuckle nodes differ by %g m", worst);
+    sq_free(xa);
+    sq_free(xb);
+    fe_mesh_free(&a);
+    fe_mesh_free(&b);
 }
