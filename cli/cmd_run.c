@@ -368,7 +368,7 @@ int cmd_run(const cli_opts *o)
     ctx_init(&c, o, &err);
     rc = pipeline(o, out, NULL, 0, o->resume, o->jobs <= 1 || o->worker, names, &n, &c, &err);
     if (rc == SQ_OK && o->jobs > 1 && !o->worker) {
-        const char *todo[MBD_MAX_CASES];
+        const char *pending[MBD_MAX_CASES];
         int i, nt = 0;
         for (i = 0; i < n; i++) {
             char dir[4096];
@@ -377,9 +377,9 @@ int cmd_run(const cli_opts *o)
                 if (!o->quiet) fprintf(stderr, "squeal: run: case %s: done before, kept\n", names[i]);
                 continue;
             }
-            todo[nt++] = names[i];
+            pending[nt++] = names[i];
         }
-        if (rc == SQ_OK) rc = spawn_workers(o, &c, todo, nt, &err);
+        if (rc == SQ_OK) rc = spawn_workers(o, &c, pending, nt, &err);
     }
     if (rc == SQ_OK && o->worker) {
         ctx_free(&c);
