@@ -64,8 +64,9 @@ static const cli_command commands[] = {
      cmd_kc},
     {"cea", "Disc-pad complex eigenvalue analysis: pressed contact, Sq, unstable modes over mu.",
      "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--json] [--quiet]",
-     "Any .inp whose surfaces name the disc's rubbing face, the pad's friction face and the pressure\n"
-     "face: brake pressure, frictionless penalty contact solved by an active set, the pad pressure\n"
+     "Any .inp whose surfaces name the disc's rubbing faces, the pads' friction faces and the pressure\n"
+     "faces: brake pressure, penalty contact solved by an active set (frictionless, or sliding with\n"
+     "contact.friction_coefficient), held connection points and a hub load, per pad the pressure\n"
      "(Sq, contact ratio, normal force, centre of pressure), real modes of K + K_n, and for each mu\n"
      "the friction stiffness mu k_n t n^T projected on them and the state-space eigenvalues.\n\n"
      "  --out DIR   cea.json, cea_modes.csv, pad_pressure.csv/png (pressure map), root_locus.png,\n"
