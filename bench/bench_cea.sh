@@ -10,12 +10,14 @@
 # linearises as a tangential stiffness mu p / slip across the sliding direction (5e11 Pa/m per area
 # at 1 um: it stiffens the pads' shear); squeal's steady sliding has no such term (the direction
 # follows the sliding velocity, not a slip distance). A 100 um slide (1e-3 rad) makes it small.
-# Usage: sh bench/bench_cea.sh [mu] [modes] [hub rotation, rad] [stick slope, Pa/m]   (from the repository root)
+# Usage: sh bench/bench_cea.sh [mu] [modes] [hub rotation, rad] [stick slope, Pa/m] [contact type]
+# (from the repository root; contact type SURFACE TO SURFACE or NODE TO SURFACE)
 set -eu
 mu=${1:-0.5}
 modes=${2:-40}
 theta=${3:-1e-3}
 slope=${4:-1.0e13}
+ctype=${5:-SURFACE TO SURFACE}
 mesh=data/meshes/disc_pad_coarse.inp
 dir=$(mktemp -d)
 [ -n "${KEEP:-}" ] && echo "keeping $dir" || trap 'rm -rf "$dir"' EXIT
@@ -33,7 +35,7 @@ awk -v th="$theta" '
 ' "$mesh" | sort -n > "$dir/slide.txt"
 {
     printf '*INCLUDE, INPUT=mesh.inp\n*SURFACE INTERACTION, NAME=SI\n*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR\n1.0e13\n'
-    printf '*FRICTION\n%s, %s\n*CONTACT PAIR, INTERACTION=SI, TYPE=SURFACE TO SURFACE\nSPAD, SDISC\n' "$mu" "$slope"
+    printf '*FRICTION\n%s, %s\n*CONTACT PAIR, INTERACTION=SI, TYPE=%s\nSPAD, SDISC\n' "$mu" "$slope" "$ctype"
     printf '*BOUNDARY\nNHUB, 1, 3\nNPADTOP, 1, 2\n'
     printf '*STEP, NLGEOM=NO\n*STATIC\n*DSLOAD\nSPADTOP, P, 1.0e6\n*END STEP\n'
     printf '*STEP, NLGEOM=NO\n*STATIC\n*BOUNDARY\n'

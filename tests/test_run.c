@@ -69,10 +69,12 @@ Test(run, killed_and_resumed_gives_the_uninterrupted_results, .timeout = 900)
     cr_assert(th_exists(pb), "the killed run wrote no case");
     snprintf(pb, sizeof pb, "%s/report.json", b);
     cr_expect(!th_exists(pb), "the killed run should not have reached its report");
-    snprintf(cmd, sizeof cmd, "run vehicle_configs/compact_ehps.yaml " CASES " " CORNER " --resume --out %s", b);
+    /* resumed by two worker processes (--jobs): the same files as one process */
+    snprintf(cmd, sizeof cmd, "run vehicle_configs/compact_ehps.yaml " CASES " " CORNER " --resume --jobs 2 --out %s", b);
     rc = th_run(cmd, out, sizeof out, err, sizeof err);
     cr_assert_eq(rc, 0, "resumed run failed: %s", err);
-    cr_expect(strstr(err, "case straight (1 of 3): done before, kept") != NULL, "%s", err);
+    cr_expect(strstr(err, "case straight: done before, kept") != NULL, "%s", err);
+    cr_expect(strstr(err, "case right_480 (2 of 2): done") != NULL, "%s", err);
     for (i = 0; i < 3; i++) {
         snprintf(pa, sizeof pa, "%s/cases/%s/case.json", a, case_names[i]);
         snprintf(pb, sizeof pb, "%s/cases/%s/case.json", b, case_names[i]);
