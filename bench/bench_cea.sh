@@ -44,7 +44,8 @@ awk -v th="$theta" '
     printf '*FREQUENCY\n%s\n*END STEP\n' "$modes"
 } > "$dir/ccx.inp"
 /usr/bin/time -f "%e %M" -o "$dir/t_ours" build/squeal cea vehicle_configs/benchmarks/disc_pad.yaml \
-    --set "cea.mu=[$mueff]" --set cea.modes="$modes" --set output.vtu_modes=0 --json > "$dir/ours.json" 2>/dev/null
+    --set "cea.mu=[$mueff]" --set cea.modes="$modes" --set cea.f_max_hz=1e6 --set output.vtu_modes=0 \
+    --json > "$dir/ours.json" 2>/dev/null
 (cd "$dir" && OMP_NUM_THREADS=2 /usr/bin/time -f "%e %M" -o t_ccx ccx -i ccx > ccx.log 2>&1)
 read -r ts ms < "$dir/t_ours"
 read -r tc mc < "$dir/t_ccx"

@@ -26,11 +26,37 @@ static const char *const case_names[3] = {"straight", "right_240", "right_480"};
 
 static char out[1 << 16], err[1 << 16];
 
+/* The two files say the same: equal text, numbers equal to 1e-9 relative. The resumed run uses
+ * worker processes with one BLAS thread each, the uninterrupted one two threads: CHOLMOD's sums
+ * then round in another order (differences near 1e-12). */
 static void expect_same_file(const char *a, const char *b)
 {
-    char *x = th_read(a), *y = th_read(b);
+    char *x = th_read(a), *y = th_read(b), *p, *q;
     cr_expect(x && y, "missing %s or %s", a, b);
-    if (x && y) cr_expect(strcmp(x, y) == 0, "%s and %s differ", a, b);
+    if (!x || !y) goto done;
+    for (p = x, q = y; *p && *q;) {
+        int np = (*p >= '0' && *p <= '9') || (*p == '-' && p[1] >= '0' && p[1] <= '9');
+        int nq = (*q >= '0' && *q <= '9') || (*q == '-' && q[1] >= '0' && q[1] <= '9');
+        if (np && nq) {
+            char *ep, *eq;
+            double u = strtod(p, &ep), v = strtod(q, &eq);
+            if (!(fabs(u - v) <= 1e-9 * fmax(fabs(u), fabs(v)) + 1e-300)) {
+                cr_expect(0, "%s and %s differ: %.15g vs %.15g at offset %ld", a, b, u, v, (long)(p - x));
+                goto done;
+            }
+            p = ep;
+            q = eq;
+            continue;
+        }
+        if (*p != *q) {
+            cr_expect(0, "%s and %s differ at offset %ld", a, b, (long)(p - x));
+            goto done;
+        }
+        p++;
+        q++;
+    }
+    cr_expect(*p == 0 && *q == 0, "%s and %s differ in length", a, b);
+done:
     free(x);
     free(y);
 }
