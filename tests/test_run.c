@@ -1,6 +1,6 @@
 /* test_run.c: the whole pipeline (squeal run, squeal compare) on the coarse corner with three
- * load cases and a few modes: a run killed after its first case and resumed gives the same result
- * files as an uninterrupted run; the straight case reproduces `squeal cea` of the corner with the
+ * load cases and a few modes: a run killed after its first case and resumed (by two worker
+ * processes) gives the same result files as an uninterrupted run; the straight case reproduces `squeal cea` of the corner with the
  * same connection displacements and wheel load; the report references only files that exist;
  * a bad bridge file given as the cases' source is named. */
 #define _POSIX_C_SOURCE 200809L
@@ -26,7 +26,8 @@ static const char *const case_names[3] = {"straight", "right_240", "right_480"};
 
 static char out[1 << 16], err[1 << 16];
 
-/* The two files say the same: equal text, numbers equal to 1e-9 relative. The resumed run uses
+/* The two files say the same: equal text, numbers equal to 1e-9 relative (1e-12 absolute for the
+ * round-off zeros, e.g. the real parts of neutral modes, ~1e-14 1/s). The resumed run uses
  * worker processes with one BLAS thread each, the uninterrupted one two threads: CHOLMOD's sums
  * then round in another order (differences near 1e-12). */
 static void expect_same_file(const char *a, const char *b)
@@ -40,7 +41,7 @@ static void expect_same_file(const char *a, const char *b)
         if (np && nq) {
             char *ep, *eq;
             double u = strtod(p, &ep), v = strtod(q, &eq);
-            if (!(fabs(u - v) <= 1e-9 * fmax(fabs(u), fabs(v)) + 1e-300)) {
+            if (!(fabs(u - v) <= 1e-9 * fmax(fabs(u), fabs(v)) + 1e-12)) { /* 1e-12: round-off zeros */
                 cr_expect(0, "%s and %s differ: %.15g vs %.15g at offset %ld", a, b, u, v, (long)(p - x));
                 goto done;
             }
