@@ -482,3 +482,120 @@ Test(fe_cea, corner_bad_input_is_named, .timeout = 300)
         cr_expect(strstr(msg, cases[i].expect) != NULL, "case %zu:\n  got      %s\n  expected %s", i, msg, cases[i].expect);
     }
 }
+
+/* The modal projection against the unreduced problem: a small disc-pad (372 free DOF) pressed at
+ * 1 MPa, mu = 0.5; the complex eigenvalues of the full (K + K_n + mu K_f, M) pencil by LAPACK's
+ * QZ (dggev), with K_f assembled here from the pairs independently of fe/cea.c. On all real modes
+ * but the highest (ARPACK needs one fewer than n) squeal's CEA is the full problem: every unstable
+ * mode below 12 kHz growing faster than 10 1/s matches in frequency to 1e-6 and in growth to
+ * 1e-6 |s|. On the modes up to 40 kHz only (134 of 371) the frequencies still match to 0.01 %, but
+ * the growth of the 9 kHz mode is 20 % high: growth rates converge slowly with the basis. */
+#include <lapacke.h>
+#include "meshgen.h"
+
+static void projection_case(const char *fmax, int full)
+{
+    mg_disc_pad d = {0.07, 0.14, 0.012, 0.095, 0.135, 50, 0.010, 0.005, 2, 24, 1, 2, 3, 1, 1};
+    char dbuf[1024], cfg[4096], msg[512];
+    const char *dir = th_tmpdir(full ? "proj_full" : "proj_40k", dbuf);
+    FILE *f;
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error e;
+    const char *sets[] = {"cea.mu=[0.5]", "cea.modes=2000", fmax, "output.vtu_modes=0"};
+    fe_int n, j, q;
+    double *A, *B, *ar, *ai, *be;
+    const double mu = 0.5;
+    int k, checked = 0;
+    char path[1200];
+    snprintf(path, sizeof path, "%s/small.inp", dir);
+    cr_assert((f = fopen(path, "w")) != NULL);
+    cr_assert(mg_write_disc_pad(f, &d) > 0);
+    fclose(f);
+    snprintf(cfg, sizeof cfg, /* beside the mesh: mesh.inp is relative to the config */
+             "mesh: {inp: small.inp}\nboundary:\n  - {nset: NHUB, dofs: [1, 3]}\n  - {nset: NPADTOP, dofs: [1, 2]}\n"
+             "brake: {pressure_MPa: 1.0}\ncontact: {penalty_Pa_per_m: 1.0e13, search_m: 0.001}\n");
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load(th_write(dir, "small.yaml", cfg), sets, 4, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    n = r.dof;
+    cr_assert(n > 300 && n < 1500, "%lld DOF", (long long)n);
+    A = sq_calloc((size_t)(n * n), sizeof *A);
+    B = sq_calloc((size_t)(n * n), sizeof *B);
+    ar = sq_malloc(3 * (size_t)n * sizeof *ar);
+    cr_assert(A && B && ar);
+    ai = ar + n;
+    be = ai + n;
+    for (j = 0; j < n; j++) /* column-major, both triangles from the upper CSC */
+        for (q = r.contact.sys.K->p[j]; q < r.contact.sys.K->p[j + 1]; q++) {
+            fe_int i = r.contact.sys.K->i[q];
+            A[j * n + i] = A[i * n + j] = r.contact.sys.K->x[q];
+        }
+    for (j = 0; j < n; j++)
+        for (q = r.contact.sys.M->p[j]; q < r.contact.sys.M->p[j + 1]; q++) {
+            fe_int i = r.contact.sys.M->i[q];
+            B[j * n + i] = B[i * n + j] = r.contact.sys.M->x[q];
+        }
+    for (k = 0; k < r.cs.np; k++) { /* + mu kn a_t b^T over (slave, master nodes), through T */
+        const fe_contact_pair *p = &r.cs.pairs[k];
+        fe_int dof[3 * (FE_MAX_MASTER + 1)];
+        double av[3 * (FE_MAX_MASTER + 1)], bv[3 * (FE_MAX_MASTER + 1)];
+        int nd = 0, a, b, dd, m2;
+        if (!r.contact.active[k]) continue;
+        for (dd = 0; dd < 3; dd++, nd++) { dof[nd] = 6 * p->slave + dd; av[nd] = p->t[dd]; bv[nd] = p->n[dd]; }
+        for (m2 = 0; m2 < p->nm; m2++)
+            for (dd = 0; dd < 3; dd++, nd++) {
+                dof[nd] = 6 * p->master[m2] + dd;
+                av[nd] = -p->w[m2] * p->t[dd];
+                bv[nd] = -p->w[m2] * p->n[dd];
+            }
+        for (a = 0; a < nd; a++)
+            for (b = 0; b < nd; b++) {
+                fe_int pa, pb;
+                const fe_dofmap *mp = r.dofs;
+                for (pa = mp->ptr[dof[a]]; pa < mp->ptr[dof[a] + 1]; pa++)
+                    for (pb = mp->ptr[dof[b]]; pb < mp->ptr[dof[b] + 1]; pb++)
+                        A[mp->col[pb] * n + mp->col[pa]] += mp->coef[pa] * mu * p->kn * av[a] * bv[b] * mp->coef[pb];
+            }
+    }
+    cr_assert_eq(LAPACKE_dggev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)n, A, (lapack_int)n, B, (lapack_int)n, ar, ai, be,
+                               NULL, 1, NULL, 1), 0);
+    for (k = 0; k < r.ncmodes[0]; k++) {
+        const fe_cea_mode *cm = &r.cmodes[0][k];
+        double best = HUGE_VAL, bg = 0;
+        fe_int i;
+        if (!cm->unstable || cm->freq_hz <= 0 || cm->freq_hz > 12000 || cm->real_per_s < 10) continue;
+        for (i = 0; i < n; i++) { /* s^2 = -lambda: s = i sqrt(lambda), frequency Im s / 2 pi, growth Re s */
+            double complex lam = (ar[i] + I * ai[i]) / be[i], sr = I * csqrt(lam);
+            double fr = fabs(cimag(sr)) / (2 * 3.14159265358979), g = fabs(creal(sr));
+            if (!(be[i] != 0) || fabs(fr - cm->freq_hz) >= fabs(best - cm->freq_hz)) continue;
+            best = fr;
+            bg = g;
+        }
+        cr_log_info("unstable %.2f Hz %+.2f 1/s; full problem %.2f Hz, growth %.2f 1/s", cm->freq_hz, cm->real_per_s, best, bg);
+        cr_expect(fabs(best - cm->freq_hz) < (full ? 1e-6 : 1e-4) * cm->freq_hz,
+                  "%.2f Hz: the full problem's nearest is %.2f Hz", cm->freq_hz, best);
+        cr_expect(fabs(bg - cm->real_per_s) < (full ? 1e-6 * 2 * 3.14159265358979 * cm->freq_hz : 0.25 * bg + 2),
+                  "%.2f Hz: growth %.4f vs full %.4f 1/s", cm->freq_hz, cm->real_per_s, bg);
+        checked++;
+    }
+    cr_expect(checked >= 1, "no unstable mode to compare");
+    cr_log_info("%lld DOF, %d real modes up to %.0f Hz, %d unstable modes compared", (long long)n, r.modes.n,
+                r.modes.freq_hz[r.modes.n - 1], checked);
+    sq_free(A);
+    sq_free(B);
+    sq_free(ar);
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+}
+
+Test(fe_cea, modal_projection_on_all_modes_is_the_unreduced_problem, .timeout = 300)
+{
+    projection_case("cea.f_max_hz=1e6", 1);
+}
+
+Test(fe_cea, modal_projection_to_40khz_keeps_frequencies_not_growth, .timeout = 300)
+{
+    projection_case("cea.f_max_hz=40000", 0);
+}
