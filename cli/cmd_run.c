@@ -174,7 +174,16 @@ static int run_case(run_ctx *c, int i, int n, const mbd_case *mc, const br_case 
         goto done;
     if (!c->o->quiet) fprintf(stderr, "squeal: run: case %s (%d of %d): FE corner ...\n", name, i + 1, n);
     if ((rc = fe_cea_study_run(&c->corner, &r, &prog, err)) != SQ_OK) goto done;
-    if (!c->o->quiet) cli_cea_balance_warning(&c->corner, &r);
+    if (!c->o->quiet) {
+        /* the corner mesh is made with its own dimensions: its piston against the vehicle's */
+        double d = 1e-3 * c->cfg.veh.front_piston_diameter_mm;
+        double want = c->corner.pressure_MPa * 1e6 * 3.14159265358979 * d * d / 4;
+        cli_cea_balance_warning(&c->corner, &r);
+        if (mc && fabs(r.applied_force - want) > 0.06 * want)
+            fprintf(stderr, "squeal: warning: the corner's clamp force %.6g N is not p x the %.4g mm piston of "
+                            "brake.front.piston_diameter_mm (%.6g N): the corner mesh has another piston\n",
+                    r.applied_force, 1e3 * d, want);
+    }
     if ((rc = br_knuckle_deflection(c->corner.base.mesh, r.contact.u, defl, err)) != SQ_OK) goto done;
     cli_cea_json(&c->corner, &r, &j);
     case_json(c, &rd[0], mc, &st, &ar, &r, defl, &cj);
