@@ -1,6 +1,7 @@
 /* meshgen_main.c: writes a structured test mesh (.inp) -- used by bench/ scripts.
  * usage: meshgen TYPE SHAPE(brick|annulus|bracket) n0 n1 n2 a b c E nu rho > mesh.inp
- *        meshgen disc_pad > disc_pad.inp   (the disc-pad CEA benchmark of data/meshes) */
+ *        meshgen disc_pad [TYPE [nr nt nz pr pt pl pb]] > disc_pad.inp   (the disc-pad CEA
+ *        benchmark of data/meshes: C3D8I, cells 4 64 2 3 8 2 1 by default) */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,8 +11,17 @@
 int main(int argc, char **argv)
 {
     mg_spec s;
-    if (argc == 2 && !strcmp(argv[1], "disc_pad")) { /* the disc-pad CEA benchmark */
-        mg_disc_pad d = {0.07, 0.14, 0.012, 0.095, 0.135, 50, 0.010, 0.005, 4, 64, 2, 3, 8, 2, 1};
+    if ((argc == 2 || argc == 3 || argc == 10) && !strcmp(argv[1], "disc_pad")) { /* the CEA benchmark */
+        mg_disc_pad d = {0.07, 0.14, 0.012, 0.095, 0.135, 50, 0.010, 0.005, 4, 64, 2, 3, 8, 2, 1, NULL};
+        if (argc >= 3) d.type = argv[2];
+        if (argc == 10) {
+            int *cells[7] = {&d.nr, &d.nt, &d.nz, &d.pr, &d.pt, &d.pl, &d.pb}, i;
+            for (i = 0; i < 7; i++)
+                if ((*cells[i] = atoi(argv[3 + i])) < 1) {
+                    fprintf(stderr, "meshgen disc_pad: cell count %d is '%s' (must be >= 1)\n", i + 1, argv[3 + i]);
+                    return 1;
+                }
+        }
         return mg_write_disc_pad(stdout, &d) > 0 ? 0 : 1;
     }
     if (argc != 12) {

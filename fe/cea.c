@@ -43,21 +43,21 @@ int fe_contact_add_normal(fe_csc **Kp, const fe_dofmap *map, const fe_contact_pa
         int nd = 0, nk = 1, d;
         memcpy(dirs[0], p[i].n, sizeof dirs[0]);
         kd[0] = p[i].kn;
-        if (p[i].kt > 0) { /* sticking in the tangent plane: two directions across n */
-            double ax[3] = {1, 0, 0}, len;
-            if (fabs(p[i].n[0]) > 0.8) ax[0] = 0, ax[1] = 1;
-            sq_v3_cross(p[i].n, ax, dirs[1]);
+        if (p[i].kt > 0) { /* across the sliding direction: b = n x t */
+            double len;
+            sq_v3_cross(p[i].n, p[i].t, dirs[1]);
             len = sq_v3_norm(dirs[1]);
-            for (d = 0; d < 3; d++) dirs[1][d] /= len;
-            sq_v3_cross(p[i].n, dirs[1], dirs[2]);
-            kd[1] = kd[2] = p[i].kt;
-            nk = 3;
+            if (len > 0) {
+                for (d = 0; d < 3; d++) dirs[1][d] /= len;
+                kd[1] = p[i].kt;
+                nk = 2;
+            }
         }
         for (d = 0; d < nk; d++) {
             nd = pair_vectors(&p[i], dirs[d], dof, bv, av);
             for (a = 0; a < nd; a++)
                 for (b = 0; b < nd; b++) {
-                    double kab = kd[d] * bv[a] * bv[b];
+                    double kab = kd[d] * av[a] * av[b];
                     fe_int pa, pb;
                     if (kab == 0) continue;
                     for (pa = map->ptr[dof[a]]; pa < map->ptr[dof[a] + 1]; pa++)

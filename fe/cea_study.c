@@ -41,7 +41,7 @@ static const sq_key keys[] = {
     {"sets.disc_elements", SQ_T_STR, "", 0, 0, 0, C(disc_elset), 0, 0, 0, "EDISC", NULL, NULL, "the disc's elements (they spin: gyroscopic term)"},
     {"brake.pressure_MPa", SQ_T_NUM, "MPa", 0, 100, SQ_LO_OPEN, C(pressure_MPa), 0, 0, 0, "1.0", NULL, NULL, "pressure on the pressure surface"},
     {"contact.penalty_Pa_per_m", SQ_T_NUM, "Pa/m", 0, 1e20, SQ_LO_OPEN, C(penalty), 0, 0, 0, "1e13", NULL, NULL, "normal contact stiffness per area"},
-    {"contact.tangential_penalty_Pa_per_m", SQ_T_NUM, "Pa/m", 0, 1e20, 0, C(tpenalty), 0, 0, 0, "0", NULL, NULL, "tangential stick stiffness per area (0: the pads slide freely, steady braking; CalculiX's perturbation keeps its stick slope)"},
+    {"contact.lateral_stiffness_Pa_per_m", SQ_T_NUM, "Pa/m", 0, 1e20, 0, C(tpenalty), 0, 0, 0, "0", NULL, NULL, "stiffness per area across the sliding direction at every closed point, in the linearisation only (0: a sliding point resists no tangential motion; CalculiX's return-mapped Coulomb law keeps mu_pert/mu x its stick slope there)"},
     {"contact.friction_coefficient", SQ_T_NUM, "-", 0, 2, 0, C(static_mu), 0, 0, 0, "0", NULL, NULL, "sliding friction of the static contact step (0: frictionless; the CEA's mu list is separate)"},
     {"contact.search_m", SQ_T_NUM, "m", 0, 1, SQ_LO_OPEN, C(search), 0, 0, 0, "0.001", NULL, NULL, "pairing distance"},
     {"disc.axis_point_m", SQ_T_VEC, "m", -10, 10, 0, C(axis_point), C(n_axis_point), 3, 3, "[0, 0, 0]", NULL, NULL, "a point on the disc axis"},

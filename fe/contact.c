@@ -203,7 +203,10 @@ int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_se
         fe_int failed;
         if (!K) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
         for (i = 0; i < cs->np; i++)
-            if (res->active[i]) act[na++] = cs->pairs[i];
+            if (res->active[i]) {
+                act[na] = cs->pairs[i];
+                act[na++].kt = 0; /* a sliding point has no stick stiffness in the static state */
+            }
         if ((rc = fe_contact_add_normal(&K, map, act, na, err)) != SQ_OK) { fe_csc_free(&K); goto done; }
         /* rhs = T^T (f_ext - K g) - T^T (kn g0 b) for the active pairs */
         memcpy(rhs, base.f, (size_t)map->nfree * sizeof *rhs);

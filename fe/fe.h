@@ -307,14 +307,17 @@ typedef struct fe_contact_pair {
     double w[FE_MAX_MASTER];        /* master shape weights at the slave's projection */
     double n[3], t[3];              /* unit normal and sliding direction */
     double kn;                      /* normal contact stiffness, N/m */
-    double kt;                      /* tangential stick stiffness, N/m (0: free sliding; CalculiX's
-                                     * perturbation keeps its stick slope here) */
+    double kt;                      /* stiffness across the sliding direction (n x t), N/m; in the
+                                     * final system only, not while the static state is solved (0:
+                                     * free sliding; CalculiX's slipping point keeps mu_pert/mu x its
+                                     * stick slope there) */
     double N0;                      /* normal force at the operating point, N (friction damping) */
     double dmu_dv;                  /* friction slope at the sliding speed, s/m: C_f = dmu/dv N0 a_t a_t^T */
 } fe_contact_pair;
 
 /* Adds the contact normal stiffness K_n of the pairs to K (through the DOF map): K <- K + K_n,
- * and with kt > 0 the tangential stick stiffness kt (I - n n^T) on the same relative motion. */
+ * and with kt > 0 the stiffness kt b b^T across the sliding direction (b = n x t) on the same
+ * relative motion. */
 int fe_contact_add_normal(fe_csc **K, const fe_dofmap *map, const fe_contact_pair *p, int np,
                           sq_error *err);
 

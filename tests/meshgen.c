@@ -187,7 +187,7 @@ long mg_write(FILE *f, const mg_spec *s)
     return g.next;
 }
 
-/* One structured block of C3D8I cells in cylindrical coordinates: r in [r0, r1], theta in
+/* One structured block of 8-node hexahedra in cylindrical coordinates: r in [r0, r1], theta in
  * [t0, t1] (rad; periodic when full), z in [z0, z1]; node labels from nbase + 1, element labels
  * from ebase + 1. Element (i, j, k) has label ebase + 1 + (k nt + j) nr + i. */
 typedef struct cyl_block {
@@ -203,11 +203,10 @@ static long cyl_node(const cyl_block *b, int i, int j, int k)
     return b->nbase + 1 + ((long)k * ntn + j) * (b->nr + 1) + i;
 }
 
-static void cyl_write(FILE *f, const cyl_block *b, const char *elset, int k0, int k1)
+static void cyl_write(FILE *f, const cyl_block *b, const char *type, const char *elset, int k0, int k1)
 {
-    int i, j, k, ntn = b->periodic ? b->nt : b->nt + 1;
-    (void)ntn;
-    fprintf(f, "*ELEMENT, TYPE=C3D8I, ELSET=%s\n", elset);
+    int i, j, k;
+    fprintf(f, "*ELEMENT, TYPE=%s, ELSET=%s\n", type, elset);
     for (k = k0; k < k1; k++)
         for (j = 0; j < b->nt; j++)
             for (i = 0; i < b->nr; i++)
@@ -238,9 +237,10 @@ long mg_write_disc_pad(FILE *f, const mg_disc_pad *s)
     cyl_block d = {s->ri, s->ro, 0, 2 * pi, 0, s->h, s->nr, s->nt, s->nz, 1, 0, 0};
     cyl_block p = {s->pr0, s->pr1, -half, half, s->h, s->h + s->tl + s->tb, s->pr, s->pt, s->pl + s->pb, 0,
                    1000000, 1000000};
+    const char *type = s->type ? s->type : "C3D8I";
     int i, j, cnt = 0;
     /* the pad's z levels: pl lining layers over tl, pb backplate layers over tb */
-    fprintf(f, "** disc-pad benchmark: build/meshgen-style structured C3D8I, SI units\n*NODE\n");
+    fprintf(f, "** disc-pad benchmark: build/meshgen-style structured %s, SI units\n*NODE\n", type);
     cyl_nodes(f, &d);
     {
         int i2, j2, k2, ntn = p.nt + 1;
@@ -253,9 +253,9 @@ long mg_write_disc_pad(FILE *f, const mg_disc_pad *s)
                 }
         }
     }
-    cyl_write(f, &d, "EDISC", 0, d.nz);
-    cyl_write(f, &p, "ELINING", 0, s->pl);
-    cyl_write(f, &p, "EBACK", s->pl, s->pl + s->pb);
+    cyl_write(f, &d, type, "EDISC", 0, d.nz);
+    cyl_write(f, &p, type, "ELINING", 0, s->pl);
+    cyl_write(f, &p, type, "EBACK", s->pl, s->pl + s->pb);
     fprintf(f, "*ELSET, ELSET=EDISC_TOP\n");
     for (j = 0; j < d.nt; j++)
         for (i = 0; i < d.nr; i++) fprintf(f, "%ld\n", d.ebase + 1 + ((long)(d.nz - 1) * d.nt + j) * d.nr + i);

@@ -22,7 +22,7 @@ long mg_write(FILE *f, const mg_spec *s);
 
 #endif
 
-/* Disc-pad benchmark (C3D8I): an annular disc r in [ri, ro], thickness h, clamped set NHUB at ri;
+/* Disc-pad benchmark (C3D8I unless type names another hexahedron): an annular disc r in [ri, ro], thickness h, clamped set NHUB at ri;
  * one pad (annular sector r in [pr0, pr1], angle pa deg centred on +x) of lining thickness tl and
  * backplate tb on the disc's top face. Sets EDISC, ELINING, EBACK, NHUB, NPADTOP; surfaces SDISC
  * (disc top), SPAD (lining bottom), SPADTOP (backplate top). Cells: disc nr x nt x nz, pad
@@ -30,5 +30,6 @@ long mg_write(FILE *f, const mg_spec *s);
 typedef struct mg_disc_pad {
     double ri, ro, h, pr0, pr1, pa, tl, tb;
     int nr, nt, nz, pr, pt, pl, pb;
+    const char *type;     /* element type of every cell (C3D8I, C3D8; NULL: C3D8I) */
 } mg_disc_pad;
 long mg_write_disc_pad(FILE *f, const mg_disc_pad *s);

@@ -495,7 +495,7 @@ Test(fe_cea, corner_bad_input_is_named, .timeout = 300)
 
 static void projection_case(const char *fmax, int full)
 {
-    mg_disc_pad d = {0.07, 0.14, 0.012, 0.095, 0.135, 50, 0.010, 0.005, 2, 24, 1, 2, 3, 1, 1};
+    mg_disc_pad d = {0.07, 0.14, 0.012, 0.095, 0.135, 50, 0.010, 0.005, 2, 24, 1, 2, 3, 1, 1, NULL};
     char dbuf[1024], cfg[4096], msg[512];
     const char *dir = th_tmpdir(full ? "proj_full" : "proj_40k", dbuf);
     FILE *f;
@@ -598,4 +598,130 @@ Test(fe_cea, modal_projection_on_all_modes_is_the_unreduced_problem, .timeout = 
 Test(fe_cea, modal_projection_to_40khz_keeps_frequencies_not_growth, .timeout = 300)
 {
     projection_case("cea.f_max_hz=40000", 0);
+}
+
+/* ---- CalculiX's friction CEA on the same .inp ---------------------------------------------
+ * The procedure (DESIGN.md 5.7): a static step with the brake pressure; a second static step that
+ * turns the hub by theta so every contact point slips; a perturbation *FREQUENCY after *CHANGE
+ * FRICTION to 0.95 mu, compared at that effective mu. Node-to-surface contact (squeal's), linear
+ * pressure-overclosure 1e13 Pa/m with a 1 Pa tension at large clearance (CalculiX's default,
+ * E/70000 of the first material = 1.6 MPa, keeps open nodes near the pad's edge in tension with up
+ * to half the penalty stiffness; squeal's contact is sharp). CalculiX's Coulomb law is a return
+ * map with a stick slope; at a slipping point its perturbation stiffness (springstiff_n2f.f) keeps
+ * mu_pert / mu x the slope across the slip direction, none along it, and mu_pert t (x) dN/du --
+ * squeal's friction stiffness. squeal runs with that lateral stiffness
+ * (contact.lateral_stiffness_Pa_per_m = 0.95 slope) and with the static sliding friction mu.
+ * The slide is 1 mm at the pad (1e-2 rad): CalculiX's slip direction follows the total tangential
+ * displacement, which includes the ~20 um the disc's bending under the clamp leaves on the pad in
+ * the first step; at a 0.1 mm slide that tilts the friction ~14 degrees off the rotation direction
+ * and adds an unstable pair (13.7 kHz on the benchmark mesh) squeal's rotating disc does not have.
+ * Elements C3D8: CalculiX's C3D8I keeps its incompatible modes as dynamic DOFs and differs from
+ * squeal's condensed C3D8I by up to 2 % in the frictionless modes (test_fe.c), which would use up
+ * the whole tolerance. Mesh: the benchmark disc-pad, coarser (disc 3 x 36 x 2, pad 2 x 6 x 3). */
+static int ccx_friction_cea(const char *dir, const fe_mesh *m, double mu, double slope, double theta, int n,
+                            double (*pairs)[2], int max, double *ftop)
+{
+    const fe_set *hub = fe_mesh_nset(m, "NHUB");
+    char path[1200], cmd[2600], line[512];
+    FILE *d;
+    fe_int k;
+    int np = 0, in = 0;
+    if (!hub) return -1;
+    snprintf(path, sizeof path, "%s/ccx.inp", dir);
+    if (!(d = fopen(path, "w"))) return -1;
+    fprintf(d, "*INCLUDE, INPUT=mesh.inp\n*SURFACE INTERACTION, NAME=SI\n*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR\n"
+               "1.0e13, 1.0\n*FRICTION\n%.6g, %.6g\n*CONTACT PAIR, INTERACTION=SI, TYPE=NODE TO SURFACE\nSPAD, SDISC\n"
+               "*BOUNDARY\nNHUB, 1, 3\nNPADTOP, 1, 2\n*STEP, NLGEOM=NO\n*STATIC\n*DSLOAD\nSPADTOP, P, 1.0e6\n*END STEP\n"
+               "*STEP, NLGEOM=NO\n*STATIC\n0.0625, 1.\n*BOUNDARY\n", mu, slope); /* a first increment that converges */
+    for (k = 0; k < hub->n; k++) { /* u = theta (-y, x, 0): the hub turned about +z */
+        fe_int i = hub->items[k];
+        fprintf(d, "%lld, 1, 1, %.10e\n%lld, 2, 2, %.10e\n", (long long)m->nlabel[i], -theta * m->x[3 * i + 1],
+                (long long)m->nlabel[i], theta * m->x[3 * i]);
+    }
+    fprintf(d, "*END STEP\n*STEP, PERTURBATION\n*CHANGE FRICTION, INTERACTION=SI\n*FRICTION\n%.6g, %.6g\n"
+               "*FREQUENCY\n%d\n*END STEP\n", 0.95 * mu, slope, n);
+    fclose(d);
+    snprintf(cmd, sizeof cmd, "cd '%s' && OMP_NUM_THREADS=2 ccx -i ccx > ccx.log 2>&1", dir);
+    if (system(cmd) != 0) return -1;
+    snprintf(path, sizeof path, "%s/ccx.dat", dir);
+    if (!(d = fopen(path, "r"))) return -1;
+    while (fgets(line, sizeof line, d)) { /* mode, Re omega (rad/s), f (Hz), Im omega: < 0 grows */
+        int mode;
+        double wr, fc, wi;
+        if (strstr(line, "E I G E N V A L U E   O U T P U T")) { in = 1; continue; }
+        if (strstr(line, "P A R T I C I P A T I O N")) break;
+        if (!in || sscanf(line, "%d %lf %lf %lf", &mode, &wr, &fc, &wi) != 4) continue;
+        *ftop = fmax(*ftop, fc);
+        if (wi < 0 && np < max) {
+            pairs[np][0] = fc;
+            pairs[np++][1] = -wi;
+        }
+    }
+    fclose(d);
+    return np;
+}
+
+Test(fe_cea, disc_pad_unstable_pairs_match_calculix_within_two_percent, .timeout = 600)
+{
+    mg_disc_pad d = {0.07, 0.14, 0.012, 0.095, 0.135, 50, 0.010, 0.005, 3, 36, 2, 2, 6, 2, 1, "C3D8"};
+    const double mu = 0.5, slope = 1e10, theta = 1e-2;
+    char dbuf[1024], cfg[2048], msg[512], path[1200];
+    const char *dir = th_tmpdir("ccx_cea", dbuf);
+    const char *sets[] = {"cea.mu=[0.475]", "cea.modes=400", "cea.f_max_hz=60000", "output.vtu_modes=0",
+                          "contact.friction_coefficient=0.5", "contact.lateral_stiffness_Pa_per_m=0.95e10"};
+    double cc[64][2], ftop = 0;
+    FILE *f;
+    fe_mesh *m = NULL;
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error e;
+    int nc, k, strong = 0;
+    snprintf(path, sizeof path, "%s/mesh.inp", dir);
+    cr_assert((f = fopen(path, "w")) != NULL);
+    cr_assert(mg_write_disc_pad(f, &d) > 0);
+    fclose(f);
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp(path, &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    nc = ccx_friction_cea(dir, m, mu, slope, theta, 40, cc, 64, &ftop);
+    fe_mesh_free(&m);
+    cr_assert(nc >= 0, "CalculiX failed (see %s/ccx.log)", dir);
+    snprintf(cfg, sizeof cfg,
+             "mesh: {inp: mesh.inp}\nboundary:\n  - {nset: NHUB, dofs: [1, 3]}\n  - {nset: NPADTOP, dofs: [1, 2]}\n"
+             "brake: {pressure_MPa: 1.0}\ncontact: {penalty_Pa_per_m: 1.0e13, search_m: 0.001}\n");
+    cr_assert_eq(fe_cea_study_load(th_write(dir, "disc_pad.yaml", cfg), sets, 6, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    for (k = 0; k < nc; k++) {
+        double best = HUGE_VAL, bg = 0;
+        int j;
+        for (j = 0; j < r.ncmodes[0]; j++) {
+            const fe_cea_mode *cm = &r.cmodes[0][j];
+            if (!cm->unstable || fabs(cm->freq_hz - cc[k][0]) >= fabs(best - cc[k][0])) continue;
+            best = cm->freq_hz;
+            bg = cm->real_per_s;
+        }
+        cr_log_info("CalculiX %.1f Hz %.1f 1/s; squeal's nearest unstable %.1f Hz %.1f 1/s (%+.2f %%)", cc[k][0], cc[k][1],
+                    best, bg, 100 * (best - cc[k][0]) / cc[k][0]);
+        if (cc[k][1] <= 100) continue;
+        strong++;
+        cr_expect(fabs(best - cc[k][0]) <= 0.02 * cc[k][0], "CalculiX's %.1f Hz (%.1f 1/s): squeal's nearest unstable is %.1f Hz",
+                  cc[k][0], cc[k][1], best);
+        /* growth converges slowly with the modal basis (the projection tests above): 10 % */
+        cr_expect(fabs(bg - cc[k][1]) <= 0.10 * cc[k][1], "CalculiX's %.1f Hz grows at %.1f 1/s, squeal's %.1f Hz at %.1f 1/s",
+                  cc[k][0], cc[k][1], best, bg);
+    }
+    for (k = 0; k < r.ncmodes[0]; k++) { /* and the other way: none of squeal's strong pairs is extra */
+        const fe_cea_mode *cm = &r.cmodes[0][k];
+        double best = HUGE_VAL;
+        int j;
+        if (!cm->unstable || cm->real_per_s <= 100 || cm->freq_hz > ftop) continue;
+        for (j = 0; j < nc; j++)
+            if (fabs(cc[j][0] - cm->freq_hz) < fabs(best - cm->freq_hz)) best = cc[j][0];
+        cr_expect(fabs(best - cm->freq_hz) <= 0.02 * cm->freq_hz,
+                  "squeal's %.1f Hz (%.1f 1/s) has no CalculiX pair within 2 %% (nearest %.1f Hz; CalculiX's modes reach %.0f Hz)",
+                  cm->freq_hz, cm->real_per_s, best, ftop);
+    }
+    cr_expect(strong >= 1, "CalculiX has no pair growing faster than 100 1/s: nothing compared (see %s)", dir);
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
 }
