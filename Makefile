@@ -38,7 +38,7 @@ SAN_TST := $(patsubst %.c,$(BUILD)/san/%.o,$(TEST_SRC))
 
 .PHONY: all deps demo check test bench clean
 
-all: $(BUILD)/squeal $(BUILD)/meshgen $(MESHES)
+all: $(BUILD)/squeal $(BUILD)/gmsh_post $(BUILD)/meshgen $(MESHES)
 
 deps:
 	@sh scripts/install-deps.sh
@@ -75,9 +75,14 @@ $(BUILD)/gmsh_post: scripts/gmsh_post.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS_REL) $< -o $@
 
+$(BUILD)/san/gmsh_post: scripts/gmsh_post.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS_SAN) $< -o $@
+
 $(BUILD)/meshes/corner_%.inp: data/meshes/corner.geo data/meshes/knuckle_body.geo $(BUILD)/gmsh_post
 	@mkdir -p $(dir $@)
-	gmsh -3 $< -setnumber level $(GEO_LEVEL_$*) -format inp -o $(BUILD)/meshes/corner_$*_gmsh.inp \
+	gmsh -3 $< -setnumber level $(GEO_LEVEL_$*) -setstring refout $(abspath $(BUILD))/meshes/corner_$*_ref.inp \
+	    -format inp -o $(BUILD)/meshes/corner_$*_gmsh.inp \
 	    > $@.log 2>&1 || (cat $@.log; exit 1)
 	$(BUILD)/gmsh_post $(BUILD)/meshes/corner_$*_gmsh.inp $@
 	@rm -f $(BUILD)/meshes/corner_$*_gmsh.inp
@@ -86,13 +91,13 @@ DEMO_OUT := $(BUILD)/demo
 NPROC   := $(shell nproc 2>/dev/null || echo 1)
 # the default pipeline on the coarse corner (151 modes below 16 kHz), all cores; the medium
 # (default) and fine studies: see README.md
-demo: deps $(BUILD)/squeal $(MESHES)
+demo: deps $(BUILD)/squeal $(BUILD)/gmsh_post $(MESHES)
 	$(BUILD)/squeal run vehicle_configs/compact_ehps.yaml --out $(DEMO_OUT) --jobs $(NPROC) \
-	    --set corner.mesh.inp=../data/meshes/corner_coarse.inp --set corner.cea.modes=170
+	    --set pipeline.corner_level=coarse --set corner.cea.modes=170
 	@echo
 	@echo "Report: $(DEMO_OUT)/report.html (tables report_cases.csv, report_unstable.csv; all results report.json; per case cases/NAME/)"
 
-test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests $(BUILD)/meshgen $(MESHES)
+test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests $(BUILD)/san/gmsh_post $(BUILD)/meshgen $(MESHES)
 	SQUEAL_BIN=$(BUILD)/san/squeal SQUEAL_TMP=$(BUILD)/san/tmp \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \

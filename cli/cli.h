@@ -66,6 +66,13 @@ void cli_cea_json(const struct fe_cea_study *s, const struct fe_cea_run *r, sq_j
 void cli_pad_plane(const struct fe_cea_study *s, const struct fe_cea_run *r, int p, const double *x,
                    double *t, double *rad);
 int cmd_run(const cli_opts *o);
+int cmd_corner(const cli_opts *o);
+struct mbd_config;
+/* The brake corner FE model of the vehicle config's brake.front dimensions (Gmsh on
+ * pipeline.corner_geo at pipeline.corner_level, gmsh_post beside this program) in dir: its path
+ * (dir/corner.inp) into inp. An unchanged mesh (dir/corner.params) is kept. */
+int cli_corner_mesh(const char *config, const struct mbd_config *cfg, const char *dir, int quiet, char *inp,
+                    size_t ninp, sq_error *err);
 int cmd_compare(const cli_opts *o);
 
 #endif

@@ -53,6 +53,7 @@ typedef struct run_ctx {
     fe_cea_study corner;
     int have_corner;
     char corner_path[4096], condensed[4096], bridge_in[4096], out[4096];
+    char corner_mesh[4096], corner_mesh_set[4200]; /* the generated corner and its corner.mesh.inp=... */
     br_case *given;          /* cases of pipeline.bridge_file */
     int ngiven;
 } run_ctx;
@@ -258,6 +259,21 @@ static int pipeline(const cli_opts *o, const char *out, const char *const *only,
         if (!(c->cfg.susp.knuckle_condensed = sq_strdup(c->condensed)))
             return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     }
+    if (c->cfg.pipe.corner_mesh == 0) { /* generate: brake.front's corner, unless a mesh is given */
+        int given = 0;
+        char cdir[4200];
+        for (i = 0; i < c->ncorner; i++) given |= !strncmp(c->corner_sets[i], "mesh.inp=", 9);
+        if (!given) {
+            if ((rc = cli_path(cdir, sizeof cdir, err, "%s/corner", c->out)) != SQ_OK) return rc;
+            if ((rc = cli_corner_mesh(o->pos[0], &c->cfg, cdir, o->quiet, c->corner_mesh, sizeof c->corner_mesh, err)) != SQ_OK)
+                return rc;
+            if ((rc = cli_path(c->corner_mesh_set, sizeof c->corner_mesh_set, err, "mesh.inp=%s", c->corner_mesh)) != SQ_OK)
+                return rc;
+            if (c->ncorner >= CLI_MAX_SETS)
+                return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "--set", NULL, NULL, "too many --set options");
+            c->corner_sets[c->ncorner++] = c->corner_mesh_set;
+        }
+    }
     if ((rc = fe_cea_study_load(c->corner_path, c->corner_sets, c->ncorner, &c->corner, err)) != SQ_OK) return rc;
     c->have_corner = 1;
     *nout = n;
@@ -281,7 +297,7 @@ static int pipeline(const cli_opts *o, const char *out, const char *const *only,
 static int spawn_workers(const cli_opts *o, const run_ctx *c, const char *const *names, int n, sq_error *err)
 {
     extern char **environ;
-    char exe[4096], cond[4200], *argv[CLI_MAX_SETS + 24], **envp;
+    char exe[4096], cond[4200], cmesh[4300], *argv[CLI_MAX_SETS + 24], **envp;
     const char *sets[CLI_MAX_SETS + 4];
     int i, k, ns = 0, nenv = 0, running = 0, next = 0, failed = -1, done = 0;
     pid_t pid[MBD_MAX_CASES];
@@ -289,6 +305,10 @@ static int spawn_workers(const cli_opts *o, const run_ctx *c, const char *const 
     if (len <= 0) return sq_error_set(err, SQ_ERR_IO, "/proc/self/exe", 0, 0, NULL, NULL, NULL, "cannot find this program");
     exe[len] = 0;
     for (i = 0; i < o->nsets; i++) sets[ns++] = o->sets[i];
+    if (c->corner_mesh[0]) { /* the corner this process meshed */
+        snprintf(cmesh, sizeof cmesh, "corner.%s", c->corner_mesh_set);
+        sets[ns++] = cmesh;
+    }
     if (c->condensed[0]) {
         char abs[4096];
         if (!realpath(c->condensed, abs)) return sq_error_set(err, SQ_ERR_IO, c->condensed, 0, 0, NULL, NULL, NULL, "cannot resolve");

@@ -92,6 +92,16 @@ static const cli_command commands[] = {
      "  --json                print report.json on stdout\n\n"
      "Example: squeal run vehicle_configs/compact_ehps.yaml --out build/run",
      cmd_run},
+    {"corner", "The brake-corner FE model of a vehicle config's brake.front dimensions (Gmsh).",
+     "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--quiet]",
+     "Meshes the corner recipe (pipeline.corner_geo, default data/meshes/corner.geo) with Gmsh at\n"
+     "pipeline.corner_level (coarse, medium, fine) with the disc, pad, lining, backplate and piston\n"
+     "dimensions of brake.front, as squeal run does before its cases: solid disc with hat, pads,\n"
+     "piston, floating caliper, bracket, hub and the knuckle, joined by corner_model.inp.\n\n"
+     "  --out DIR   corner.inp (the model: mesh, joint reference nodes, materials and joints),\n"
+     "              corner_mesh.inp, corner_ref.inp, corner.params, gmsh.log (default squeal_corner)\n\n"
+     "Example: squeal corner vehicle_configs/compact_ehps.yaml --set brake.front.piston_diameter_mm=54",
+     cmd_corner},
     {"compare", "Two load cases side by side (straight against turning): pressure, Sq, modes, deflection.",
      "CONFIG.yaml CASE_A CASE_B [--set key.path=VALUE]... [--out DIR] [--quiet]",
      "Runs the two cases through the pipeline as `squeal run` does (cases already in DIR are kept)\n"

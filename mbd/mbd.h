@@ -47,6 +47,10 @@ typedef struct mbd_vehicle {
     /* brakes: clamp = p A_piston; torque = 2 mu_pad clamp r_friction per wheel */
     double front_piston_diameter_mm, front_friction_radius_m, front_pad_mu;
     double rear_piston_diameter_mm, rear_friction_radius_m, rear_pad_mu;
+    /* front brake geometry: the dimensions of the corner FE model squeal run meshes */
+    double front_disc_diameter_mm, front_disc_thickness_mm, front_ring_inner_diameter_mm;
+    double front_pad_inner_radius_mm, front_pad_outer_radius_mm, front_pad_arc_deg;
+    double front_lining_thickness_mm, front_backplate_thickness_mm;
 } mbd_vehicle;
 
 typedef struct mbd_transient_cfg {
@@ -104,6 +108,9 @@ typedef struct mbd_pipeline {
     int side;                 /* 0 left, 1 right: the corner the FE model is (mirrored for right) */
     double squeal_band_hz[2]; /* the measured squeal band the report compares with */
     int n_band;
+    int corner_mesh;          /* 0 generate (Gmsh from brake.front), 1 the corner config's mesh.inp */
+    int corner_level;         /* 0 coarse, 1 medium, 2 fine (generated corner) */
+    char *corner_geo;         /* the corner recipe (Gmsh .geo) */
 } mbd_pipeline;
 
 typedef struct mbd_config {

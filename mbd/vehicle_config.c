@@ -119,6 +119,22 @@ static const sq_key keys[] = {
      0, NULL, NULL, NULL, "effective pad friction radius"},
     {"brake.front.pad_friction_coefficient", SQ_T_NUM, "-", 0, 2, SQ_REQ, V(front_pad_mu), 0, 0, 0,
      NULL, NULL, NULL, "pad mu"},
+    {"brake.front.disc_diameter_mm", SQ_T_NUM, "mm", 240, 330, 0, V(front_disc_diameter_mm), 0, 0, 0, "280",
+     NULL, NULL, "disc outer diameter (solid disc; the generated corner)"},
+    {"brake.front.disc_thickness_mm", SQ_T_NUM, "mm", 10, 30, 0, V(front_disc_thickness_mm), 0, 0, 0, "22", NULL,
+     NULL, "disc thickness between the rubbing faces"},
+    {"brake.front.ring_inner_diameter_mm", SQ_T_NUM, "mm", 154, 300, 0, V(front_ring_inner_diameter_mm), 0, 0, 0,
+     "156", NULL, NULL, "inner diameter of the friction ring, where the hat joins it (>= 154: the hub flange is 136 mm)"},
+    {"brake.front.pad_inner_radius_mm", SQ_T_NUM, "mm", 60, 160, 0, V(front_pad_inner_radius_mm), 0, 0, 0, "81",
+     NULL, NULL, "pad friction face, inner radius"},
+    {"brake.front.pad_outer_radius_mm", SQ_T_NUM, "mm", 70, 165, 0, V(front_pad_outer_radius_mm), 0, 0, 0, "139",
+     NULL, NULL, "pad friction face, outer radius"},
+    {"brake.front.pad_arc_deg", SQ_T_NUM, "deg", 30, 80, 0, V(front_pad_arc_deg), 0, 0, 0, "56", NULL, NULL,
+     "angle the pad spans on the disc"},
+    {"brake.front.lining_thickness_mm", SQ_T_NUM, "mm", 4, 16, 0, V(front_lining_thickness_mm), 0, 0, 0, "10", NULL,
+     NULL, "friction material thickness"},
+    {"brake.front.backplate_thickness_mm", SQ_T_NUM, "mm", 3, 10, 0, V(front_backplate_thickness_mm), 0, 0, 0, "5",
+     NULL, NULL, "steel backplate thickness"},
     {"brake.rear.piston_diameter_mm", SQ_T_NUM, "mm", 0, 200, SQ_REQ, V(rear_piston_diameter_mm),
      0, 0, 0, NULL, NULL, NULL, "caliper (or wheel-cylinder) piston diameter"},
     {"brake.rear.friction_radius_m", SQ_T_NUM, "m", 0, 1, SQ_REQ, V(rear_friction_radius_m), 0, 0,
@@ -161,6 +177,14 @@ static const sq_key keys[] = {
      NULL, "squeal.bridge/1 file whose cases replace the vehicle and MBD stages (absent: run them)"},
     {"pipeline.side", SQ_T_ENUM, "", 0, 0, 0, offsetof(mbd_config, pipe.side), 0, 0, 0, "left",
      (const char *const[]){"left", "right", NULL}, NULL, "the corner the FE model stands for"},
+    {"pipeline.corner_mesh", SQ_T_ENUM, "", 0, 0, 0, offsetof(mbd_config, pipe.corner_mesh), 0, 0, 0, "generate",
+     (const char *const[]){"generate", "config", NULL}, NULL,
+     "generate: mesh the corner from brake.front with Gmsh (OUT/corner/); config: the corner config's mesh.inp"},
+    {"pipeline.corner_level", SQ_T_ENUM, "", 0, 0, 0, offsetof(mbd_config, pipe.corner_level), 0, 0, 0, "medium",
+     (const char *const[]){"coarse", "medium", "fine", NULL}, NULL, "mesh level of the generated corner"},
+    {"pipeline.corner_geo", SQ_T_STR, "", 0, 0, 0, offsetof(mbd_config, pipe.corner_geo), 0, 0, 0,
+     "../data/meshes/corner.geo", NULL, NULL,
+     "the corner's Gmsh recipe, relative to this file (its joints: corner_model.inp beside it)"},
     {"pipeline.squeal_band_hz", SQ_T_VEC, "Hz", 0, 1e6, 0, offsetof(mbd_config, pipe.squeal_band_hz),
      offsetof(mbd_config, pipe.n_band), 2, 2, "[3189, 3389]", NULL, NULL,
      "measured squeal band (seed 001: 3289 Hz +- 100 Hz)"},
@@ -275,6 +299,22 @@ static int check(mbd_config *c, const sq_doc *doc, sq_error *err)
                         return sq_doc_error(doc, err, path, NULL,
                                             "deflections and forces both increasing (a positive rate)", NULL);
             }
+    }
+    { /* the front brake's dimensions against each other (the generated corner) */
+        const double ro = 0.5 * v->front_disc_diameter_mm, ri = 0.5 * v->front_ring_inner_diameter_mm;
+        const double pi = v->front_pad_inner_radius_mm, po = v->front_pad_outer_radius_mm;
+        if (ri > ro - 20)
+            return bad(err, doc, "brake.front.ring_inner_diameter_mm", v->front_ring_inner_diameter_mm,
+                       "<= brake.front.disc_diameter_mm - 40", "a friction ring at least 20 mm wide");
+        if (po > ro - 0.5)
+            return bad(err, doc, "brake.front.pad_outer_radius_mm", po, "<= disc radius - 0.5 mm",
+                       "the pad must stay on the disc");
+        if (pi < ri + 2)
+            return bad(err, doc, "brake.front.pad_inner_radius_mm", pi, ">= ring inner radius + 2 mm",
+                       "the pad must stay on the friction ring");
+        if (po - pi < v->front_piston_diameter_mm)
+            return bad(err, doc, "brake.front.piston_diameter_mm", v->front_piston_diameter_mm,
+                       "<= the pad's radial width (outer - inner radius)", "the piston must bear on the backplate");
     }
     for (i = 0; i < c->n_cases; i++)
         for (j = 0; j < i; j++)

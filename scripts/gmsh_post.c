@@ -199,13 +199,29 @@ static int face_nodes(const elem *el, int f, long *out)
     return k;
 }
 
+static unsigned char *used, *mark;
+static facekey *keys;
+
+/* everything main allocated (the process ends anyway; the sanitizer build checks the count) */
+static int release(int rc)
+{
+    int k;
+    for (k = 0; k < ns; k++) free(sets[k].v);
+    free(sets);
+    free(nodes);
+    free(elems);
+    free(node_index);
+    free(used);
+    free(mark);
+    free(keys);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     FILE *f, *o;
     char tmp[4096];
     long i, nf = 0;
-    unsigned char *used, *mark;
-    facekey *keys;
     int s;
     if (argc != 3) {
         fprintf(stderr, "usage: gmsh_post IN.inp OUT.inp\n");
@@ -237,7 +253,7 @@ int main(int argc, char **argv)
     qsort(keys, (size_t)nf, sizeof *keys, cmp_key);
 
     snprintf(tmp, sizeof tmp, "%s.tmp", argv[2]);
-    if (!(o = fopen(tmp, "w"))) { perror(tmp); return 1; }
+    if (!(o = fopen(tmp, "w"))) { perror(tmp); return release(1); }
     fprintf(o, "** written by gmsh_post from %s: solids (hexahedra as C3D8I), element sets of the\n"
                "** physical volumes, node sets and element-face surfaces of the F_* physical surfaces\n", in_path);
     fprintf(o, "*NODE\n");
@@ -292,10 +308,10 @@ int main(int argc, char **argv)
                 fprintf(stderr, "gmsh_post: %s: physical surface %s has no solid face\n", in_path, st->name);
                 fclose(o);
                 remove(tmp);
-                return 1;
+                return release(1);
             }
         }
     }
-    if (fclose(o) != 0 || rename(tmp, argv[2]) != 0) { perror(argv[2]); remove(tmp); return 1; }
-    return 0;
+    if (fclose(o) != 0 || rename(tmp, argv[2]) != 0) { perror(argv[2]); remove(tmp); return release(1); }
+    return release(0);
 }

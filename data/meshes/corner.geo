@@ -18,7 +18,8 @@ DefineConstant[
   pad_half_deg = {28, Name "pad half angle, deg"},
   t_lining = {0.010, Name "lining thickness, m"},
   t_back = {0.005, Name "backplate thickness, m"},
-  r_piston = {0.0285, Name "piston radius, m"}
+  r_piston = {0.0285, Name "piston radius, m"},
+  refout = {"", Name "file for the reference nodes of the pad-ear and guide-pin joints (*NODE)"}
 ];
 zc = 0.290;                     // wheel axis height
 y_in = 0.730;                   // the disc's inboard rubbing face
@@ -205,8 +206,9 @@ zl = zc - pad_r_out * sa - 0.002;
 Cylinder(7001) = {-0.080, 0.665, 0.360, 0, 0.020, 0, 0.013};
 Cylinder(7002) = {-0.080, 0.665, 0.220, 0, 0.020, 0, 0.013};
 Box(7003) = {-0.092, 0.668, 0.215, 0.024, 0.015, 0.150};
-Box(7004) = {-0.146, 0.668, zu, 0.066, yb_in - 0.001 - 0.668, 0.018};
-Box(7005) = {-0.146, 0.668, zl - 0.018, 0.066, yb_in - 0.001 - 0.668, 0.018};
+xp = -r_out - 0.006;                      // the inboard posts reach the arms over the rim
+Box(7004) = {xp, 0.668, zu, -0.080 - xp, yb_in - 0.001 - 0.668, 0.018};
+Box(7005) = {xp, 0.668, zl - 0.018, -0.080 - xp, yb_in - 0.001 - 0.668, 0.018};
 Box(7006) = {-r_out - 0.022, 0.668, zu + 0.002, 0.022, yb_out + 0.011 - 0.668, 0.016};
 Box(7007) = {-r_out - 0.022, 0.668, zl - 0.018, 0.022, yb_out + 0.011 - 0.668, 0.016};
 Box(7008) = {-r_out - 0.006, yb_out + 0.001, zu + 0.004, 0.050, 0.010, 0.014};
@@ -217,14 +219,38 @@ bb[] = {-0.093-e, 0.665-e, 0.347-e, -0.067+e, 0.665+e, 0.373+e}; pv[] = {7010}; 
 Physical Surface("F_BOLT_UP") = {sel[]};
 bb[] = {-0.093-e, 0.665-e, 0.207-e, -0.067+e, 0.665+e, 0.233+e}; pv[] = {7010}; Call Pick;
 Physical Surface("F_BOLT_LO") = {sel[]};
-bb[] = {-0.146-e, 0.668-e, zu-e, -0.080+e, yb_in+e, zu+e}; pv[] = {7010}; Call Pick;
+bb[] = {xp-e, 0.668-e, zu-e, -0.080+e, yb_in+e, zu+e}; pv[] = {7010}; Call Pick;
 Physical Surface("F_POST_IN_UP") = {sel[]};
-bb[] = {-0.146-e, 0.668-e, zl-e, -0.080+e, yb_in+e, zl+e}; pv[] = {7010}; Call Pick;
+bb[] = {xp-e, 0.668-e, zl-e, -0.080+e, yb_in+e, zl+e}; pv[] = {7010}; Call Pick;
 Physical Surface("F_POST_IN_LO") = {sel[]};
 bb[] = {-r_out-0.006-e, yb_out-e, zu+0.004-e, -r_out+0.044+e, yb_out+0.012+e, zu+0.004+e}; pv[] = {7010}; Call Pick;
 Physical Surface("F_POST_OUT_UP") = {sel[]};
 bb[] = {-r_out-0.006-e, yb_out-e, zl-0.004-e, -r_out+0.044+e, yb_out+0.012+e, zl-0.004+e}; pv[] = {7010}; Call Pick;
 Physical Surface("F_POST_OUT_LO") = {sel[]};
+
+// ---- reference nodes of the joints that move with the dimensions (corner_model.inp's couplings):
+// pad ears at the backplates' mid-thickness at the pads' ends on the mid radius, guide pins at
+// the caliper housing's upper and lower faces (two coincident nodes per joint: part, seat)
+If (StrLen(refout) > 0)
+  xe = -r_pc * ca;
+  ye[] = {y_in - t_lining - 0.5 * t_back, y_out + t_lining + 0.5 * t_back};
+  ze[] = {zc + r_pc * sa, zc - r_pc * sa};
+  Printf("** reference nodes written by corner.geo (pad ears 900021-900028, guide pins 900031-900034)") > refout;
+  Printf("*NODE") >> refout;
+  For side In {0:1}
+    For end In {0:1}
+      For k In {1:2}
+        Printf("%g, %.9g, %.9g, %.9g", 900021 + 4 * side + 2 * end + k - 1, xe, ye[side], ze[end]) >> refout;
+      EndFor
+    EndFor
+  EndFor
+  zp[] = {zc + r_piston + 0.012, zc - r_piston - 0.012};
+  For end In {0:1}
+    For k In {1:2}
+      Printf("%g, %.9g, %.9g, %.9g", 900031 + 2 * end + k - 1, -r_pc, 0.5 * (yh0 + yb_in), zp[end]) >> refout;
+    EndFor
+  EndFor
+EndIf
 
 Mesh.CharacteristicLengthMax = h[level];
 Mesh.ElementOrder = 2;

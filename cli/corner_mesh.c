@@ -1,0 +1,176 @@
+/* corner_mesh.c: the brake-corner FE model from a vehicle config's brake.front dimensions. Gmsh
+ * meshes the corner recipe (data/meshes/corner.geo, its DefineConstants set with -setnumber) and
+ * writes the joints' reference nodes that move with the dimensions; gmsh_post (built beside this
+ * program) turns the export into solids and element-face surfaces; corner.inp includes the mesh,
+ * the reference nodes and the joints and materials (corner_model.inp beside the recipe). */
+#define _XOPEN_SOURCE 700
+#include "cli.h"
+#include "../fe/fe.h"
+#include "../mbd/mbd.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static const char *const level_name[3] = {"coarse", "medium", "fine"};
+
+/* Runs argv[0] (PATH search) with stdout and stderr into log; the exit status or -1. */
+static int run_logged(char *const *argv, const char *log)
+{
+    extern char **environ;
+    posix_spawn_file_actions_t fa;
+    pid_t pid;
+    int st = -1, rc;
+    if (posix_spawn_file_actions_init(&fa) != 0) return -1;
+    posix_spawn_file_actions_addopen(&fa, 1, log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    rc = posix_spawnp(&pid, argv[0], &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) return -1;
+    if (waitpid(pid, &st, 0) < 0) return -1;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, int quiet, char *inp, size_t ninp,
+                    sq_error *err)
+{
+    const mbd_vehicle *v = &cfg->veh;
+    char geo[4096], model[4300], exe[4096], post[4200], ref[4200], raw[4200], mesh[4200], log[4200], params[4200];
+    char tmp[4300], val[10][32], lev[8], text[1024];
+    const char *slash;
+    char *argv[48];
+    int rc, a = 0, k, st;
+    ssize_t len;
+    FILE *f;
+    const struct { const char *name; double value; } num[10] = {
+        {"r_out", 0.5e-3 * v->front_disc_diameter_mm},       {"r_in", 0.5e-3 * v->front_ring_inner_diameter_mm},
+        {"t_disc", 1e-3 * v->front_disc_thickness_mm},       {"pad_r_in", 1e-3 * v->front_pad_inner_radius_mm},
+        {"pad_r_out", 1e-3 * v->front_pad_outer_radius_mm},  {"pad_half_deg", 0.5 * v->front_pad_arc_deg},
+        {"t_lining", 1e-3 * v->front_lining_thickness_mm},   {"t_back", 1e-3 * v->front_backplate_thickness_mm},
+        {"r_piston", 0.5e-3 * v->front_piston_diameter_mm},  {NULL, 0}};
+    /* the recipe, its joints beside it, gmsh_post beside this program */
+    slash = strrchr(config, '/');
+    if (cfg->pipe.corner_geo[0] == '/' || !slash) rc = cli_path(geo, sizeof geo, err, "%s", cfg->pipe.corner_geo);
+    else rc = cli_path(geo, sizeof geo, err, "%.*s/%s", (int)(slash - config), config, cfg->pipe.corner_geo);
+    if (rc != SQ_OK) return rc;
+    if (access(geo, R_OK) != 0)
+        return sq_error_set(err, SQ_ERR_IO, config, 0, 0, "pipeline.corner_geo", NULL, NULL, "cannot read %s", geo);
+    slash = strrchr(geo, '/');
+    if ((rc = cli_path(model, sizeof model, err, "%.*s/corner_model.inp", slash ? (int)(slash - geo) : 1,
+                       slash ? geo : ".")) != SQ_OK) return rc;
+    if (!realpath(model, tmp))
+        return sq_error_set(err, SQ_ERR_IO, model, 0, 0, NULL, NULL, NULL, "the corner's joints are missing beside %s", geo);
+    snprintf(model, sizeof model, "%s", tmp);
+    len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len <= 0) return sq_error_set(err, SQ_ERR_IO, "/proc/self/exe", 0, 0, NULL, NULL, NULL, "cannot find this program");
+    exe[len] = 0;
+    *strrchr(exe, '/') = 0;
+    if ((rc = cli_path(post, sizeof post, err, "%s/gmsh_post", exe)) != SQ_OK) return rc;
+    if (access(post, X_OK) != 0)
+        return sq_error_set(err, SQ_ERR_IO, post, 0, 0, NULL, NULL, NULL, "not found beside squeal (make builds it)");
+    if ((rc = sq_mkdir_p(dir, err)) != SQ_OK) return rc;
+    if (!realpath(dir, tmp)) return sq_error_set(err, SQ_ERR_IO, dir, 0, 0, NULL, NULL, NULL, "cannot resolve");
+    if ((rc = cli_path(ref, sizeof ref, err, "%s/corner_ref.inp", tmp)) != SQ_OK ||
+        (rc = cli_path(raw, sizeof raw, err, "%s/corner_gmsh.inp", tmp)) != SQ_OK ||
+        (rc = cli_path(mesh, sizeof mesh, err, "%s/corner_mesh.inp", tmp)) != SQ_OK ||
+        (rc = cli_path(log, sizeof log, err, "%s/gmsh.log", tmp)) != SQ_OK ||
+        (rc = cli_path(params, sizeof params, err, "%s/corner.params", tmp)) != SQ_OK ||
+        (rc = cli_path(inp, ninp, err, "%s/corner.inp", tmp)) != SQ_OK) return rc;
+    /* the same recipe and dimensions as last time: keep the mesh */
+    k = snprintf(text, sizeof text, "squeal corner mesh: %s level %s", geo, level_name[cfg->pipe.corner_level]);
+    for (a = 0; num[a].name; a++) k += snprintf(text + k, sizeof text - (size_t)k, " %s=%.9g", num[a].name, num[a].value);
+    snprintf(text + k, sizeof text - (size_t)k, "\n");
+    if ((f = fopen(params, "r")) != NULL) {
+        char old[1024];
+        size_t n = fread(old, 1, sizeof old - 1, f);
+        old[n] = 0;
+        fclose(f);
+        if (!strcmp(old, text) && access(inp, R_OK) == 0 && access(mesh, R_OK) == 0 && access(ref, R_OK) == 0) {
+            if (!quiet) fprintf(stderr, "squeal: corner: %s (kept: the same dimensions)\n", inp);
+            return SQ_OK;
+        }
+    }
+    remove(params);
+    snprintf(lev, sizeof lev, "%d", cfg->pipe.corner_level);
+    a = 0;
+    argv[a++] = "gmsh";
+    argv[a++] = "-3";
+    argv[a++] = geo;
+    argv[a++] = "-setnumber";
+    argv[a++] = "level";
+    argv[a++] = lev;
+    for (k = 0; num[k].name; k++) {
+        snprintf(val[k], sizeof val[k], "%.9g", num[k].value);
+        argv[a++] = "-setnumber";
+        argv[a++] = (char *)num[k].name;
+        argv[a++] = val[k];
+    }
+    argv[a++] = "-setstring";
+    argv[a++] = "refout";
+    argv[a++] = ref;
+    argv[a++] = "-format";
+    argv[a++] = "inp";
+    argv[a++] = "-o";
+    argv[a++] = raw;
+    argv[a] = NULL;
+    if (!quiet) fprintf(stderr, "squeal: corner: meshing %s (%s) with Gmsh ...\n", geo, level_name[cfg->pipe.corner_level]);
+    st = run_logged(argv, log);
+    if (st != 0 || access(raw, R_OK) != 0) {
+        remove(raw);
+        return sq_error_set(err, SQ_ERR_IO, geo, 0, 0, NULL, NULL, NULL,
+                            st < 0 ? "cannot run gmsh (scripts/install-deps.sh installs it); see %s"
+                                   : "Gmsh failed to mesh the corner with these dimensions; see %s", log);
+    }
+    argv[0] = post;
+    argv[1] = raw;
+    argv[2] = mesh;
+    argv[3] = NULL;
+    st = run_logged(argv, log);
+    remove(raw);
+    if (st != 0)
+        return sq_error_set(err, SQ_ERR_IO, mesh, 0, 0, NULL, NULL, NULL, "gmsh_post failed (exit %d); see %s", st, log);
+    /* the wrapper, then the parameters: a corner.params names a complete mesh */
+    if ((rc = cli_path(tmp, sizeof tmp, err, "%s.tmp", inp)) != SQ_OK) return rc;
+    if (!(f = fopen(tmp, "w"))) return sq_error_set(err, SQ_ERR_IO, tmp, 0, 0, NULL, NULL, NULL, "%s", strerror(errno));
+    fprintf(f, "** The brake corner meshed by squeal from %s: %s", config, text);
+    fprintf(f, "*INCLUDE, INPUT=corner_mesh.inp\n*INCLUDE, INPUT=corner_ref.inp\n*INCLUDE, INPUT=%s\n", model);
+    if (fclose(f) != 0 || rename(tmp, inp) != 0) {
+        remove(tmp);
+        return sq_error_set(err, SQ_ERR_IO, inp, 0, 0, NULL, NULL, NULL, "cannot write");
+    }
+    if (!(f = fopen(params, "w"))) return sq_error_set(err, SQ_ERR_IO, params, 0, 0, NULL, NULL, NULL, "%s", strerror(errno));
+    fputs(text, f);
+    if (fclose(f) != 0) return sq_error_set(err, SQ_ERR_IO, params, 0, 0, NULL, NULL, NULL, "cannot write");
+    if (!quiet) fprintf(stderr, "squeal: corner: %s\n", inp);
+    return SQ_OK;
+}
+
+/* squeal corner CONFIG: the corner FE model of the vehicle config's brake.front, in --out DIR
+ * (default squeal_corner), and a line on what it is. */
+int cmd_corner(const cli_opts *o)
+{
+    mbd_config cfg;
+    sq_error err;
+    char inp[4096];
+    fe_mesh *m = NULL;
+    int rc;
+    sq_error_clear(&err);
+    memset(&cfg, 0, sizeof cfg);
+    if ((rc = mbd_config_load(o->pos[0], o->sets, o->nsets, &cfg, &err)) != SQ_OK) return cli_fail(&err, rc);
+    rc = cli_corner_mesh(o->pos[0], &cfg, o->out ? o->out : "squeal_corner", o->quiet, inp, sizeof inp, &err);
+    if (rc == SQ_OK) rc = fe_mesh_read_inp(inp, &m, &err);
+    if (rc == SQ_OK) {
+        printf("squeal corner: %s: %lld nodes, %lld elements; disc %.6g x %.6g mm, pads %.6g-%.6g mm over %.6g deg, "
+               "piston %.6g mm\n", inp, (long long)m->nn, (long long)m->ne, cfg.veh.front_disc_diameter_mm,
+               cfg.veh.front_disc_thickness_mm, cfg.veh.front_pad_inner_radius_mm, cfg.veh.front_pad_outer_radius_mm,
+               cfg.veh.front_pad_arc_deg, cfg.veh.front_piston_diameter_mm);
+    }
+    fe_mesh_free(&m);
+    mbd_config_free(&cfg);
+    return rc == SQ_OK ? 0 : cli_fail(&err, rc);
+}

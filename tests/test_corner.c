@@ -1,0 +1,137 @@
+/* test_corner.c: the brake corner meshed from a vehicle config's brake.front dimensions (squeal
+ * corner, and squeal run before its cases). At the default dimensions the generated mesh is the
+ * one `make` builds from the same recipe; a 54 mm piston scales the piston face by (54/57)^2; an
+ * unchanged config keeps the mesh; dimensions that do not fit each other are named; the pipeline
+ * runs on the generated corner. */
+#define _POSIX_C_SOURCE 200809L
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fe/fe.h"
+#include "helpers.h"
+
+#define CORNER "corner vehicle_configs/compact_ehps.yaml --set pipeline.corner_level=coarse "
+
+static char out[1 << 14], err[1 << 14];
+
+/* the text of a file after its first n lines (the header names the source) */
+static const char *after_lines(const char *s, int n)
+{
+    while (s && n-- > 0 && (s = strchr(s, '\n')) != NULL) s++;
+    return s ? s : "";
+}
+
+/* |resultant| of a unit pressure on the named surface of the model: the face's area, m^2 */
+static double face_area(const char *inp, const char *surface)
+{
+    fe_mesh *m = NULL;
+    sq_error e;
+    char msg[512];
+    double *g, F[3] = {0, 0, 0};
+    fe_int k;
+    int d;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp(inp, &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert(fe_mesh_surface(m, surface) >= 0, "%s has no surface %s", inp, surface);
+    g = sq_calloc(6 * (size_t)m->nn, sizeof *g);
+    cr_assert(g);
+    cr_assert_eq(fe_surface_pressure(m, fe_mesh_surface(m, surface), 1.0, g, &e), SQ_OK);
+    for (k = 0; k < m->nn; k++)
+        for (d = 0; d < 3; d++) F[d] += g[6 * k + d];
+    sq_free(g);
+    fe_mesh_free(&m);
+    return sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+}
+
+Test(corner, default_dimensions_give_the_built_mesh_and_the_piston_scales, .timeout = 300)
+{
+    char dbuf[1024], cmd[4096], path[1200], ref[1200];
+    const char *dir = th_tmpdir("corner", dbuf);
+    char *gen, *built;
+    double a57, a54;
+    snprintf(cmd, sizeof cmd, CORNER "--out %s/d57", dir);
+    cr_assert_eq(th_run(cmd, out, sizeof out, err, sizeof err), 0, "%s", err);
+    cr_expect(strstr(out, "piston 57 mm") != NULL, "%s", out);
+    snprintf(path, sizeof path, "%s/d57/corner_mesh.inp", dir);
+    gen = th_read(path);
+    built = th_read("build/meshes/corner_coarse.inp");
+    cr_assert(gen && built);
+    cr_expect(strcmp(after_lines(gen, 2), after_lines(built, 2)) == 0,
+              "the default dimensions do not give build/meshes/corner_coarse.inp (%s)", path);
+    sq_free(gen);
+    sq_free(built);
+    snprintf(path, sizeof path, "%s/d57/corner_ref.inp", dir);
+    snprintf(ref, sizeof ref, "build/meshes/corner_coarse_ref.inp");
+    gen = th_read(path);
+    built = th_read(ref);
+    cr_assert(gen && built);
+    cr_expect(strcmp(gen, built) == 0, "reference nodes differ: %s %s", path, ref);
+    sq_free(gen);
+    sq_free(built);
+    /* again: kept */
+    snprintf(cmd, sizeof cmd, CORNER "--out %s/d57", dir);
+    cr_assert_eq(th_run(cmd, out, sizeof out, err, sizeof err), 0, "%s", err);
+    cr_expect(strstr(err, "kept") != NULL, "an unchanged config meshed again: %s", err);
+    snprintf(cmd, sizeof cmd, CORNER "--set brake.front.piston_diameter_mm=54 --out %s/d54 --quiet", dir);
+    cr_assert_eq(th_run(cmd, out, sizeof out, err, sizeof err), 0, "%s", err);
+    snprintf(path, sizeof path, "%s/d57/corner.inp", dir);
+    a57 = face_area(path, "PISTON_BOTTOM");
+    snprintf(path, sizeof path, "%s/d54/corner.inp", dir);
+    a54 = face_area(path, "PISTON_BOTTOM");
+    /* faceted circles: each area within 6 % of pi d^2 / 4, their ratio within 1.5 % of (54/57)^2 */
+    cr_expect(fabs(a57 - 3.14159265358979 * 0.057 * 0.057 / 4) < 0.06 * a57, "57 mm piston face %.6g m^2", a57);
+    cr_expect(fabs(a54 / a57 - (54.0 / 57) * (54.0 / 57)) < 0.015 * (54.0 / 57) * (54.0 / 57),
+              "piston faces %.6g / %.6g m^2: ratio %.5f against (54/57)^2 = %.5f", a54, a57, a54 / a57,
+              (54.0 / 57) * (54.0 / 57));
+}
+
+Test(corner, dimensions_that_do_not_fit_are_named, .timeout = 120)
+{
+    static const struct { const char *set, *expect; } cases[] = {
+        {"--set brake.front.pad_outer_radius_mm=141", "brake.front.pad_outer_radius_mm = 141, expected <= disc radius"},
+        {"--set brake.front.pad_inner_radius_mm=70", "brake.front.pad_inner_radius_mm = 70, expected >= ring inner radius"},
+        {"--set brake.front.piston_diameter_mm=60", "brake.front.piston_diameter_mm = 60, expected <= the pad's radial width"},
+        {"--set brake.front.ring_inner_diameter_mm=250", "brake.front.ring_inner_diameter_mm = 250"},
+        {"--set brake.front.disc_thickness_mm=45", "brake.front.disc_thickness_mm"},
+        {"--set pipeline.corner_level=ultra", "pipeline.corner_level"},
+    };
+    char dbuf[1024], cmd[4096];
+    const char *dir = th_tmpdir("corner_bad", dbuf);
+    size_t i;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        snprintf(cmd, sizeof cmd, "corner vehicle_configs/compact_ehps.yaml %s --out %s/c%zu", cases[i].set, dir, i);
+        cr_expect_neq(th_run(cmd, out, sizeof out, err, sizeof err), 0, "%s accepted", cases[i].set);
+        cr_expect(strstr(err, cases[i].expect) != NULL, "%s:\n  got      %s\n  expected %s", cases[i].set, err,
+                  cases[i].expect);
+        snprintf(cmd, sizeof cmd, "%s/c%zu/corner.inp", dir, i);
+        cr_expect(!th_exists(cmd), "%s: a corner.inp was written", cases[i].set);
+    }
+}
+
+Test(corner, squeal_run_meshes_brake_front_before_the_cases, .timeout = 600)
+{
+    char dbuf[1024], cmd[4096], path[1200];
+    const char *dir = th_tmpdir("corner_run", dbuf);
+    char *cj;
+    snprintf(cmd, sizeof cmd,
+             "run vehicle_configs/compact_ehps.yaml --case straight --set pipeline.corner_level=coarse "
+             "--set brake.front.piston_diameter_mm=54 --set corner.cea.modes=12 --set corner.cea.f_max_hz=1500 "
+             "--set corner.cea.mu=[0.4] --set corner.output.vtu_modes=0 --set 'pipeline.knuckle_condense=\"\"' "
+             "--out %s/run --quiet", dir);
+    cr_assert_eq(th_run(cmd, out, sizeof out, err, sizeof err), 0, "%s", err);
+    snprintf(path, sizeof path, "%s/run/corner/corner.inp", dir);
+    cr_expect(th_exists(path), "no %s", path);
+    snprintf(path, sizeof path, "%s/run/cases/straight/cea.json", dir);
+    cr_assert((cj = th_read(path)) != NULL, "no %s", path);
+    /* the clamp force of the 54 mm piston's faceted face at 1 MPa: within 6 % of p pi d^2 / 4 */
+    {
+        const char *a = strstr(cj, "\"applied_force_N\"");
+        double F = a ? atof(strchr(a, ':') + 1) : 0, want = 1e6 * 3.14159265358979 * 0.054 * 0.054 / 4;
+        cr_expect(a != NULL, "no applied_force_N in %s", path);
+        cr_expect(fabs(F - want) < 0.06 * want, "clamp force %.6g N against p x the 54 mm piston %.6g N", F, want);
+    }
+    sq_free(cj);
+}
