@@ -41,18 +41,19 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
 {
     const mbd_vehicle *v = &cfg->veh;
     char geo[4096], model[4300], exe[4096], post[4200], ref[4200], raw[4200], mesh[4200], log[4200], params[4200];
-    char tmp[4300], val[10][32], lev[8], text[1024];
+    char tmp[4300], val[12][32], lev[8], text[1024];
     const char *slash;
-    char *argv[48];
+    char *argv[56];
     int rc, a = 0, k, st;
     ssize_t len;
     FILE *f;
-    const struct { const char *name; double value; } num[10] = {
+    const struct { const char *name; double value; } num[12] = {
         {"r_out", 0.5e-3 * v->front_disc_diameter_mm},       {"r_in", 0.5e-3 * v->front_ring_inner_diameter_mm},
         {"t_disc", 1e-3 * v->front_disc_thickness_mm},       {"pad_r_in", 1e-3 * v->front_pad_inner_radius_mm},
         {"pad_r_out", 1e-3 * v->front_pad_outer_radius_mm},  {"pad_half_deg", 0.5 * v->front_pad_arc_deg},
         {"t_lining", 1e-3 * v->front_lining_thickness_mm},   {"t_back", 1e-3 * v->front_backplate_thickness_mm},
-        {"r_piston", 0.5e-3 * v->front_piston_diameter_mm},  {NULL, 0}};
+        {"r_piston", 0.5e-3 * v->front_piston_diameter_mm},  {"vented", v->front_disc_vented},
+        {"n_vanes", v->front_vanes},                         {"t_vent", 1e-3 * v->front_vent_width_mm}};
     /* the recipe, its joints beside it, gmsh_post beside this program */
     slash = strrchr(config, '/');
     if (cfg->pipe.corner_geo[0] == '/' || !slash) rc = cli_path(geo, sizeof geo, err, "%s", cfg->pipe.corner_geo);
@@ -83,7 +84,7 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
         (rc = cli_path(inp, ninp, err, "%s/corner.inp", tmp)) != SQ_OK) return rc;
     /* the same recipe and dimensions as last time: keep the mesh */
     k = snprintf(text, sizeof text, "squeal corner mesh: %s level %s", geo, level_name[cfg->pipe.corner_level]);
-    for (a = 0; num[a].name; a++) k += snprintf(text + k, sizeof text - (size_t)k, " %s=%.9g", num[a].name, num[a].value);
+    for (a = 0; a < 12; a++) k += snprintf(text + k, sizeof text - (size_t)k, " %s=%.9g", num[a].name, num[a].value);
     snprintf(text + k, sizeof text - (size_t)k, "\n");
     if ((f = fopen(params, "r")) != NULL) {
         char old[1024];
@@ -104,7 +105,7 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
     argv[a++] = "-setnumber";
     argv[a++] = "level";
     argv[a++] = lev;
-    for (k = 0; num[k].name; k++) {
+    for (k = 0; k < 12; k++) {
         snprintf(val[k], sizeof val[k], "%.9g", num[k].value);
         argv[a++] = "-setnumber";
         argv[a++] = (char *)num[k].name;
@@ -165,9 +166,9 @@ int cmd_corner(const cli_opts *o)
     rc = cli_corner_mesh(o->pos[0], &cfg, o->out ? o->out : "squeal_corner", o->quiet, inp, sizeof inp, &err);
     if (rc == SQ_OK) rc = fe_mesh_read_inp(inp, &m, &err);
     if (rc == SQ_OK) {
-        printf("squeal corner: %s: %lld nodes, %lld elements; disc %.6g x %.6g mm, pads %.6g-%.6g mm over %.6g deg, "
-               "piston %.6g mm\n", inp, (long long)m->nn, (long long)m->ne, cfg.veh.front_disc_diameter_mm,
-               cfg.veh.front_disc_thickness_mm, cfg.veh.front_pad_inner_radius_mm, cfg.veh.front_pad_outer_radius_mm,
+        printf("squeal corner: %s: %lld nodes, %lld elements; %s disc %.6g x %.6g mm, pads %.6g-%.6g mm over %.6g deg, "
+               "piston %.6g mm\n", inp, (long long)m->nn, (long long)m->ne, cfg.veh.front_disc_vented ? "vented" : "solid",
+               cfg.veh.front_disc_diameter_mm, cfg.veh.front_disc_thickness_mm, cfg.veh.front_pad_inner_radius_mm, cfg.veh.front_pad_outer_radius_mm,
                cfg.veh.front_pad_arc_deg, cfg.veh.front_piston_diameter_mm);
     }
     fe_mesh_free(&m);

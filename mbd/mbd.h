@@ -51,6 +51,8 @@ typedef struct mbd_vehicle {
     double front_disc_diameter_mm, front_disc_thickness_mm, front_ring_inner_diameter_mm;
     double front_pad_inner_radius_mm, front_pad_outer_radius_mm, front_pad_arc_deg;
     double front_lining_thickness_mm, front_backplate_thickness_mm;
+    int front_disc_vented, front_vanes; /* 0 solid, 1 vented: vanes between two friction plates */
+    double front_vent_width_mm;
 } mbd_vehicle;
 
 typedef struct mbd_transient_cfg {

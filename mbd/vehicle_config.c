@@ -121,6 +121,12 @@ static const sq_key keys[] = {
      NULL, NULL, NULL, "pad mu"},
     {"brake.front.disc_diameter_mm", SQ_T_NUM, "mm", 240, 330, 0, V(front_disc_diameter_mm), 0, 0, 0, "280",
      NULL, NULL, "disc outer diameter (solid disc; the generated corner)"},
+    {"brake.front.disc_type", SQ_T_ENUM, "", 0, 0, 0, V(front_disc_vented), 0, 0, 0, "solid",
+     (const char *const[]){"solid", "vented", NULL}, NULL, "solid disc, or two friction plates joined by radial vanes"},
+    {"brake.front.vane_count", SQ_T_INT, "-", 8, 90, 0, V(front_vanes), 0, 0, 0, "36", NULL, NULL,
+     "vented disc: radial vanes"},
+    {"brake.front.vent_width_mm", SQ_T_NUM, "mm", 4, 16, 0, V(front_vent_width_mm), 0, 0, 0, "9", NULL, NULL,
+     "vented disc: the gap between the friction plates (the vanes' height)"},
     {"brake.front.disc_thickness_mm", SQ_T_NUM, "mm", 10, 30, 0, V(front_disc_thickness_mm), 0, 0, 0, "22", NULL,
      NULL, "disc thickness between the rubbing faces"},
     {"brake.front.ring_inner_diameter_mm", SQ_T_NUM, "mm", 154, 300, 0, V(front_ring_inner_diameter_mm), 0, 0, 0,
@@ -312,6 +318,9 @@ static int check(mbd_config *c, const sq_doc *doc, sq_error *err)
         if (pi < ri + 2)
             return bad(err, doc, "brake.front.pad_inner_radius_mm", pi, ">= ring inner radius + 2 mm",
                        "the pad must stay on the friction ring");
+        if (v->front_disc_vented && v->front_disc_thickness_mm - v->front_vent_width_mm < 6)
+            return bad(err, doc, "brake.front.vent_width_mm", v->front_vent_width_mm,
+                       "<= brake.front.disc_thickness_mm - 6", "friction plates of at least 3 mm");
         if (po - pi < v->front_piston_diameter_mm)
             return bad(err, doc, "brake.front.piston_diameter_mm", v->front_piston_diameter_mm,
                        "<= the pad's radial width (outer - inner radius)", "the piston must bear on the backplate");

@@ -3,7 +3,7 @@
  * one `make` builds from the same recipe; a 54 mm piston scales the piston face by (54/57)^2; an
  * unchanged config keeps the mesh; dimensions that do not fit each other are named; the pipeline
  * runs on the generated corner. */
-#define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <criterion/criterion.h>
 #include <math.h>
 #include <stdio.h>
@@ -134,4 +134,82 @@ Test(corner, squeal_run_meshes_brake_front_before_the_cases, .timeout = 600)
         cr_expect(fabs(F - want) < 0.06 * want, "clamp force %.6g N against p x the 54 mm piston %.6g N", F, want);
     }
     sq_free(cj);
+}
+
+/* volume of the straight-sided hexahedra of an element set: six tetrahedra about the 0-6 diagonal */
+static double hex_volume(const fe_mesh *m, const char *elset)
+{
+    static const int tet[6][4] = {{0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}, {0, 5, 1, 6}};
+    const fe_set *s = NULL;
+    double v = 0;
+    fe_int k;
+    int i;
+    for (i = 0; i < m->nelsets; i++)
+        if (!strcmp(m->elsets[i].name, elset)) s = &m->elsets[i];
+    cr_assert(s != NULL, "no element set %s", elset);
+    for (k = 0; k < s->n; k++) {
+        fe_int e = s->items[k];
+        const fe_int *c = m->conn + m->eptr[e];
+        int t;
+        cr_assert_eq(m->eptr[e + 1] - m->eptr[e], 8, "%s: element %lld is no hexahedron", elset, (long long)m->elabel[e]);
+        for (t = 0; t < 6; t++) {
+            const double *a = m->x + 3 * c[tet[t][0]], *b = m->x + 3 * c[tet[t][1]], *d = m->x + 3 * c[tet[t][2]],
+                         *f = m->x + 3 * c[tet[t][3]];
+            double u[3], w[3], z[3];
+            int j;
+            for (j = 0; j < 3; j++) {
+                u[j] = b[j] - a[j];
+                w[j] = d[j] - a[j];
+                z[j] = f[j] - a[j];
+            }
+            v += (u[0] * (w[1] * z[2] - w[2] * z[1]) - u[1] * (w[0] * z[2] - w[2] * z[0]) + u[2] * (w[0] * z[1] - w[1] * z[0])) / 6;
+        }
+    }
+    return fabs(v);
+}
+
+/* The vented disc: two 6.5 mm friction plates and 36 vanes across a 9 mm vent (half the vent's
+ * annulus is vane). Its friction ring is a polygonal annulus of N sides in hexahedra, so its
+ * volume is (N/2) sin(2 pi/N) (r_o^2 - r_i^2) (2 t_plate + t_vent / 2) exactly (N = 72 sectors of
+ * one cell on the coarse level; the solid ring: 40 sides, the full 22 mm); the vented corner
+ * presses its pads and balances the clamp force as the solid one does. */
+Test(corner, vented_disc_has_the_closed_form_ring_volume_and_balances_the_clamp, .timeout = 600)
+{
+    char dbuf[1024], cmd[4096], path[1200], msg[512];
+    const char *dir = th_tmpdir("corner_vented", dbuf);
+    const double pi = 3.14159265358979323846, ro = 0.140, ri = 0.078;
+    const char *kinds[2] = {"solid", "vented"};
+    const double N[2] = {40, 72}, t[2] = {0.022, 2 * 0.0065 + 0.5 * 0.009};
+    int k;
+    for (k = 0; k < 2; k++) {
+        fe_mesh *m = NULL;
+        sq_error e;
+        double v, want = 0.5 * N[k] * sin(2 * pi / N[k]) * (ro * ro - ri * ri) * t[k];
+        snprintf(cmd, sizeof cmd, CORNER "--set brake.front.disc_type=%s --out %s/%s --quiet", kinds[k], dir, kinds[k]);
+        cr_assert_eq(th_run(cmd, out, sizeof out, err, sizeof err), 0, "%s", err);
+        snprintf(path, sizeof path, "%s/%s/corner.inp", dir, kinds[k]);
+        sq_error_clear(&e);
+        cr_assert_eq(fe_mesh_read_inp(path, &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        v = hex_volume(m, "RING");
+        cr_expect(fabs(v - want) < 1e-9 * want, "%s ring volume %.9g m^3 against %.9g", kinds[k], v, want);
+        fe_mesh_free(&m);
+    }
+    cr_assert(realpath(dir, path) != NULL); /* mesh.inp: relative to the corner config, so absolute */
+    snprintf(cmd, sizeof cmd,
+             "cea vehicle_configs/corner_compact_ehps.yaml --set mesh.inp=%s/vented/corner.inp --set cea.modes=12 "
+             "--set cea.f_max_hz=1500 --set cea.mu=[0.4] --set output.vtu_modes=0 --json --quiet", path);
+    cr_assert_eq(th_run(cmd, out, sizeof out, err, sizeof err), 0, "%s", err);
+    {
+        const char *a = strstr(out, "\"applied_force_N\""), *p = out;
+        double F = a ? atof(strchr(a, ':') + 1) : 0;
+        int npads = 0;
+        cr_assert(a != NULL && F > 2000, "%s", out);
+        while ((p = strstr(p, "\"normal_force_N\"")) != NULL) {
+            double fn = atof(strchr(p, ':') + 1);
+            cr_expect(fabs(fn - F) < 0.005 * F, "vented corner: a pad carries %.6g N of the %.6g N clamp", fn, F);
+            npads++;
+            p++;
+        }
+        cr_expect_eq(npads, 2, "%s", out);
+    }
 }

@@ -26,8 +26,9 @@ static const char *const case_names[3] = {"straight", "right_240", "right_480"};
 
 static char out[1 << 16], err[1 << 16];
 
-/* The two files say the same: equal text, numbers equal to 1e-9 relative (1e-12 absolute for the
- * round-off zeros, e.g. the real parts of neutral modes, ~1e-14 1/s). The resumed run uses
+/* The two files say the same: equal text, numbers equal to 1e-9 relative (1e-11 absolute for the
+ * round-off zeros, e.g. the real parts of neutral modes: up to ~1e-12 1/s against |lambda| ~ 1e4
+ * 1/s, 1e-16 of it). The resumed run uses
  * worker processes with one BLAS thread each, the uninterrupted one two threads: CHOLMOD's sums
  * then round in another order (differences near 1e-12). */
 static void expect_same_file(const char *a, const char *b)
@@ -41,7 +42,7 @@ static void expect_same_file(const char *a, const char *b)
         if (np && nq) {
             char *ep, *eq;
             double u = strtod(p, &ep), v = strtod(q, &eq);
-            if (!(fabs(u - v) <= 1e-9 * fmax(fabs(u), fabs(v)) + 1e-12)) { /* 1e-12: round-off zeros */
+            if (!(fabs(u - v) <= 1e-9 * fmax(fabs(u), fabs(v)) + 1e-11)) { /* 1e-11: round-off zeros */
                 cr_expect(0, "%s and %s differ: %.15g vs %.15g at offset %ld", a, b, u, v, (long)(p - x));
                 goto done;
             }

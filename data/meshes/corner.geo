@@ -19,6 +19,9 @@ DefineConstant[
   t_lining = {0.010, Name "lining thickness, m"},
   t_back = {0.005, Name "backplate thickness, m"},
   r_piston = {0.0285, Name "piston radius, m"},
+  vented = {0, Name "disc: 0 solid, 1 vented"},
+  n_vanes = {36, Name "vented disc: radial vanes"},
+  t_vent = {0.009, Name "vented disc: vent width between the friction plates, m"},
   refout = {"", Name "file for the reference nodes of the pad-ear and guide-pin joints (*NODE)"}
 ];
 zc = 0.290;                     // wheel axis height
@@ -51,8 +54,11 @@ Return
 Include "knuckle_body.geo";     // volume 10 and its F_WC, F_LCA, F_TIE, F_STRUT, F_CALU, F_CALL
 Physical Volume("KNUCKLE") = {10};
 
-// ---- friction ring: four structured quarter sectors extruded along y (hexahedra)
+// ---- friction ring (hexahedra): solid, four structured quarter sectors extruded along y; or
+// vented, two friction plates joined by radial vanes: 4 nq sector pairs (vane, gap) around, each
+// extruded through the inboard plate, the vanes through the vent, all through the outboard plate
 Point(1001) = {0, y_in, zc};
+If (vented == 0)
 For q In {0:3}
   a = q * Pi / 2;
   Point(1010 + q) = {r_in * Cos(a), y_in, zc + r_in * Sin(a)};
@@ -74,12 +80,55 @@ EndFor
 Transfinite Curve{1100:1103} = nr[level] + 1;
 Transfinite Curve{1200:1203, 1300:1303} = nc[level] + 1;
 ring[] = Extrude {0, t_disc, 0} { Surface{1500:1503}; Layers{na[level]}; Recombine; };
-Physical Volume("RING") = {ring[1], ring[7], ring[13], ring[19]};
-bb[] = {-r_out-e, y_in-e, zc-r_out-e, r_out+e, y_in+e, zc+r_out+e}; pv[] = {ring[1], ring[7], ring[13], ring[19]}; Call Pick;
+rv[] = {ring[1], ring[7], ring[13], ring[19]};
+Else
+ns = 2 * n_vanes;                         // sectors around: vane, gap, vane, ...
+t_pl = 0.5 * (t_disc - t_vent);           // friction plate thickness
+mc = (nc[level] * 4) / ns;                // circumferential cells per sector
+If (mc < 1)
+  mc = 1;
+EndIf
+For q In {0:ns-1}
+  a = 2 * Pi * q / ns;
+  Point(1010 + 2 * q) = {r_in * Cos(a), y_in, zc + r_in * Sin(a)};
+  Point(1011 + 2 * q) = {r_out * Cos(a), y_in, zc + r_out * Sin(a)};
+EndFor
+For q In {0:ns-1}
+  q2 = (q + 1) % ns;
+  Line(2 * q + 10000) = {1010 + 2 * q, 1011 + 2 * q};
+  Circle(2 * q + 10001) = {1010 + 2 * q, 1001, 1010 + 2 * q2};
+  Circle(2 * q + 20001) = {1011 + 2 * q, 1001, 1011 + 2 * q2};
+EndFor
+bot[] = {}; vane[] = {}; top[] = {};
+For q In {0:ns-1}
+  q2 = (q + 1) % ns;
+  Curve Loop(30000 + q) = {2 * q + 10000, 2 * q + 20001, -(2 * q2 + 10000), -(2 * q + 10001)};
+  Plane Surface(30000 + q) = {30000 + q};
+  Transfinite Curve{2 * q + 10000} = nr[level] + 1;
+  Transfinite Curve{2 * q + 10001, 2 * q + 20001} = mc + 1;
+  Transfinite Surface{30000 + q};
+  Recombine Surface{30000 + q};
+EndFor
+For q In {0:ns-1}
+  pb[] = Extrude {0, t_pl, 0} { Surface{30000 + q}; Layers{Ceil(na[level] / 2)}; Recombine; };
+  bot[] += pb[1];
+  pm[] = Extrude {0, t_vent, 0} { Surface{pb[0]}; Layers{na[level]}; Recombine; };
+  If (q % 2 == 0)
+    vane[] += pm[1];
+  Else
+    Delete { Volume{pm[1]}; }             // the vent: its faces stay for the plate above
+  EndIf
+  pt[] = Extrude {0, t_pl, 0} { Surface{pm[0]}; Layers{Ceil(na[level] / 2)}; Recombine; };
+  top[] += pt[1];
+EndFor
+rv[] = {bot[], vane[], top[]};
+EndIf
+Physical Volume("RING") = {rv[]};
+bb[] = {-r_out-e, y_in-e, zc-r_out-e, r_out+e, y_in+e, zc+r_out+e}; pv[] = {rv[]}; Call Pick;
 Physical Surface("F_DISC_IN") = {sel[]};
-bb[] = {-r_out-e, y_out-e, zc-r_out-e, r_out+e, y_out+e, zc+r_out+e}; pv[] = {ring[1], ring[7], ring[13], ring[19]}; Call Pick;
+bb[] = {-r_out-e, y_out-e, zc-r_out-e, r_out+e, y_out+e, zc+r_out+e}; pv[] = {rv[]}; Call Pick;
 Physical Surface("F_DISC_OUT") = {sel[]};
-bb[] = {-r_in-e, y_in-e, zc-r_in-e, r_in+e, y_out+e, zc+r_in+e}; pv[] = {ring[1], ring[7], ring[13], ring[19]}; Call Pick;
+bb[] = {-r_in-e, y_in-e, zc-r_in-e, r_in+e, y_out+e, zc+r_in+e}; pv[] = {rv[]}; Call Pick;
 Physical Surface("F_RING_BORE") = {sel[]};
 
 // ---- hat: wall inside the ring's bore and the mounting face clamped on the hub flange
