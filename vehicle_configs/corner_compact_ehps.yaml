@@ -3,6 +3,8 @@
 # corner_medium.inp (default), corner_fine.inp (convergence; make build/meshes/corner_fine.inp).
 #   squeal cea vehicle_configs/corner_compact_ehps.yaml --out build/corner
 #   squeal cea vehicle_configs/corner_compact_ehps.yaml --set mesh.inp=../data/meshes/corner_fine.inp
+# squeal run replaces mesh.inp by the corner it meshes from the vehicle config's brake.front
+# dimensions (pipeline.corner_mesh: generate; at the compact_ehps values it is this mesh).
 mesh:
   inp: ../data/meshes/corner_medium.inp
   units: SI
