@@ -29,11 +29,11 @@ y_in = 0.730;                   // the disc's inboard rubbing face
 y_out = y_in + t_disc;          // outboard rubbing face
 r_pc = 0.5 * (pad_r_in + pad_r_out);   // piston centre radius (the pads' mid radius)
 h[] = {0.016, 0.010, 0.0065};   // tetrahedron size per level
-nc[] = {10, 15, 22};            // ring elements per quarter turn
-nr[] = {3, 5, 7};               // ring elements across
+nc[] = {10, 18, 22};            // ring elements per quarter turn
+nr[] = {3, 6, 7};               // ring elements across
 na[] = {2, 3, 4};               // ring elements through the thickness
-npc[] = {6, 10, 15};            // pad elements along the arc
-npr[] = {3, 5, 7};              // pad elements across
+npc[] = {6, 12, 15};            // pad elements along the arc
+npr[] = {3, 6, 7};              // pad elements across
 npl[] = {2, 2, 3};              // lining elements through its thickness
 e = 0.0005;                     // bounding-box slack for picking faces
 
