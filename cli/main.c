@@ -96,8 +96,8 @@ static const cli_command commands[] = {
      "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--quiet]",
      "Meshes the corner recipe (pipeline.corner_geo, default data/meshes/corner.geo) with Gmsh at\n"
      "pipeline.corner_level (coarse, medium, fine) with the disc, pad, lining, backplate and piston\n"
-     "dimensions of brake.front, as squeal run does before its cases: solid disc with hat, pads,\n"
-     "piston, floating caliper, bracket, hub and the knuckle, joined by corner_model.inp.\n\n"
+     "dimensions of brake.front, as squeal run does before its cases: solid or vented disc with hat,\n"
+     "pads, piston, floating caliper, bracket, hub and the knuckle, joined by corner_model.inp.\n\n"
      "  --out DIR   corner.inp (the model: mesh, joint reference nodes, materials and joints),\n"
      "              corner_mesh.inp, corner_ref.inp, corner.params, gmsh.log (default squeal_corner)\n\n"
      "Example: squeal corner vehicle_configs/compact_ehps.yaml --set brake.front.piston_diameter_mm=54",
