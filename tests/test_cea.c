@@ -725,3 +725,89 @@ Test(fe_cea, disc_pad_unstable_pairs_match_calculix_within_two_percent, .timeout
     fe_cea_run_free(&r);
     fe_cea_study_free(&s);
 }
+
+/* The lateral stiffness (contact.lateral_stiffness_Pa_per_m, CalculiX's slipping point): the same
+ * small disc-pad pressed with and without it has the same static state, and the two systems differ
+ * by exactly sum over closed points of k_l A (T^T a)(T^T a)^T with a = [b; -w_j b], b = n x t / |n x t|
+ * -- assembled here from the pairs, apart from fe_contact_add_normal. */
+Test(fe_cea, lateral_stiffness_adds_k_a_a_across_the_slip_direction_only, .timeout = 300)
+{
+    mg_disc_pad d = {0.07, 0.14, 0.012, 0.095, 0.135, 50, 0.010, 0.005, 2, 24, 1, 2, 3, 1, 1, NULL};
+    char dbuf[1024], cfg[4096], msg[512], path[1200];
+    const char *dir = th_tmpdir("lateral", dbuf);
+    const double kl = 3e10;
+    const char *sets0[] = {"cea.mu=[0.5]", "cea.modes=10", "cea.f_max_hz=1e5", "output.vtu_modes=0",
+                           "contact.friction_coefficient=0.5"};
+    const char *sets1[] = {"cea.mu=[0.5]", "cea.modes=10", "cea.f_max_hz=1e5", "output.vtu_modes=0",
+                           "contact.friction_coefficient=0.5", "contact.lateral_stiffness_Pa_per_m=3e10"};
+    fe_cea_study s0, s1;
+    fe_cea_run r0, r1;
+    sq_error e;
+    FILE *f;
+    double *D, dmax = 0, emax = 0;
+    fe_int n, j, q;
+    int k, i;
+    snprintf(path, sizeof path, "%s/small.inp", dir);
+    cr_assert((f = fopen(path, "w")) != NULL);
+    cr_assert(mg_write_disc_pad(f, &d) > 0);
+    fclose(f);
+    snprintf(cfg, sizeof cfg,
+             "mesh: {inp: small.inp}\nboundary:\n  - {nset: NHUB, dofs: [1, 3]}\n  - {nset: NPADTOP, dofs: [1, 2]}\n"
+             "brake: {pressure_MPa: 1.0}\ncontact: {penalty_Pa_per_m: 1.0e13, search_m: 0.001}\n");
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load(th_write(dir, "small.yaml", cfg), sets0, 5, &s0, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s0, &r0, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_load(th_write(dir, "small.yaml", cfg), sets1, 6, &s1, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s1, &r1, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    n = r0.dof;
+    cr_assert_eq(r1.dof, n);
+    for (k = 0; k < r0.cs.np; k++) cr_assert_eq(r0.contact.active[k], r1.contact.active[k], "point %d: the static state moved", k);
+    D = sq_calloc((size_t)(n * n), sizeof *D);
+    cr_assert(D);
+    for (j = 0; j < n; j++) { /* D = K1 - K0, both triangles */
+        for (q = r1.contact.sys.K->p[j]; q < r1.contact.sys.K->p[j + 1]; q++) {
+            fe_int r = r1.contact.sys.K->i[q];
+            D[j * n + r] += r1.contact.sys.K->x[q];
+            if (r != j) D[r * n + j] += r1.contact.sys.K->x[q];
+        }
+        for (q = r0.contact.sys.K->p[j]; q < r0.contact.sys.K->p[j + 1]; q++) {
+            fe_int r = r0.contact.sys.K->i[q];
+            D[j * n + r] -= r0.contact.sys.K->x[q];
+            if (r != j) D[r * n + j] -= r0.contact.sys.K->x[q];
+        }
+    }
+    for (k = 0; k < r1.cs.np; k++) { /* - k_l A a a^T through T */
+        const fe_contact_pair *p = &r1.cs.pairs[k];
+        fe_int dof[3 * (FE_MAX_MASTER + 1)];
+        double av[3 * (FE_MAX_MASTER + 1)], b[3], len;
+        int nd = 0, a, c, dd, m2;
+        if (!r1.contact.active[k]) continue;
+        b[0] = p->n[1] * p->t[2] - p->n[2] * p->t[1];
+        b[1] = p->n[2] * p->t[0] - p->n[0] * p->t[2];
+        b[2] = p->n[0] * p->t[1] - p->n[1] * p->t[0];
+        len = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+        cr_assert(len > 0.99 && len < 1.01, "point %d: n and t not orthogonal unit vectors", k);
+        for (dd = 0; dd < 3; dd++, nd++) { dof[nd] = 6 * p->slave + dd; av[nd] = b[dd] / len; }
+        for (m2 = 0; m2 < p->nm; m2++)
+            for (dd = 0; dd < 3; dd++, nd++) { dof[nd] = 6 * p->master[m2] + dd; av[nd] = -p->w[m2] * b[dd] / len; }
+        for (a = 0; a < nd; a++)
+            for (c = 0; c < nd; c++) {
+                fe_int pa, pb;
+                const fe_dofmap *mp = r1.dofs;
+                for (pa = mp->ptr[dof[a]]; pa < mp->ptr[dof[a] + 1]; pa++)
+                    for (pb = mp->ptr[dof[c]]; pb < mp->ptr[dof[c] + 1]; pb++) {
+                        double v = mp->coef[pa] * kl * r1.cs.area[k] * av[a] * av[c] * mp->coef[pb];
+                        D[mp->col[pb] * n + mp->col[pa]] -= v;
+                        emax = fmax(emax, fabs(v));
+                    }
+            }
+    }
+    for (i = 0; i < n * n; i++) dmax = fmax(dmax, fabs(D[i]));
+    cr_expect(emax > 0, "no lateral term assembled");
+    cr_expect(dmax <= 1e-9 * emax, "K(lateral) - K(0) - sum k A a a^T: %.3g against entries of %.3g", dmax, emax);
+    sq_free(D);
+    fe_cea_run_free(&r0);
+    fe_cea_run_free(&r1);
+    fe_cea_study_free(&s0);
+    fe_cea_study_free(&s1);
+}
