@@ -43,6 +43,8 @@ int cli_path(char *out, size_t n, sq_error *err, const char *fmt, ...)
 #endif
     ;
 
+/* rel against the directory of file (rel absolute: itself), as configs name their files */
+int cli_beside(const char *file, const char *rel, char *out, size_t n, sq_error *err);
 int cmd_minimal(const cli_opts *o);
 int cmd_vehicle(const cli_opts *o);
 int cmd_modes(const cli_opts *o);

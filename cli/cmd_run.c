@@ -20,14 +20,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-/* path of rel against the directory of the file cfg (rel absolute: itself) */
-static void beside(const char *cfg, const char *rel, char *out, size_t n)
-{
-    const char *slash = strrchr(cfg, '/');
-    if (rel[0] == '/' || !slash) snprintf(out, n, "%s", rel);
-    else snprintf(out, n, "%.*s/%s", (int)(slash - cfg), cfg, rel);
-}
-
 int cli_run_case_done(const char *casedir)
 {
     char path[4096];
@@ -214,9 +206,11 @@ static int pipeline(const cli_opts *o, const char *out, const char *const *only,
     snprintf(c->out, sizeof c->out, "%s", out);
     if ((rc = mbd_config_load(o->pos[0], c->veh_sets, c->nveh, &c->cfg, err)) != SQ_OK) return rc;
     c->have_cfg = 1;
-    beside(o->pos[0], c->cfg.pipe.corner_config, c->corner_path, sizeof c->corner_path);
+    if ((rc = cli_beside(o->pos[0], c->cfg.pipe.corner_config, c->corner_path, sizeof c->corner_path, err)) != SQ_OK)
+        return rc;
     if (c->cfg.pipe.bridge_file && *c->cfg.pipe.bridge_file) {
-        beside(o->pos[0], c->cfg.pipe.bridge_file, c->bridge_in, sizeof c->bridge_in);
+        if ((rc = cli_beside(o->pos[0], c->cfg.pipe.bridge_file, c->bridge_in, sizeof c->bridge_in, err)) != SQ_OK)
+            return rc;
         if ((rc = br_read(c->bridge_in, &c->given, &c->ngiven, err)) != SQ_OK) return rc;
         ncand = c->ngiven;
     } else {
@@ -246,7 +240,7 @@ static int pipeline(const cli_opts *o, const char *out, const char *const *only,
         fe_study ks;
         fe_condensed kc;
         sq_progress prog = {cli_progress, (void *)o};
-        beside(o->pos[0], c->cfg.pipe.knuckle_condense, kpath, sizeof kpath);
+        if ((rc = cli_beside(o->pos[0], c->cfg.pipe.knuckle_condense, kpath, sizeof kpath, err)) != SQ_OK) return rc;
         if ((rc = cli_path(c->condensed, sizeof c->condensed, err, "%s/knuckle.condensed", c->out)) != SQ_OK) return rc;
         if (!o->quiet) fprintf(stderr, "squeal: run: condensing the knuckle (%s) ...\n", kpath);
         memset(&kc, 0, sizeof kc);

@@ -92,3 +92,10 @@ int cli_path(char *out, size_t n, sq_error *err, const char *fmt, ...)
         return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, out, NULL, NULL, "path longer than %zu characters", n - 1);
     return SQ_OK;
 }
+
+int cli_beside(const char *file, const char *rel, char *out, size_t n, sq_error *err)
+{
+    const char *slash = strrchr(file, '/');
+    if (rel[0] == '/' || !slash) return cli_path(out, n, err, "%s", rel);
+    return cli_path(out, n, err, "%.*s/%s", (int)(slash - file), file, rel);
+}

@@ -41,8 +41,7 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
 {
     const mbd_vehicle *v = &cfg->veh;
     char geo[4096], model[4300], exe[4096], post[4200], ref[4200], raw[4200], mesh[4200], log[4200], params[4200];
-    char tmp[4300], val[12][32], lev[8], text[1024];
-    const char *slash;
+    char tmp[4300], val[12][32], lev[8], text[4600];
     char *argv[56];
     int rc, a = 0, k, st;
     ssize_t len;
@@ -55,15 +54,10 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
         {"r_piston", 0.5e-3 * v->front_piston_diameter_mm},  {"vented", v->front_disc_vented},
         {"n_vanes", v->front_vanes},                         {"t_vent", 1e-3 * v->front_vent_width_mm}};
     /* the recipe, its joints beside it, gmsh_post beside this program */
-    slash = strrchr(config, '/');
-    if (cfg->pipe.corner_geo[0] == '/' || !slash) rc = cli_path(geo, sizeof geo, err, "%s", cfg->pipe.corner_geo);
-    else rc = cli_path(geo, sizeof geo, err, "%.*s/%s", (int)(slash - config), config, cfg->pipe.corner_geo);
-    if (rc != SQ_OK) return rc;
+    if ((rc = cli_beside(config, cfg->pipe.corner_geo, geo, sizeof geo, err)) != SQ_OK) return rc;
     if (access(geo, R_OK) != 0)
         return sq_error_set(err, SQ_ERR_IO, config, 0, 0, "pipeline.corner_geo", NULL, NULL, "cannot read %s", geo);
-    slash = strrchr(geo, '/');
-    if ((rc = cli_path(model, sizeof model, err, "%.*s/corner_model.inp", slash ? (int)(slash - geo) : 1,
-                       slash ? geo : ".")) != SQ_OK) return rc;
+    if ((rc = cli_beside(geo, "corner_model.inp", model, sizeof model, err)) != SQ_OK) return rc;
     if (!realpath(model, tmp))
         return sq_error_set(err, SQ_ERR_IO, model, 0, 0, NULL, NULL, NULL, "the corner's joints are missing beside %s", geo);
     snprintf(model, sizeof model, "%s", tmp);
@@ -84,10 +78,11 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
         (rc = cli_path(inp, ninp, err, "%s/corner.inp", tmp)) != SQ_OK) return rc;
     /* the same recipe and dimensions as last time: keep the mesh */
     k = snprintf(text, sizeof text, "squeal corner mesh: %s level %s", geo, level_name[cfg->pipe.corner_level]);
-    for (a = 0; a < 12; a++) k += snprintf(text + k, sizeof text - (size_t)k, " %s=%.9g", num[a].name, num[a].value);
+    for (a = 0; a < 12; a++) /* geo < 4096 characters: 12 numbers fit in the rest */
+        k += snprintf(text + k, sizeof text - (size_t)k, " %s=%.9g", num[a].name, num[a].value);
     snprintf(text + k, sizeof text - (size_t)k, "\n");
     if ((f = fopen(params, "r")) != NULL) {
-        char old[1024];
+        char old[sizeof text];
         size_t n = fread(old, 1, sizeof old - 1, f);
         old[n] = 0;
         fclose(f);
@@ -123,7 +118,7 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
     st = run_logged(argv, log);
     if (st != 0 || access(raw, R_OK) != 0) {
         remove(raw);
-        return sq_error_set(err, SQ_ERR_IO, geo, 0, 0, NULL, NULL, NULL,
+        return sq_error_set(err, SQ_ERR_EXTERNAL, geo, 0, 0, NULL, NULL, NULL,
                             st < 0 ? "cannot run gmsh (scripts/install-deps.sh installs it); see %s"
                                    : "Gmsh failed to mesh the corner with these dimensions; see %s", log);
     }
@@ -134,7 +129,7 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
     st = run_logged(argv, log);
     remove(raw);
     if (st != 0)
-        return sq_error_set(err, SQ_ERR_IO, mesh, 0, 0, NULL, NULL, NULL, "gmsh_post failed (exit %d); see %s", st, log);
+        return sq_error_set(err, SQ_ERR_EXTERNAL, mesh, 0, 0, NULL, NULL, NULL, "gmsh_post failed (exit %d); see %s", st, log);
     /* the wrapper, then the parameters: a corner.params names a complete mesh */
     if ((rc = cli_path(tmp, sizeof tmp, err, "%s.tmp", inp)) != SQ_OK) return rc;
     if (!(f = fopen(tmp, "w"))) return sq_error_set(err, SQ_ERR_IO, tmp, 0, 0, NULL, NULL, NULL, "%s", strerror(errno));
