@@ -49,6 +49,22 @@ const br_point *br_find(const br_case *c, int side, const char *name);
  * is an error naming it (file: the bridge file, for the message). */
 struct fe_cea_study;
 int br_apply_to_corner(const br_case *c, int side, const char *file, struct fe_cea_study *s, sq_error *err);
+/* The corner inputs (fe_cea_inputs) case c gives, at brake pressure pressure_MPa; s is left as it
+ * was. */
+struct fe_cea_inputs;
+int br_corner_inputs(const br_case *c, int side, const char *file, double pressure_MPa, struct fe_cea_study *s,
+                     struct fe_cea_inputs *in, sq_error *err);
+/* The angle between the gravity directions of two cases in the knuckle frame of `side`, rad. */
+double br_gravity_change(const br_case *ref, const br_case *cur, int side);
+/* The attribution (fe_cea_attribution) as attribution.csv: a row per input and pad, then the sum
+ * of the parts, the full change and their gap; and as the JSON object `key`. */
+struct fe_attribution;
+struct fe_static_summary;
+int br_attribution_csv(const char *path, const struct fe_cea_study *s, const struct fe_attribution *a, sq_error *err);
+void br_attribution_json(sq_json *j, const char *key, const struct fe_cea_study *s, const struct fe_attribution *a,
+                         const char *reference, double gravity_rad, double corner_mass_kg);
+/* full - sum of the parts */
+void br_attribution_gap(const struct fe_attribution *a, struct fe_static_summary *gap);
 /* Knuckle deflection angles (seed 001 Fig. 13) from the FE solution u (full DOFs): the outer
  * flange's rotation (wheel_centre coupling) against the bracket mounts' (caliper_mount_upper,
  * _lower), about x and z: a = {a_x1, a_z1, a_x2, a_z2}, rad. */

@@ -64,9 +64,6 @@ void cli_cea_balance_warning(const struct fe_cea_study *s, const struct fe_cea_r
 void cli_cea_pads_json(const struct fe_cea_study *s, const struct fe_cea_run *r, sq_json *j);
 /* The squeal.cea/1 JSON of a run (an object). */
 void cli_cea_json(const struct fe_cea_study *s, const struct fe_cea_run *r, sq_json *j);
-/* Point x in pad p's plane: tangential (sliding) and radial coordinates about the disc axis, mm. */
-void cli_pad_plane(const struct fe_cea_study *s, const struct fe_cea_run *r, int p, const double *x,
-                   double *t, double *rad);
 int cmd_run(const cli_opts *o);
 int cmd_corner(const cli_opts *o);
 struct mbd_config;

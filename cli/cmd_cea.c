@@ -16,7 +16,7 @@ void cli_cea_pads_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     for (i = 0; i < r->npads; i++) {
         const fe_pressure_stats *st = &r->pad_stats[i];
         double t, rad;
-        cli_pad_plane(s, r, i, st->centre, &t, &rad);
+        fe_cea_pad_plane(s, r, i, st->centre, &t, &rad);
         sq_json_object_begin(j, NULL);
         sq_json_str(j, "name", s->pads[i].name);
         sq_json_num(j, "sq_Pa", st->sq);
@@ -94,35 +94,6 @@ void cli_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_object_end(j);
 }
 
-/* In-plane coordinates of pad p for its pressure map and centre of pressure: tangential
- * (sliding) and radial about the disc axis, in the frame through the pad face's area centroid
- * (so the centre of pressure moves in it), mm. */
-void cli_pad_plane(const fe_cea_study *s, const fe_cea_run *r, int p, const double *x, double *t, double *rad)
-{
-    double c[3] = {0, 0, 0}, rh[3], th[3], d[3], a, A = 0;
-    int k, i;
-    for (i = r->pad_first[p]; i < r->pad_first[p] + r->pad_np[p]; i++) {
-        const double *xs = s->base.mesh->x + 3 * r->cs.pairs[i].slave;
-        for (k = 0; k < 3; k++) c[k] += r->cs.area[i] * xs[k];
-        A += r->cs.area[i];
-    }
-    for (k = 0; k < 3; k++) c[k] = A > 0 ? c[k] / A - s->axis_point[k] : 0;
-    a = sq_v3_dot(c, s->axis_dir);
-    for (k = 0; k < 3; k++) rh[k] = c[k] - a * s->axis_dir[k];
-    a = sq_v3_norm(rh);
-    if (!(a > 0)) { /* a pad on the axis: any normal */
-        double e[3] = {1, 0, 0};
-        if (fabs(s->axis_dir[0]) > 0.9) e[0] = 0, e[1] = 1;
-        sq_v3_cross(s->axis_dir, e, rh);
-        a = sq_v3_norm(rh);
-    }
-    for (k = 0; k < 3; k++) rh[k] /= a;
-    sq_v3_cross(s->axis_dir, rh, th);
-    sq_v3_sub(x, s->axis_point, d);
-    *t = 1e3 * sq_v3_dot(d, th);
-    *rad = 1e3 * sq_v3_dot(d, rh);
-}
-
 int cli_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, const char *json, sq_error *err)
 {
     char path[4096];
@@ -178,7 +149,7 @@ int cli_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r,
             const fe_pressure_stats *st = &r->pad_stats[p];
             int a = r->pad_first[p];
             for (i = a; i < a + r->pad_np[p]; i++) {
-                cli_pad_plane(s, r, p, s->base.mesh->x + 3 * r->cs.pairs[i].slave, &x[i], &y[i]);
+                fe_cea_pad_plane(s, r, p, s->base.mesh->x + 3 * r->cs.pairs[i].slave, &x[i], &y[i]);
                 pm[i] = 1e-6 * r->contact.pressure[i];
             }
             snprintf(title[p], sizeof title[p], "%s pad at %.3g MPa: Sq %.3g MPa, contact ratio %.2f, %.0f N",

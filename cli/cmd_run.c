@@ -51,8 +51,17 @@ typedef struct run_ctx {
 } run_ctx;
 
 /* The case's summary for the report: squeal.case/1. */
+/* A case's attribution against its reference (pipeline.attribution). */
+typedef struct case_attr {
+    int have;
+    char reference[64];
+    fe_attribution a;
+    double gravity_rad, mass_kg;
+} case_attr;
+
 static void case_json(const run_ctx *c, const br_case *bc, const mbd_case *mc, const mbd_state *st,
-                      const mbd_axle_result *ar, const fe_cea_run *r, const double defl[4], sq_json *j)
+                      const mbd_axle_result *ar, const fe_cea_run *r, const double defl[4], const case_attr *ca,
+                      sq_json *j)
 {
     const fe_cea_study *s = &c->corner;
     int i, k;
@@ -120,7 +129,88 @@ static void case_json(const run_ctx *c, const br_case *bc, const mbd_case *mc, c
         sq_json_object_end(j);
     }
     sq_json_array_end(j);
+    if (ca->have) br_attribution_json(j, "attribution", s, &ca->a, ca->reference, ca->gravity_rad, ca->mass_kg);
     sq_json_object_end(j);
+}
+
+/* The case the named one is set against: pipeline.reference_case, else the first straight case
+ * (steering-wheel angle 0) of the same loads source, else the first straight one; -1 when none or
+ * the case is its own reference. Indices into the configured (or given) cases. */
+static const char *loads_source_of(const run_ctx *c, int i)
+{
+    if (c->given) return c->given[i].loads_source;
+    return c->cfg.cases[i].n_measured[0] == 6 || c->cfg.cases[i].n_measured[1] == 6 ? "measured" : "model";
+}
+
+static int reference_of(const run_ctx *c, const char *name)
+{
+    int i, n = c->given ? c->ngiven : c->cfg.n_cases, self = -1, any = -1, same = -1;
+    for (i = 0; i < n; i++)
+        if (!strcmp(c->given ? c->given[i].name : c->cfg.cases[i].name, name)) self = i;
+    if (self < 0) return -1;
+    if (c->cfg.pipe.reference_case && *c->cfg.pipe.reference_case) {
+        for (i = 0; i < n; i++)
+            if (!strcmp(c->given ? c->given[i].name : c->cfg.cases[i].name, c->cfg.pipe.reference_case))
+                return i == self ? -1 : i;
+        return -1;
+    }
+    for (i = 0; i < n; i++) {
+        double swa = c->given ? c->given[i].steering_wheel_angle_deg : c->cfg.cases[i].steering_wheel_angle_deg;
+        if (swa != 0) continue;
+        if (any < 0) any = i;
+        if (same < 0 && !strcmp(loads_source_of(c, i), loads_source_of(c, self))) same = i;
+    }
+    i = same >= 0 ? same : any;
+    return i == self ? -1 : i;
+}
+
+/* The attribution of case cur (its FE run r) against its reference: the reference's bridge case
+ * (its MBD run, written beside the case as bridge_reference.txt and read back as the case's own),
+ * then fe_cea_attribution; attribution.csv in dir. */
+static int attribute(run_ctx *c, const char *dir, const br_case *cur, const fe_cea_run *r, case_attr *ca,
+                     const sq_progress *prog, sq_error *err)
+{
+    int ref = reference_of(c, cur->name), rc, n = 0;
+    char path[4096];
+    br_case *bc = NULL, *rd = NULL;
+    const br_case *rf;
+    fe_cea_inputs ci, ri;
+    double pref = c->corner.pressure_MPa;
+    memset(ca, 0, sizeof *ca);
+    if (!c->cfg.pipe.attribution || ref < 0) return SQ_OK;
+    if (c->given) {
+        rf = &c->given[ref];
+        snprintf(path, sizeof path, "%s", c->bridge_in);
+    } else {
+        const mbd_case *mc = &c->cfg.cases[ref];
+        mbd_state st;
+        mbd_axle_input in;
+        mbd_axle_result ar;
+        if (!(bc = sq_calloc(1, sizeof *bc))) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        if ((rc = mbd_vehicle_steady(&c->cfg, mc, &st, err)) != SQ_OK) goto done;
+        mbd_axle_input_of(&st, mc->steering_wheel_angle_deg, &in);
+        if ((rc = mbd_axle_equilibrium(&c->cfg, &in, &ar, err)) != SQ_OK) goto done;
+        if ((rc = br_case_from_axle(mc->name, mc->steering_wheel_angle_deg, st.wheel[0].measured, &in, &ar, bc, err)) != SQ_OK)
+            goto done;
+        if ((rc = cli_path(path, sizeof path, err, "%s/bridge_reference.txt", dir)) != SQ_OK) goto done;
+        if ((rc = br_write(path, bc, 1, err)) != SQ_OK) goto done;
+        if ((rc = br_read(path, &rd, &n, err)) != SQ_OK) goto done;
+        rf = &rd[0];
+        pref = mc->brake_pressure_MPa;
+    }
+    fe_cea_inputs_get(&c->corner, &ci);
+    if ((rc = br_corner_inputs(rf, c->cfg.pipe.side, path, pref, &c->corner, &ri, err)) != SQ_OK) goto done;
+    if ((rc = fe_cea_attribution(&c->corner, &ri, &ci, r, &ca->a, prog, err)) != SQ_OK) goto done;
+    snprintf(ca->reference, sizeof ca->reference, "%s", rf->name);
+    ca->gravity_rad = br_gravity_change(rf, cur, c->cfg.pipe.side);
+    ca->mass_kg = r->contact.sys.mass_total;
+    ca->have = 1;
+    if ((rc = cli_path(path, sizeof path, err, "%s/attribution.csv", dir)) != SQ_OK) goto done;
+    rc = br_attribution_csv(path, &c->corner, &ca->a, err);
+done:
+    sq_free(bc);
+    sq_free(rd);
+    return rc;
 }
 
 /* One case: MBD (unless the case came from a bridge file), the bridge file written and read
@@ -134,12 +224,14 @@ static int run_case(run_ctx *c, int i, int n, const mbd_case *mc, const br_case 
     fe_cea_run r;
     sq_json j, cj;
     double defl[4];
+    case_attr *ca = sq_calloc(1, sizeof *ca);
     int rc, nrd = 0;
     const char *name = mc ? mc->name : given->name;
     sq_progress prog = {cli_progress, (void *)c->o};
     memset(&r, 0, sizeof r);
     sq_json_init(&j);
     sq_json_init(&cj);
+    if (!ca) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
     if ((rc = cli_path(dir, sizeof dir, err, "%s/cases/%s", c->out, name)) != SQ_OK) goto done;
     if ((rc = sq_mkdir_p(dir, err)) != SQ_OK) goto done;
     if (!(bc = sq_calloc(1, sizeof *bc))) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
@@ -178,8 +270,11 @@ static int run_case(run_ctx *c, int i, int n, const mbd_case *mc, const br_case 
                     r.applied_force, 1e3 * d, want);
     }
     if ((rc = br_knuckle_deflection(c->corner.base.mesh, r.contact.u, defl, err)) != SQ_OK) goto done;
+    if (!c->o->quiet && c->cfg.pipe.attribution && reference_of(c, name) >= 0)
+        fprintf(stderr, "squeal: run: case %s (%d of %d): attribution against the reference ...\n", name, i + 1, n);
+    if ((rc = attribute(c, dir, &rd[0], &r, ca, &prog, err)) != SQ_OK) goto done;
     cli_cea_json(&c->corner, &r, &j);
-    case_json(c, &rd[0], mc, &st, &ar, &r, defl, &cj);
+    case_json(c, &rd[0], mc, &st, &ar, &r, defl, ca, &cj);
     if (!sq_json_text(&j) || !sq_json_text(&cj)) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
     if ((rc = cli_cea_outputs(dir, &c->corner, &r, sq_json_text(&j), err)) != SQ_OK) goto done;
     if ((rc = cli_path(path, sizeof path, err, "%s/case.json", dir)) != SQ_OK) goto done;
@@ -190,6 +285,7 @@ done:
     fe_cea_run_free(&r);
     sq_free(bc);
     sq_free(rd);
+    sq_free(ca);
     return rc;
 }
 
@@ -232,6 +328,14 @@ static int pipeline(const cli_opts *o, const char *out, const char *const *only,
         if (!found)
             return sq_error_set(err, SQ_ERR_INPUT, c->given ? c->bridge_in : o->pos[0], 0, 0, want, NULL,
                                 "the name of a load case", "no such case");
+    }
+    if (c->cfg.pipe.reference_case && *c->cfg.pipe.reference_case) {
+        int found = 0;
+        for (i = 0; i < ncand; i++)
+            found |= !strcmp(c->given ? c->given[i].name : c->cfg.cases[i].name, c->cfg.pipe.reference_case);
+        if (!found)
+            return sq_error_set(err, SQ_ERR_INPUT, c->given ? c->bridge_in : o->pos[0], 0, 0, "pipeline.reference_case",
+                                c->cfg.pipe.reference_case, "the name of a load case", "no such case");
     }
     if ((rc = sq_mkdir_p(c->out, err)) != SQ_OK) return rc;
     if (!c->given && c->cfg.pipe.knuckle_condense && *c->cfg.pipe.knuckle_condense) {

@@ -9,6 +9,7 @@
 #define RUN_MAX_PADS 4
 #define RUN_MAX_MU 16
 #define RUN_MAX_UNSTABLE 64
+#define RUN_MAX_PARTS 40
 
 /* One case's summary, read back from its case.json. */
 typedef struct run_row {
@@ -23,6 +24,15 @@ typedef struct run_row {
     double defl[4];                  /* a_x1 a_z1 a_x2 a_z2, rad */
     double tilt[RUN_MAX_PADS][2];    /* backplate against the ring under the pad, about the pad's
                                       * radial and tangential axes, rad (NaN: not reported) */
+    /* attribution against the reference case (none: nattr 0): per input, then the sum of the
+     * parts, the full change and the gap (full - sum), the Sq change per pad in % of the
+     * reference's Sq and the contact points that changed state */
+    int nattr;
+    char attr_ref[64];
+    char attr_name[RUN_MAX_PARTS][48];
+    double attr_dsq[RUN_MAX_PARTS + 3][RUN_MAX_PADS];
+    int attr_changed[RUN_MAX_PARTS + 3];
+    double gravity_mrad, gravity_bound_N;
     int dof, nmu;
     double mu[RUN_MAX_MU];
     int nun[RUN_MAX_MU];

@@ -62,6 +62,29 @@ int cli_run_row_read(const char *casedir, run_row *row, sq_error *err)
         snprintf(key, sizeof key, "knuckle_deflection_rad.%s", d[i]);
         row->defl[i] = num(root, key, NAN);
     }
+    { /* the attribution against the reference case */
+        const sq_node *at = sq_node_get(root, "attribution"), *parts = at ? sq_node_get(at, "parts") : NULL, *ref;
+        static const char *const tail[3] = {"sum", "full", "gap"};
+        int np = parts && parts->kind == SQ_NODE_SEQ ? (int)parts->n : 0;
+        if (at && np <= RUN_MAX_PARTS) {
+            ref = sq_node_get(at, "reference");
+            snprintf(row->attr_ref, sizeof row->attr_ref, "%s", ref && ref->text ? ref->text : "?");
+            row->nattr = np;
+            for (i = 0; i < np + 3; i++) {
+                const sq_node *e = i < np ? sq_node_get(parts->kids[i], "change") : sq_node_get(at, tail[i - np]);
+                const sq_node *ps = e ? sq_node_get(e, "pads") : NULL;
+                if (i < np) {
+                    const sq_node *in = sq_node_get(parts->kids[i], "input");
+                    snprintf(row->attr_name[i], sizeof row->attr_name[i], "%s", in && in->text ? in->text : "?");
+                }
+                row->attr_changed[i] = e ? (int)num(e, "points_changed", 0) : 0;
+                for (p = 0; p < RUN_MAX_PADS; p++)
+                    row->attr_dsq[i][p] = ps && ps->kind == SQ_NODE_SEQ && p < (int)ps->n ? num(ps->kids[p], "dsq_percent", NAN) : NAN;
+            }
+            row->gravity_mrad = 1e3 * num(at, "gravity_direction_change_rad", NAN);
+            row->gravity_bound_N = num(at, "gravity_load_change_bound_N", NAN);
+        }
+    }
     cea = sq_node_get(root, "cea");
     row->nmu = cea && cea->kind == SQ_NODE_SEQ ? (int)cea->n : 0;
     if (row->nmu > RUN_MAX_MU) row->nmu = RUN_MAX_MU;
@@ -111,6 +134,61 @@ static int straight_case(const run_row *rows, int n)
     for (i = 0; i < n; i++)
         if (fabs(rows[i].swa) < 1e-9 && (best < 0 || (rows[best].measured && !rows[i].measured))) best = i;
     return best;
+}
+
+/* attribution.png: per case with an attribution, the Sq change of each pad that each input
+ * makes alone, then the parts' sum and the full change (bars) */
+static int attribution_plot(const char *dir, const run_row *rows, int n, sq_error *err)
+{
+    char path[4096], (*title)[200] = NULL, (*lab)[RUN_MAX_PADS][64] = NULL;
+    const char **tics = NULL;
+    double *xy = NULL;
+    rp_series *sr = NULL;
+    rp_panel *pl = NULL;
+    rp_categories *ct = NULL;
+    int i, k, p, na = 0, q = 0, rc;
+    const int per = RUN_MAX_PARTS + 2;
+    for (i = 0; i < n; i++) na += rows[i].nattr > 0;
+    if (na == 0) return SQ_OK;
+    xy = sq_malloc((size_t)na * RUN_MAX_PADS * 2 * per * sizeof *xy);
+    tics = sq_malloc((size_t)na * per * sizeof *tics);
+    sr = sq_malloc((size_t)na * RUN_MAX_PADS * sizeof *sr);
+    pl = sq_malloc((size_t)na * sizeof *pl);
+    ct = sq_malloc((size_t)na * sizeof *ct);
+    title = sq_malloc((size_t)na * sizeof *title);
+    lab = sq_malloc((size_t)na * sizeof *lab);
+    if (!xy || !tics || !sr || !pl || !ct || !title || !lab) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    for (i = 0; i < n; i++) {
+        const run_row *r = &rows[i];
+        int nb = r->nattr + 2, np = r->npads;
+        if (r->nattr == 0) continue;
+        for (k = 0; k < nb; k++) tics[q * per + k] = k < r->nattr ? r->attr_name[k] : k == r->nattr ? "sum of parts" : "full change";
+        for (p = 0; p < np; p++) {
+            double *x = xy + ((size_t)q * RUN_MAX_PADS + p) * 2 * per, *y = x + per;
+            for (k = 0; k < nb; k++) {
+                x[k] = k + (p - 0.5 * (np - 1)) * 0.8 / np;
+                y[k] = r->attr_dsq[k][p];
+            }
+            snprintf(lab[q][p], sizeof lab[q][p], "%s pad", r->pad[p]);
+            sr[q * RUN_MAX_PADS + p] = (rp_series){lab[q][p], x, y, (size_t)nb, 1,
+                                                   p == 0 ? "boxes lc rgb '#3b6fb6'" : "boxes lc rgb '#d9822b'", NULL};
+        }
+        snprintf(title[q], sizeof title[q], "%s against %s: Sq change from each input alone", r->name, r->attr_ref);
+        pl[q] = (rp_panel){title[q], "", "Sq change [% of the reference]", 0, &sr[q * RUN_MAX_PADS], np, 1, 0, NULL};
+        ct[q] = (rp_categories){tics + q * per, nb, 0.8 / (np ? np : 1)};
+        q++;
+    }
+    rc = sq_path_join(path, sizeof path, dir, "attribution.png", err);
+    if (rc == SQ_OK) rc = rp_plot_categories(path, pl, ct, na, 1000, 430 * na, err);
+done:
+    sq_free(xy);
+    sq_free(tics);
+    sq_free(sr);
+    sq_free(pl);
+    sq_free(ct);
+    sq_free(title);
+    sq_free(lab);
+    return rc;
 }
 
 #define W 32 /* plot columns per case: angle, ltr, roll, sq[4], cr[4], defl[4], dsq[4], tilt[4][2] */
@@ -196,6 +274,7 @@ static int plots(const char *dir, const run_row *rows, int n, sq_error *err)
         if ((rc = sq_path_join(path, sizeof path, dir, "deflection.png", err)) == SQ_OK) rc = rp_plot(path, pl, 1, 900, 500, err);
         if (rc != SQ_OK) goto done;
     }
+    if ((rc = attribution_plot(dir, rows, n, err)) != SQ_OK) goto done;
     buf = sq_malloc(4 * (size_t)(tot ? tot : 1) * sizeof *buf);
     if (!buf) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
     for (i = 0; i < n; i++)
@@ -381,6 +460,42 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
     sq_buf_puts(&h, "</table>\n<h2>Pad pressure unevenness</h2>\n<img src=\"sq.png\" alt=\"Sq and contact ratio against steering angle\">\n");
     if (straight_case(rows, n) >= 0)
         sq_buf_puts(&h, "<h3>Sq change from straight braking</h3>\n<img src=\"sq_change.png\" alt=\"Sq change from straight braking\">\n");
+    { /* what each input does alone */
+        int na = 0;
+        for (i = 0; i < n; i++) na += rows[i].nattr > 0;
+        if (na) {
+            sq_buf_puts(&h, "<h2>Attribution: what each input does alone</h2>\n<p class=\"note\">Each input in which a case "
+                            "differs from its reference (the hub load's components, each connection point's translation "
+                            "and rotation in the knuckle frame, the brake pressure) is put alone on the reference's inputs "
+                            "and the static step solved again (<code>cases/NAME/attribution.csv</code>: also the contact "
+                            "ratio, centre of pressure and tilt changes). The contact is nonlinear: the parts add up to the "
+                            "full change only while the contact state holds; the gap is printed. The FE corner carries "
+                            "no body load: the knuckle's turn moves the direction of its weight, a load change bounded "
+                            "as given.</p>\n<img src=\"attribution.png\" alt=\"attribution of the Sq change\">\n"
+                            "<table><tr><th>case</th><th>reference</th>");
+            for (p = 0; p < rows[0].npads; p++)
+                sq_buf_printf(&h, "<th>%s: full [%%]</th><th>sum of parts [%%]</th><th>gap [%%]</th>", rows[0].pad[p]);
+            sq_buf_puts(&h, "<th>points changed (full / parts)</th><th>largest input</th><th>gravity turn [mrad] (load bound [N])</th></tr>\n");
+            for (i = 0; i < n; i++) {
+                const run_row *r = &rows[i];
+                int big = 0, a;
+                double bv = -1;
+                if (!r->nattr) continue;
+                for (a = 0; a < r->nattr; a++) {
+                    double v = 0;
+                    for (p = 0; p < r->npads; p++) v += fabs(r->attr_dsq[a][p]);
+                    if (v > bv) bv = v, big = a;
+                }
+                sq_buf_printf(&h, "<tr><td>%s</td><td>%s</td>", r->name, r->attr_ref);
+                for (p = 0; p < r->npads; p++)
+                    sq_buf_printf(&h, "<td>%+.3f</td><td>%+.3f</td><td>%+.3f</td>", r->attr_dsq[r->nattr + 1][p],
+                                  r->attr_dsq[r->nattr][p], r->attr_dsq[r->nattr + 2][p]);
+                sq_buf_printf(&h, "<td>%d / %d</td><td>%s</td><td>%.3f (%.2g)</td></tr>\n", r->attr_changed[r->nattr + 1],
+                              r->attr_changed[r->nattr], r->attr_name[big], r->gravity_mrad, r->gravity_bound_N);
+            }
+            sq_buf_puts(&h, "</table>\n");
+        }
+    }
     sq_buf_puts(&h, "<h2>Pad-to-disc relative tilt</h2>\n<p class=\"note\">The backplate's rotation minus that of the friction-ring "
                     "nodes under the pad (least-squares rigid fits of the static solution), about the pad's radial axis (the "
                     "leading/trailing tilt) and its tangential axis (the inner/outer-radius tilt). A relative tilt theta over a "

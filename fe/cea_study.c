@@ -407,15 +407,45 @@ done:
     return rc;
 }
 
-int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err)
+/* In-plane coordinates of pad p for its pressure map and centre of pressure: tangential
+ * (sliding) and radial about the disc axis, in the frame through the pad face's area centroid
+ * (so the centre of pressure moves in it), mm. */
+void fe_cea_pad_plane(const fe_cea_study *s, const fe_cea_run *r, int p, const double *x, double *t, double *rad)
+{
+    double c[3] = {0, 0, 0}, rh[3], th[3], d[3], a, A = 0;
+    int k, i;
+    for (i = r->pad_first[p]; i < r->pad_first[p] + r->pad_np[p]; i++) {
+        const double *xs = s->base.mesh->x + 3 * r->cs.pairs[i].slave;
+        for (k = 0; k < 3; k++) c[k] += r->cs.area[i] * xs[k];
+        A += r->cs.area[i];
+    }
+    for (k = 0; k < 3; k++) c[k] = A > 0 ? c[k] / A - s->axis_point[k] : 0;
+    a = sq_v3_dot(c, s->axis_dir);
+    for (k = 0; k < 3; k++) rh[k] = c[k] - a * s->axis_dir[k];
+    a = sq_v3_norm(rh);
+    if (!(a > 0)) { /* a pad on the axis: any normal */
+        double e[3] = {1, 0, 0};
+        if (fabs(s->axis_dir[0]) > 0.9) e[0] = 0, e[1] = 1;
+        sq_v3_cross(s->axis_dir, e, rh);
+        a = sq_v3_norm(rh);
+    }
+    for (k = 0; k < 3; k++) rh[k] /= a;
+    sq_v3_cross(s->axis_dir, rh, th);
+    sq_v3_sub(x, s->axis_point, d);
+    *t = 1e3 * sq_v3_dot(d, th);
+    *rad = 1e3 * sq_v3_dot(d, rh);
+}
+
+int fe_cea_study_static(fe_cea_study *s, fe_cea_run *out, const fe_contact_result *start, int with_mass,
+                        const sq_progress *prog, sq_error *err)
 {
     fe_mesh *m = s->base.mesh;
     fe_dofmap *map = NULL;
-    fe_cea_opts copt;
     double *f = NULL, *g = NULL;
     int rc, i;
     memset(out, 0, sizeof *out);
     if ((rc = fe_dofmap_build(m, s->base.extra, s->nextra, &map, err)) != SQ_OK) return rc;
+    out->dofs = map;
     f = sq_calloc((size_t)map->nfull, sizeof *f);
     g = sq_calloc((size_t)map->nfull, sizeof *g);
     if (!f || !g) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
@@ -474,7 +504,8 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         int first = out->cs.np;
         sets[0] = out->cs;
         for (i = 0; i < out->njcs; i++) sets[1 + i] = out->jcs[i];
-        if ((rc = fe_contact_solve_sets(m, map, sets, 1 + out->njcs, f, 1, &out->contact, prog, err)) != SQ_OK)
+        if ((rc = fe_contact_solve_from(m, map, sets, 1 + out->njcs, f, with_mass, start, &out->contact, prog,
+                                        err)) != SQ_OK)
             goto done;
         for (i = 0; i < out->njcs; i++) { /* each joint's state */
             const fe_contact_set *j = &out->jcs[i];
@@ -518,6 +549,23 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     fe_contact_stats(m, &out->cs, &out->contact, &out->stats);
     for (i = 0; i < s->npads; i++)
         if (s->pads[i].backplate && (rc = pad_tilt(s, out, i, err)) != SQ_OK) goto done;
+    out->dof = map->nfree;
+    rc = SQ_OK;
+done:
+    sq_free(f);
+    sq_free(g);
+    if (rc != SQ_OK) fe_cea_run_free(out);
+    return rc;
+}
+
+int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err)
+{
+    fe_mesh *m = s->base.mesh;
+    const fe_dofmap *map;
+    fe_cea_opts copt;
+    int rc, i;
+    if ((rc = fe_cea_study_static(s, out, NULL, 1, prog, err)) != SQ_OK) return rc;
+    map = out->dofs;
     sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
     rc = fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
     if (rc < 0) goto done;
@@ -638,14 +686,8 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         if (rc != SQ_OK) goto done;
         sq_progress_report(prog, "stability map", 1.0);
     }
-    out->dof = map->nfree;
-    out->dofs = map;
-    map = NULL;
     rc = SQ_OK;
 done:
-    sq_free(f);
-    sq_free(g);
-    fe_dofmap_free(&map);
     if (rc != SQ_OK) fe_cea_run_free(out);
     return rc;
 }

@@ -446,6 +446,13 @@ int fe_contact_solve_sets(const fe_mesh *m, const fe_dofmap *map, const fe_conta
                           int nsets, const double *f_ext, int with_mass, fe_contact_result *res,
                           const sq_progress *prog, sq_error *err)
 {
+    return fe_contact_solve_from(m, map, sets, nsets, f_ext, with_mass, NULL, res, prog, err);
+}
+
+int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *sets,
+                          int nsets, const double *f_ext, int with_mass, const fe_contact_result *start,
+                          fe_contact_result *res, const sq_progress *prog, sq_error *err)
+{
     fe_system base;
     pair_ref *pr = NULL;
     fe_contact_pair *lin = NULL, *act = NULL;
@@ -503,7 +510,13 @@ int fe_contact_solve_sets(const fe_mesh *m, const fe_dofmap *map, const fe_conta
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
-    for (k = 0; k < np; k++) res->active[k] = 1; /* start closed: pads pressed on the disc */
+    if (start && start->np == np && start->u && start->active) { /* a nearby state: its set and u */
+        memcpy(res->active, start->active, (size_t)np);
+        for (k = 0; k < map->nfull; k++)
+            if (map->free_of[k] >= 0) q[map->free_of[k]] = start->u[k];
+    } else {
+        for (k = 0; k < np; k++) res->active[k] = 1; /* start closed: pads pressed on the disc */
+    }
     fe_expand(map, q, res->u);
     for (it = 1; it <= 2000; it++) {
         double du = 0, un = 0;

@@ -445,11 +445,16 @@ int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_se
  * displacement: one proportional load step, no history), with the tangent of the normal laws and
  * the joints' stick (or slip) stiffness; the factor is kept while the contact state and the
  * tangents (within 20 %) do not change, so a linear interface costs one factorisation per active
- * set. Converged when the state is unchanged and |du| <= 1e-10 |u|; at most 400 iterations and 50
+ * set. Converged when the state is unchanged and |du| <= 1e-10 |u|; at most 2000 iterations and 50
  * changes of the active set. Result arrays run over the sets' pairs in order. */
 int fe_contact_solve_sets(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *sets,
                           int nsets, const double *f_ext, int with_mass, fe_contact_result *res,
                           const sq_progress *prog, sq_error *err);
+/* The same from a nearby state (another load on the same sets: its active set and free DOFs as
+ * the first iterate; NULL or another size: the cold start, every point closed). */
+int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *sets,
+                          int nsets, const double *f_ext, int with_mass, const fe_contact_result *start,
+                          fe_contact_result *res, const sq_progress *prog, sq_error *err);
 void fe_contact_result_free(fe_contact_result *r);
 
 typedef struct fe_pressure_stats {

@@ -154,6 +154,62 @@ extern const sq_schema fe_cea_schema;
 int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_cea_study *s, sq_error *err);
 void fe_cea_study_free(fe_cea_study *s);
 int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err);
+/* The static step of the run alone: loads, contact (from `start`, a result of the same study, or
+ * cold with NULL), pad statistics, joint states and tilts; out->contact.sys gets M with_mass. */
+int fe_cea_study_static(fe_cea_study *s, fe_cea_run *out, const fe_contact_result *start, int with_mass,
+                        const sq_progress *prog, sq_error *err);
+/* Point x in pad p's plane: tangential (sliding) and radial coordinates about the disc axis, in
+ * the frame through the pad face's area centroid, mm. */
+void fe_cea_pad_plane(const fe_cea_study *s, const fe_cea_run *r, int p, const double *x, double *t, double *rad);
+
+/* The inputs a load case gives the corner: the connections' displacements, the wheel-centre load
+ * and the brake pressure. */
+typedef struct fe_cea_inputs {
+    int nconn;
+    double u[FE_MAX_CONN][3], rot[FE_MAX_CONN][3]; /* m, rad */
+    double wheel_F[3], wheel_M[3];                 /* N, N m */
+    double pressure_MPa;
+} fe_cea_inputs;
+
+void fe_cea_inputs_get(const fe_cea_study *s, fe_cea_inputs *in);
+/* Puts in into s (the prescribed DOFs again). */
+void fe_cea_inputs_set(fe_cea_study *s, const fe_cea_inputs *in);
+
+/* Attribution of a case's change from a reference (straight braking): each input alone on top of
+ * the reference state, its static step, the changes it makes. */
+#define FE_MAX_PARTS (6 + 2 * FE_MAX_CONN)
+typedef struct fe_static_summary {
+    double sq[FE_MAX_PADS], cr[FE_MAX_PADS];     /* Pa, - */
+    double ct[FE_MAX_PADS], crad[FE_MAX_PADS];   /* centre of pressure, mm (fe_cea_pad_plane) */
+    double tilt[FE_MAX_PADS][2];                 /* rad (NaN: the pad has no backplate set) */
+    int active_changed, stick_changed;           /* contact points opened/closed, joint points
+                                                  * between stick and slip, against the reference */
+} fe_static_summary;
+
+typedef struct fe_attr_part {
+    char name[48];           /* "hub Fx", "lca_outer translation", "brake pressure", ... */
+    char unit[8];            /* of the increment: N, N m, mm, mrad, MPa */
+    double delta[3];         /* the input's increment (components, in unit) */
+    int ndelta;
+    fe_static_summary d;     /* changes from the reference (tilts, sq: differences; counts as is) */
+} fe_attr_part;
+
+typedef struct fe_attribution {
+    int npads;
+    fe_static_summary ref;   /* the reference itself */
+    fe_attr_part part[FE_MAX_PARTS];
+    int nparts;
+    fe_static_summary sum;   /* the parts' changes added */
+    fe_static_summary full;  /* the whole case against the reference */
+    int solves;              /* static steps done */
+} fe_attribution;
+
+/* The attribution of `full` (a run of s with the inputs cur) against the inputs ref: the
+ * reference's static step, then one per input that differs (the hub's Fx, Fy, Fz, Mx, Mz; each
+ * connection's translation and rotation; the brake pressure), every other input at ref. s is left
+ * with cur. */
+int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_inputs *cur, const fe_cea_run *full,
+                       fe_attribution *a, const sq_progress *prog, sq_error *err);
 /* After changing conn[i].u / .rot (the pipeline's bridge values): the prescribed DOFs again. */
 void fe_cea_study_update_connections(fe_cea_study *s);
 void fe_cea_run_free(fe_cea_run *r);

@@ -113,6 +113,8 @@ typedef struct mbd_pipeline {
     int corner_mesh;          /* 0 generate (Gmsh from brake.front), 1 the corner config's mesh.inp */
     int corner_level;         /* 0 coarse, 1 medium, 2 fine (generated corner) */
     char *corner_geo;         /* the corner recipe (Gmsh .geo) */
+    int attribution;          /* each input of a case alone on its reference's state */
+    char *reference_case;     /* the straight case the others are set against ("": automatic) */
 } mbd_pipeline;
 
 typedef struct mbd_config {

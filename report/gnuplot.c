@@ -45,7 +45,7 @@ static int has_points(const rp_panel *p, const rp_series *r)
     return 0;
 }
 
-static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, int w, int h)
+static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, const rp_categories *cats, int np, int w, int h)
 {
     int i, s;
     size_t k;
@@ -77,6 +77,21 @@ static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, i
         sq_buf_puts(b, p->logy ? "\nset logscale y\nset format y '10^{%T}'\n"
                                : "\nunset logscale y\nset format y '%g'\n");
         sq_buf_puts(b, p->equal_axes ? "set size ratio -1\n" : "set size noratio\n");
+        if (cats && cats[i].labels && cats[i].n > 0) { /* categories along x */
+            int t;
+            sq_buf_puts(b, "set xtics rotate by -30 left (");
+            for (t = 0; t < cats[i].n; t++) {
+                sq_buf_puts(b, t ? ", " : "");
+                put_quoted(b, cats[i].labels[t]);
+                sq_buf_printf(b, " %d", t);
+            }
+            sq_buf_printf(b, ")\nset xrange [-0.6:%g]\n", cats[i].n - 0.4);
+            sq_buf_puts(b, "set key outside right top box\n");
+            if (cats[i].boxwidth > 0)
+                sq_buf_printf(b, "set boxwidth %g absolute\nset style fill solid 0.7 border -1\n", cats[i].boxwidth);
+        } else if (cats) {
+            sq_buf_puts(b, "set xtics autofreq norotate\nset xrange [*:*]\nset key inside right top box opaque\n");
+        }
         if (p->cblabel) {
             sq_buf_puts(b, "set palette rgbformulae 22,13,-31\nset cblabel ");
             put_quoted(b, p->cblabel);
@@ -110,6 +125,12 @@ static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, int np, i
 int rp_plot(const char *png_path, const rp_panel *panels, int n_panels, int width, int height,
             sq_error *err)
 {
+    return rp_plot_categories(png_path, panels, NULL, n_panels, width, height, err);
+}
+
+int rp_plot_categories(const char *png_path, const rp_panel *panels, const rp_categories *cats, int n_panels,
+                       int width, int height, sq_error *err)
+{
     char png_tmp[4200], gp[4200], log[4200];
     sq_buf b;
     pid_t pid;
@@ -121,7 +142,7 @@ int rp_plot(const char *png_path, const rp_panel *panels, int n_panels, int widt
         snprintf(log, sizeof log, "%s.tmp.%ld.log", png_path, (long)getpid()) >= 4096)
         return sq_error_set(err, SQ_ERR_ARG, png_path, 0, 0, NULL, NULL, NULL, "path too long");
     sq_buf_init(&b);
-    script(&b, png_tmp, panels, n_panels, width, height);
+    script(&b, png_tmp, panels, cats, n_panels, width, height);
     if ((rc = sq_file_write_atomic(gp, b.failed ? NULL : b.data, b.len, err)) != SQ_OK) {
         sq_buf_free(&b);
         return rc;

@@ -23,9 +23,19 @@ typedef struct rp_panel {
     const char *cblabel; /* colour-bar label when a series has z */
 } rp_panel;
 
+/* A panel's x axis as categories (bar charts): label k at x = k, bars ("boxes") boxwidth wide. */
+typedef struct rp_categories {
+    const char *const *labels;
+    int n;
+    double boxwidth;
+} rp_categories;
+
 /* Writes a PNG of panels stacked vertically (width x height px) to png_path, atomically
  * (through a temporary name). Needs gnuplot on PATH: SQ_ERR_EXTERNAL otherwise. */
 int rp_plot(const char *png_path, const rp_panel *panels, int n_panels, int width, int height,
             sq_error *err);
+/* The same with categorical x axes: cats[i] for panel i. */
+int rp_plot_categories(const char *png_path, const rp_panel *panels, const rp_categories *cats, int n_panels,
+                       int width, int height, sq_error *err);
 
 #endif

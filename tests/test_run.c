@@ -20,7 +20,8 @@
               "{name: right_480, speed_kmh: 10, brake_pressure_MPa: 1.0, steering_wheel_angle_deg: -480}]'"
 #define CORNER "--set corner.mesh.inp=../data/meshes/corner_coarse.inp --set corner.cea.modes=24 " \
                "--set corner.cea.f_max_hz=3000 --set corner.cea.mu=[0.3,0.45] --set corner.output.vtu_modes=0"
-#define RUN "run vehicle_configs/compact_ehps.yaml " CASES " " CORNER " --quiet"
+/* the attribution (pipeline.attribution) has its own test (test_attribution.c): off here */
+#define RUN "run vehicle_configs/compact_ehps.yaml " CASES " " CORNER " --set pipeline.attribution=false --quiet"
 
 static const char *const case_names[3] = {"straight", "right_240", "right_480"};
 
@@ -107,7 +108,8 @@ Test(run, killed_and_resumed_gives_the_uninterrupted_results, .timeout = 900)
     snprintf(pb, sizeof pb, "%s/report.json", b);
     cr_expect(!th_exists(pb), "the killed run should not have reached its report");
     /* resumed by two worker processes (--jobs): the same files as one process */
-    snprintf(cmd, sizeof cmd, "run vehicle_configs/compact_ehps.yaml " CASES " " CORNER " --resume --jobs 2 --out %s", b);
+    snprintf(cmd, sizeof cmd, "run vehicle_configs/compact_ehps.yaml " CASES " " CORNER " --set pipeline.attribution=false "
+                              "--resume --jobs 2 --out %s", b);
     rc = th_run(cmd, out, sizeof out, err, sizeof err);
     cr_assert_eq(rc, 0, "resumed run failed: %s", err);
     cr_expect(strstr(err, "case straight: done before, kept") != NULL, "%s", err);
@@ -212,7 +214,8 @@ Test(run, killed_and_resumed_gives_the_uninterrupted_results, .timeout = 900)
     }
 
     /* compare: the cases are already in the directory */
-    snprintf(cmd, sizeof cmd, "compare vehicle_configs/compact_ehps.yaml straight right_480 " CASES " " CORNER " --quiet --out %s", a);
+    snprintf(cmd, sizeof cmd, "compare vehicle_configs/compact_ehps.yaml straight right_480 " CASES " " CORNER
+                              " --set pipeline.attribution=false --quiet --out %s", a);
     rc = th_run(cmd, out, sizeof out, err, sizeof err);
     cr_assert_eq(rc, 0, "compare failed: %s", err);
     snprintf(pa, sizeof pa, "%s/compare.html", a);
