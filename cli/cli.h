@@ -62,6 +62,10 @@ int cli_cea_outputs(const char *dir, const struct fe_cea_study *s, const struct 
 void cli_cea_balance_warning(const struct fe_cea_study *s, const struct fe_cea_run *r);
 /* The "pads" array of a run: per pad Sq, pressures, contact ratio, force, centre of pressure. */
 void cli_cea_pads_json(const struct fe_cea_study *s, const struct fe_cea_run *r, sq_json *j);
+/* The pads' filled pressure maps (PNG at path), or with ref_p (the reference's pressures per
+ * pair, its name and its Sq per pad) the maps of the change from it. */
+int cli_pad_maps(const char *path, const struct fe_cea_study *s, const struct fe_cea_run *r, const double *ref_p,
+                 const char *ref_name, const double *ref_sq, sq_error *err);
 /* The squeal.cea/1 JSON of a run (an object). */
 void cli_cea_json(const struct fe_cea_study *s, const struct fe_cea_run *r, sq_json *j);
 int cmd_run(const cli_opts *o);

@@ -94,6 +94,47 @@ void cli_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_object_end(j);
 }
 
+int cli_pad_maps(const char *path, const fe_cea_study *s, const fe_cea_run *r, const double *ref_p,
+                 const char *ref_name, const double *ref_sq, sq_error *err)
+{
+    /* each pad in its own plane (tangential x radial), seed 001 Figure 10 style: the pressure, or
+     * its change from the reference */
+    double *x = sq_malloc(3 * (size_t)(r->cs.np ? r->cs.np : 1) * sizeof *x), *y, *pm;
+    char title[FE_MAX_PADS][240];
+    rp_patches mp[FE_MAX_PADS];
+    int (*quads[FE_MAX_PADS])[4];
+    int p, nq, i, rc = SQ_OK;
+    if (!x) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    y = x + r->cs.np;
+    pm = y + r->cs.np;
+    for (i = 0; i < r->cs.np; i++) pm[i] = 1e-6 * (r->contact.pressure[i] - (ref_p ? ref_p[i] : 0));
+    for (p = 0; p < r->npads; p++) quads[p] = NULL;
+    for (p = 0; p < r->npads; p++) {
+        const fe_pressure_stats *st = &r->pad_stats[p];
+        int a = r->pad_first[p];
+        for (i = a; i < a + r->pad_np[p]; i++)
+            fe_cea_pad_plane(s, r, p, s->base.mesh->x + 3 * r->cs.pairs[i].slave, &x[i], &y[i]);
+        if ((nq = fe_cea_pad_patches(s, r, p, &quads[p])) < 0) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            break;
+        }
+        if (ref_p)
+            snprintf(title[p], sizeof title[p], "%s pad: pressure change from %s (Sq %.3g -> %.3g MPa, %+.2f %%)",
+                     s->pads[p].name, ref_name ? ref_name : "the reference", 1e-6 * ref_sq[p], 1e-6 * st->sq,
+                     100 * (st->sq / ref_sq[p] - 1));
+        else
+            snprintf(title[p], sizeof title[p], "%s pad at %.3g MPa: Sq %.3g MPa, contact ratio %.2f, %.0f N",
+                     s->pads[p].name, s->pressure_MPa, 1e-6 * st->sq, st->contact_ratio, st->normal_force);
+        mp[p] = (rp_patches){title[p], "tangential (sliding direction) [mm]", "radius [mm]",
+                             ref_p ? "pressure change [MPa]" : "pressure [MPa]", x, y, pm,
+                             (const int(*)[4])quads[p], (size_t)nq, ref_p != NULL};
+    }
+    if (rc == SQ_OK) rc = rp_patch_plot(path, mp, r->npads, 900, 430 * r->npads, err);
+    for (p = 0; p < r->npads; p++) sq_free(quads[p]);
+    sq_free(x);
+    return rc;
+}
+
 int cli_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, const char *json, sq_error *err)
 {
     char path[4096];
@@ -136,33 +177,8 @@ int cli_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r,
     if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
     sq_csv_free(&c);
     if (rc != SQ_OK) return rc;
-    { /* pressure map of each pad (seed 001 Figure 10 style) in its own plane: tangential x radial */
-        double *x = sq_malloc(3 * (size_t)(r->cs.np ? r->cs.np : 1) * sizeof *x), *y, *pm;
-        char title[FE_MAX_PADS][200];
-        rp_series sr[FE_MAX_PADS];
-        rp_panel pn[FE_MAX_PADS];
-        int p;
-        if (!x) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-        y = x + r->cs.np;
-        pm = y + r->cs.np;
-        for (p = 0; p < r->npads; p++) {
-            const fe_pressure_stats *st = &r->pad_stats[p];
-            int a = r->pad_first[p];
-            for (i = a; i < a + r->pad_np[p]; i++) {
-                fe_cea_pad_plane(s, r, p, s->base.mesh->x + 3 * r->cs.pairs[i].slave, &x[i], &y[i]);
-                pm[i] = 1e-6 * r->contact.pressure[i];
-            }
-            snprintf(title[p], sizeof title[p], "%s pad at %.3g MPa: Sq %.3g MPa, contact ratio %.2f, %.0f N",
-                     s->pads[p].name, s->pressure_MPa, 1e-6 * st->sq, st->contact_ratio, st->normal_force);
-            sr[p] = (rp_series){"", x + a, y + a, (size_t)r->pad_np[p], 1, "points pt 5 ps 2.5 palette", pm + a};
-            pn[p] = (rp_panel){title[p], "tangential (sliding direction) [mm]", "radius [mm]", 0, &sr[p], 1, 0, 1,
-                               "pressure [MPa]"};
-        }
-        rc = sq_path_join(path, sizeof path, dir, "pad_pressure.png", err);
-        if (rc == SQ_OK) rc = rp_plot(path, pn, r->npads, 900, 600 * r->npads, err);
-        sq_free(x);
-        if (rc != SQ_OK) return rc;
-    }
+    if ((rc = sq_path_join(path, sizeof path, dir, "pad_pressure.png", err)) != SQ_OK) return rc;
+    if ((rc = cli_pad_maps(path, s, r, NULL, NULL, NULL, err)) != SQ_OK) return rc;
     { /* root locus: frequency and real part of every complex mode against mu */
         int tot = 0, q = 0;
         double *buf;

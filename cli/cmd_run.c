@@ -206,7 +206,9 @@ static int attribute(run_ctx *c, const char *dir, const br_case *cur, const fe_c
     ca->mass_kg = r->contact.sys.mass_total;
     ca->have = 1;
     if ((rc = cli_path(path, sizeof path, err, "%s/attribution.csv", dir)) != SQ_OK) goto done;
-    rc = br_attribution_csv(path, &c->corner, &ca->a, err);
+    if ((rc = br_attribution_csv(path, &c->corner, &ca->a, err)) != SQ_OK) goto done;
+    if ((rc = cli_path(path, sizeof path, err, "%s/pad_pressure_change.png", dir)) != SQ_OK) goto done;
+    rc = cli_pad_maps(path, &c->corner, r, ca->a.ref_pressure, ca->reference, ca->a.ref.sq, err);
 done:
     sq_free(bc);
     sq_free(rd);
@@ -285,6 +287,7 @@ done:
     fe_cea_run_free(&r);
     sq_free(bc);
     sq_free(rd);
+    if (ca) fe_attribution_free(&ca->a);
     sq_free(ca);
     return rc;
 }

@@ -512,9 +512,14 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
     }
     sq_buf_puts(&h, "</table>\n");
     sq_buf_puts(&h, "<h2>Pad pressure maps per steering angle (seed 001 Fig. 10)</h2>\n");
-    for (i = 0; i < n; i++)
+    for (i = 0; i < n; i++) {
         sq_buf_printf(&h, "<h3>%s (%.0f deg)</h3>\n<img src=\"cases/%s/pad_pressure.png\" alt=\"pad pressure, %s\">\n",
                       rows[i].name, rows[i].swa, rows[i].name, rows[i].name);
+        if (rows[i].nattr)
+            sq_buf_printf(&h, "<p class=\"note\">The change from %s (this case minus %s, node by node):</p>\n"
+                              "<img src=\"cases/%s/pad_pressure_change.png\" alt=\"pad pressure change, %s\">\n",
+                          rows[i].attr_ref, rows[i].attr_ref, rows[i].name, rows[i].name);
+    }
     sq_buf_puts(&h, "<h2>Unstable modes against steering angle and mu</h2>\n<img src=\"unstable.png\" alt=\"unstable modes\">\n");
     sq_buf_printf(&h, "<h3>At the squeal case %s (seed 001 Table 5 layout): per mu, the unstable mode nearest the "
                       "band %.0f&ndash;%.0f Hz</h3>\n<table><tr><th>mu</th>", rows[sc].name, pipe->squeal_band_hz[0],

@@ -155,6 +155,13 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
     }
     a->solves++;
     summarise(s, &r0, NULL, &a->ref);
+    if (!(a->ref_pressure = sq_malloc((size_t)(r0.contact.np ? r0.contact.np : 1) * sizeof *a->ref_pressure))) {
+        fe_cea_run_free(&r0);
+        fe_cea_inputs_set(s, cur);
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    a->np = r0.contact.np;
+    memcpy(a->ref_pressure, r0.contact.pressure, (size_t)a->np * sizeof *a->ref_pressure);
     if (full) {
         summarise(s, full, &r0, &abs);
         difference(a->npads, &abs, &a->ref, &a->full);
@@ -206,5 +213,14 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
     fe_cea_run_free(&r0);
     fe_cea_inputs_set(s, cur);
     if (rc == SQ_OK) sq_progress_report(prog, "attribution", 1.0);
+    else fe_attribution_free(a);
     return rc;
+}
+
+void fe_attribution_free(fe_attribution *a)
+{
+    if (!a) return;
+    sq_free(a->ref_pressure);
+    a->ref_pressure = NULL;
+    a->np = 0;
 }

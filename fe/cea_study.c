@@ -2,6 +2,7 @@
  * penalty contact, real modes of the pressed system, and the complex eigenvalues over mu. */
 #include "fe.h"
 #include "fe_study.h"
+#include "fe_impl.h"
 
 #include <complex.h>
 #include <math.h>
@@ -434,6 +435,47 @@ void fe_cea_pad_plane(const fe_cea_study *s, const fe_cea_run *r, int p, const d
     sq_v3_sub(x, s->axis_point, d);
     *t = 1e3 * sq_v3_dot(d, th);
     *rad = 1e3 * sq_v3_dot(d, rh);
+}
+
+int fe_cea_pad_patches(const fe_cea_study *s, const fe_cea_run *r, int p, int (**quads)[4])
+{
+    const fe_mesh *m = s->base.mesh;
+    const fe_surface *sf = &m->surf[fe_mesh_surface(m, s->pads[p].pad_surface)];
+    int *pair = sq_malloc((size_t)(m->nn ? m->nn : 1) * sizeof *pair), (*q)[4] = NULL, n = 0;
+    fe_int k, f;
+    *quads = NULL;
+    if (!pair) return -1;
+    for (k = 0; k < m->nn; k++) pair[k] = -1;
+    for (k = r->pad_first[p]; k < r->pad_first[p] + r->pad_np[p]; k++) pair[r->cs.pairs[k].slave] = (int)k;
+    q = sq_malloc((size_t)(5 * sf->n + 1) * sizeof *q);
+    if (!q) {
+        sq_free(pair);
+        return -1;
+    }
+    for (f = 0; f < sf->n; f++) {
+        fe_int fn[8];
+        int nn = fe_face_nodes(m, sf->faces[f].elem, sf->faces[f].face, fn), c, j, ok = 1, id[8];
+        if (nn <= 0) continue;
+        for (j = 0; j < nn; j++) ok &= (id[j] = pair[fn[j]]) >= 0;
+        if (!ok) continue; /* a face node with no pair (off the disc face): not drawn */
+        c = nn == 4 || nn == 8 ? 4 : 3;
+        if (nn == c) { /* linear face: one patch */
+            for (j = 0; j < 4; j++) q[n][j] = id[j < c ? j : c - 1];
+            n++;
+            continue;
+        }
+        for (j = 0; j < c; j++) { /* corner triangles: corner j, the mids beside it */
+            q[n][0] = id[j];
+            q[n][1] = id[c + j];
+            q[n][2] = q[n][3] = id[c + (j + c - 1) % c];
+            n++;
+        }
+        for (j = 0; j < 4; j++) q[n][j] = id[c + (j < c ? j : c - 1)]; /* the mids' middle patch */
+        n++;
+    }
+    sq_free(pair);
+    *quads = q;
+    return n;
 }
 
 int fe_cea_study_static(fe_cea_study *s, fe_cea_run *out, const fe_contact_result *start, int with_mass,

@@ -162,6 +162,12 @@ int fe_cea_study_static(fe_cea_study *s, fe_cea_run *out, const fe_contact_resul
  * the frame through the pad face's area centroid, mm. */
 void fe_cea_pad_plane(const fe_cea_study *s, const fe_cea_run *r, int p, const double *x, double *t, double *rad);
 
+/* The friction face of pad p as patches for a filled map: each face of its surface split at its
+ * mid-side nodes (a 6-node triangle into 4 triangles, an 8-node quadrilateral into 4 triangles
+ * and a quadrilateral), each patch four indices into r->cs's pairs (a triangle repeats its last
+ * corner). *quads is allocated (free with sq_free); returns the count, or -1 (no memory). */
+int fe_cea_pad_patches(const fe_cea_study *s, const fe_cea_run *r, int p, int (**quads)[4]);
+
 /* The inputs a load case gives the corner: the connections' displacements, the wheel-centre load
  * and the brake pressure. */
 typedef struct fe_cea_inputs {
@@ -202,6 +208,8 @@ typedef struct fe_attribution {
     fe_static_summary sum;   /* the parts' changes added */
     fe_static_summary full;  /* the whole case against the reference */
     int solves;              /* static steps done */
+    double *ref_pressure;    /* [np] the reference's contact pressures, Pa, pairs as in the run */
+    int np;
 } fe_attribution;
 
 /* The attribution of `full` (a run of s with the inputs cur) against the inputs ref: the
@@ -210,6 +218,7 @@ typedef struct fe_attribution {
  * with cur. */
 int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_inputs *cur, const fe_cea_run *full,
                        fe_attribution *a, const sq_progress *prog, sq_error *err);
+void fe_attribution_free(fe_attribution *a);
 /* After changing conn[i].u / .rot (the pipeline's bridge values): the prescribed DOFs again. */
 void fe_cea_study_update_connections(fe_cea_study *s);
 void fe_cea_run_free(fe_cea_run *r);

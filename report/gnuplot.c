@@ -128,28 +128,17 @@ int rp_plot(const char *png_path, const rp_panel *panels, int n_panels, int widt
     return rp_plot_categories(png_path, panels, NULL, n_panels, width, height, err);
 }
 
-int rp_plot_categories(const char *png_path, const rp_panel *panels, const rp_categories *cats, int n_panels,
-                       int width, int height, sq_error *err)
+/* Runs gnuplot on the script in b (which writes png_tmp), then renames png_tmp to png_path. */
+static int run_script(const char *png_path, const char *png_tmp, const char *gp, const char *log, sq_buf *b,
+                      sq_error *err)
 {
-    char png_tmp[4200], gp[4200], log[4200];
-    sq_buf b;
     pid_t pid;
     int rc = SQ_OK, status = 0;
     char *argv[3];
     posix_spawn_file_actions_t fa;
-    if (snprintf(png_tmp, sizeof png_tmp, "%s.tmp.%ld.png", png_path, (long)getpid()) >= 4096 ||
-        snprintf(gp, sizeof gp, "%s.tmp.%ld.gp", png_path, (long)getpid()) >= 4096 ||
-        snprintf(log, sizeof log, "%s.tmp.%ld.log", png_path, (long)getpid()) >= 4096)
-        return sq_error_set(err, SQ_ERR_ARG, png_path, 0, 0, NULL, NULL, NULL, "path too long");
-    sq_buf_init(&b);
-    script(&b, png_tmp, panels, cats, n_panels, width, height);
-    if ((rc = sq_file_write_atomic(gp, b.failed ? NULL : b.data, b.len, err)) != SQ_OK) {
-        sq_buf_free(&b);
-        return rc;
-    }
-    sq_buf_free(&b);
+    if ((rc = sq_file_write_atomic(gp, b->failed ? NULL : b->data, b->len, err)) != SQ_OK) return rc;
     argv[0] = "gnuplot";
-    argv[1] = gp;
+    argv[1] = (char *)gp;
     argv[2] = NULL;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
@@ -178,5 +167,103 @@ int rp_plot_categories(const char *png_path, const rp_panel *panels, const rp_ca
     remove(gp);
     remove(log);
     remove(png_tmp);
+    return rc;
+}
+
+/* the temporary names beside png_path */
+static int temp_names(const char *png_path, char *png_tmp, char *gp, char *log, size_t n, sq_error *err)
+{
+    if ((size_t)snprintf(png_tmp, n, "%s.tmp.%ld.png", png_path, (long)getpid()) >= n ||
+        (size_t)snprintf(gp, n, "%s.tmp.%ld.gp", png_path, (long)getpid()) >= n ||
+        (size_t)snprintf(log, n, "%s.tmp.%ld.log", png_path, (long)getpid()) >= n)
+        return sq_error_set(err, SQ_ERR_ARG, png_path, 0, 0, NULL, NULL, NULL, "path too long");
+    return SQ_OK;
+}
+
+int rp_plot_categories(const char *png_path, const rp_panel *panels, const rp_categories *cats, int n_panels,
+                       int width, int height, sq_error *err)
+{
+    char png_tmp[4200], gp[4200], log[4200];
+    sq_buf b;
+    int rc;
+    if ((rc = temp_names(png_path, png_tmp, gp, log, sizeof png_tmp, err)) != SQ_OK) return rc;
+    sq_buf_init(&b);
+    script(&b, png_tmp, panels, cats, n_panels, width, height);
+    rc = run_script(png_path, png_tmp, gp, log, &b, err);
+    sq_buf_free(&b);
+    return rc;
+}
+
+int rp_patch_plot(const char *png_path, const rp_patches *maps, int n_maps, int width, int height, sq_error *err)
+{
+    char png_tmp[4200], gp[4200], log[4200];
+    sq_buf b;
+    int i, rc;
+    size_t q;
+    if ((rc = temp_names(png_path, png_tmp, gp, log, sizeof png_tmp, err)) != SQ_OK) return rc;
+    sq_buf_init(&b);
+    for (i = 0; i < n_maps; i++) { /* each patch a (K+1) x (K+1) grid, bilinear in its corners */
+        enum { K = 4 };
+        const rp_patches *m = &maps[i];
+        sq_buf_printf(&b, "$m%d << EOD\n", i);
+        for (q = 0; q < m->nq; q++) {
+            const int *c = m->quad[q];
+            int a, e;
+            for (e = 0; e <= K; e++) {
+                double v = (double)e / K;
+                for (a = 0; a <= K; a++) {
+                    double u = (double)a / K, w[4] = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
+                    double px = 0, py = 0, pv = 0;
+                    int k;
+                    for (k = 0; k < 4; k++) {
+                        px += w[k] * m->x[c[k]];
+                        py += w[k] * m->y[c[k]];
+                        pv += w[k] * m->v[c[k]];
+                    }
+                    sq_buf_printf(&b, "%.8g %.8g 0 %.8g\n", px, py, pv);
+                }
+                sq_buf_puts(&b, "\n");
+            }
+            sq_buf_puts(&b, "\n");
+        }
+        sq_buf_puts(&b, "EOD\n");
+    }
+    sq_buf_printf(&b, "set terminal pngcairo size %d,%d enhanced font 'Sans,10'\nset output ", width, height);
+    put_path(&b, png_tmp);
+    sq_buf_puts(&b, "\nset view equal xy\nset view map\nunset key\nset grid front\nset pm3d at b corners2color mean\n"
+                    "set lmargin 12\nset rmargin 12\n");
+    if (n_maps > 1) sq_buf_printf(&b, "set multiplot layout %d,1\n", n_maps);
+    for (i = 0; i < n_maps; i++) {
+        const rp_patches *m = &maps[i];
+        double vmax = 0;
+        for (q = 0; q < m->nq; q++) {
+            int k;
+            for (k = 0; k < 4; k++)
+                if (isfinite(m->v[m->quad[q][k]])) vmax = fmax(vmax, fabs(m->v[m->quad[q][k]]));
+        }
+        if (!(vmax > 0)) vmax = 1;
+        sq_buf_puts(&b, "set title ");
+        put_quoted(&b, m->title ? m->title : "");
+        sq_buf_puts(&b, "\nset xlabel ");
+        put_quoted(&b, m->xlabel ? m->xlabel : "");
+        sq_buf_puts(&b, "\nset ylabel ");
+        put_quoted(&b, m->ylabel ? m->ylabel : "");
+        sq_buf_puts(&b, "\nset cblabel ");
+        put_quoted(&b, m->cblabel ? m->cblabel : "");
+        if (m->diverging)
+            sq_buf_printf(&b, "\nset palette defined (-1 '#2b57a7', 0 '#f7f7f7', 1 '#b2182b')\nset cbrange [%.8g:%.8g]\n",
+                          -vmax, vmax);
+        else
+            sq_buf_printf(&b, "\nset palette rgbformulae 22,13,-31\nset cbrange [0:%.8g]\n", vmax);
+        if (m->nq == 0) {
+            sq_buf_puts(&b, "set label 1 'no data' at graph 0.5, 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n");
+            continue;
+        }
+        sq_buf_printf(&b, "splot $m%d using 1:2:3:4 with pm3d notitle\n", i);
+    }
+    if (n_maps > 1) sq_buf_puts(&b, "unset multiplot\n");
+    sq_buf_puts(&b, "unset output\n");
+    rc = run_script(png_path, png_tmp, gp, log, &b, err);
+    sq_buf_free(&b);
     return rc;
 }

@@ -38,4 +38,17 @@ int rp_plot(const char *png_path, const rp_panel *panels, int n_panels, int widt
 int rp_plot_categories(const char *png_path, const rp_panel *panels, const rp_categories *cats, int n_panels,
                        int width, int height, sq_error *err);
 
+/* A filled map of values over patches (FE faces in a plane): node coordinates x, y and values v,
+ * each patch four node indices (a triangle repeats its last corner), colour interpolated. */
+typedef struct rp_patches {
+    const char *title, *xlabel, *ylabel, *cblabel;
+    const double *x, *y, *v; /* [nodes] */
+    const int (*quad)[4];    /* [nq] */
+    size_t nq;
+    int diverging;           /* a difference: colour range symmetric about 0, blue-white-red */
+} rp_patches;
+
+/* PNG of the maps stacked vertically, equal axis scales (one unit as long on x as on y). */
+int rp_patch_plot(const char *png_path, const rp_patches *maps, int n_maps, int width, int height, sq_error *err);
+
 #endif

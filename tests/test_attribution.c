@@ -145,9 +145,18 @@ Test(attribution, parts_add_up_to_the_full_change_while_the_contact_state_holds,
     cr_assert(html);
     cr_expect(strstr(html, "src=\"attribution.png\"") && strstr(html, "sum of parts") && strstr(html, "gap"),
               "the report has no attribution with its gap");
+    cr_expect(strstr(html, "src=\"cases/steer/pad_pressure_change.png\"") != NULL, "no difference map of steer");
+    { /* every image the report shows exists */
+        const char *q;
+        for (q = html; (q = strstr(q, "src=\"")) != NULL;) {
+            char rel[512], full[1600];
+            q += 5;
+            snprintf(rel, sizeof rel, "%.*s", (int)strcspn(q, "\""), q);
+            snprintf(full, sizeof full, "%s/o/%s", d, rel);
+            cr_expect(th_exists(full), "report.html shows %s, which does not exist", rel);
+        }
+    }
     free(html);
-    snprintf(path, sizeof path, "%s/o/attribution.png", d);
-    cr_expect(th_exists(path), "no attribution.png");
 }
 
 /* A reference case that does not exist is named. */
