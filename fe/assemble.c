@@ -217,6 +217,42 @@ fail:
     return NULL;
 }
 
+int fe_reduced_load(const fe_mesh *m, const fe_dofmap *map, const double *f_ext, double *f, sq_error *err)
+{
+    double *ke = sq_malloc(MAXED * MAXED * sizeof *ke), *fr = sq_calloc((size_t)map->nfull, sizeof *fr);
+    fe_int e, dofs[MAXED], i, k;
+    int rc = SQ_OK;
+    if (!ke || !fr) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
+    if (f_ext) memcpy(fr, f_ext, (size_t)map->nfull * sizeof *fr);
+    for (e = 0; e < m->ne; e++) {
+        const fe_int *c = m->conn + m->eptr[e];
+        fe_int n = m->eptr[e + 1] - m->eptr[e], j;
+        int any = 0, nd, a, b;
+        for (j = 0; j < n && !any; j++) /* only elements on a prescribed (or coupled) DOF */
+            for (a = 0; a < 6; a++) any |= map->g[6 * c[j] + a] != 0;
+        if (!any) continue;
+        if ((nd = element(m, e, 0, ke, NULL, dofs, err)) < 0) {
+            rc = err && err->status ? err->status : SQ_ERR_INPUT;
+            goto done;
+        }
+        for (a = 0; a < nd; a++) { /* f_ext - K g, as fe_assemble */
+            double sm = 0;
+            for (b = 0; b < nd; b++) sm += ke[a * nd + b] * map->g[dofs[b]];
+            fr[dofs[a]] -= sm;
+        }
+    }
+    memset(f, 0, (size_t)map->nfree * sizeof *f);
+    for (i = 0; i < map->nfull; i++)
+        for (k = map->ptr[i]; k < map->ptr[i + 1]; k++) f[map->col[k]] += map->coef[k] * fr[i];
+done:
+    sq_free(ke);
+    sq_free(fr);
+    return rc;
+}
+
 void fe_csc_symv(const fe_csc *a, const double *x, double *y)
 {
     fe_int j, k;

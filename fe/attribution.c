@@ -94,8 +94,9 @@ static void accumulate(int npads, const fe_static_summary *d, fe_static_summary 
 
 /* One part: the input `name` of cur alone (set by the caller in `in`), its static step from the
  * reference's state, the change it makes. */
-static int part(fe_cea_study *s, const fe_cea_inputs *in, const fe_cea_run *r0, fe_attribution *a, const char *name,
-                const char *unit, const double *delta, int ndelta, const sq_progress *prog, sq_error *err)
+static int part(fe_cea_study *s, const fe_cea_inputs *in, const fe_cea_run *r0, fe_contact_reuse *reuse,
+                fe_attribution *a, const char *name, const char *unit, const double *delta, int ndelta,
+                const sq_progress *prog, sq_error *err)
 {
     fe_cea_run rp;
     fe_attr_part *pt;
@@ -111,7 +112,7 @@ static int part(fe_cea_study *s, const fe_cea_inputs *in, const fe_cea_run *r0, 
     for (k = 0; k < ndelta && k < 3; k++) pt->delta[k] = delta[k];
     pt->ndelta = ndelta;
     fe_cea_inputs_set(s, in);
-    if ((rc = fe_cea_study_static(s, &rp, &r0->contact, 0, NULL, err)) != SQ_OK) {
+    if ((rc = fe_cea_study_static(s, &rp, &r0->contact, 0, reuse, NULL, err)) != SQ_OK) {
         char what[320], ent[160];
         snprintf(what, sizeof what, "%s", err ? err->what : "");
         snprintf(ent, sizeof ent, "%s", err ? err->entity : "");
@@ -139,8 +140,10 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
     fe_cea_run r0;
     fe_cea_inputs in;
     fe_static_summary abs;
+    fe_contact_reuse reuse; /* the reference's stiffness and factor serve every part */
     int rc, i, d;
     memset(a, 0, sizeof *a);
+    memset(&reuse, 0, sizeof reuse);
     a->npads = s->npads < FE_MAX_PADS ? s->npads : FE_MAX_PADS;
     if (ref->nconn != s->nconn || cur->nconn != s->nconn)
         return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "connections", NULL, NULL,
@@ -148,8 +151,9 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
                             cur->nconn, s->nconn);
     sq_progress_report(prog, "attribution", 0.0);
     fe_cea_inputs_set(s, ref);
-    rc = fe_cea_study_static(s, &r0, full ? &full->contact : NULL, 0, NULL, err);
+    rc = fe_cea_study_static(s, &r0, full ? &full->contact : NULL, 0, &reuse, NULL, err);
     if (rc != SQ_OK) {
+        fe_contact_reuse_free(&reuse);
         fe_cea_inputs_set(s, cur);
         return rc;
     }
@@ -157,6 +161,7 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
     summarise(s, &r0, NULL, &a->ref);
     if (!(a->ref_pressure = sq_malloc((size_t)(r0.contact.np ? r0.contact.np : 1) * sizeof *a->ref_pressure))) {
         fe_cea_run_free(&r0);
+        fe_contact_reuse_free(&reuse);
         fe_cea_inputs_set(s, cur);
         return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     }
@@ -172,7 +177,7 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
         in = *ref;
         in.wheel_F[d] = cur->wheel_F[d];
         v = cur->wheel_F[d] - ref->wheel_F[d];
-        rc = part(s, &in, &r0, a, fname[d], "N", &v, 1, prog, err);
+        rc = part(s, &in, &r0, &reuse, a, fname[d], "N", &v, 1, prog, err);
     }
     for (d = 0; d < 3 && rc == SQ_OK; d++) {
         double v;
@@ -180,7 +185,7 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
         in = *ref;
         in.wheel_M[d] = cur->wheel_M[d];
         v = cur->wheel_M[d] - ref->wheel_M[d];
-        rc = part(s, &in, &r0, a, mname[d], "N m", &v, 1, prog, err);
+        rc = part(s, &in, &r0, &reuse, a, mname[d], "N m", &v, 1, prog, err);
     }
     for (i = 0; i < s->nconn && rc == SQ_OK; i++) { /* each connection: translation, rotation where held */
         char nm[48];
@@ -192,7 +197,7 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
                 v[d] = 1e3 * (cur->u[i][d] - ref->u[i][d]);
             }
             snprintf(nm, sizeof nm, "%s translation", s->conn[i].coupling);
-            rc = part(s, &in, &r0, a, nm, "mm", v, 3, prog, err);
+            rc = part(s, &in, &r0, &reuse, a, nm, "mm", v, 3, prog, err);
         }
         if (rc == SQ_OK && s->conn[i].dofs[1] > 3 && differs3(cur->rot[i], ref->rot[i])) {
             in = *ref;
@@ -201,16 +206,17 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
                 v[d] = 1e3 * (cur->rot[i][d] - ref->rot[i][d]);
             }
             snprintf(nm, sizeof nm, "%s rotation", s->conn[i].coupling);
-            rc = part(s, &in, &r0, a, nm, "mrad", v, 3, prog, err);
+            rc = part(s, &in, &r0, &reuse, a, nm, "mrad", v, 3, prog, err);
         }
     }
     if (rc == SQ_OK && cur->pressure_MPa != ref->pressure_MPa) {
         double v = cur->pressure_MPa - ref->pressure_MPa;
         in = *ref;
         in.pressure_MPa = cur->pressure_MPa;
-        rc = part(s, &in, &r0, a, "brake pressure", "MPa", &v, 1, prog, err);
+        rc = part(s, &in, &r0, &reuse, a, "brake pressure", "MPa", &v, 1, prog, err);
     }
     fe_cea_run_free(&r0);
+    fe_contact_reuse_free(&reuse);
     fe_cea_inputs_set(s, cur);
     if (rc == SQ_OK) sq_progress_report(prog, "attribution", 1.0);
     else fe_attribution_free(a);

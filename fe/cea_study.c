@@ -479,7 +479,7 @@ int fe_cea_pad_patches(const fe_cea_study *s, const fe_cea_run *r, int p, int (*
 }
 
 int fe_cea_study_static(fe_cea_study *s, fe_cea_run *out, const fe_contact_result *start, int with_mass,
-                        const sq_progress *prog, sq_error *err)
+                        fe_contact_reuse *reuse, const sq_progress *prog, sq_error *err)
 {
     fe_mesh *m = s->base.mesh;
     fe_dofmap *map = NULL;
@@ -546,7 +546,7 @@ int fe_cea_study_static(fe_cea_study *s, fe_cea_run *out, const fe_contact_resul
         int first = out->cs.np;
         sets[0] = out->cs;
         for (i = 0; i < out->njcs; i++) sets[1 + i] = out->jcs[i];
-        if ((rc = fe_contact_solve_from(m, map, sets, 1 + out->njcs, f, with_mass, start, &out->contact, prog,
+        if ((rc = fe_contact_solve_from(m, map, sets, 1 + out->njcs, f, with_mass, start, reuse, &out->contact, prog,
                                         err)) != SQ_OK)
             goto done;
         for (i = 0; i < out->njcs; i++) { /* each joint's state */
@@ -606,7 +606,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     const fe_dofmap *map;
     fe_cea_opts copt;
     int rc, i;
-    if ((rc = fe_cea_study_static(s, out, NULL, 1, prog, err)) != SQ_OK) return rc;
+    if ((rc = fe_cea_study_static(s, out, NULL, 1, NULL, prog, err)) != SQ_OK) return rc;
     map = out->dofs;
     sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
     rc = fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);

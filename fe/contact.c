@@ -446,12 +446,22 @@ int fe_contact_solve_sets(const fe_mesh *m, const fe_dofmap *map, const fe_conta
                           int nsets, const double *f_ext, int with_mass, fe_contact_result *res,
                           const sq_progress *prog, sq_error *err)
 {
-    return fe_contact_solve_from(m, map, sets, nsets, f_ext, with_mass, NULL, res, prog, err);
+    return fe_contact_solve_from(m, map, sets, nsets, f_ext, with_mass, NULL, NULL, res, prog, err);
+}
+
+void fe_contact_reuse_free(fe_contact_reuse *r)
+{
+    if (!r) return;
+    fe_csc_free(&r->K0);
+    fe_chol_free(&r->F);
+    sq_free(r->kfac);
+    sq_free(r->active);
+    memset(r, 0, sizeof *r);
 }
 
 int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *sets,
                           int nsets, const double *f_ext, int with_mass, const fe_contact_result *start,
-                          fe_contact_result *res, const sq_progress *prog, sq_error *err)
+                          fe_contact_reuse *reuse, fe_contact_result *res, const sq_progress *prog, sq_error *err)
 {
     fe_system base;
     pair_ref *pr = NULL;
@@ -465,7 +475,9 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
     fe_chol *F = NULL;
     fe_csc *KT = NULL;
     fe_int k, failed = -1;
-    int rc, np = 0, i, it, changes = 0, state_changed = 1, na = 0;
+    int rc, np = 0, i, it, changes = 0, state_changed = 1, na = 0, borrowed = 0, use = 0;
+    const fe_csc *K0;
+    unsigned char *fac_active = NULL;
     memset(res, 0, sizeof *res);
     memset(&base, 0, sizeof base);
     for (i = 0; i < nsets; i++) np += sets[i].np;
@@ -482,7 +494,20 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
         }
     }
     if ((rc = fe_check_held_links(m, map, (const fe_int(*)[2])links, np, err)) != SQ_OK) goto done;
-    if ((rc = fe_assemble(m, map, with_mass, f_ext, &base, prog, err)) != SQ_OK) goto done;
+    if (reuse && with_mass) reuse = NULL; /* the modes' solve assembles M: nothing to spare */
+    use = reuse && reuse->K0 && reuse->np == np && reuse->nfree == map->nfree;
+    if (use) { /* the stiffness of the last solve, this load */
+        if (!(base.f = sq_malloc((size_t)(map->nfree ? map->nfree : 1) * sizeof *base.f))) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            goto done;
+        }
+        if ((rc = fe_reduced_load(m, map, f_ext, base.f, err)) != SQ_OK) goto done;
+        K0 = reuse->K0;
+    } else {
+        if (reuse) fe_contact_reuse_free(reuse);
+        if ((rc = fe_assemble(m, map, with_mass, f_ext, &base, prog, err)) != SQ_OK) goto done;
+        K0 = base.K;
+    }
     res->np = np;
     res->u = sq_calloc((size_t)map->nfull, sizeof *res->u);
     res->force = sq_calloc((size_t)(np ? np : 1), sizeof *res->force);
@@ -495,6 +520,7 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
     act = sq_malloc((size_t)(np ? np : 1) * sizeof *act);
     kfac = sq_calloc((size_t)(np ? np : 1), 2 * sizeof *kfac);
     stick_fac = sq_calloc((size_t)(np ? np : 1), 1);
+    fac_active = sq_calloc((size_t)(np ? np : 1), 1);
     fc = sq_malloc((size_t)map->nfull * sizeof *fc);
     r = sq_malloc((size_t)(map->nfree ? map->nfree : 1) * sizeof *r);
     q = sq_calloc((size_t)(map->nfree ? map->nfree : 1), sizeof *q);
@@ -506,7 +532,7 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
     fpair = sq_calloc((size_t)(np ? np : 1), sizeof *fpair);
     fprev = sq_calloc((size_t)(np ? np : 1), sizeof *fprev);
     if (!fpair || !fprev || !aa_dx || !aa_df || !aa_x0 || !aa_f0 || !res->u || !res->force || !res->pressure || !res->active || !res->kn || !res->traction || !res->stick ||
-        !lin || !act || !kfac || !stick_fac || !fc || !r || !q || !Kq) {
+        !lin || !act || !kfac || !stick_fac || !fac_active || !fc || !r || !q || !Kq) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
@@ -518,6 +544,13 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
         for (k = 0; k < np; k++) res->active[k] = 1; /* start closed: pads pressed on the disc */
     }
     fe_expand(map, q, res->u);
+    if (use && reuse->F && !memcmp(reuse->active, res->active, (size_t)np)) { /* its factor still fits */
+        F = reuse->F;
+        borrowed = 1;
+        memcpy(kfac, reuse->kfac, 2 * (size_t)np * sizeof *kfac);
+        memcpy(fac_active, reuse->active, (size_t)np);
+        state_changed = 0;
+    }
     for (it = 1; it <= 2000; it++) {
         double du = 0, un = 0;
         int refactor = state_changed || !F, flips;
@@ -531,15 +564,18 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
                 refactor = 1;
         }
         if (refactor) {
+            if (borrowed) F = NULL; /* the reused factor is not this solve's to free */
+            borrowed = 0;
             fe_chol_free(&F);
             fe_csc_free(&KT);
+            memcpy(fac_active, res->active, (size_t)np);
             na = 0;
             for (k = 0; k < np; k++) {
                 kfac[2 * k] = lin[k].kn;
                 kfac[2 * k + 1] = lin[k].kt + lin[k].ks;
                 if (res->active[k]) act[na++] = lin[k];
             }
-            KT = csc_clone(base.K);
+            KT = csc_clone(K0);
             if (!KT) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
             if ((rc = fe_contact_add_normal(&KT, map, act, na, err)) != SQ_OK) goto done;
             if ((rc = fe_chol_factor(KT, NULL, 0, &F, &failed, err)) != SQ_OK) {
@@ -556,7 +592,7 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
             res->factorisations++;
         }
         /* r = f - K q + T^T f_c(u) */
-        fe_csc_symv(base.K, q, Kq);
+        fe_csc_symv(K0, q, Kq);
         for (k = 0; k < map->nfree; k++) r[k] = base.f[k] - Kq[k];
         add_reduced(map, fc, r);
         if ((rc = fe_chol_solve(F, r, 1, err)) != SQ_OK) goto done;
@@ -636,7 +672,7 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
         na++;
     }
     fe_csc_free(&KT);
-    KT = csc_clone(base.K);
+    KT = csc_clone(K0);
     if (!KT) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
     if ((rc = fe_contact_add_normal(&KT, map, act, na, err)) != SQ_OK) goto done;
     res->sys.K = KT;
@@ -644,6 +680,22 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
     res->sys.M = base.M;
     base.M = NULL;
     res->sys.mass_total = base.mass_total;
+    if (reuse && !use) { /* for the next solves: the stiffness and the last factor */
+        reuse->kfac = sq_malloc(2 * (size_t)(np ? np : 1) * sizeof *reuse->kfac);
+        reuse->active = sq_malloc((size_t)(np ? np : 1));
+        if (!reuse->kfac || !reuse->active) {
+            fe_contact_reuse_free(reuse);
+        } else {
+            memcpy(reuse->kfac, kfac, 2 * (size_t)np * sizeof *kfac);
+            memcpy(reuse->active, fac_active, (size_t)np);
+            reuse->K0 = base.K;
+            base.K = NULL;
+            reuse->F = F;
+            F = NULL;
+            reuse->np = np;
+            reuse->nfree = map->nfree;
+        }
+    }
     if (res->nactive == 0) {
         double gmin = HUGE_VAL;
         for (k = 0; k < np; k++) gmin = fmin(gmin, gap(pr[k].s, pr[k].i, res->u));
@@ -654,7 +706,9 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
     rc = SQ_OK;
 done:
     fe_system_free(&base);
+    if (borrowed) F = NULL;
     fe_chol_free(&F);
+    sq_free(fac_active);
     fe_csc_free(&KT);
     sq_free(pr);
     sq_free(links);

@@ -210,6 +210,9 @@ typedef struct fe_system {
 int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const double *f_ext,
                 fe_system *sys, const sq_progress *prog, sq_error *err);
 void fe_system_free(fe_system *sys);
+/* The reduced load of fe_assemble alone, T^T (f_ext - K g) into f [nfree], visiting only the
+ * elements on a DOF with a prescribed value (K assembled once serves other loads and values). */
+int fe_reduced_load(const fe_mesh *m, const fe_dofmap *map, const double *f_ext, double *f, sq_error *err);
 /* Full-DOF internal force K_full u_full (element by element), for reactions. */
 int fe_internal_force(const fe_mesh *m, const fe_dofmap *map, const double *u_full, double *r,
                       sq_error *err);
@@ -450,11 +453,27 @@ int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_se
 int fe_contact_solve_sets(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *sets,
                           int nsets, const double *f_ext, int with_mass, fe_contact_result *res,
                           const sq_progress *prog, sq_error *err);
+/* What a contact solve leaves for the next ones on the same sets and DOF structure (other loads,
+ * other prescribed values): the stiffness before contact and the last factorisation with the
+ * contact state it was made for. */
+typedef struct fe_contact_reuse {
+    fe_csc *K0;
+    fe_chol *F;
+    double *kfac;            /* [2 np] the normal and tangential tangents F was made with */
+    unsigned char *active;   /* [np] the active set F was made with */
+    int np;
+    fe_int nfree;
+} fe_contact_reuse;
+void fe_contact_reuse_free(fe_contact_reuse *r);
+
 /* The same from a nearby state (another load on the same sets: its active set and free DOFs as
- * the first iterate; NULL or another size: the cold start, every point closed). */
+ * the first iterate; NULL or another size: the cold start, every point closed). With reuse (and
+ * not with_mass): an empty one is filled by this solve; a filled one spares the assembly (only the
+ * load is formed, fe_reduced_load) and, while the state it was factored for holds, the first
+ * factorisation. */
 int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *sets,
                           int nsets, const double *f_ext, int with_mass, const fe_contact_result *start,
-                          fe_contact_result *res, const sq_progress *prog, sq_error *err);
+                          fe_contact_reuse *reuse, fe_contact_result *res, const sq_progress *prog, sq_error *err);
 void fe_contact_result_free(fe_contact_result *r);
 
 typedef struct fe_pressure_stats {

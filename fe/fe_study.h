@@ -155,9 +155,10 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
 void fe_cea_study_free(fe_cea_study *s);
 int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err);
 /* The static step of the run alone: loads, contact (from `start`, a result of the same study, or
- * cold with NULL), pad statistics, joint states and tilts; out->contact.sys gets M with_mass. */
+ * cold with NULL; reuse: fe_contact_solve_from's), pad statistics, joint states and tilts;
+ * out->contact.sys gets M with_mass. */
 int fe_cea_study_static(fe_cea_study *s, fe_cea_run *out, const fe_contact_result *start, int with_mass,
-                        const sq_progress *prog, sq_error *err);
+                        fe_contact_reuse *reuse, const sq_progress *prog, sq_error *err);
 /* Point x in pad p's plane: tangential (sliding) and radial coordinates about the disc axis, in
  * the frame through the pad face's area centroid, mm. */
 void fe_cea_pad_plane(const fe_cea_study *s, const fe_cea_run *r, int p, const double *x, double *t, double *rad);
