@@ -188,3 +188,49 @@ Test(fe_cea, corner_bad_input_is_named, .timeout = 300)
  * mode below 12 kHz growing faster than 10 1/s matches in frequency to 1e-6 and in growth to
  * 1e-6 |s|. On the modes up to 40 kHz only (134 of 371) the frequencies still match to 0.01 %, but
  * the growth of the 9 kHz mode is 20 % high: growth rates converge slowly with the basis. */
+
+/* A static step on the last one's stiffness and factorisation (fe_contact_reuse, warm start)
+ * against a cold one with the same inputs (another hub load, a connection moved): the same state
+ * to the solver's tolerance (|du| <= 1e-10 |u|: Sq to 1e-8, displacements to 1e-8 of their
+ * largest), with fewer factorisations (none while the contact state holds). */
+Test(fe_cea, a_static_step_on_the_last_ones_factor_matches_a_cold_one, .timeout = 600)
+{
+    const char *sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.mu=[0.4]", "cea.modes=6",
+                          "cea.f_max_hz=800", "output.vtu_modes=0"};
+    fe_cea_study s;
+    fe_cea_run r0, r1, r2;
+    fe_contact_reuse reuse;
+    sq_error e;
+    char msg[512];
+    double umax = 0, dmax = 0;
+    fe_int k;
+    int p;
+    sq_error_clear(&e);
+    memset(&reuse, 0, sizeof reuse);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 5, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    s.wheel_F[2] = 3600;
+    cr_assert_eq(fe_cea_study_static(&s, &r0, NULL, 0, &reuse, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert(reuse.K0 && reuse.F, "the first solve leaves nothing to reuse");
+    s.wheel_F[0] = -150;
+    s.wheel_M[0] = 40;
+    s.conn[0].u[1] = 2e-5;
+    fe_cea_study_update_connections(&s);
+    cr_assert_eq(fe_cea_study_static(&s, &r1, &r0.contact, 0, &reuse, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_static(&s, &r2, NULL, 0, NULL, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    for (p = 0; p < r1.npads; p++)
+        cr_expect(fabs(r1.pad_stats[p].sq - r2.pad_stats[p].sq) <= 1e-8 * r2.pad_stats[p].sq, "pad %d Sq %.12g vs %.12g", p,
+                  r1.pad_stats[p].sq, r2.pad_stats[p].sq);
+    for (k = 0; k < r2.dofs->nfull; k++) {
+        umax = fmax(umax, fabs(r2.contact.u[k]));
+        dmax = fmax(dmax, fabs(r1.contact.u[k] - r2.contact.u[k]));
+    }
+    cr_expect(dmax <= 1e-8 * umax, "displacements differ by %.3g of %.3g m", dmax, umax);
+    cr_expect(r1.contact.factorisations < r2.contact.factorisations, "%d factorisations on the reused factor, %d cold",
+              r1.contact.factorisations, r2.contact.factorisations);
+    fe_cea_run_free(&r2);
+    fe_cea_run_free(&r1);
+    fe_cea_run_free(&r0);
+    fe_contact_reuse_free(&reuse);
+    fe_cea_study_free(&s);
+}
