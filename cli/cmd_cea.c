@@ -67,6 +67,18 @@ void cli_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_int(j, "contact_iterations", r->contact.iterations);
     sq_json_int(j, "contact_factorisations", r->contact.factorisations);
     sq_json_str(j, "contact_law", s->law_curve ? "curve" : "linear");
+    sq_json_object_begin(j, "bearing");
+    sq_json_str(j, "model", s->bearing_model ? "hertz" : "deck");
+    if (s->bearing_model) { /* what the hub unit's connector was given */
+        sq_json_num(j, "radial_N_per_m", s->bearing.radial);
+        sq_json_num(j, "axial_N_per_m", s->bearing.axial);
+        sq_json_num(j, "tilting_Nm_per_rad", s->bearing.tilting);
+        sq_json_num(j, "ball_load_N", s->bearing.ball_load);
+        sq_json_num(j, "ball_stiffness_N_per_m", s->bearing.ball_stiffness);
+        sq_json_nums(j, "contact_approach_m", s->bearing.delta, 2);
+        sq_json_nums(j, "contact_ellipse_aspect", s->bearing.kappa, 2);
+    }
+    sq_json_object_end(j);
     cli_cea_pads_json(s, r, j);
     sq_json_array_begin(j, "real_modes_hz");
     for (i = 0; i < r->modes.n; i++) sq_json_num(j, NULL, r->modes.freq_hz[i]);

@@ -63,6 +63,19 @@ static const sq_key keys[] = {
     JOINT_KEYS(0, "piston", "piston_pad", "tie"),
     JOINT_KEYS(1, "fingers", "fingers_pad", "tie"),
 #undef JOINT_KEYS
+    {"bearing.model", SQ_T_ENUM, "", 0, 0, 0, C(bearing_model), 0, 0, 0, "deck", (const char *const[]){"deck", "hertz", NULL}, NULL,
+     "deck: the hub unit's connector as the mesh gives it; hertz: its radial, axial and tilting stiffness from the bearing's size and preload (Hertz at each ball)"},
+    {"bearing.element_set", SQ_T_STR, "", 0, 0, 0, C(bearing_elset), 0, 0, 0, "E_BEARING", NULL, NULL, "the *ELSET of the hub unit's CONN3D2 connector"},
+    {"bearing.balls_per_row", SQ_T_INT, "-", 3, 100, 0, C(bearing_balls), 0, 0, 0, "13", NULL, NULL, "balls in each of the two rows"},
+    {"bearing.ball_diameter_mm", SQ_T_NUM, "mm", 0, 100, SQ_LO_OPEN, C(bearing_D_mm), 0, 0, 0, "11.112", NULL, NULL, "ball diameter (7/16 in)"},
+    {"bearing.pitch_diameter_mm", SQ_T_NUM, "mm", 0, 1000, SQ_LO_OPEN, C(bearing_dm_mm), 0, 0, 0, "52", NULL, NULL, "diameter of the ball centres"},
+    {"bearing.contact_angle_deg", SQ_T_NUM, "deg", 0, 90, SQ_LO_OPEN | SQ_HI_OPEN, C(bearing_alpha_deg), 0, 0, 0, "35", NULL, NULL, "contact angle at the preload"},
+    {"bearing.row_spacing_mm", SQ_T_NUM, "mm", 0, 1000, 0, C(bearing_spacing_mm), 0, 0, 0, "36", NULL, NULL, "axial distance between the two rows' ball centres"},
+    {"bearing.preload_N", SQ_T_NUM, "N", 0, 1e6, SQ_LO_OPEN, C(bearing_preload_N), 0, 0, 0, "2500", NULL, NULL, "axial preload of the rows against each other"},
+    {"bearing.groove_conformity_inner", SQ_T_NUM, "-", 0.5, 1, SQ_LO_OPEN | SQ_HI_OPEN, C(bearing_fi), 0, 0, 0, "0.52", NULL, NULL, "inner groove radius / ball diameter"},
+    {"bearing.groove_conformity_outer", SQ_T_NUM, "-", 0.5, 1, SQ_LO_OPEN | SQ_HI_OPEN, C(bearing_fo), 0, 0, 0, "0.53", NULL, NULL, "outer groove radius / ball diameter"},
+    {"bearing.modulus_Pa", SQ_T_NUM, "Pa", 0, 1e13, SQ_LO_OPEN, C(bearing_E), 0, 0, 0, "2.08e11", NULL, NULL, "Young's modulus of balls and races (bearing steel)"},
+    {"bearing.poisson_ratio", SQ_T_NUM, "-", 0, 0.5, SQ_HI_OPEN, C(bearing_nu), 0, 0, 0, "0.3", NULL, NULL, "their Poisson ratio"},
     {"contact.search_m", SQ_T_NUM, "m", 0, 1, SQ_LO_OPEN, C(search), 0, 0, 0, "0.001", NULL, NULL, "pairing distance"},
     {"disc.axis_point_m", SQ_T_VEC, "m", -10, 10, 0, C(axis_point), C(n_axis_point), 3, 3, "[0, 0, 0]", NULL, NULL, "a point on the disc axis"},
     {"disc.axis_direction", SQ_T_VEC, "-", -1, 1, 0, C(axis_dir), C(n_axis_dir), 3, 3, "[0, 0, 1]", NULL, NULL, "rotation axis (right-hand rule gives the sliding direction)"},
@@ -252,6 +265,48 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
         jt->master = m->tie[t].master;
         memmove(&m->tie[t], &m->tie[t + 1], (size_t)(m->ntie - t - 1) * sizeof *m->tie);
         m->ntie--;
+    }
+    if (s->bearing_model) { /* the hub unit's stiffness from its size */
+        fe_mesh *m = s->base.mesh;
+        const fe_set *es = fe_mesh_elset(m, s->bearing_elset);
+        fe_bearing b;
+        sq_error e2;
+        fe_int k;
+        if (!es || es->n == 0) {
+            rc = sq_doc_error(doc, err, "bearing.element_set", s->bearing_elset, "an *ELSET of the mesh (bearing.model is hertz)", NULL);
+            goto done;
+        }
+        b = (fe_bearing){s->bearing_balls, 1e-3 * s->bearing_D_mm, 1e-3 * s->bearing_dm_mm, 1e-3 * s->bearing_spacing_mm,
+                         s->bearing_alpha_deg * SQ_DEG, s->bearing_preload_N, s->bearing_fi, s->bearing_fo, s->bearing_E,
+                         s->bearing_nu};
+        sq_error_clear(&e2);
+        if (fe_bearing_stiffness(&b, &s->bearing, &e2) != SQ_OK) {
+            rc = sq_doc_error(doc, err, "bearing.ball_diameter_mm", NULL, e2.expected[0] ? e2.expected : NULL, e2.what[0] ? e2.what : NULL);
+            goto done;
+        }
+        for (k = 0; k < es->n; k++) { /* K = Kr (I - a a^T) + Ka a a^T; tilt alike, the spin about a kept */
+            fe_int e = es->items[k];
+            fe_elprop *p;
+            double spin = 0;
+            int a, c;
+            if (m->etype[e] != FE_CONN3D2 || m->esec[e] < 0) {
+                char ent[64];
+                snprintf(ent, sizeof ent, "element %lld", (long long)m->elabel[e]);
+                rc = sq_doc_error(doc, err, "bearing.element_set", s->bearing_elset,
+                                  "CONN3D2 connector elements only (bearing.model is hertz)", ent);
+                goto done;
+            }
+            p = &m->prop[m->esec[e]];
+            for (a = 0; a < 3; a++)
+                for (c = 0; c < 3; c++) spin += s->axis_dir[a] * p->K6[6 * (3 + a) + 3 + c] * s->axis_dir[c];
+            memset(p->K6, 0, sizeof p->K6);
+            for (a = 0; a < 3; a++)
+                for (c = 0; c < 3; c++) {
+                    double aa = s->axis_dir[a] * s->axis_dir[c], id = a == c ? 1 : 0;
+                    p->K6[6 * a + c] = s->bearing.radial * (id - aa) + s->bearing.axial * aa;
+                    p->K6[6 * (3 + a) + 3 + c] = s->bearing.tilting * (id - aa) + spin * aa;
+                }
+        }
     }
     s->modes.shift_hz = 1.0;
 done:

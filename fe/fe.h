@@ -220,6 +220,32 @@ int fe_internal_force(const fe_mesh *m, const fe_dofmap *map, const double *u_fu
 void fe_expand(const fe_dofmap *map, const double *q, double *u_full);
 
 /* ---------------------------------------------------------------------------------------------
+ * Hub bearing stiffness (fe/bearing.c): a preloaded double-row angular-contact ball bearing, rows
+ * back to back, from Hertz's point contact at each ball. */
+typedef struct fe_bearing {
+    int balls_per_row;
+    double ball_diameter, pitch_diameter, row_spacing; /* m; row spacing: the rows' ball centres */
+    double contact_angle;                              /* rad */
+    double preload;                                    /* axial preload of the pair, N */
+    double conformity_inner, conformity_outer;         /* groove radius / ball diameter */
+    double modulus, poisson;                           /* of the balls and races (steel) */
+} fe_bearing;
+
+typedef struct fe_bearing_result {
+    double ball_load;        /* N, each ball at the preload */
+    double delta[2];         /* the inner and outer contacts' approach, m */
+    double kappa[2];         /* their contact ellipses' aspect a/b */
+    double ball_stiffness;   /* dQ/d(delta_i + delta_o), N/m */
+    double radial, axial;    /* N/m */
+    double tilting;          /* N m/rad */
+} fe_bearing_result;
+
+/* Approach delta (m) of two bodies pressed by Q (N) at a point with curvature sum S (1/m) and
+ * curvature difference F (Hertz; eta = sum of (1 - nu^2)/E, 1/Pa); kappa the ellipse's aspect. */
+int fe_hertz_point(double Q, double S, double F, double eta, double *delta, double *kappa);
+int fe_bearing_stiffness(const fe_bearing *b, fe_bearing_result *r, sq_error *err);
+
+/* ---------------------------------------------------------------------------------------------
  * Sparse Cholesky (fe/cholmod.c, the one file that includes CHOLMOD).
  * ------------------------------------------------------------------------------------------- */
 typedef struct fe_chol fe_chol;

@@ -104,6 +104,13 @@ typedef struct fe_cea_study {
     fe_contact_law law;      /* resolved from the curve */
     fe_cea_joint joints[FE_MAX_JOINTS];
     int njoints;
+    /* the hub bearing: model 0 the deck's connector as it is, 1 from the bearing's size (Hertz) */
+    int bearing_model;
+    char *bearing_elset;     /* the hub unit's CONN3D2 elements */
+    int bearing_balls;
+    double bearing_D_mm, bearing_dm_mm, bearing_alpha_deg, bearing_spacing_mm, bearing_preload_N;
+    double bearing_fi, bearing_fo, bearing_E, bearing_nu;
+    fe_bearing_result bearing; /* model 1: what the connector was given */
     double static_mu;        /* sliding friction of the static step (0: frictionless) */
     double axis_point[3], axis_dir[3];
     int n_axis_point, n_axis_dir;

@@ -32,6 +32,17 @@ wheel_load:
 joints:
   piston:  {model: contact, friction_coefficient: 0.3}
   fingers: {model: contact, friction_coefficient: 0.3}
+# the hub unit (vehicle_configs/README.md, bearing.*): its radial, axial and tilting stiffness from
+# Hertz's contact at each ball of the two preloaded rows, in place of the deck's round numbers; the
+# sizes are those of a typical compact car's ball hub unit (no drawing of this car's bearing at hand)
+bearing:
+  model: hertz
+  balls_per_row: 13
+  ball_diameter_mm: 11.112
+  pitch_diameter_mm: 52
+  contact_angle_deg: 35
+  row_spacing_mm: 36
+  preload_N: 2500
 brake:
   pressure_MPa: 1.0
 contact:
