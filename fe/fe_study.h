@@ -79,6 +79,21 @@ typedef struct fe_cea_joint {
     int slave, master;       /* the tie's surfaces (model contact), resolved */
 } fe_cea_joint;
 
+/* The pads' ears in the bracket's abutments (joints.ears): model 0 the deck's bushings; 1 each
+ * ear a point contact with its abutment along the pad's tangential direction (the end face that
+ * the drag pushes closes, the other may open) with Coulomb friction across it (axially and
+ * radially), replacing the bushing's tangential and axial stiffness. */
+#define FE_MAX_EARS 16
+typedef struct fe_cea_ears {
+    int model;
+    char *elset;             /* the ear-abutment CONN3D2 elements (ear node first) */
+    double mu, stick_ratio, clearance, stiffness, clip;
+    int n;
+    fe_int ear[FE_MAX_EARS], abut[FE_MAX_EARS]; /* internal nodes */
+    double normal[FE_MAX_EARS][3];              /* the abutment's face normal, towards the ear */
+    double kn[FE_MAX_EARS];                     /* N/m */
+} fe_cea_ears;
+
 typedef struct fe_cea_study {
     fe_study base;           /* mesh, units, boundary */
     char *master, *slave, *press; /* one-pad form (sets.*); press: comma-separated surfaces */
@@ -103,7 +118,8 @@ typedef struct fe_cea_study {
     double curve_h, curve_E; /* lining thickness m, its FE through-thickness modulus Pa */
     fe_contact_law law;      /* resolved from the curve */
     fe_cea_joint joints[FE_MAX_JOINTS];
-    int njoints;
+    int njoints;             /* piston, fingers, ears (joints[2]: name and model; ears the rest) */
+    fe_cea_ears ears;
     /* the hub bearing: model 0 the deck's connector as it is, 1 from the bearing's size (Hertz) */
     int bearing_model;
     char *bearing_elset;     /* the hub unit's CONN3D2 elements */

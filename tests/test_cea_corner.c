@@ -234,3 +234,53 @@ Test(fe_cea, a_static_step_on_the_last_ones_factor_matches_a_cold_one, .timeout 
     fe_contact_reuse_free(&reuse);
     fe_cea_study_free(&s);
 }
+
+/* The pads' ears as contacts (joints.ears.model contact): the disc drags both pads along its
+ * sliding direction t (+z at the rear of the disc), so the ear at each pad's far end along t (the
+ * upper one) bears on its abutment and the other one opens; every closed ear's friction stays
+ * within mu N; and each pad's axial balance holds with the ears in it: the disc carries the clamp
+ * force plus the ears' friction along the pad's way to the disc (to 0.5 % of the clamp; measured
+ * below 1e-6: the inner pad 2611 N with +174 N from its ear, the outer 2420 N with -17 N), the
+ * piston and fingers passing the clamp force on whole. */
+Test(fe_cea, ears_in_contact_bear_downstream_and_balance_the_clamp, .timeout = 600)
+{
+    const char *sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.mu=[0.4]", "cea.modes=6",
+                          "cea.f_max_hz=800", "output.vtu_modes=0", "joints.ears.model=contact"};
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error e;
+    char msg[512];
+    int k, q, first = 0, set = -1, p;
+    double Ty[2] = {0, 0}, Nj[2] = {0, 0};
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 6, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(s.ears.n, 4);
+    cr_assert_eq(fe_cea_study_static(&s, &r, NULL, 0, NULL, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    first = r.cs.np;
+    for (k = 0; k < r.njcs; k++) {
+        if (r.jcs_joint[k] == 2) set = k;
+        else if (set < 0) first += r.jcs[k].np;
+        if (r.jcs_joint[k] < 2) Nj[r.jcs_joint[k]] = r.joint_stats[k].normal_force;
+    }
+    cr_assert(set >= 0, "no ears' contact set");
+    for (q = 0; q < r.jcs[set].np; q++) {
+        int g = first + q, upper;
+        const double *x = s.base.mesh->x + 3 * r.jcs[set].pairs[q].slave;
+        upper = x[2] > s.axis_point[2];
+        p = x[1] < s.axis_point[1] ? 0 : 1; /* inner (piston side) or outer pad */
+        cr_expect_eq(r.contact.active[g], upper, "ear %d (z %.4f): closed %d", q, x[2], r.contact.active[g]);
+        if (!r.contact.active[g]) continue;
+        cr_expect(sq_v3_norm(r.contact.traction[g]) <= s.ears.mu * r.contact.force[g] * (1 + 1e-9),
+                  "ear %d: friction %.6g over mu N %.6g", q, sq_v3_norm(r.contact.traction[g]), s.ears.mu * r.contact.force[g]);
+        Ty[p] += r.contact.traction[g][1];
+    }
+    for (p = 0; p < 2; p++) { /* the ears' friction along the pad's way to the disc (+y inner, -y outer) */
+        double N = r.pad_stats[p].normal_force, toward = p == 0 ? Ty[p] : -Ty[p];
+        cr_expect(fabs(Nj[p] - r.applied_force) < 5e-3 * r.applied_force, "joint %d passes %.6g N of %.6g", p, Nj[p], r.applied_force);
+        cr_expect(fabs(N - (r.applied_force + toward)) < 5e-3 * r.applied_force,
+                  "pad %d: %.6g N on the disc against the clamp %.6g N and %+.6g N from the ears", p, N, r.applied_force, toward);
+    }
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+}

@@ -219,3 +219,34 @@ Test(corner, vented_disc_has_the_closed_form_ring_volume_and_balances_the_clamp,
         sq_doc_free(&d);
     }
 }
+
+/* Each joint surface of the corner lies where its name says (a For loop in corner.geo once gave
+ * every ear surface its neighbour's faces: EAR_IN_UP held the outer backplate's back and the outer
+ * lower ear was in none, so the ear bushings held the wrong parts): the four ears on their own
+ * backplate's thickness, at its upper or lower end, each a few faces. */
+Test(corner, the_ear_surfaces_are_the_backplates_ends, .timeout = 120)
+{
+    static const char *const ear[4] = {"EAR_IN_UP", "EAR_IN_LO", "EAR_OUT_UP", "EAR_OUT_LO"};
+    static const char *const back[2] = {"BACK_IN", "BACK_OUT"}, *const pad[2] = {"PAD_IN", "PAD_OUT"};
+    fe_mesh *m = NULL;
+    sq_error e;
+    char msg[512];
+    int k;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp("data/meshes/corner_coarse.inp", &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    for (k = 0; k < 4; k++) {
+        int side = k / 2, up = k % 2 == 0, j, d;
+        const fe_surface *se = &m->surf[fe_mesh_surface(m, ear[k])];
+        const fe_surface *sb = &m->surf[fe_mesh_surface(m, back[side])], *sp = &m->surf[fe_mesh_surface(m, pad[side])];
+        double c[3] = {0, 0, 0}, yb = m->x[3 * sb->nodes[0] + 1], yp = m->x[3 * sp->nodes[0] + 1], zc = 0;
+        cr_assert(fe_mesh_surface(m, ear[k]) >= 0, "%s missing", ear[k]);
+        for (j = 0; j < sp->nn; j++) zc += m->x[3 * sp->nodes[j] + 2] / (double)sp->nn;
+        for (j = 0; j < se->nn; j++)
+            for (d = 0; d < 3; d++) c[d] += m->x[3 * se->nodes[j] + d] / (double)se->nn;
+        cr_expect(se->nn < sp->nn / 2, "%s has %lld nodes (the pad face %lld)", ear[k], (long long)se->nn, (long long)sp->nn);
+        cr_expect(c[1] > fmin(yb, yp) - 1e-9 && c[1] < fmax(yb, yp) + 1e-9, "%s at y %.4f, off its backplate [%.4f, %.4f]", ear[k], c[1],
+                  fmin(yb, yp), fmax(yb, yp));
+        cr_expect(up ? c[2] > zc + 0.03 : c[2] < zc - 0.03, "%s at z %.4f, the pad's centre %.4f", ear[k], c[2], zc);
+    }
+    fe_mesh_free(&m);
+}

@@ -205,20 +205,19 @@ bb[] = {-pad_r_out-e, yb_in-e, zc-pad_r_out-e, -pad_r_in*ca+e, yb_in+e, zc+pad_r
 Physical Surface("F_BACK_IN") = {sel[]};
 bb[] = {-pad_r_out-e, yb_out-e, zc-pad_r_out-e, -pad_r_in*ca+e, yb_out+e, zc+pad_r_out+e}; pv[] = {bpv[1]}; Call Pick;
 Physical Surface("F_BACK_OUT") = {sel[]};
-For side In {0:1}
-  ylo = (side == 0) ? yb_in : y_out + t_lining;
-  yhi = (side == 0) ? y_in - t_lining : yb_out;
-  pv[] = {bpv[side]};
-  bb[] = {-pad_r_out*ca-e, ylo-e, zc+pad_r_in*sa-e, -pad_r_in*ca+e, yhi+e, zc+pad_r_out*sa+e}; Call Pick; up[] = sel[];
-  bb[] = {-pad_r_out*ca-e, ylo-e, zc-pad_r_out*sa-e, -pad_r_in*ca+e, yhi+e, zc-pad_r_in*sa+e}; Call Pick; lo[] = sel[];
-  If (side == 0)
-    Physical Surface("F_EAR_IN_UP") = {up[]};
-    Physical Surface("F_EAR_IN_LO") = {lo[]};
-  Else
-    Physical Surface("F_EAR_OUT_UP") = {up[]};
-    Physical Surface("F_EAR_OUT_LO") = {lo[]};
-  EndIf
-EndFor
+// the ears: each backplate's faces at its two tangential ends (written out, not in a For loop:
+// there Gmsh's `Call Pick; up[] = sel[];` took the previous call's sel[], and every ear surface
+// got its neighbour's faces)
+ylo = yb_in; yhi = y_in - t_lining; pv[] = {bpv[0]};
+bb[] = {-pad_r_out*ca-e, ylo-e, zc+pad_r_in*sa-e, -pad_r_in*ca+e, yhi+e, zc+pad_r_out*sa+e}; Call Pick;
+Physical Surface("F_EAR_IN_UP") = {sel[]};
+bb[] = {-pad_r_out*ca-e, ylo-e, zc-pad_r_out*sa-e, -pad_r_in*ca+e, yhi+e, zc-pad_r_in*sa+e}; Call Pick;
+Physical Surface("F_EAR_IN_LO") = {sel[]};
+ylo = y_out + t_lining; yhi = yb_out; pv[] = {bpv[1]};
+bb[] = {-pad_r_out*ca-e, ylo-e, zc+pad_r_in*sa-e, -pad_r_in*ca+e, yhi+e, zc+pad_r_out*sa+e}; Call Pick;
+Physical Surface("F_EAR_OUT_UP") = {sel[]};
+bb[] = {-pad_r_out*ca-e, ylo-e, zc-pad_r_out*sa-e, -pad_r_in*ca+e, yhi+e, zc-pad_r_in*sa+e}; Call Pick;
+Physical Surface("F_EAR_OUT_LO") = {sel[]};
 
 // ---- piston: bonded to the inner backplate; the fluid (2 mm) is the brake pressure
 yp0 = yb_in - 0.018;
