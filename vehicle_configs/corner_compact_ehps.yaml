@@ -28,10 +28,12 @@ wheel_load:
 # how the clamp meets the pads (vehicle_configs/README.md, joints.*): the piston face and the
 # caliper fingers press on the backplates and can lift off at an edge, tilt and slip (the deck's
 # *TIEs piston_pad and fingers_pad are replaced by contact with Coulomb friction; model: tie
-# bonds them again)
+# bonds them again); the pads' ears bear on the bracket's abutments and slip or stick on them
+# (model: bushing keeps the deck's ear connectors)
 joints:
   piston:  {model: contact, friction_coefficient: 0.3}
   fingers: {model: contact, friction_coefficient: 0.3}
+  ears:    {model: contact, friction_coefficient: 0.3}   # each ear on its abutment's end face
 # the hub unit (vehicle_configs/README.md, bearing.*): its radial, axial and tilting stiffness from
 # Hertz's contact at each ball of the two preloaded rows, in place of the deck's round numbers; the
 # sizes are those of a typical compact car's ball hub unit (no drawing of this car's bearing at hand)
