@@ -39,7 +39,7 @@ void cli_cea_pads_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
         int k;
         sq_json_object_begin(j, NULL);
         sq_json_str(j, "name", s->joints[i].name);
-        sq_json_str(j, "model", s->joints[i].model ? "contact" : i == 2 ? "bushing" : "tie");
+        sq_json_str(j, "model", s->joints[i].model ? "contact" : i >= 2 ? "bushing" : "tie");
         for (k = 0; k < r->njcs; k++) {
             const fe_joint_stats *js = &r->joint_stats[k];
             if (r->jcs_joint[k] != i) continue;

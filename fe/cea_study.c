@@ -70,6 +70,12 @@ static const sq_key keys[] = {
     {"joints.ears.stick_ratio", SQ_T_NUM, "-", 0, 10, 0, C(ears.stick_ratio), 0, 0, 0, "0.82", NULL, NULL, "tangential stick stiffness / normal (Mindlin, steel)"},
     {"joints.ears.clearance_m", SQ_T_NUM, "m", 0, 0.01, 0, C(ears.clearance), 0, 0, 0, "0", NULL, NULL, "gap between each ear's end face and its abutment in the unloaded corner"},
     {"joints.ears.clip_stiffness_N_per_m", SQ_T_NUM, "N/m", 0, 1e12, 0, C(ears.clip), 0, 0, 0, "0", NULL, NULL, "a spring along the pad's tangential direction kept in the connector beside the contact (an anti-rattle clip's; 0: none)"},
+    {"joints.pins.model", SQ_T_ENUM, "", 0, 0, 0, C(pins.model), 0, 0, 0, "bushing", (const char *const[]){"bushing", "contact", NULL}, NULL,
+     "bushing: the deck's guide-pin connectors (the caliper floats freely); contact: each pin pressed in its bush along the pad's tangential direction (either way) with Coulomb friction along it: the bush's drag"},
+    {"joints.pins.element_set", SQ_T_STR, "", 0, 0, 0, C(pins.elset), 0, 0, 0, "E_PINS", NULL, NULL, "the *ELSET of the caliper-bracket guide-pin CONN3D2 connectors (caliper reference node first)"},
+    {"joints.pins.friction_coefficient", SQ_T_NUM, "-", 0, 2, 0, C(pins.mu), 0, 0, 0, "0.15", NULL, NULL, "a greased steel pin in its sleeve"},
+    {"joints.pins.stick_ratio", SQ_T_NUM, "-", 0, 10, 0, C(pins.stick_ratio), 0, 0, 0, "0.82", NULL, NULL, "tangential stick stiffness / normal (Mindlin, steel)"},
+    {"joints.pins.stiffness_N_per_m", SQ_T_NUM, "N/m", 0, 1e12, 0, C(pins.stiffness), 0, 0, 0, "0", NULL, NULL, "the pin's stiffness in its bush (0: the connector's along the pad's tangential direction)"},
     {"joints.ears.stiffness_N_per_m", SQ_T_NUM, "N/m", 0, 1e12, 0, C(ears.stiffness), 0, 0, 0, "0", NULL, NULL, "normal stiffness of an ear on its abutment (0: the deck connector's stiffness along the pad's tangential direction)"},
     {"bearing.model", SQ_T_ENUM, "", 0, 0, 0, C(bearing_model), 0, 0, 0, "deck", (const char *const[]){"deck", "hertz", NULL}, NULL,
      "deck: the hub unit's connector as the mesh gives it; hertz: its radial, axial and tilting stiffness from the bearing's size and preload (Hertz at each ball)"},
@@ -127,25 +133,29 @@ void fe_cea_study_free(fe_cea_study *s)
  * (normal -t), the other one when it is pushed back (+t). The connectors keep their stiffness
  * across t and the axis (the radial hold of the clips), lose it along the axis (friction takes
  * over) and along t keep only the clip's spring (joints.ears.clip_stiffness_N_per_m). */
-static int resolve_ears(fe_cea_study *s, const sq_doc *doc, sq_error *err)
+static int resolve_points(fe_cea_study *s, fe_cea_points *J, const char *name, const sq_doc *doc, sq_error *err)
 {
     fe_mesh *m = s->base.mesh;
-    const fe_set *es = fe_mesh_elset(m, s->ears.elset);
+    const fe_set *es = fe_mesh_elset(m, J->elset);
+    char kset[64], kstiff[64];
     double cen[FE_MAX_PADS][3], tq[FE_MAX_EARS][3];
-    int done_prop[FE_MAX_EARS], ndone = 0;
+    fe_int elem_of[FE_MAX_EARS];
+    int done_prop[FE_MAX_EARS], ndone = 0, per = J->both ? 2 : 1;
     fe_int k;
-    int p, d, q;
+    int p, d, q, j;
+    snprintf(kset, sizeof kset, "joints.%s.element_set", name);
+    snprintf(kstiff, sizeof kstiff, "joints.%s.stiffness_N_per_m", name);
     if (!es || es->n == 0)
-        return sq_doc_error(doc, err, "joints.ears.element_set", s->ears.elset, "an *ELSET of the mesh (joints.ears.model is contact)", NULL);
-    if (es->n > FE_MAX_EARS)
-        return sq_doc_error(doc, err, "joints.ears.element_set", s->ears.elset, "at most 16 ear connectors", NULL);
+        return sq_doc_error(doc, err, kset, J->elset, "an *ELSET of the mesh (its joint model is contact)", NULL);
+    if (es->n * per > FE_MAX_EARS)
+        return sq_doc_error(doc, err, kset, J->elset, J->both ? "at most 8 connectors" : "at most 16 connectors", NULL);
     for (p = 0; p < s->npads; p++) { /* each pad's face centroid */
         const fe_surface *sf = &m->surf[fe_mesh_surface(m, s->pads[p].pad_surface)];
         for (d = 0; d < 3; d++) cen[p][d] = 0;
         for (k = 0; k < sf->nn; k++)
             for (d = 0; d < 3; d++) cen[p][d] += m->x[3 * sf->nodes[k] + d] / (double)sf->nn;
     }
-    s->ears.n = 0;
+    J->n = 0;
     for (k = 0; k < es->n; k++) { /* the contacts, from the connectors as the deck gives them */
         fe_int e = es->items[k];
         const fe_int *c = m->conn + m->eptr[e];
@@ -155,7 +165,7 @@ static int resolve_ears(fe_cea_study *s, const sq_doc *doc, sq_error *err)
         char ent[64];
         snprintf(ent, sizeof ent, "element %lld", (long long)m->elabel[e]);
         if (m->etype[e] != FE_CONN3D2 || m->esec[e] < 0)
-            return sq_doc_error(doc, err, "joints.ears.element_set", s->ears.elset, "CONN3D2 connector elements only", ent);
+            return sq_doc_error(doc, err, kset, J->elset, "CONN3D2 connector elements only", ent);
         for (p = 0; p < s->npads; p++) {
             double dd;
             sq_v3_sub(m->x + 3 * c[0], cen[p], r);
@@ -166,38 +176,41 @@ static int resolve_ears(fe_cea_study *s, const sq_doc *doc, sq_error *err)
         sq_v3_cross(s->axis_dir, r, t);
         tn = sq_v3_norm(t);
         if (!(tn > 0))
-            return sq_doc_error(doc, err, "joints.ears.element_set", s->ears.elset, "pads off the disc axis", ent);
+            return sq_doc_error(doc, err, kset, J->elset, "pads off the disc axis", ent);
         for (d = 0; d < 3; d++) t[d] /= tn;
         sq_v3_sub(m->x + 3 * c[0], cen[bp], r);
         side = sq_v3_dot(r, t);
-        if (fabs(side) < 1e-6)
-            return sq_doc_error(doc, err, "joints.ears.element_set", s->ears.elset,
+        if (!J->both && fabs(side) < 1e-6)
+            return sq_doc_error(doc, err, kset, J->elset,
                                 "ears at the pad's ends along its tangential direction (this one is at the centroid)", ent);
         pr = &m->prop[m->esec[e]];
-        q = s->ears.n++;
-        s->ears.ear[q] = c[0];
-        s->ears.abut[q] = c[1];
-        for (d = 0; d < 3; d++) {
-            s->ears.normal[q][d] = side > 0 ? -t[d] : t[d];
-            tq[q][d] = t[d];
-        }
         for (a = 0; a < 3; a++) Kt[a] = pr->K6[6 * a] * t[0] + pr->K6[6 * a + 1] * t[1] + pr->K6[6 * a + 2] * t[2];
-        s->ears.kn[q] = s->ears.stiffness > 0 ? s->ears.stiffness : sq_v3_dot(t, Kt);
-        if (!(s->ears.kn[q] > 0))
-            return sq_doc_error(doc, err, "joints.ears.stiffness_N_per_m", NULL,
-                                "> 0 (the ear connector has no stiffness along the pad's tangential direction)", ent);
+        for (j = 0; j < per; j++) { /* one end face, or a pin's two sides */
+            q = J->n++;
+            J->ear[q] = c[0];
+            J->abut[q] = c[1];
+            elem_of[q] = e;
+            for (d = 0; d < 3; d++) {
+                J->normal[q][d] = J->both ? (j ? -t[d] : t[d]) : side > 0 ? -t[d] : t[d];
+                tq[q][d] = t[d];
+            }
+            J->kn[q] = J->stiffness > 0 ? J->stiffness : sq_v3_dot(t, Kt);
+            if (!(J->kn[q] > 0))
+                return sq_doc_error(doc, err, kstiff, NULL,
+                                    "> 0 (the connector has no stiffness along the pad's tangential direction)", ent);
+        }
     }
-    for (q = 0; q < s->ears.n; q++) { /* each connector behaviour once: P K P, P = I - t t^T - a a^T */
-        fe_int e = es->items[q];
+    for (q = 0; q < J->n; q++) { /* each connector behaviour once: P K P, P = I - t t^T - a a^T */
+        fe_int e = elem_of[q];
         fe_elprop *pr = &m->prop[m->esec[e]];
         double P[9], K[9];
-        int a, b, j, seen = 0;
+        int a, b, seen = 0;
         for (j = 0; j < ndone; j++) seen |= done_prop[j] == m->esec[e];
         for (j = 0; j < q; j++) /* a shared behaviour needs one tangential direction */
-            if (m->esec[es->items[j]] == m->esec[e] && fabs(sq_v3_dot(tq[j], tq[q])) < 1 - 1e-9) {
+            if (m->esec[elem_of[j]] == m->esec[e] && fabs(sq_v3_dot(tq[j], tq[q])) < 1 - 1e-9) {
                 char ent[64];
                 snprintf(ent, sizeof ent, "element %lld", (long long)m->elabel[e]);
-                return sq_doc_error(doc, err, "joints.ears.element_set", s->ears.elset,
+                return sq_doc_error(doc, err, kset, J->elset,
                                     "one *CONNECTOR BEHAVIOR per pad position (these ears share one across pads at other angles)", ent);
             }
         if (seen) continue;
@@ -213,7 +226,7 @@ static int resolve_ears(fe_cea_study *s, const sq_doc *doc, sq_error *err)
                 int i2, j2;
                 for (i2 = 0; i2 < 3; i2++)
                     for (j2 = 0; j2 < 3; j2++) v += P[3 * a + i2] * K[3 * i2 + j2] * P[3 * j2 + b];
-                pr->K6[6 * a + b] = v + s->ears.clip * tq[q][a] * tq[q][b];
+                pr->K6[6 * a + b] = v + J->clip * tq[q][a] * tq[q][b];
             }
     }
     return SQ_OK;
@@ -372,12 +385,17 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
         memmove(&m->tie[t], &m->tie[t + 1], (size_t)(m->ntie - t - 1) * sizeof *m->tie);
         m->ntie--;
     }
-    s->njoints = 3;
+    s->njoints = 4;
     s->joints[2].name = "ears";
-    s->joints[2].model = s->ears.model;
-    s->joints[2].mu = s->ears.mu;
-    s->joints[2].stick_ratio = s->ears.stick_ratio;
-    if (s->ears.model && (rc = resolve_ears(s, doc, err)) != SQ_OK) goto done;
+    s->joints[3].name = "pins";
+    s->pins.both = 1;
+    for (i = 2; i < 4; i++) {
+        fe_cea_points *J = i == 2 ? &s->ears : &s->pins;
+        s->joints[i].model = J->model;
+        s->joints[i].mu = J->mu;
+        s->joints[i].stick_ratio = J->stick_ratio;
+        if (J->model && (rc = resolve_points(s, J, s->joints[i].name, doc, err)) != SQ_OK) goto done;
+    }
     if (s->bearing_model) { /* the hub unit's stiffness from its size */
         fe_mesh *m = s->base.mesh;
         const fe_set *es = fe_mesh_elset(m, s->bearing_elset);
@@ -700,32 +718,33 @@ int fe_cea_study_static(fe_cea_study *s, fe_cea_run *out, const fe_contact_resul
         fe_contact_set *j;
         if (!jt->model) continue;
         j = &out->jcs[out->njcs];
-        if (i == 2) { /* the ears: point contacts of the ears' and abutments' reference nodes */
+        if (i >= 2) { /* the ears, the pins: point contacts of the reference nodes */
+            const fe_cea_points *J = i == 2 ? &s->ears : &s->pins;
             int q;
             memset(j, 0, sizeof *j);
-            j->pairs = sq_calloc((size_t)s->ears.n, sizeof *j->pairs);
-            j->g0 = sq_calloc((size_t)s->ears.n, sizeof *j->g0);
-            j->area = sq_calloc((size_t)s->ears.n, sizeof *j->area);
+            j->pairs = sq_calloc((size_t)J->n, sizeof *j->pairs);
+            j->g0 = sq_calloc((size_t)J->n, sizeof *j->g0);
+            j->area = sq_calloc((size_t)J->n, sizeof *j->area);
             if (!j->pairs || !j->g0 || !j->area) {
                 fe_contact_set_free(j);
                 rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
                 goto done;
             }
-            j->np = s->ears.n;
-            for (q = 0; q < s->ears.n; q++) {
+            j->np = J->n;
+            for (q = 0; q < J->n; q++) {
                 fe_contact_pair *pp = &j->pairs[q];
-                pp->slave = s->ears.ear[q];
+                pp->slave = J->ear[q];
                 pp->nm = 1;
-                pp->master[0] = s->ears.abut[q];
+                pp->master[0] = J->abut[q];
                 pp->w[0] = 1;
-                memcpy(pp->n, s->ears.normal[q], sizeof pp->n);
-                pp->kn = s->ears.kn[q];
-                j->g0[q] = s->ears.clearance;
+                memcpy(pp->n, J->normal[q], sizeof pp->n);
+                pp->kn = J->kn[q];
+                j->g0[q] = J->clearance;
                 j->area[q] = 1; /* kstick below is per pair, N/m */
             }
             j->joint = 1;
-            j->joint_mu = s->ears.mu;
-            j->kstick = s->ears.stick_ratio * s->ears.kn[0];
+            j->joint_mu = J->mu;
+            j->kstick = J->stick_ratio * J->kn[0];
             out->jcs_joint[out->njcs++] = i;
             continue;
         }
@@ -766,9 +785,10 @@ int fe_cea_study_static(fe_cea_study *s, fe_cea_run *out, const fe_contact_resul
             }
             for (d = 0; d < 3; d++) {
                 js->centre[d] = js->normal_force > 0 ? js->centre[d] / js->normal_force : 0;
-                /* the solver settles the contact forces to 1e-11 of their sum: a resultant below
-                 * 1e-9 of the normal force (a free piston's net drag) is its round-off */
-                if (fabs(js->traction[d]) < 1e-9 * js->normal_force) js->traction[d] = 0;
+                /* the solver settles the contact forces to 1e-12 of their sum (the pads' and all
+                 * joints'): a resultant below 1e-8 of the joint's normal force (a free piston's net
+                 * drag, 6e-6 N of 2437 N measured with the ears in contact) is its round-off */
+                if (fabs(js->traction[d]) < 1e-8 * js->normal_force) js->traction[d] = 0;
             }
             js->contact_ratio = A > 0 ? Ac / A : 0;
             js->stick_ratio = Ac > 0 ? As / Ac : 0;

@@ -79,20 +79,23 @@ typedef struct fe_cea_joint {
     int slave, master;       /* the tie's surfaces (model contact), resolved */
 } fe_cea_joint;
 
-/* The pads' ears in the bracket's abutments (joints.ears): model 0 the deck's bushings; 1 each
- * ear a point contact with its abutment along the pad's tangential direction (the end face that
- * the drag pushes closes, the other may open) with Coulomb friction across it (axially and
- * radially), replacing the bushing's tangential and axial stiffness. */
+/* Point joints of connector pairs (joints.ears, joints.pins): model 0 the deck's bushings; 1 each
+ * connector (reference node of the moving part first, of the bracket second) a point contact
+ * along the nearest pad's tangential direction t with Coulomb friction across it (axially and
+ * radially), replacing the connector's stiffness along t and the axis. The pads' ears bear on
+ * one end face each (the ear beyond the pad's centroid along t resists motion along +t, the
+ * other along -t); a guide pin in its bush bears either way (two contacts, +t and -t). */
 #define FE_MAX_EARS 16
-typedef struct fe_cea_ears {
+typedef struct fe_cea_points {
     int model;
-    char *elset;             /* the ear-abutment CONN3D2 elements (ear node first) */
+    char *elset;             /* the CONN3D2 connectors (moving part's node first) */
     double mu, stick_ratio, clearance, stiffness, clip;
+    int both;                /* a contact on either side (pins) */
     int n;
-    fe_int ear[FE_MAX_EARS], abut[FE_MAX_EARS]; /* internal nodes */
-    double normal[FE_MAX_EARS][3];              /* the abutment's face normal, towards the ear */
+    fe_int ear[FE_MAX_EARS], abut[FE_MAX_EARS]; /* internal nodes: the moving part's, the bracket's */
+    double normal[FE_MAX_EARS][3];              /* the bracket's face normal, towards the part */
     double kn[FE_MAX_EARS];                     /* N/m */
-} fe_cea_ears;
+} fe_cea_points;
 
 typedef struct fe_cea_study {
     fe_study base;           /* mesh, units, boundary */
@@ -118,8 +121,8 @@ typedef struct fe_cea_study {
     double curve_h, curve_E; /* lining thickness m, its FE through-thickness modulus Pa */
     fe_contact_law law;      /* resolved from the curve */
     fe_cea_joint joints[FE_MAX_JOINTS];
-    int njoints;             /* piston, fingers, ears (joints[2]: name and model; ears the rest) */
-    fe_cea_ears ears;
+    int njoints;             /* piston, fingers, ears, pins (joints[2], [3]: name and model; the rest in ears, pins) */
+    fe_cea_points ears, pins;
     /* the hub bearing: model 0 the deck's connector as it is, 1 from the bearing's size (Hertz) */
     int bearing_model;
     char *bearing_elset;     /* the hub unit's CONN3D2 elements */

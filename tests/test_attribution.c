@@ -1,6 +1,7 @@
 /* test_attribution.c: the attribution of a case's change from straight braking (squeal run,
- * pipeline.attribution). Two cases from a bridge file on the coarse corner with tied clamp joints
- * and the linear pad interface: a "steer" case that differs from "straight" in the hub load and in
+ * pipeline.attribution). Two cases from a bridge file on the coarse corner with tied clamp joints,
+ * the ears as bushings (no friction anywhere but the pads' steady sliding) and the linear pad
+ * interface: a "steer" case that differs from "straight" in the hub load and in
  * two connection inputs, small enough that no contact point opens or closes. With the contact
  * state fixed the static problem is linear in its inputs, so the pressures superpose exactly and
  * Sq (a root mean square of them) only to second order in the increments: the parts' Sq changes
@@ -95,7 +96,8 @@ Test(attribution, parts_add_up_to_the_full_change_while_the_contact_state_holds,
              "run vehicle_configs/compact_ehps.yaml --set pipeline.bridge_file=%s%s%s "
              "--set corner.mesh.inp=../data/meshes/corner_coarse.inp --set corner.cea.modes=12 "
              "--set corner.cea.f_max_hz=2000 --set corner.cea.mu=[0.3] --set corner.output.vtu_modes=0 "
-             "--set corner.joints.piston.model=tie --set corner.joints.fingers.model=tie --out %s/o --quiet",
+             "--set corner.joints.piston.model=tie --set corner.joints.fingers.model=tie --set corner.joints.ears.model=bushing "
+             "--out %s/o --quiet",
              bp[0] == '/' ? "" : cwd, bp[0] == '/' ? "" : "/", bp, d);
     cr_assert_eq(th_run(cmd, out, sizeof out, err, sizeof err), 0, "%s", err);
 
@@ -117,6 +119,7 @@ Test(attribution, parts_add_up_to_the_full_change_while_the_contact_state_holds,
         cr_assert(csv_row(csv, "sum of parts", pads[p], sum) && csv_row(csv, "full change", pads[p], full) &&
                   csv_row(csv, "gap (full - sum)", pads[p], gap));
         cr_expect_eq(full[7], 0, "the full change moves the contact state at %g points", full[7]);
+        cr_expect_eq(full[8], 0, "the full change moves %g joint points between stick and slip", full[8]);
         /* well above the static step's noise (|du| < 1e-10 |u|: ~1e-4 Pa of Sq) */
         cr_expect(fabs(full[0]) > 5, "pad %s: Sq changes by %.4g Pa only: nothing to attribute", pads[p], full[0]);
         cr_expect(fabs(sum[0] - full[0]) <= 0.02 * fabs(full[0]), "pad %s: parts add up to %.6g Pa, the full change is %.6g Pa",

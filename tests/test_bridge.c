@@ -150,7 +150,9 @@ static double rel(double a, double b) { return fabs(a - b) / fmax(fabs(b), 1e-30
 
 /* A pure rigid motion of the knuckle (every connection point moved by one R, t) gives zero
  * knuckle-frame displacements, so the FE corner with them is the unloaded corner: the same pad
- * pressure, real modes and complex modes. */
+ * pressure, real modes and complex modes. Pad statistics to 1e-6: the knuckle-frame values are
+ * zero to round-off (1e-14 m), and a Coulomb point of the joints at its stick limit may settle
+ * sticking in one run and slipping in the other (measured 3e-7, as in test_run.c); modes to 1e-9. */
 Test(bridge, rigid_knuckle_motion_leaves_the_fe_corner_unloaded, .timeout = 300)
 {
     br_case c = rigid_case();
@@ -174,9 +176,10 @@ Test(bridge, rigid_knuckle_motion_leaves_the_fe_corner_unloaded, .timeout = 300)
         cr_assert_eq(fe_cea_study_run(&s, &r1, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
         cr_assert_eq(r1.modes.n, r0.modes.n);
         for (p = 0; p < r0.npads; p++) {
-            cr_expect(rel(r1.pad_stats[p].sq, r0.pad_stats[p].sq) < 1e-9, "pad %d Sq %.12g vs %.12g", p,
+            cr_expect(rel(r1.pad_stats[p].sq, r0.pad_stats[p].sq) < 1e-6, "pad %d Sq %.12g vs %.12g", p,
                       r1.pad_stats[p].sq, r0.pad_stats[p].sq);
-            cr_expect(rel(r1.pad_stats[p].normal_force, r0.pad_stats[p].normal_force) < 1e-9);
+            cr_expect(rel(r1.pad_stats[p].normal_force, r0.pad_stats[p].normal_force) < 1e-6, "pad %d normal force %.12g vs %.12g",
+                      p, r1.pad_stats[p].normal_force, r0.pad_stats[p].normal_force);
         }
         for (k = 0; k < r0.modes.n; k++) cr_expect(rel(r1.modes.freq_hz[k], r0.modes.freq_hz[k]) < 1e-9, "mode %d", k);
         cr_assert_eq(r1.ncmodes[0], r0.ncmodes[0]);

@@ -306,3 +306,41 @@ Test(fe_cea, ears_in_contact_bear_downstream_and_balance_the_clamp, .timeout = 6
     fe_cea_run_free(&r);
     fe_cea_study_free(&s);
 }
+
+/* The guide pins with their bushes' drag (joints.pins.model contact): each pin bears in its bush
+ * on the side the caliper is pushed to (the outer pad's drag through the fingers), its friction
+ * within mu N; the floating caliper's axial balance: the fingers press the outer backplate with
+ * the clamp force less the pins' axial drag (0.5 % of the clamp; measured 1e-6: 2311 N and 125 N
+ * of 2437 N). */
+Test(fe_cea, guide_pins_with_drag_take_it_from_the_fingers, .timeout = 600)
+{
+    const char *sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.mu=[0.4]", "cea.modes=6",
+                          "cea.f_max_hz=800", "output.vtu_modes=0", "joints.pins.model=contact"};
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error e;
+    char msg[512];
+    int k, q, first, nclosed = 0;
+    double fingers = 0, drag = 0;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 6, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(s.pins.n, 4, "two pins, two sides each");
+    cr_assert_eq(fe_cea_study_static(&s, &r, NULL, 0, NULL, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    for (k = 0, first = r.cs.np; k < r.njcs; first += r.jcs[k].np, k++) {
+        if (r.jcs_joint[k] == 1) fingers = r.joint_stats[k].normal_force;
+        if (r.jcs_joint[k] != 3) continue;
+        for (q = 0; q < r.jcs[k].np; q++) {
+            int g = first + q;
+            if (!r.contact.active[g]) continue;
+            nclosed++;
+            cr_expect(sq_v3_norm(r.contact.traction[g]) <= s.pins.mu * r.contact.force[g] * (1 + 1e-9), "pin side %d beyond mu N", q);
+            drag += r.contact.traction[g][1];
+        }
+    }
+    cr_expect(nclosed >= 1 && nclosed <= 2, "%d pin sides closed (one per pin at most)", nclosed);
+    cr_expect(fabs(fingers + fabs(drag) - r.applied_force) < 5e-3 * r.applied_force,
+              "fingers %.6g N + pins' drag %.6g N against the clamp %.6g N", fingers, fabs(drag), r.applied_force);
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+}

@@ -172,7 +172,8 @@ static double hex_volume(const fe_mesh *m, const char *elset)
  * annulus is vane). Its friction ring is a polygonal annulus of N sides in hexahedra, so its
  * volume is (N/2) sin(2 pi/N) (r_o^2 - r_i^2) (2 t_plate + t_vent / 2) exactly (N = 72 sectors of
  * one cell on the coarse level; the solid ring: 40 sides, the full 22 mm); the vented corner
- * presses its pads and balances the clamp force as the solid one does. */
+ * presses its pads and balances the clamp force as the solid one does (ears as bushings: with the
+ * ears in contact their friction adds to it, test_cea_corner.c). */
 Test(corner, vented_disc_has_the_closed_form_ring_volume_and_balances_the_clamp, .timeout = 600)
 {
     char dbuf[1024], cmd[4096], path[1200], msg[512];
@@ -197,7 +198,8 @@ Test(corner, vented_disc_has_the_closed_form_ring_volume_and_balances_the_clamp,
     cr_assert(realpath(dir, path) != NULL); /* mesh.inp: relative to the corner config, so absolute */
     snprintf(cmd, sizeof cmd,
              "cea vehicle_configs/corner_compact_ehps.yaml --set mesh.inp=%s/vented/corner.inp --set cea.modes=12 "
-             "--set cea.f_max_hz=1500 --set cea.mu=[0.4] --set output.vtu_modes=0 --json --quiet", path);
+             "--set cea.f_max_hz=1500 --set cea.mu=[0.4] --set output.vtu_modes=0 --set joints.ears.model=bushing --json --quiet",
+             path);
     cr_assert_eq(th_run(cmd, out, sizeof out, err, sizeof err), 0, "%s", err);
     { /* the JSON read as YAML (a subset): the clamp force and each pad's normal force */
         sq_doc *d = NULL;
