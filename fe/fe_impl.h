@@ -32,4 +32,11 @@ fe_int fe_surface_closest(const fe_mesh *m, const fe_surface *ms, const double *
                           double *N, fe_int *fn, int *nn);
 /* Area of face `face` of element e, and its outward unit normal. */
 double fe_face_area_normal(const fe_mesh *m, fe_int e, int face, double *n);
+/* The corner study's joints resolved on its mesh (fe/cea_joints.c), errors at the config's marks. */
+struct fe_cea_study;
+struct fe_cea_points;
+int fe_cea_resolve_points(struct fe_cea_study *s, struct fe_cea_points *J, const char *name, const sq_doc *doc,
+                          sq_error *err);
+int fe_cea_apply_bearing(struct fe_cea_study *s, const sq_doc *doc, sq_error *err);
+
 #endif

@@ -169,8 +169,9 @@ Test(fe_cea, a_rigid_motion_of_the_corner_changes_nothing, .timeout = 600)
 
 /* The corner's bad input: a pressure face that does not exist, mu outside [0, 2], a connection
  * that is no kinematic coupling, a pad facing a disc face it can never touch, a joint replacing a
- * tie the deck lacks, the curve law without its curve, a backplate set the deck lacks. */
-Test(fe_cea, corner_bad_input_is_named, .timeout = 300)
+ * tie the deck lacks, the curve law without its curve, a backplate set the deck lacks,
+ * an ears' set that is missing or not connectors, a ball wider than the bearing's pitch circle. */
+Test(fe_cea, corner_bad_input_is_named, .timeout = 400)
 {
     static const struct { const char *set, *expect; } cases[] = {
         {"sets.pressure_surface=PISTON_BOTTOM, NOPE", "sets.pressure_surface = NOPE, expected a *SURFACE of the mesh"},
@@ -181,6 +182,9 @@ Test(fe_cea, corner_bad_input_is_named, .timeout = 300)
         {"contact.law=curve", "contact.curve.strain"},
         {"pads=[{name: inner, pad_surface: PAD_IN, disc_surface: DISC_IN, backplate_elset: NOPE}]",
          "pads[0].backplate_elset = NOPE, expected an *ELSET of the mesh"},
+        {"joints.ears.element_set=NOPE", "joints.ears.element_set = NOPE, expected an *ELSET of the mesh"},
+        {"joints.ears.element_set=EDISC", "joints.ears.element_set = EDISC, expected CONN3D2 connector elements only"},
+        {"bearing.ball_diameter_mm=60", "bearing.ball_diameter_mm"},
     };
     size_t i;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
