@@ -1,7 +1,9 @@
 # squeal: one non-recursive GNU Makefile. Out-of-tree build into build/.
 #   make            build build/squeal (optimised)
 #   make demo       install missing Debian packages, build, run the default study
-#   make check      install missing Debian packages, build with sanitizers, run every test
+#   make check      install missing Debian packages, check the include rules, build with
+#                   sanitizers, run every test
+#   make check-deps the include rules alone (scripts/check-deps.sh)
 #   make bench      benchmarks (ratios against peers; not tests)
 #   WERROR=1        treat warnings as errors (CI)
 
@@ -20,7 +22,7 @@ LDLIBS  := -lyaml -llapacke -llapack -lblas -lsundials_arkode -lsundials_nvecser
            -lfftw3 -lcholmod -larpack -lode -lm
 
 LIB_SRC := $(wildcard core/*.c) $(wildcard lumped/*.c) $(wildcard report/*.c) \
-           $(wildcard mbd/*.c) $(wildcard fe/*.c) $(wildcard bridge/*.c)
+           $(wildcard mbd/*.c) $(wildcard fe/*.c) $(wildcard bridge/*.c) $(wildcard pipeline/*.c)
 CLI_SRC := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c) tests/helpers.c tests/meshgen.c
 HDRS    := $(wildcard */*.h)
@@ -36,7 +38,7 @@ SAN_LIB := $(patsubst %.c,$(BUILD)/san/%.o,$(LIB_SRC))
 SAN_CLI := $(patsubst %.c,$(BUILD)/san/%.o,$(CLI_SRC))
 SAN_TST := $(patsubst %.c,$(BUILD)/san/%.o,$(TEST_SRC))
 
-.PHONY: all deps demo check test bench clean
+.PHONY: all deps demo check check-deps test bench clean
 
 all: $(BUILD)/squeal $(BUILD)/gmsh_post $(BUILD)/meshgen $(MESHES)
 
@@ -103,7 +105,12 @@ test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests $(BUILD)/san/gmsh_post $(BUI
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
 	$(BUILD)/san/squeal_tests --jobs 2
 
+# the layout's include rules (which folder may include which): scripts/check-deps.sh
+check-deps:
+	@sh scripts/check-deps.sh .
+
 check: deps
+	$(MAKE) check-deps
 	$(MAKE) test
 
 bench: deps $(BUILD)/squeal $(BUILD)/meshgen

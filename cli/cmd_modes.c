@@ -128,7 +128,7 @@ done:
 int cmd_condense(const cli_opts *o)
 {
     fe_study s;
-    fe_condensed c;
+    br_condensed c;
     sq_error err;
     sq_progress prog = {cli_progress, (void *)o};
     char path[4096];
@@ -162,7 +162,7 @@ int cmd_condense(const cli_opts *o)
         }
     }
 done:
-    fe_condensed_free(&c);
+    br_condensed_free(&c);
     fe_study_free(&s);
     return rc == SQ_OK ? 0 : cli_fail(&err, rc);
 }

@@ -345,7 +345,7 @@ static int pipeline(const cli_opts *o, const char *out, const char *const *only,
         /* one knuckle in both models: the MBD takes the FE knuckle's condensed stiffness */
         char kpath[4096];
         fe_study ks;
-        fe_condensed kc;
+        br_condensed kc;
         sq_progress prog = {cli_progress, (void *)o};
         if ((rc = cli_beside(o->pos[0], c->cfg.pipe.knuckle_condense, kpath, sizeof kpath, err)) != SQ_OK) return rc;
         if ((rc = cli_path(c->condensed, sizeof c->condensed, err, "%s/knuckle.condensed", c->out)) != SQ_OK) return rc;
@@ -353,7 +353,7 @@ static int pipeline(const cli_opts *o, const char *out, const char *const *only,
         memset(&kc, 0, sizeof kc);
         if ((rc = fe_study_load(kpath, NULL, 0, &ks, err)) != SQ_OK) return rc;
         rc = fe_study_condense(&ks, kpath, c->condensed, &kc, &prog, err);
-        fe_condensed_free(&kc);
+        br_condensed_free(&kc);
         fe_study_free(&ks);
         if (rc != SQ_OK) return rc;
         sq_free(c->cfg.susp.knuckle_condensed);

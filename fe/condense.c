@@ -1,5 +1,6 @@
 /* condense.c: static (Guyan) condensation of a part's stiffness onto the six DOFs of named
- * coupling reference nodes, K_c = K_rr - K_ri K_ii^-1 K_ir, and its versioned text file. */
+ * coupling reference nodes, K_c = K_rr - K_ri K_ii^-1 K_ir, written as the bridge's squeal.condensed/1 file
+ * (bridge/condensed.c). */
 #include "fe.h"
 #include "fe_impl.h"
 
@@ -9,27 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-void fe_condensed_free(fe_condensed *c)
-{
-    if (!c) return;
-    sq_free(c->names);
-    sq_free(c->pos);
-    sq_free(c->K);
-    memset(c, 0, sizeof *c);
-}
-
-static int alloc_condensed(fe_condensed *c, int nref)
-{
-    size_t nr = (size_t)(6 * nref);
-    c->nref = nref;
-    c->names = sq_calloc((size_t)nref, sizeof *c->names);
-    c->pos = sq_calloc(3 * (size_t)nref, sizeof *c->pos);
-    c->K = sq_calloc(nr * nr, sizeof *c->K);
-    return c->names && c->pos && c->K ? SQ_OK : SQ_ERR_NOMEM;
-}
-
 int fe_condense(const fe_mesh *m, const char *const *couplings, int ncoup,
-                const fe_bc_extra *extra, int nextra, fe_condensed *out,
+                const fe_bc_extra *extra, int nextra, br_condensed *out,
                 const sq_progress *prog, sq_error *err)
 {
     fe_dofmap *map = NULL;
@@ -46,7 +28,7 @@ int fe_condense(const fe_mesh *m, const char *const *couplings, int ncoup,
                             "at least one coupling name", NULL);
     if ((rc = fe_dofmap_build(m, extra, nextra, &map, err)) != SQ_OK) return rc;
     if ((rc = fe_assemble(m, map, 0, NULL, &sys, prog, err)) != SQ_OK) goto done;
-    if (alloc_condensed(out, ncoup) != SQ_OK) goto nomem;
+    if (br_condensed_alloc(out, ncoup) != SQ_OK) goto nomem;
     role = sq_malloc((size_t)map->nfree * sizeof *role);
     if (!role) goto nomem;
     for (j = 0; j < map->nfree; j++) role[j] = -1; /* -1 interior, else retained index */
@@ -159,109 +141,7 @@ done:
     sq_free(role);
     fe_system_free(&sys);
     fe_dofmap_free(&map);
-    if (rc != SQ_OK) fe_condensed_free(out);
+    if (rc != SQ_OK) br_condensed_free(out);
     return rc;
 }
 
-int fe_condensed_write(const char *path, const fe_condensed *c, const char *source, sq_error *err)
-{
-    sq_buf b;
-    int i, j, n = 6 * c->nref, rc;
-    sq_buf_init(&b);
-    sq_buf_puts(&b, "# condensed stiffness of a flexible part on its connection points\n");
-    sq_buf_puts(&b, "format squeal.condensed/1\n");
-    sq_buf_printf(&b, "program squeal %s\n", SQ_VERSION);
-    sq_buf_printf(&b, "source %s\n", source ? source : "unknown");
-    sq_buf_puts(&b, "units SI: N/m, N/rad, N*m/rad; DOFs per node ux uy uz rx ry rz\n");
-    sq_buf_printf(&b, "nodes %d\n", c->nref);
-    for (i = 0; i < c->nref; i++)
-        sq_buf_printf(&b, "node %s %.17g %.17g %.17g\n", c->names[i], c->pos[3 * i], c->pos[3 * i + 1],
-                      c->pos[3 * i + 2]);
-    sq_buf_printf(&b, "matrix %d\n", n);
-    for (i = 0; i < n; i++) {
-        for (j = 0; j < n; j++) sq_buf_printf(&b, "%s%.17g", j ? " " : "", c->K[i * n + j]);
-        sq_buf_puts(&b, "\n");
-    }
-    sq_buf_puts(&b, "end\n");
-    rc = sq_file_write_atomic(path, b.failed ? NULL : b.data, b.len, err);
-    sq_buf_free(&b);
-    return rc;
-}
-
-static int cerr(sq_error *err, const char *path, int line, const char *what)
-{
-    return sq_error_set(err, SQ_ERR_INPUT, path, line, 0, NULL, NULL, NULL, "%s", what);
-}
-
-int fe_condensed_read(const char *path, fe_condensed *c, sq_error *err)
-{
-    FILE *f = fopen(path, "r");
-    char line[65536];
-    int ln = 0, have_format = 0, nref = -1, nnode = 0, n = -1, row = 0, rc = SQ_OK, ended = 0;
-    memset(c, 0, sizeof *c);
-    if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s", strerror(errno));
-    while (fgets(line, sizeof line, f)) {
-        char key[32];
-        ln++;
-        if (line[0] == '#' || line[0] == '\n') continue;
-        if (ended) { rc = cerr(err, path, ln, "text after 'end'"); break; }
-        if (row > 0 && row <= n) { /* matrix rows */
-            char *p = line, *e;
-            int j;
-            for (j = 0; j < n; j++) {
-                double v = strtod(p, &e);
-                if (e == p || !isfinite(v)) { rc = cerr(err, path, ln, "matrix row: expected numbers"); goto out; }
-                c->K[(row - 1) * n + j] = v;
-                p = e;
-            }
-            while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') p++;
-            if (*p) { rc = cerr(err, path, ln, "matrix row: more numbers than the size"); break; }
-            row++;
-            continue;
-        }
-        if (sscanf(line, "%31s", key) != 1) continue;
-        if (!strcmp(key, "format")) {
-            char v[64];
-            if (sscanf(line, "format %63s", v) != 1 || strncmp(v, "squeal.condensed/", 17)) {
-                rc = cerr(err, path, ln, "not a squeal.condensed file"); break;
-            }
-            if (strcmp(v, "squeal.condensed/1")) {
-                char msg[128];
-                snprintf(msg, sizeof msg, "format %s is newer than this program reads (squeal.condensed/1)", v);
-                rc = cerr(err, path, ln, msg); break;
-            }
-            have_format = 1;
-        } else if (!have_format) {
-            rc = cerr(err, path, ln, "the first line must be 'format squeal.condensed/1'"); break;
-        } else if (!strcmp(key, "program") || !strcmp(key, "source") || !strcmp(key, "units")) {
-            continue;
-        } else if (!strcmp(key, "nodes")) {
-            if (sscanf(line, "nodes %d", &nref) != 1 || nref < 1 || nref > 1000) { rc = cerr(err, path, ln, "nodes: expected a count 1..1000"); break; }
-            if (alloc_condensed(c, nref) != SQ_OK) { rc = sq_error_set(err, SQ_ERR_NOMEM, path, ln, 0, NULL, NULL, NULL, NULL); break; }
-        } else if (!strcmp(key, "node")) {
-            if (nref < 0 || nnode >= nref) { rc = cerr(err, path, ln, "more node lines than 'nodes'"); break; }
-            if (sscanf(line, "node %79s %lf %lf %lf", c->names[nnode], &c->pos[3 * nnode], &c->pos[3 * nnode + 1], &c->pos[3 * nnode + 2]) != 4) {
-                rc = cerr(err, path, ln, "node: expected name x y z"); break;
-            }
-            nnode++;
-        } else if (!strcmp(key, "matrix")) {
-            if (sscanf(line, "matrix %d", &n) != 1 || nref < 0 || n != 6 * nref || nnode != nref) {
-                rc = cerr(err, path, ln, "matrix: size must be 6 x nodes, after every node line"); break;
-            }
-            row = 1;
-        } else if (!strcmp(key, "end")) {
-            if (row != n + 1 || n < 0) { rc = cerr(err, path, ln, "'end' before the whole matrix"); break; }
-            ended = 1;
-        } else {
-            char msg[96];
-            snprintf(msg, sizeof msg, "unknown line '%.40s'", key);
-            rc = cerr(err, path, ln, msg);
-            break;
-        }
-    }
-out:
-    fclose(f);
-    if (rc == SQ_OK && !ended) rc = cerr(err, path, ln, "the file ends before 'end'");
-    if (rc != SQ_OK) fe_condensed_free(c);
-    return rc;
-}

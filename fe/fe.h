@@ -5,6 +5,7 @@
 #define FE_H
 
 #include "../core/sq.h"
+#include "../bridge/condensed.h" /* the format fe_condense writes */
 
 #include <stdint.h>
 
@@ -315,21 +316,9 @@ void fe_modes_free(fe_modes *md);
 /* Static (Guyan) condensation of the stiffness onto the 6 DOFs of each reference node:
  * K_c = K_rr - K_ri K_ii^-1 K_ir (6 nr x 6 nr, row-major). The reference nodes are those of
  * the named kinematic couplings (so they carry rotations). */
-typedef struct fe_condensed {
-    int nref;
-    char (*names)[80];    /* [nref] coupling names */
-    double *pos;          /* [3 nref] reference node positions, m */
-    double *K;            /* [(6 nref)^2] N/m, N/rad, N m/rad */
-} fe_condensed;
-
 int fe_condense(const fe_mesh *m, const char *const *couplings, int ncoup,
-                const fe_bc_extra *extra, int nextra, fe_condensed *out,
+                const fe_bc_extra *extra, int nextra, br_condensed *out,
                 const sq_progress *prog, sq_error *err);
-void fe_condensed_free(fe_condensed *c);
-/* Versioned text file "squeal.condensed/1" (read by the suspension model). */
-int fe_condensed_write(const char *path, const fe_condensed *c, const char *source,
-                       sq_error *err);
-int fe_condensed_read(const char *path, fe_condensed *c, sq_error *err);
 
 /* VTU (ParaView) of the mesh's solid elements with point fields (3 components per node). */
 typedef struct fe_vtu_field {

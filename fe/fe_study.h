@@ -34,8 +34,8 @@ void fe_study_free(fe_study *s);
  * study's boundary conditions checked against its node sets (marks from doc). */
 int fe_study_resolve(fe_study *s, const char *config_path, const sq_doc *doc, sq_error *err);
 /* Condenses the study's mesh onto its condense.couplings and writes the squeal.condensed/1 file
- * path (c receives the result; free with fe_condensed_free). */
-int fe_study_condense(const fe_study *s, const char *config_path, const char *path, fe_condensed *c,
+ * path (c receives the result; free with br_condensed_free). */
+int fe_study_condense(const fe_study *s, const char *config_path, const char *path, br_condensed *c,
                       const sq_progress *prog, sq_error *err);
 
 /* The state of a contact joint after the static step. */

@@ -112,7 +112,7 @@ done:
     return rc;
 }
 
-int fe_study_condense(const fe_study *s, const char *config_path, const char *path, fe_condensed *c,
+int fe_study_condense(const fe_study *s, const char *config_path, const char *path, br_condensed *c,
                       const sq_progress *prog, sq_error *err)
 {
     char names[64][80];
@@ -135,5 +135,5 @@ int fe_study_condense(const fe_study *s, const char *config_path, const char *pa
         p += strcspn(p, ",");
     }
     if ((rc = fe_condense(s->mesh, list, n, s->extra, s->nbc, c, prog, err)) != SQ_OK) return rc;
-    return fe_condensed_write(path, c, s->inp_path, err);
+    return br_condensed_write(path, c, s->inp_path, err);
 }

@@ -2,7 +2,7 @@
  * and knuckle from their joint wrenches, by beam theory on each part's frame of arms (or the
  * knuckle's condensed stiffness file); hardpoint checks. */
 #include "mbd.h"
-#include "../fe/fe.h"
+#include "../bridge/condensed.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -210,10 +210,10 @@ int mbd_axle_equilibrium(const mbd_config *cfg, const mbd_axle_input *in, mbd_ax
 static int knuckle_from_file(const mbd_config *cfg, mbd_corner_result *o, int side,
                              const double (*W)[6], sq_error *err)
 {
-    fe_condensed c;
+    br_condensed c;
     int rc, ref = -1, i, j, n, map[16];
     double *K = NULL, *X = NULL, Rk[9];
-    if ((rc = fe_condensed_read(cfg->susp.knuckle_condensed, &c, err)) != SQ_OK) return rc;
+    if ((rc = br_condensed_read(cfg->susp.knuckle_condensed, &c, err)) != SQ_OK) return rc;
     for (i = 0; i < c.nref; i++) {
         map[i] = -1;
         for (j = 0; j < MBD_NPOINTS; j++)
@@ -278,7 +278,7 @@ static int knuckle_from_file(const mbd_config *cfg, mbd_corner_result *o, int si
 done:
     sq_free(K);
     sq_free(X);
-    fe_condensed_free(&c);
+    br_condensed_free(&c);
     return rc;
 }
 

@@ -258,7 +258,7 @@ Test(fe_condense, cantilever_tip_stiffness_matches_beam_theory, .timeout = 120)
     fe_mesh *m = read_spec(th_tmpdir("cond", dbuf), &s, tip_coupling);
     fe_bc_extra bc = {"NX0", -1, 1, 3, 0};
     const char *names[1] = {"TIP"};
-    fe_condensed c;
+    br_condensed c;
     double F[36], I6[36] = {0}, ref[6];
     sq_error e;
     char msg[1200];
@@ -285,15 +285,15 @@ Test(fe_condense, cantilever_tip_stiffness_matches_beam_theory, .timeout = 120)
     }
     { /* the versioned file round-trips */
         char path[1200];
-        fe_condensed back;
+        br_condensed back;
         snprintf(path, sizeof path, "%s/k.txt", dbuf);
-        cr_assert_eq(fe_condensed_write(path, &c, "test", NULL), SQ_OK);
-        cr_assert_eq(fe_condensed_read(path, &back, NULL), SQ_OK);
+        cr_assert_eq(br_condensed_write(path, &c, "test", NULL), SQ_OK);
+        cr_assert_eq(br_condensed_read(path, &back, NULL), SQ_OK);
         for (i = 0; i < 36; i++) cr_expect(back.K[i] == c.K[i]);
         cr_expect_str_eq(back.names[0], "TIP");
-        fe_condensed_free(&back);
+        br_condensed_free(&back);
     }
-    fe_condensed_free(&c);
+    br_condensed_free(&c);
     fe_mesh_free(&m);
 }
 
@@ -310,7 +310,7 @@ Test(fe_condense, free_part_is_positive_definite_once_rigid_motion_is_removed, .
     mg_spec s = {"C3D8I", {20, 2, 2}, 0, 1.0, 0.05, 0.05, 2.1e11, 0.3, 7850, 0};
     fe_mesh *m = read_spec(th_tmpdir("cond2", dbuf), &s, two);
     const char *names[2] = {"END0", "END1"};
-    fe_condensed c;
+    br_condensed c;
     double complex lam[12];
     double K[144], lmax = 0;
     int i, nzero = 0, npos = 0;
@@ -325,7 +325,7 @@ Test(fe_condense, free_part_is_positive_definite_once_rigid_motion_is_removed, .
     }
     cr_expect_eq(nzero, 6, "zero eigenvalues: %d", nzero);
     cr_expect_eq(npos, 6);
-    fe_condensed_free(&c);
+    br_condensed_free(&c);
     fe_mesh_free(&m);
 }
 

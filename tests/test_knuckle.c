@@ -22,7 +22,7 @@ Test(knuckle, fe_reactions_match_the_mbd_wrenches, .timeout = 180)
 {
     char dbuf[1024], file[1200], set[1400], msg[1024];
     fe_mesh *m = NULL;
-    fe_condensed c;
+    br_condensed c;
     mbd_config cfg;
     mbd_state st;
     mbd_axle_input in;
@@ -34,8 +34,8 @@ Test(knuckle, fe_reactions_match_the_mbd_wrenches, .timeout = 180)
     cr_assert_eq(fe_mesh_read_inp(KNUCKLE, &m, &e), SQ_OK, "%s (run make first: the mesh is built)", sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(fe_condense(m, pts, 6, NULL, 0, &c, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     snprintf(file, sizeof file, "%s/knuckle.condensed", th_tmpdir("knuckle", dbuf));
-    cr_assert_eq(fe_condensed_write(file, &c, KNUCKLE, NULL), SQ_OK);
-    fe_condensed_free(&c);
+    cr_assert_eq(br_condensed_write(file, &c, KNUCKLE, NULL), SQ_OK);
+    br_condensed_free(&c);
     /* the MBD with this knuckle: the seed's 480 deg case */
     snprintf(set, sizeof set, "suspension.flexible.knuckle.condensed_file=%s", file);
     {
