@@ -35,6 +35,8 @@ int cli_parse(const cli_command *cmd, int argc, char **argv, cli_opts *o);
 /* Prints "squeal: <error>" on stderr and returns the exit code of the status. */
 int cli_fail(const sq_error *err, int status);
 void cli_progress(void *ctx, const char *stage, double fraction);
+/* "squeal: warning: [prefix]where: what" on stderr for each (whatever --quiet says). */
+void cli_warnings(const sq_warnings *w, const char *prefix);
 void cli_command_help(const cli_command *cmd);
 /* snprintf into a path buffer; a path that does not fit is an error (never a truncated name). */
 int cli_path(char *out, size_t n, sq_error *err, const char *fmt, ...)
@@ -54,12 +56,11 @@ int cmd_kc(const cli_opts *o);
 int cmd_cea(const cli_opts *o);
 
 /* The outputs of one CEA run into dir (cea.json, tables, pressure maps, root locus, VTU, map),
- * shared by `squeal cea` and `squeal run`; and the pad force balance warning. */
+ * shared by `squeal cea` and `squeal run`. */
 struct fe_cea_study;
 struct fe_cea_run;
 int cli_cea_outputs(const char *dir, const struct fe_cea_study *s, const struct fe_cea_run *r,
                     const char *json, sq_error *err);
-void cli_cea_balance_warning(const struct fe_cea_study *s, const struct fe_cea_run *r);
 /* The "pads" array of a run: per pad Sq, pressures, contact ratio, force, centre of pressure. */
 void cli_cea_pads_json(const struct fe_cea_study *s, const struct fe_cea_run *r, sq_json *j);
 /* The pads' filled pressure maps (PNG at path), or with ref_p (the reference's pressures per

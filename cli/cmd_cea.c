@@ -23,6 +23,7 @@ void cli_cea_pads_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
         sq_json_num(j, "mean_pressure_Pa", st->mean_pressure);
         sq_json_num(j, "contact_ratio", st->contact_ratio);
         sq_json_num(j, "normal_force_N", st->normal_force);
+        sq_json_num(j, "joints_axial_force_N", r->pad_joint_axial[i]);
         sq_json_nums(j, "centre_of_pressure_m", st->centre, 3);
         sq_json_num(j, "centre_tangential_mm", t);
         sq_json_num(j, "centre_radial_mm", rad);
@@ -61,6 +62,7 @@ void cli_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_header(j, "squeal.cea/1");
     sq_json_int(j, "dof", (long)r->dof);
     sq_json_str(j, "damping_ratio_definition", "zeta = -Re(lambda)/|lambda| (Abaqus prints -2 Re/Im)");
+    sq_json_warnings(j, "warnings", &r->warn);
     sq_json_num(j, "applied_force_N", r->applied_force);
     sq_json_num(j, "disc_spin_rad_per_s", s->speed_kmh / 3.6 / s->rolling_radius);
     sq_json_bool(j, "gyroscopic", r->gyro != NULL);
@@ -297,19 +299,6 @@ int cli_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r,
 
 /* Every pad carries the clamp force (the pads' abutments and pins take the rest): warn when one
  * misses it by more than 1 %; and when the mode count, not f_max, ended the basis. */
-void cli_cea_balance_warning(const fe_cea_study *s, const fe_cea_run *r)
-{
-    int i;
-    if (s->modes.f_max_hz > 0 && r->modes.n >= s->modes.count && r->modes.n > 0 &&
-        r->modes.freq_hz[r->modes.n - 1] < s->modes.f_max_hz)
-        fprintf(stderr, "squeal: warning: the basis stops at cea.modes = %d (%.0f Hz), below cea.f_max_hz = %.0f Hz: "
-                        "raise cea.modes\n", s->modes.count, r->modes.freq_hz[r->modes.n - 1], s->modes.f_max_hz);
-    for (i = 0; i < r->npads && r->applied_force > 0; i++)
-        if (fabs(r->pad_stats[i].normal_force - r->applied_force) > 0.01 * r->applied_force)
-            fprintf(stderr, "squeal: warning: pad %s carries %.6g N, not the clamp force %.6g N\n", s->pads[i].name,
-                    r->pad_stats[i].normal_force, r->applied_force);
-}
-
 int cmd_cea(const cli_opts *o)
 {
     fe_cea_study s;
@@ -324,7 +313,7 @@ int cmd_cea(const cli_opts *o)
         fe_cea_study_free(&s);
         return cli_fail(&err, rc);
     }
-    if (!o->quiet) cli_cea_balance_warning(&s, &r);
+    cli_warnings(&r.warn, NULL);
     sq_json_init(&j);
     cli_cea_json(&s, &r, &j);
     if (!sq_json_text(&j)) rc = sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);

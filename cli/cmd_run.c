@@ -265,7 +265,7 @@ static int run_case(run_ctx *c, int i, int n, const mbd_case *mc, const br_case 
         /* the corner mesh is made with its own dimensions: its piston against the vehicle's */
         double d = 1e-3 * c->cfg.veh.front_piston_diameter_mm;
         double want = c->corner.pressure_MPa * 1e6 * 3.14159265358979 * d * d / 4;
-        cli_cea_balance_warning(&c->corner, &r);
+        cli_warnings(&r.warn, NULL);
         if (mc && fabs(r.applied_force - want) > 0.06 * want)
             fprintf(stderr, "squeal: warning: the corner's clamp force %.6g N is not p x the %.4g mm piston of "
                             "brake.front.piston_diameter_mm (%.6g N): the corner mesh has another piston\n",

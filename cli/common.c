@@ -99,3 +99,12 @@ int cli_beside(const char *file, const char *rel, char *out, size_t n, sq_error 
     if (rel[0] == '/' || !slash) return cli_path(out, n, err, "%s", rel);
     return cli_path(out, n, err, "%.*s/%s", (int)(slash - file), file, rel);
 }
+
+void cli_warnings(const sq_warnings *w, const char *prefix)
+{
+    int i;
+    for (i = 0; w && i < w->n; i++)
+        fprintf(stderr, "squeal: warning: %s%s%s%s\n", prefix ? prefix : "", w->w[i].where,
+                w->w[i].where[0] ? ": " : "", w->w[i].what);
+    if (w && w->dropped) fprintf(stderr, "squeal: warning: %s%d more warnings\n", prefix ? prefix : "", w->dropped);
+}

@@ -121,6 +121,31 @@ void sq_json_header(sq_json *j, const char *format)
     sq_json_str(j, "units", "SI (m, kg, s, N, Pa, rad) unless a key names its unit");
 }
 
+void sq_json_warnings(sq_json *j, const char *key, const sq_warnings *w)
+{
+    int i;
+    sq_json_array_begin(j, key);
+    for (i = 0; w && i < w->n; i++) {
+        sq_json_object_begin(j, NULL);
+        sq_json_int(j, "status", w->w[i].status);
+        sq_json_str(j, "message", sq_status_message(w->w[i].status));
+        sq_json_str(j, "where", w->w[i].where);
+        sq_json_str(j, "what", w->w[i].what);
+        sq_json_object_end(j);
+    }
+    if (w && w->dropped) {
+        char t[96];
+        snprintf(t, sizeof t, "%d more warnings not kept", w->dropped);
+        sq_json_object_begin(j, NULL);
+        sq_json_int(j, "status", SQ_WARN_CHECK);
+        sq_json_str(j, "message", "more warnings");
+        sq_json_str(j, "where", "");
+        sq_json_str(j, "what", t);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+}
+
 /* Number of leading dotted components that paths a and b share. */
 static int common_parts(const char *a, const char *b)
 {

@@ -18,6 +18,7 @@
 #define SQ_STATUS_LIST(X)                                                          \
     X(SQ_OK, 0, "ok", 0)                                                           \
     X(SQ_WARN_NOT_CONVERGED, 1, "converged only loosely", 0)                       \
+    X(SQ_WARN_CHECK, 2, "a check of the result is outside its tolerance", 0)       \
     X(SQ_ERR_INPUT, -1, "bad input", 1)                                            \
     X(SQ_ERR_ARG, -2, "invalid argument", 1)                                       \
     X(SQ_ERR_NOMEM, -3, "out of memory", 2)                                        \
@@ -55,6 +56,28 @@ int sq_error_set(sq_error *e, int status, const char *file, int line, int col, c
     ;
 /* "file:line:col: entity = value, expected X: what" into buf; returns buf. */
 char *sq_error_format(const sq_error *e, char *buf, size_t n);
+
+/* Warnings a result carries: the result stands, but its user must see them (case files,
+ * reports, the command line). The first SQ_MAX_WARNINGS are kept, the rest counted. */
+#define SQ_MAX_WARNINGS 16
+typedef struct sq_warning {
+    int status;          /* > 0: SQ_WARN_* */
+    char where[64];      /* the stage or entity: "real modes", "pad inner" */
+    char what[320];
+} sq_warning;
+
+typedef struct sq_warnings {
+    int n, dropped;
+    sq_warning w[SQ_MAX_WARNINGS];
+} sq_warnings;
+
+void sq_warn(sq_warnings *w, int status, const char *where, const char *what_fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+/* Appends every warning of src to dst (in order), where prefixed by prefix (or not, NULL). */
+void sq_warnings_add(sq_warnings *dst, const sq_warnings *src, const char *prefix);
 
 /* ---------------------------------------------------------------------------------------------
  * Allocation: every allocation of the project goes through these, so a test can make the k-th
@@ -213,6 +236,8 @@ void sq_json_nums(sq_json *j, const char *key, const double *v, size_t n);
 void sq_json_config(sq_json *j, const char *key, const sq_schema *s, const void *rec);
 /* Standard header of every result: format, program version, units note. */
 void sq_json_header(sq_json *j, const char *format);
+/* The array `key` of {status, message, where, what} objects (an empty array when none). */
+void sq_json_warnings(sq_json *j, const char *key, const sq_warnings *w);
 const char *sq_json_text(const sq_json *j); /* NULL if an allocation failed */
 
 /* ---------------------------------------------------------------------------------------------

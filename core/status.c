@@ -94,3 +94,32 @@ char *sq_error_format(const sq_error *e, char *buf, size_t n)
         put(buf, n, &k, "%s", sq_status_message(e->status));
     return buf;
 }
+
+void sq_warn(sq_warnings *w, int status, const char *where, const char *what_fmt, ...)
+{
+    sq_warning *x;
+    va_list ap;
+    if (!w) return;
+    if (w->n >= SQ_MAX_WARNINGS) {
+        w->dropped++;
+        return;
+    }
+    x = &w->w[w->n++];
+    x->status = status;
+    copy_field(x->where, sizeof x->where, where);
+    va_start(ap, what_fmt);
+    vsnprintf(x->what, sizeof x->what, what_fmt, ap);
+    va_end(ap);
+}
+
+void sq_warnings_add(sq_warnings *dst, const sq_warnings *src, const char *prefix)
+{
+    int i;
+    if (!dst || !src) return;
+    for (i = 0; i < src->n; i++) {
+        char wh[sizeof src->w[0].where];
+        snprintf(wh, sizeof wh, "%s%s", prefix ? prefix : "", src->w[i].where);
+        sq_warn(dst, src->w[i].status, wh, "%s", src->w[i].what);
+    }
+    dst->dropped += src->dropped;
+}

@@ -110,6 +110,8 @@ static const sq_key keys[] = {
     {"cea.mu", SQ_T_VEC, "-", 0, 2, 0, C(mu), C(n_mu), 1, 64, "[0.2, 0.3, 0.4, 0.5]", NULL, NULL, "friction coefficients"},
     {"cea.modes", SQ_T_INT, "-", 2, 2000, 0, C(modes.count), 0, 0, 0, "40", NULL, NULL, "real modes in the basis (upper bound)"},
     {"cea.f_max_hz", SQ_T_NUM, "Hz", 0, 1e6, 0, C(modes.f_max_hz), 0, 0, 0, "16000", NULL, NULL, "real modes up to"},
+    {"cea.arpack_max_restarts", SQ_T_INT, "-", 1, 100000, 0, C(modes.max_restarts), 0, 0, 0, "1000", NULL, NULL,
+     "ARPACK's implicit restarts at most (fewer modes converged: a warning in the results)"},
     {"damping.rayleigh_alpha_per_s", SQ_T_NUM, "1/s", 0, 1e6, 0, C(cea.rayleigh_alpha), 0, 0, 0, "0", NULL, NULL, "C = alpha M + beta K"},
     {"damping.rayleigh_beta_s", SQ_T_NUM, "s", 0, 1, 0, C(cea.rayleigh_beta), 0, 0, 0, "0", NULL, NULL, ""},
     {"damping.modal_ratio", SQ_T_NUM, "-", 0, 1, 0, C(cea.modal_zeta), 0, 0, 0, "0", NULL, NULL, "added modal damping ratio"},
@@ -409,6 +411,60 @@ static double mu_at(const fe_cea_study *s, const fe_cea_run *r, double mu, doubl
     return mu + s->dmu_static * (n ? sum / n : 0);
 }
 
+/* The run's own checks, as warnings: a modal basis that stops below cea.f_max_hz (modes missing
+ * from the complex problem), and each pad's axial force balance. A pad's contact force on the
+ * disc is the clamp force plus the axial friction of its own joints (the ears sticking on their
+ * abutments carry some: 160 N of 2437 N on the coarse corner's inner pad): |F_pad - F_clamp|
+ * must equal |axial resultant of the joint pairs nearest the pad| (piston, fingers, ears; not
+ * the caliper's pins) to 1 % of the clamp force (the contact solve settles to 1e-12). */
+static void run_checks(const fe_cea_study *s, fe_cea_run *r)
+{
+    const fe_mesh *m = s->base.mesh;
+    double cen[FE_MAX_PADS][3], ax[FE_MAX_PADS], a[3], an;
+    int i, p, d, first = r->cs.np;
+    if (s->modes.f_max_hz > 0 && r->modes.n >= s->modes.count && r->modes.n > 0 &&
+        r->modes.freq_hz[r->modes.n - 1] < s->modes.f_max_hz)
+        sq_warn(&r->warn, SQ_WARN_CHECK, "real modes",
+                "the basis stops at cea.modes = %d (%.0f Hz), below cea.f_max_hz = %.0f Hz: raise cea.modes",
+                s->modes.count, r->modes.freq_hz[r->modes.n - 1], s->modes.f_max_hz);
+    if (r->applied_force <= 0 || r->npads < 1 || r->npads > FE_MAX_PADS) return;
+    an = sq_v3_norm(s->axis_dir);
+    for (d = 0; d < 3; d++) a[d] = an > 0 ? s->axis_dir[d] / an : 0;
+    for (p = 0; p < r->npads; p++) { /* each pad's face: the centroid of its pairs' slave nodes */
+        ax[p] = 0;
+        for (d = 0; d < 3; d++) cen[p][d] = 0;
+        for (i = 0; i < r->pad_np[p]; i++)
+            for (d = 0; d < 3; d++) cen[p][d] += m->x[3 * r->cs.pairs[r->pad_first[p] + i].slave + d] / r->pad_np[p];
+    }
+    for (i = 0; i < r->njcs; i++) {
+        const fe_contact_set *j = &r->jcs[i];
+        int k, pins = r->jcs_joint[i] >= 0 && s->joints[r->jcs_joint[i]].name &&
+                      !strcmp(s->joints[r->jcs_joint[i]].name, "pins");
+        for (k = 0; !pins && k < j->np; k++) {
+            int gi = first + k, bp = 0;
+            double best = HUGE_VAL;
+            if (!r->contact.active[gi]) continue;
+            for (p = 0; p < r->npads; p++) {
+                double dx[3], dd;
+                sq_v3_sub(m->x + 3 * j->pairs[k].slave, cen[p], dx);
+                if ((dd = sq_v3_norm(dx)) < best) best = dd, bp = p;
+            }
+            ax[bp] += sq_v3_dot(r->contact.traction[gi], a);
+        }
+        first += j->np;
+    }
+    for (p = 0; p < r->npads; p++) {
+        double gap = fabs(r->pad_stats[p].normal_force - r->applied_force);
+        r->pad_joint_axial[p] = fabs(ax[p]);
+        if (fabs(gap - fabs(ax[p])) > 0.01 * r->applied_force)
+            sq_warn(&r->warn, SQ_WARN_CHECK, s->pads[p].name,
+                    "force balance: the pad carries %.6g N, the clamp force is %.6g N and its joints carry "
+                    "%.6g N axially (%.3g %% of the clamp force unexplained)",
+                    r->pad_stats[p].normal_force, r->applied_force, fabs(ax[p]),
+                    100 * fabs(gap - fabs(ax[p])) / r->applied_force);
+    }
+}
+
 int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err)
 {
     fe_mesh *m = s->base.mesh;
@@ -420,6 +476,11 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
     rc = fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
     if (rc < 0) goto done;
+    if (rc == SQ_WARN_NOT_CONVERGED)
+        sq_warn(&out->warn, rc, "real modes",
+                "ARPACK converged %d of the %d modes asked within cea.arpack_max_restarts = %d: the basis "
+                "may miss modes (raise cea.arpack_max_restarts or lower cea.modes)",
+                out->modes.converged, out->modes.requested, s->modes.max_restarts);
     copt = s->cea; /* the study's damping plus this run's gyroscopic matrix */
     copt.gyro = NULL;
     copt.omega = s->speed_kmh / 3.6 / s->rolling_radius;
@@ -537,6 +598,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         if (rc != SQ_OK) goto done;
         sq_progress_report(prog, "stability map", 1.0);
     }
+    run_checks(s, out);
     rc = SQ_OK;
 done:
     if (rc != SQ_OK) fe_cea_run_free(out);

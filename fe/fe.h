@@ -296,6 +296,7 @@ typedef struct fe_modes_opts {
     double f_min_hz, f_max_hz; /* keep modes in [f_min, f_max]; f_max <= 0: no limit */
     double shift_hz;      /* sigma = -(2 pi shift)^2 when < 0 given as negative Hz; 0: automatic */
     double tol;           /* ARPACK tolerance (0: machine precision) */
+    int max_restarts;     /* ARPACK's implicit restarts at most (0: 1000) */
 } fe_modes_opts;
 
 void fe_modes_opts_defaults(fe_modes_opts *o);
@@ -307,6 +308,7 @@ typedef struct fe_modes {
     double *omega2;       /* [n] (rad/s)^2 */
     double *phi;          /* [n * nfree] mass-normalised shapes on the free DOFs, column-major */
     double *residual;     /* [n] ||K phi - w^2 M phi|| / ||K phi|| */
+    int requested, converged; /* ARPACK: modes asked, modes converged (fewer: SQ_WARN_NOT_CONVERGED) */
 } fe_modes;
 
 int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,

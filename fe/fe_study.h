@@ -185,6 +185,8 @@ typedef struct fe_cea_run {
      * about the pad's radial and tangential axes (rad); pads with a backplate set only */
     double pad_tilt[FE_MAX_PADS][2];
     int pad_has_tilt[FE_MAX_PADS];
+    double pad_joint_axial[FE_MAX_PADS]; /* |axial force of the pad's joints| (piston, fingers, ears), N:
+                                          * |pad force - clamp force| at balance */
     fe_modes modes;          /* real modes of K + K_n, M */
     int nmu;
     fe_cea_mode *cmodes[64]; /* per mu */
@@ -201,6 +203,7 @@ typedef struct fe_cea_run {
     int bearing_passes;      /* static solves */
     double bearing_load[6];  /* what the hub puts on the bearing, N, N m (global) */
     fe_bearing_op bearing_state; /* the balls there (bearing frame) */
+    sq_warnings warn;        /* the run's warnings: ARPACK's partial convergence, its checks */
 } fe_cea_run;
 
 extern const sq_schema fe_cea_schema;

@@ -15,6 +15,7 @@ void fe_modes_opts_defaults(fe_modes_opts *o)
     o->f_max_hz = 0;
     o->shift_hz = 1.0;
     o->tol = 0;
+    o->max_restarts = 0;
 }
 
 void fe_modes_free(fe_modes *md)
@@ -105,7 +106,11 @@ int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
     if (!sys->M) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no mass matrix");
     if (n < 2) return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, NULL, NULL, NULL,
                                    "the model has %lld free DOFs", (long long)n);
-    if (n <= 64) return dense_modes(sys, o, out, err); /* ARPACK needs nev < n; small models */
+    if (n <= 64) { /* ARPACK needs nev < n; small models: every mode, exactly */
+        rc = dense_modes(sys, o, out, err);
+        out->requested = out->converged = out->n;
+        return rc;
+    }
     nev = o->count;
     if (nev > n - 1) nev = (a_int)(n - 1);
     ncv = 2 * nev + 20;
@@ -139,7 +144,7 @@ int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
         info = 1;
     }
     iparam[0] = 1;    /* exact shifts */
-    iparam[2] = 1000; /* maximum Arnoldi restarts */
+    iparam[2] = o->max_restarts > 0 ? o->max_restarts : 1000; /* maximum Arnoldi restarts */
     iparam[6] = 3;    /* shift-invert: OP = (K - sigma M)^-1 M, B = M */
     for (;;) {
         dsaupd_c(&ido, "G", (a_int)n, "LM", nev, o->tol, resid, ncv, v, (a_int)n, iparam, ipntr,
@@ -209,6 +214,8 @@ int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
         }
         out->n = m;
         out->nfree = n;
+        out->requested = (int)nev;
+        out->converged = nconv;
         sq_free(order);
         if (nconv < nev) rc = SQ_WARN_NOT_CONVERGED;
     }

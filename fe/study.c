@@ -36,6 +36,8 @@ static const sq_key keys[] = {
      "drop modes above (0: no limit)"},
     {"modes.shift_hz", SQ_T_NUM, "Hz", 1e-6, 1e6, 0, S(modes.shift_hz), 0, 0, 0, "1", NULL, NULL,
      "shift sigma = -(2 pi shift)^2 of the Lanczos iteration (handles free-free models)"},
+    {"modes.arpack_max_restarts", SQ_T_INT, "-", 1, 100000, 0, S(modes.max_restarts), 0, 0, 0, "1000", NULL, NULL,
+     "ARPACK's implicit restarts at most (fewer modes converged: a warning)"},
     {"boundary", SQ_T_LIST, "", 0, 0, 0, S(bcs), S(nbc), 0, 1000, NULL, NULL, &fe_study_bc_schema,
      "boundary conditions added to the .inp's"},
     {"condense.couplings", SQ_T_STR, "", 0, 0, 0, S(couplings), 0, 0, 0, NULL, NULL, NULL,
