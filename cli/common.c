@@ -81,25 +81,6 @@ void cli_progress(void *ctx, const char *stage, double fraction)
     else fprintf(stderr, "squeal: %s: %3.0f%%\n", stage, 100.0 * fraction);
 }
 
-int cli_path(char *out, size_t n, sq_error *err, const char *fmt, ...)
-{
-    va_list ap;
-    int k;
-    va_start(ap, fmt);
-    k = vsnprintf(out, n, fmt, ap);
-    va_end(ap);
-    if (k < 0 || (size_t)k >= n)
-        return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, out, NULL, NULL, "path longer than %zu characters", n - 1);
-    return SQ_OK;
-}
-
-int cli_beside(const char *file, const char *rel, char *out, size_t n, sq_error *err)
-{
-    const char *slash = strrchr(file, '/');
-    if (rel[0] == '/' || !slash) return cli_path(out, n, err, "%s", rel);
-    return cli_path(out, n, err, "%.*s/%s", (int)(slash - file), file, rel);
-}
-
 void cli_warnings(const sq_warnings *w, const char *prefix)
 {
     int i;

@@ -74,3 +74,22 @@ int sq_mkdir_p(const char *dir, sq_error *err)
         return sq_error_set(err, SQ_ERR_IO, dir, 0, 0, NULL, NULL, NULL, "not a directory");
     return SQ_OK;
 }
+
+int sq_pathf(char *out, size_t n, sq_error *err, const char *fmt, ...)
+{
+    va_list ap;
+    int k;
+    va_start(ap, fmt);
+    k = vsnprintf(out, n, fmt, ap);
+    va_end(ap);
+    if (k < 0 || (size_t)k >= n)
+        return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, out, NULL, NULL, "path longer than %zu characters", n - 1);
+    return SQ_OK;
+}
+
+int sq_path_beside(const char *file, const char *rel, char *out, size_t n, sq_error *err)
+{
+    const char *slash = strrchr(file, '/');
+    if (rel[0] == '/' || !slash) return sq_pathf(out, n, err, "%s", rel);
+    return sq_pathf(out, n, err, "%.*s/%s", (int)(slash - file), file, rel);
+}

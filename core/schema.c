@@ -224,6 +224,15 @@ static int fill_one(const sq_key *k, const sq_node *n, const char *entity, void 
     return SQ_ERR_ARG;
 }
 
+/* A top-level section another schema reads from the same document. */
+static int is_foreign(const sq_schema *s, const char *key)
+{
+    const char *const *f;
+    for (f = s->foreign; f && *f; f++)
+        if (!strcmp(*f, key) || (!strcmp(*f, "*") && !is_section(s, key))) return 1;
+    return 0;
+}
+
 /* Unknown-key walk: every key of the tree must be a schema key or a section of one. */
 static int check_unknown(const sq_schema *s, const sq_node *map, const char *section,
                          const char *prefix, sq_error *err)
@@ -238,6 +247,7 @@ static int check_unknown(const sq_schema *s, const sq_node *map, const char *sec
         snprintf(ent, sizeof ent, "%s%s", prefix, full);
         k = sq_schema_find(s, full);
         if (k) continue; /* leaves and lists are checked when they are filled */
+        if (!section[0] && is_foreign(s, full)) continue;
         if (is_section(s, full)) {
             const sq_node *kid = map->kids[i];
             int rc;

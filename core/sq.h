@@ -119,6 +119,14 @@ int sq_file_write_atomic(const char *path, const char *data, size_t n, sq_error 
 int sq_mkdir_p(const char *dir, sq_error *err);
 /* dir + "/" + name into out[n]; SQ_ERR_ARG if it does not fit. */
 int sq_path_join(char *out, size_t n, const char *dir, const char *name, sq_error *err);
+/* snprintf into a path buffer; a path that does not fit is an error (never a truncated name). */
+int sq_pathf(char *out, size_t n, sq_error *err, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+/* rel against the directory of file (rel absolute: itself), as configs name their files. */
+int sq_path_beside(const char *file, const char *rel, char *out, size_t n, sq_error *err);
 
 /* ---------------------------------------------------------------------------------------------
  * YAML document tree (libyaml), with marks for error messages.
@@ -193,6 +201,9 @@ struct sq_schema {
     const sq_key *keys;
     size_t n;
     size_t size;       /* sizeof the record (LIST elements) */
+    /* top-level sections of the document that other schemas read, NULL-terminated ("*": every
+     * section this schema has no key under); they pass the unknown-key check. NULL: none. */
+    const char *const *foreign;
 };
 
 /* Fills out (zeroed by the caller) from map; unknown keys, wrong types, missing required keys

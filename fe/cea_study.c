@@ -22,7 +22,7 @@ static const sq_key pad_keys[] = {
     {"disc_surface", SQ_T_STR, "", 0, 0, SQ_REQ, P(disc_surface), 0, 0, 0, NULL, NULL, NULL, "master: the disc face it rubs on"},
     {"backplate_elset", SQ_T_STR, "", 0, 0, 0, P(backplate), 0, 0, 0, NULL, NULL, NULL, "the backplate's elements: its tilt against the friction ring under the pad is reported"},
 };
-static const sq_schema pad_schema = {"pad", pad_keys, sizeof pad_keys / sizeof pad_keys[0], sizeof(fe_cea_pad)};
+static const sq_schema pad_schema = {"pad", pad_keys, sizeof pad_keys / sizeof pad_keys[0], sizeof(fe_cea_pad), NULL};
 
 static const sq_key conn_keys[] = {
     {"coupling", SQ_T_STR, "", 0, 0, SQ_REQ, N(coupling), 0, 0, 0, NULL, NULL, NULL, "CONSTRAINT NAME of a kinematic coupling"},
@@ -30,7 +30,7 @@ static const sq_key conn_keys[] = {
     {"rotation_rad", SQ_T_VEC, "rad", -1, 1, 0, N(rot), N(nrot), 3, 3, "[0, 0, 0]", NULL, NULL, "and small rotation vector"},
     {"dofs", SQ_T_VEC, "-", 1, 6, 0, N(dofs), N(ndofs), 2, 2, "[1, 6]", NULL, NULL, "held DOFs [first, last]: [1, 3] a ball joint, [1, 6] a clamp"},
 };
-static const sq_schema conn_schema = {"connection", conn_keys, sizeof conn_keys / sizeof conn_keys[0], sizeof(fe_cea_conn)};
+static const sq_schema conn_schema = {"connection", conn_keys, sizeof conn_keys / sizeof conn_keys[0], sizeof(fe_cea_conn), NULL};
 
 static const sq_key mat_keys[] = {
     {"name", SQ_T_STR, "", 0, 0, SQ_REQ, MT(name), 0, 0, 0, NULL, NULL, NULL, "a *MATERIAL of the mesh"},
@@ -39,7 +39,7 @@ static const sq_key mat_keys[] = {
      "E1 E2 E3 nu12 nu13 nu23 G12 G13 G23 in the material's axes (as *ELASTIC, TYPE=ENGINEERING CONSTANTS)"},
     {"density_kg_per_m3", SQ_T_NUM, "kg/m^3", 0, 1e6, 0, MT(density), 0, 0, 0, "0", NULL, NULL, "0: the deck's"},
 };
-static const sq_schema mat_schema = {"material", mat_keys, sizeof mat_keys / sizeof mat_keys[0], sizeof(fe_cea_material)};
+static const sq_schema mat_schema = {"material", mat_keys, sizeof mat_keys / sizeof mat_keys[0], sizeof(fe_cea_material), NULL};
 
 static const sq_key keys[] = {
     {"mesh.inp", SQ_T_STR, "", 0, 0, SQ_REQ, C(base.inp), 0, 0, 0, NULL, NULL, NULL, ".inp file, relative to the config"},
@@ -130,7 +130,7 @@ static const sq_key keys[] = {
     {"map.speed_kmh", SQ_T_VEC, "km/h", 0, 300, 0, C(map_v), C(n_map_v), 1, 256, "[0.04, 0.076, 0.112, 0.148, 0.184, 0.22, 0.256, 0.292, 0.328, 0.364, 0.4]", NULL, NULL, "seed 002 Table 1 range, coarser step"},
 };
 
-const sq_schema fe_cea_schema = {"cea study", keys, sizeof keys / sizeof keys[0], sizeof(fe_cea_study)};
+const sq_schema fe_cea_schema = {"cea study", keys, sizeof keys / sizeof keys[0], sizeof(fe_cea_study), NULL};
 
 void fe_cea_study_free(fe_cea_study *s)
 {
@@ -411,17 +411,30 @@ static double mu_at(const fe_cea_study *s, const fe_cea_run *r, double mu, doubl
     return mu + s->dmu_static * (n ? sum / n : 0);
 }
 
+/* The nearest pad (by its friction face's centroid) of point x. */
+static int nearest_pad(const double (*cen)[3], int npads, const double *x)
+{
+    int p, bp = 0;
+    double best = HUGE_VAL;
+    for (p = 0; p < npads; p++) {
+        double dx[3], dd;
+        sq_v3_sub(x, cen[p], dx);
+        if ((dd = sq_v3_norm(dx)) < best) best = dd, bp = p;
+    }
+    return bp;
+}
+
 /* The run's own checks, as warnings: a modal basis that stops below cea.f_max_hz (modes missing
  * from the complex problem), and each pad's axial force balance. A pad's contact force on the
- * disc is the clamp force plus the axial friction of its own joints (the ears sticking on their
- * abutments carry some: 160 N of 2437 N on the coarse corner's inner pad): |F_pad - F_clamp|
- * must equal |axial resultant of the joint pairs nearest the pad| (piston, fingers, ears; not
- * the caliper's pins) to 1 % of the clamp force (the contact solve settles to 1e-12). */
+ * disc is what its piston or fingers press it with plus the axial friction of its ears on their
+ * abutments (the ears sticking carry some: 160 N of 2437 N on the coarse corner's inner pad);
+ * the two sides must agree to 1 % of the clamp force (the contact solve settles to 1e-12). A pad
+ * whose piston or fingers are tied (no contact forces) is not checked. */
 static void run_checks(const fe_cea_study *s, fe_cea_run *r)
 {
     const fe_mesh *m = s->base.mesh;
-    double cen[FE_MAX_PADS][3], ax[FE_MAX_PADS], a[3], an;
-    int i, p, d, first = r->cs.np;
+    double cen[FE_MAX_PADS][3], ax[FE_MAX_PADS], push[FE_MAX_PADS], a[3], an;
+    int has_push[FE_MAX_PADS], i, p, d, first = r->cs.np;
     if (s->modes.f_max_hz > 0 && r->modes.n >= s->modes.count && r->modes.n > 0 &&
         r->modes.freq_hz[r->modes.n - 1] < s->modes.f_max_hz)
         sq_warn(&r->warn, SQ_WARN_CHECK, "real modes",
@@ -431,37 +444,40 @@ static void run_checks(const fe_cea_study *s, fe_cea_run *r)
     an = sq_v3_norm(s->axis_dir);
     for (d = 0; d < 3; d++) a[d] = an > 0 ? s->axis_dir[d] / an : 0;
     for (p = 0; p < r->npads; p++) { /* each pad's face: the centroid of its pairs' slave nodes */
-        ax[p] = 0;
+        ax[p] = push[p] = 0;
+        has_push[p] = 0;
         for (d = 0; d < 3; d++) cen[p][d] = 0;
         for (i = 0; i < r->pad_np[p]; i++)
             for (d = 0; d < 3; d++) cen[p][d] += m->x[3 * r->cs.pairs[r->pad_first[p] + i].slave + d] / r->pad_np[p];
     }
     for (i = 0; i < r->njcs; i++) {
         const fe_contact_set *j = &r->jcs[i];
-        int k, pins = r->jcs_joint[i] >= 0 && s->joints[r->jcs_joint[i]].name &&
-                      !strcmp(s->joints[r->jcs_joint[i]].name, "pins");
-        for (k = 0; !pins && k < j->np; k++) {
-            int gi = first + k, bp = 0;
-            double best = HUGE_VAL;
-            if (!r->contact.active[gi]) continue;
-            for (p = 0; p < r->npads; p++) {
-                double dx[3], dd;
-                sq_v3_sub(m->x + 3 * j->pairs[k].slave, cen[p], dx);
-                if ((dd = sq_v3_norm(dx)) < best) best = dd, bp = p;
-            }
-            ax[bp] += sq_v3_dot(r->contact.traction[gi], a);
+        const char *name = r->jcs_joint[i] >= 0 ? s->joints[r->jcs_joint[i]].name : "";
+        int k;
+        if (name && (!strcmp(name, "piston") || !strcmp(name, "fingers")) && j->np > 0) {
+            double c[3] = {0, 0, 0};
+            for (k = 0; k < j->np; k++)
+                for (d = 0; d < 3; d++) c[d] += m->x[3 * j->pairs[k].slave + d] / j->np;
+            p = nearest_pad((const double(*)[3])cen, r->npads, c);
+            push[p] += r->joint_stats[i].normal_force;
+            has_push[p] = 1;
+        } else if (name && !strcmp(name, "ears")) {
+            for (k = 0; k < j->np; k++)
+                if (r->contact.active[first + k])
+                    ax[nearest_pad((const double(*)[3])cen, r->npads, m->x + 3 * j->pairs[k].slave)] +=
+                        sq_v3_dot(r->contact.traction[first + k], a);
         }
         first += j->np;
     }
     for (p = 0; p < r->npads; p++) {
-        double gap = fabs(r->pad_stats[p].normal_force - r->applied_force);
-        r->pad_joint_axial[p] = fabs(ax[p]);
-        if (fabs(gap - fabs(ax[p])) > 0.01 * r->applied_force)
+        double gap = fabs(r->pad_stats[p].normal_force - push[p]);
+        r->pad_ears_axial[p] = fabs(ax[p]);
+        if (has_push[p] && fabs(gap - fabs(ax[p])) > 0.01 * r->applied_force)
             sq_warn(&r->warn, SQ_WARN_CHECK, s->pads[p].name,
-                    "force balance: the pad carries %.6g N, the clamp force is %.6g N and its joints carry "
-                    "%.6g N axially (%.3g %% of the clamp force unexplained)",
-                    r->pad_stats[p].normal_force, r->applied_force, fabs(ax[p]),
-                    100 * fabs(gap - fabs(ax[p])) / r->applied_force);
+                    "force balance: the pad carries %.6g N, its piston or fingers press it with %.6g N and its ears "
+                    "carry %.6g N axially (%.3g %% of the clamp force %.6g N unexplained)",
+                    r->pad_stats[p].normal_force, push[p], fabs(ax[p]),
+                    100 * fabs(gap - fabs(ax[p])) / r->applied_force, r->applied_force);
     }
 }
 

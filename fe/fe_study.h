@@ -185,8 +185,8 @@ typedef struct fe_cea_run {
      * about the pad's radial and tangential axes (rad); pads with a backplate set only */
     double pad_tilt[FE_MAX_PADS][2];
     int pad_has_tilt[FE_MAX_PADS];
-    double pad_joint_axial[FE_MAX_PADS]; /* |axial force of the pad's joints| (piston, fingers, ears), N:
-                                          * |pad force - clamp force| at balance */
+    double pad_ears_axial[FE_MAX_PADS]; /* |axial friction of the pad's ears on their abutments|, N:
+                                         * |pad force - piston or fingers force| at balance */
     fe_modes modes;          /* real modes of K + K_n, M */
     int nmu;
     fe_cea_mode *cmodes[64]; /* per mu */

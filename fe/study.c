@@ -21,7 +21,7 @@ static const sq_key bc_keys[] = {
      "prescribed value (length in the mesh's unit, or rad)"},
 };
 const sq_schema fe_study_bc_schema = {"boundary", bc_keys, sizeof bc_keys / sizeof bc_keys[0],
-                                     sizeof(fe_study_bc)};
+                                     sizeof(fe_study_bc), NULL};
 
 static const sq_key keys[] = {
     {"mesh.inp", SQ_T_STR, "", 0, 0, SQ_REQ, S(inp), 0, 0, 0, NULL, NULL, NULL,
@@ -50,7 +50,7 @@ static const sq_key keys[] = {
      "how many mode shapes go to VTU"},
 };
 
-const sq_schema fe_study_schema = {"fe study", keys, sizeof keys / sizeof keys[0], sizeof(fe_study)};
+const sq_schema fe_study_schema = {"fe study", keys, sizeof keys / sizeof keys[0], sizeof(fe_study), NULL};
 
 void fe_study_free(fe_study *s)
 {

@@ -83,9 +83,9 @@ static const sq_key belt_keys[] = {
 };
 
 const sq_schema lm_drum_schema = {"drum_shoe", drum_keys, sizeof drum_keys / sizeof drum_keys[0],
-                                  sizeof(lm_config)};
+                                  sizeof(lm_config), NULL};
 const sq_schema lm_belt_schema = {"pad_on_belt", belt_keys, sizeof belt_keys / sizeof belt_keys[0],
-                                  sizeof(lm_config)};
+                                  sizeof(lm_config), NULL};
 
 const sq_schema *lm_config_schema(const lm_config *cfg)
 {

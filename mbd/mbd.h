@@ -102,24 +102,8 @@ typedef struct mbd_susp {
     int max_steps;
 } mbd_susp;
 
-/* The pipeline's keys (squeal run): paths as configured, relative to the config file. */
-typedef struct mbd_pipeline {
-    char *corner_config;      /* the FE corner study (squeal cea config) */
-    char *knuckle_condense;   /* condensation study of the knuckle for the MBD ("" : beams) */
-    char *bridge_file;        /* squeal.bridge/1 cases instead of the MBD ("" : run the MBD) */
-    int side;                 /* 0 left, 1 right: the corner the FE model is (mirrored for right) */
-    double squeal_band_hz[2]; /* the measured squeal band the report compares with */
-    int n_band;
-    int corner_mesh;          /* 0 generate (Gmsh from brake.front), 1 the corner config's mesh.inp */
-    int corner_level;         /* 0 coarse, 1 medium, 2 fine (generated corner) */
-    char *corner_geo;         /* the corner recipe (Gmsh .geo) */
-    int attribution;          /* each input of a case alone on its reference's state */
-    char *reference_case;     /* the straight case the others are set against ("": automatic) */
-} mbd_pipeline;
-
 typedef struct mbd_config {
     mbd_vehicle veh;
-    mbd_pipeline pipe;
     mbd_susp susp;
     mbd_case *cases;   /* [n_cases] */
     int n_cases;

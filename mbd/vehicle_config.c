@@ -66,7 +66,7 @@ static const sq_key case_keys[] = {
      C(n_measured[3]), 6, 6, NULL, NULL, NULL, "[Fx, Fy, Fz, Mx, My, Mz]"},
 };
 static const sq_schema case_schema = {"load case", case_keys, sizeof case_keys / sizeof case_keys[0],
-                                      sizeof(mbd_case)};
+                                      sizeof(mbd_case), NULL};
 
 static const sq_key keys[] = {
     {"vehicle.mass_kg", SQ_T_NUM, "kg", 0, 1e5, POS, V(mass_kg), 0, 0, 0, NULL, NULL, NULL,
@@ -174,30 +174,6 @@ static const sq_key keys[] = {
     BEAM("tie_rod", tierod, "210", "80", "250", "5.0e3", "1.0e4"),
     BEAM("strut", strut, "210", "80", "900", "4.0e5", "8.0e5"),
     BEAM("knuckle", knuckle, "170", "65", "1200", "2.0e5", "3.0e5"),
-    {"pipeline.corner_config", SQ_T_STR, "", 0, 0, 0, offsetof(mbd_config, pipe.corner_config), 0, 0, 0,
-     "corner_compact_ehps.yaml", NULL, NULL, "the FE corner study (a squeal cea config), relative to this file"},
-    {"pipeline.knuckle_condense", SQ_T_STR, "", 0, 0, 0, offsetof(mbd_config, pipe.knuckle_condense), 0, 0, 0,
-     "benchmarks/knuckle_condense.yaml", NULL, NULL,
-     "condensation study of the knuckle mesh the MBD takes its knuckle stiffness from (\"\": beam knuckle)"},
-    {"pipeline.bridge_file", SQ_T_STR, "", 0, 0, 0, offsetof(mbd_config, pipe.bridge_file), 0, 0, 0, NULL, NULL,
-     NULL, "squeal.bridge/1 file whose cases replace the vehicle and MBD stages (absent: run them)"},
-    {"pipeline.side", SQ_T_ENUM, "", 0, 0, 0, offsetof(mbd_config, pipe.side), 0, 0, 0, "left",
-     (const char *const[]){"left", "right", NULL}, NULL, "the corner the FE model stands for"},
-    {"pipeline.corner_mesh", SQ_T_ENUM, "", 0, 0, 0, offsetof(mbd_config, pipe.corner_mesh), 0, 0, 0, "generate",
-     (const char *const[]){"generate", "config", NULL}, NULL,
-     "generate: mesh the corner from brake.front with Gmsh (OUT/corner/); config: the corner config's mesh.inp"},
-    {"pipeline.corner_level", SQ_T_ENUM, "", 0, 0, 0, offsetof(mbd_config, pipe.corner_level), 0, 0, 0, "medium",
-     (const char *const[]){"coarse", "medium", "fine", NULL}, NULL, "mesh level of the generated corner"},
-    {"pipeline.corner_geo", SQ_T_STR, "", 0, 0, 0, offsetof(mbd_config, pipe.corner_geo), 0, 0, 0,
-     "../data/meshes/corner.geo", NULL, NULL,
-     "the corner's Gmsh recipe, relative to this file (its joints: corner_model.inp beside it)"},
-    {"pipeline.attribution", SQ_T_BOOL, "", 0, 0, 0, offsetof(mbd_config, pipe.attribution), 0, 0, 0, "true",
-     NULL, NULL, "each input of a case alone on the reference case's state (attribution.csv)"},
-    {"pipeline.reference_case", SQ_T_STR, "", 0, 0, 0, offsetof(mbd_config, pipe.reference_case), 0, 0, 0, NULL,
-     NULL, NULL, "the case the others are compared with (absent: the first straight case of the same loads)"},
-    {"pipeline.squeal_band_hz", SQ_T_VEC, "Hz", 0, 1e6, 0, offsetof(mbd_config, pipe.squeal_band_hz),
-     offsetof(mbd_config, pipe.n_band), 2, 2, "[3189, 3389]", NULL, NULL,
-     "measured squeal band (seed 001: 3289 Hz +- 100 Hz)"},
     {"suspension.flexible.knuckle.condensed_file", SQ_T_STR, "", 0, 0, 0, U(knuckle_condensed), 0, 0,
      0, NULL, NULL, NULL, "squeal.condensed/1 stiffness of the knuckle (instead of the beam frame)"},
     {"suspension.solver.time_step_s", SQ_T_NUM, "s", 1e-7, 1e-2, 0, U(dt), 0, 0, 0, "1e-4", NULL,
@@ -226,8 +202,10 @@ static const sq_key keys[] = {
      "output interval"},
 };
 
+/* pipeline.*: the pipeline's own schema (pipeline/config.c) reads it from the same file */
+static const char *const foreign[] = {"pipeline", NULL};
 const sq_schema mbd_vehicle_schema = {"vehicle", keys, sizeof keys / sizeof keys[0],
-                                      sizeof(mbd_config)};
+                                      sizeof(mbd_config), foreign};
 
 void mbd_config_free(mbd_config *cfg)
 {

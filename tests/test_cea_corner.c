@@ -96,6 +96,20 @@ Test(fe_cea, every_joint_model_balances_the_clamp_force, .timeout = 600)
                       "%s, %s: pad %s carries %g N of %g N", model[q], emodel[q], s.pads[p].name, r.pad_stats[p].normal_force,
                       pad_load(&s, &r, p));
         cr_expect_eq(r.njcs, q == 0 ? 0 : q + 1, "%s, %s: %d contact joints", model[q], emodel[q], r.njcs);
+        /* the run's own balance check (fe_cea_study_run's warnings) agrees: no pad's force is
+         * unexplained, and the ears' axial friction it finds is the pad's excess over what its
+         * piston or fingers press it with (1e-3 of the clamp; measured 1e-7 inner, 8e-5 outer) */
+        for (k = 0; k < r.warn.n; k++)
+            for (p = 0; p < 2; p++)
+                cr_expect(strcmp(r.warn.w[k].where, s.pads[p].name), "%s, %s: %s", model[q], emodel[q], r.warn.w[k].what);
+        for (p = 0; p < 2 && q > 0; p++) {
+            double push = 0;
+            for (k = 0; k < r.njcs; k++)
+                if (r.jcs_joint[k] == p) push = r.joint_stats[k].normal_force;
+            cr_expect(fabs(fabs(r.pad_stats[p].normal_force - push) - r.pad_ears_axial[p]) < 1e-3 * r.applied_force,
+                      "%s, %s: pad %s: %.6g N against %.6g N pressed and %.6g N from its ears", model[q], emodel[q],
+                      s.pads[p].name, r.pad_stats[p].normal_force, push, r.pad_ears_axial[p]);
+        }
         for (k = 0; k < r.njcs; k++) {
             const fe_joint_stats *js = &r.joint_stats[k];
             double T = sq_v3_norm(js->traction), mu = s.joints[r.jcs_joint[k]].mu;

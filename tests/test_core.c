@@ -27,7 +27,7 @@ static const sq_key item_keys[] = {
     {"x_m", SQ_T_NUM, "m", 0, 10, SQ_REQ, offsetof(struct item, x), 0, 0, 0, NULL, NULL, NULL, "x"},
     {"tag", SQ_T_STR, "", 0, 0, 0, offsetof(struct item, tag), 0, 0, 0, "none", NULL, NULL, "t"},
 };
-static const sq_schema item_schema = {"item", item_keys, 2, sizeof(struct item)};
+static const sq_schema item_schema = {"item", item_keys, 2, sizeof(struct item), NULL};
 static const sq_key keys[] = {
     {"sec.a_N", SQ_T_NUM, "N", 0, HUGE_VAL, SQ_REQ | SQ_LO_OPEN, offsetof(rec, a), 0, 0, 0, NULL,
      NULL, NULL, "a force"},
@@ -40,7 +40,7 @@ static const sq_key keys[] = {
     {"items", SQ_T_LIST, "", 0, 0, 0, offsetof(rec, items), offsetof(rec, nitems), 0, 8, NULL,
      NULL, &item_schema, "items"},
 };
-static const sq_schema schema = {"test", keys, sizeof keys / sizeof keys[0], sizeof(rec)};
+static const sq_schema schema = {"test", keys, sizeof keys / sizeof keys[0], sizeof(rec), NULL};
 
 /* Loads text, applies sets, fills r; returns the status and leaves the message in msg. */
 static int fill(const char *text, const char *const *sets, int nsets, rec *r, char *msg)

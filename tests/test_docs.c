@@ -11,6 +11,7 @@
 #include "lumped/lm.h"
 #include "mbd/mbd.h"
 #include "fe/fe_study.h"
+#include "pipeline/pl.h"
 
 static void check_schema(const sq_schema *s, const char *doc, const char *prefix)
 {
@@ -35,6 +36,7 @@ Test(docs, every_config_key_is_in_the_key_reference)
     check_schema(&lm_drum_schema, doc, "");
     check_schema(&lm_belt_schema, doc, "");
     check_schema(&mbd_vehicle_schema, doc, "");
+    check_schema(&pl_schema, doc, "");
     check_schema(&fe_study_schema, doc, "");
     check_schema(&fe_cea_schema, doc, "");
     free(doc);

@@ -244,3 +244,36 @@ Test(run, a_bridge_file_from_the_future_is_refused)
     cr_expect(strstr(err, "cases.bridge:1") != NULL, "%s", err);
     cr_expect_eq(th_lines(err), 1, "%s", err);
 }
+
+/* A worker's warning reaches its case file, the report and the terminal: ARPACK held to two
+ * restarts (cea.arpack_max_restarts) converges only part of a 100-mode basis on the coarse
+ * corner (68 of 100 measured), in a worker process (--jobs 2) that runs --quiet; the parent
+ * prints it from the case file, even under --quiet. */
+Test(run, a_workers_arpack_warning_reaches_its_case_file_and_the_report, .timeout = 900)
+{
+    char d[1024], cmd[8192], path[1200];
+    char *text;
+    int rc;
+    cr_assert(th_tmpdir("run_warn", d));
+    snprintf(cmd, sizeof cmd,
+             "run vehicle_configs/compact_ehps.yaml " CASES " --case straight --set corner.mesh.inp=../data/meshes/corner_coarse.inp "
+             "--set corner.cea.modes=100 --set corner.cea.f_max_hz=8000 --set corner.cea.arpack_max_restarts=2 "
+             "--set corner.cea.mu=[0.4] --set corner.output.vtu_modes=0 --set pipeline.attribution=false "
+             "--jobs 2 --quiet --out %s",
+             d);
+    rc = th_run(cmd, out, sizeof out, err, sizeof err);
+    cr_assert_eq(rc, 0, "%s", err);
+    cr_expect(strstr(err, "warning: case straight: FE corner: real modes: ARPACK converged") != NULL, "%s", err);
+    snprintf(path, sizeof path, "%s/cases/straight/case.json", d);
+    text = th_read(path);
+    cr_assert_not_null(text);
+    cr_expect(strstr(text, "\"where\": \"FE corner: real modes\"") && strstr(text, "ARPACK converged") &&
+                  strstr(text, "\"status\": 1"),
+              "no ARPACK warning in the case file");
+    free(text);
+    snprintf(path, sizeof path, "%s/report.html", d);
+    text = th_read(path);
+    cr_assert_not_null(text);
+    cr_expect(strstr(text, "<h2>Warnings</h2>") && strstr(text, "ARPACK converged"), "no ARPACK warning in the report");
+    free(text);
+}

@@ -2,8 +2,7 @@
  * case.json files: report.html (self-contained page, images beside it), the tables as CSV, all
  * results as JSON, and the plots (gnuplot PNG): LTR and roll, Sq and contact ratio per pad,
  * unstable modes and knuckle deflection angles against steering angle. */
-#include "cli.h"
-#include "run.h"
+#include "pl.h"
 #include "../report/rp.h"
 
 #include <math.h>
@@ -11,100 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-static double num(const sq_node *root, const char *path, double dflt)
-{
-    const sq_node *n = sq_node_find(root, path);
-    char *end;
-    double v;
-    if (!n || n->kind != SQ_NODE_SCALAR || !n->text) return dflt;
-    v = strtod(n->text, &end);
-    return end == n->text ? dflt : v;
-}
-
-int cli_run_row_read(const char *casedir, run_row *row, sq_error *err)
-{
-    char path[4096], key[128];
-    sq_doc *doc = NULL;
-    const sq_node *root, *pads, *cea, *nm;
-    int rc, p, i, k;
-    memset(row, 0, sizeof *row);
-    if ((rc = cli_path(path, sizeof path, err, "%s/case.json", casedir)) != SQ_OK) return rc;
-    if ((rc = sq_doc_load_file(path, &doc, err)) != SQ_OK) return rc;
-    root = sq_doc_root(doc);
-    nm = sq_node_get(root, "name");
-    snprintf(row->name, sizeof row->name, "%s", nm && nm->text ? nm->text : "?");
-    row->swa = num(root, "steering_wheel_angle_deg", 0);
-    nm = sq_node_get(root, "loads_source");
-    row->measured = nm && nm->text && !strcmp(nm->text, "measured");
-    nm = sq_node_get(root, "from_mbd");
-    row->from_mbd = nm && nm->text && !strcmp(nm->text, "true");
-    row->ltr = num(root, "vehicle.ltr", NAN);
-    row->ltr_roll = num(root, "vehicle.ltr_roll", NAN);
-    row->roll_deg = num(root, "vehicle.roll_deg", NAN);
-    row->dof = (int)num(root, "dof", 0);
-    pads = sq_node_get(root, "pads");
-    row->npads = pads && pads->kind == SQ_NODE_SEQ ? (int)pads->n : 0;
-    if (row->npads > RUN_MAX_PADS) row->npads = RUN_MAX_PADS;
-    for (p = 0; p < row->npads; p++) {
-        const sq_node *pd = pads->kids[p], *pn = sq_node_get(pd, "name");
-        snprintf(row->pad[p], sizeof row->pad[p], "%s", pn && pn->text ? pn->text : "pad");
-        row->sq[p] = num(pd, "sq_Pa", NAN);
-        row->mean_p[p] = num(pd, "mean_pressure_Pa", NAN);
-        row->cr[p] = num(pd, "contact_ratio", NAN);
-        row->fn[p] = num(pd, "normal_force_N", NAN);
-        row->ct[p] = num(pd, "centre_tangential_mm", NAN);
-        row->crad[p] = num(pd, "centre_radial_mm", NAN);
-        row->tilt[p][0] = num(pd, "backplate_tilt_radial_rad", NAN);
-        row->tilt[p][1] = num(pd, "backplate_tilt_tangential_rad", NAN);
-    }
-    for (i = 0; i < 4; i++) {
-        static const char *const d[4] = {"a_x1", "a_z1", "a_x2", "a_z2"};
-        snprintf(key, sizeof key, "knuckle_deflection_rad.%s", d[i]);
-        row->defl[i] = num(root, key, NAN);
-    }
-    { /* the attribution against the reference case */
-        const sq_node *at = sq_node_get(root, "attribution"), *parts = at ? sq_node_get(at, "parts") : NULL, *ref;
-        static const char *const tail[3] = {"sum", "full", "gap"};
-        int np = parts && parts->kind == SQ_NODE_SEQ ? (int)parts->n : 0;
-        if (at && np <= RUN_MAX_PARTS) {
-            ref = sq_node_get(at, "reference");
-            snprintf(row->attr_ref, sizeof row->attr_ref, "%s", ref && ref->text ? ref->text : "?");
-            row->nattr = np;
-            for (i = 0; i < np + 3; i++) {
-                const sq_node *e = i < np ? sq_node_get(parts->kids[i], "change") : sq_node_get(at, tail[i - np]);
-                const sq_node *ps = e ? sq_node_get(e, "pads") : NULL;
-                if (i < np) {
-                    const sq_node *in = sq_node_get(parts->kids[i], "input");
-                    snprintf(row->attr_name[i], sizeof row->attr_name[i], "%s", in && in->text ? in->text : "?");
-                }
-                row->attr_changed[i] = e ? (int)num(e, "points_changed", 0) : 0;
-                for (p = 0; p < RUN_MAX_PADS; p++)
-                    row->attr_dsq[i][p] = ps && ps->kind == SQ_NODE_SEQ && p < (int)ps->n ? num(ps->kids[p], "dsq_percent", NAN) : NAN;
-            }
-            row->gravity_mrad = 1e3 * num(at, "gravity_direction_change_rad", NAN);
-            row->gravity_bound_N = num(at, "gravity_load_change_bound_N", NAN);
-        }
-    }
-    cea = sq_node_get(root, "cea");
-    row->nmu = cea && cea->kind == SQ_NODE_SEQ ? (int)cea->n : 0;
-    if (row->nmu > RUN_MAX_MU) row->nmu = RUN_MAX_MU;
-    for (i = 0; i < row->nmu; i++) {
-        const sq_node *e = cea->kids[i], *u = sq_node_get(e, "unstable");
-        row->mu[i] = num(e, "mu", NAN);
-        row->nun[i] = u && u->kind == SQ_NODE_SEQ ? (int)u->n : 0;
-        if (row->nun[i] > RUN_MAX_UNSTABLE) row->nun[i] = RUN_MAX_UNSTABLE;
-        for (k = 0; k < row->nun[i]; k++) {
-            row->un[i][k][0] = num(u->kids[k], "freq_hz", NAN);
-            row->un[i][k][1] = num(u->kids[k], "real_per_s", NAN);
-            row->un[i][k][2] = num(u->kids[k], "damping_ratio", NAN);
-        }
-    }
-    sq_doc_free(&doc);
-    return SQ_OK;
-}
-
 /* the case the seed calls the squeal case: the largest steering angle, measured loads first */
-static int squeal_case(const run_row *rows, int n)
+static int squeal_case(const pl_case *rows, int n)
 {
     int i, best = 0;
     for (i = 1; i < n; i++) {
@@ -115,7 +22,7 @@ static int squeal_case(const run_row *rows, int n)
 }
 
 /* the unstable mode of row nearest the band centre at mu index m (-1: none) */
-static int nearest_in_band(const run_row *r, int m, const double band[2])
+static int nearest_in_band(const pl_case *r, int m, const double band[2])
 {
     double c = 0.5 * (band[0] + band[1]), bd = HUGE_VAL;
     int k, best = -1;
@@ -128,7 +35,7 @@ static int nearest_in_band(const run_row *r, int m, const double band[2])
 }
 
 /* the straight-braking case: steering angle 0 with the model's loads (else any at 0), or -1 */
-static int straight_case(const run_row *rows, int n)
+static int straight_case(const pl_case *rows, int n)
 {
     int i, best = -1;
     for (i = 0; i < n; i++)
@@ -138,43 +45,43 @@ static int straight_case(const run_row *rows, int n)
 
 /* attribution.png: per case with an attribution, the Sq change of each pad that each input
  * makes alone, then the parts' sum and the full change (bars) */
-static int attribution_plot(const char *dir, const run_row *rows, int n, sq_error *err)
+static int attribution_plot(const char *dir, const pl_case *rows, int n, sq_error *err)
 {
-    char path[4096], (*title)[200] = NULL, (*lab)[RUN_MAX_PADS][64] = NULL;
+    char path[4096], (*title)[200] = NULL, (*lab)[PL_MAX_PADS][64] = NULL;
     const char **tics = NULL;
     double *xy = NULL;
     rp_series *sr = NULL;
     rp_panel *pl = NULL;
     rp_categories *ct = NULL;
     int i, k, p, na = 0, q = 0, rc;
-    const int per = RUN_MAX_PARTS + 2;
+    const int per = PL_MAX_PARTS + 2;
     for (i = 0; i < n; i++) na += rows[i].nattr > 0;
     if (na == 0) return SQ_OK;
-    xy = sq_malloc((size_t)na * RUN_MAX_PADS * 2 * per * sizeof *xy);
+    xy = sq_malloc((size_t)na * PL_MAX_PADS * 2 * per * sizeof *xy);
     tics = sq_malloc((size_t)na * per * sizeof *tics);
-    sr = sq_malloc((size_t)na * RUN_MAX_PADS * sizeof *sr);
+    sr = sq_malloc((size_t)na * PL_MAX_PADS * sizeof *sr);
     pl = sq_malloc((size_t)na * sizeof *pl);
     ct = sq_malloc((size_t)na * sizeof *ct);
     title = sq_malloc((size_t)na * sizeof *title);
     lab = sq_malloc((size_t)na * sizeof *lab);
     if (!xy || !tics || !sr || !pl || !ct || !title || !lab) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
     for (i = 0; i < n; i++) {
-        const run_row *r = &rows[i];
+        const pl_case *r = &rows[i];
         int nb = r->nattr + 2, np = r->npads;
         if (r->nattr == 0) continue;
         for (k = 0; k < nb; k++) tics[q * per + k] = k < r->nattr ? r->attr_name[k] : k == r->nattr ? "sum of parts" : "full change";
         for (p = 0; p < np; p++) {
-            double *x = xy + ((size_t)q * RUN_MAX_PADS + p) * 2 * per, *y = x + per;
+            double *x = xy + ((size_t)q * PL_MAX_PADS + p) * 2 * per, *y = x + per;
             for (k = 0; k < nb; k++) {
                 x[k] = k + (p - 0.5 * (np - 1)) * 0.8 / np;
                 y[k] = r->attr_dsq[k][p];
             }
-            snprintf(lab[q][p], sizeof lab[q][p], "%s pad", r->pad[p]);
-            sr[q * RUN_MAX_PADS + p] = (rp_series){lab[q][p], x, y, (size_t)nb, 1,
+            snprintf(lab[q][p], sizeof lab[q][p], "%s pad", r->pad[p].name);
+            sr[q * PL_MAX_PADS + p] = (rp_series){lab[q][p], x, y, (size_t)nb, 1,
                                                    p == 0 ? "boxes lc rgb '#3b6fb6'" : "boxes lc rgb '#d9822b'", NULL};
         }
         snprintf(title[q], sizeof title[q], "%s against %s: Sq change from each input alone", r->name, r->attr_ref);
-        pl[q] = (rp_panel){title[q], "", "Sq change [% of the reference]", 0, &sr[q * RUN_MAX_PADS], np, 1, 0, NULL};
+        pl[q] = (rp_panel){title[q], "", "Sq change [% of the reference]", 0, &sr[q * PL_MAX_PADS], np, 1, 0, NULL};
         ct[q] = (rp_categories){tics + q * per, nb, 0.8 / (np ? np : 1)};
         q++;
     }
@@ -193,14 +100,14 @@ done:
 
 #define W 32 /* plot columns per case: angle, ltr, roll, sq[4], cr[4], defl[4], dsq[4], tilt[4][2] */
 
-static int plots(const char *dir, const run_row *rows, int n, sq_error *err)
+static int plots(const char *dir, const pl_case *rows, int n, sq_error *err)
 {
     char path[4096];
     double *x = sq_malloc((size_t)(n ? n : 1) * W * sizeof *x), *buf = NULL;
     rp_series s[8];
     rp_panel pl[3];
     int i, p, rc = SQ_OK, np = rows[0].npads, tot = 0, q = 0, any_mbd = 0;
-    char lab[RUN_MAX_PADS][2][64];
+    char lab[PL_MAX_PADS][2][64];
     if (!x) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     int st = straight_case(rows, n);
     for (i = 0; i < n; i++) { /* columns: angle, ltr, roll, sq[4], cr[4], defl[4], dsq[4], tilt[4][2] */
@@ -208,16 +115,16 @@ static int plots(const char *dir, const run_row *rows, int n, sq_error *err)
         c[0] = -rows[i].swa; /* right turns are negative (ISO): plot the angle turned right */
         c[1] = rows[i].ltr;
         c[2] = rows[i].roll_deg;
-        for (p = 0; p < RUN_MAX_PADS; p++) {
-            c[3 + p] = p < rows[i].npads ? 1e-6 * rows[i].sq[p] : NAN;
-            c[7 + p] = p < rows[i].npads ? rows[i].cr[p] : NAN;
+        for (p = 0; p < PL_MAX_PADS; p++) {
+            c[3 + p] = p < rows[i].npads ? 1e-6 * rows[i].pad[p].sq : NAN;
+            c[7 + p] = p < rows[i].npads ? rows[i].pad[p].cr : NAN;
         }
         for (p = 0; p < 4; p++) c[11 + p] = 1e3 * rows[i].defl[p];
-        for (p = 0; p < RUN_MAX_PADS; p++) { /* Sq against straight braking, %; tilts, urad */
-            c[15 + p] = st >= 0 && p < rows[i].npads && p < rows[st].npads && rows[st].sq[p] > 0
-                            ? 100 * (rows[i].sq[p] / rows[st].sq[p] - 1) : NAN;
-            c[19 + 2 * p] = p < rows[i].npads ? 1e6 * rows[i].tilt[p][0] : NAN;
-            c[20 + 2 * p] = p < rows[i].npads ? 1e6 * rows[i].tilt[p][1] : NAN;
+        for (p = 0; p < PL_MAX_PADS; p++) { /* Sq against straight braking, %; tilts, urad */
+            c[15 + p] = st >= 0 && p < rows[i].npads && p < rows[st].npads && rows[st].pad[p].sq > 0
+                            ? 100 * (rows[i].pad[p].sq / rows[st].pad[p].sq - 1) : NAN;
+            c[19 + 2 * p] = p < rows[i].npads ? 1e6 * rows[i].pad[p].tilt[0] : NAN;
+            c[20 + 2 * p] = p < rows[i].npads ? 1e6 * rows[i].pad[p].tilt[1] : NAN;
         }
         any_mbd |= rows[i].from_mbd;
         for (p = 0; p < rows[i].nmu; p++) tot += rows[i].nun[p];
@@ -230,9 +137,9 @@ static int plots(const char *dir, const run_row *rows, int n, sq_error *err)
         if ((rc = sq_path_join(path, sizeof path, dir, "ltr_roll.png", err)) == SQ_OK) rc = rp_plot(path, pl, 2, 900, 800, err);
         if (rc != SQ_OK) goto done;
     }
-    for (p = 0; p < np && p < RUN_MAX_PADS; p++) {
-        snprintf(lab[p][0], sizeof lab[p][0], "Sq %s pad", rows[0].pad[p]);
-        snprintf(lab[p][1], sizeof lab[p][1], "contact ratio %s pad", rows[0].pad[p]);
+    for (p = 0; p < np && p < PL_MAX_PADS; p++) {
+        snprintf(lab[p][0], sizeof lab[p][0], "Sq %s pad", rows[0].pad[p].name);
+        snprintf(lab[p][1], sizeof lab[p][1], "contact ratio %s pad", rows[0].pad[p].name);
         s[p] = (rp_series){lab[p][0], x, x + 3 + p, (size_t)n, W, "linespoints pt 7 lw 2", NULL};
         s[4 + p] = (rp_series){lab[p][1], x, x + 7 + p, (size_t)n, W, "linespoints pt 7 lw 2", NULL};
     }
@@ -241,9 +148,9 @@ static int plots(const char *dir, const run_row *rows, int n, sq_error *err)
     if ((rc = sq_path_join(path, sizeof path, dir, "sq.png", err)) == SQ_OK) rc = rp_plot(path, pl, 2, 900, 800, err);
     if (rc != SQ_OK) goto done;
     if (st >= 0) { /* the change from straight braking, per pad */
-        char dl[RUN_MAX_PADS][64];
-        for (p = 0; p < np && p < RUN_MAX_PADS; p++) {
-            snprintf(dl[p], sizeof dl[p], "%s pad", rows[0].pad[p]);
+        char dl[PL_MAX_PADS][64];
+        for (p = 0; p < np && p < PL_MAX_PADS; p++) {
+            snprintf(dl[p], sizeof dl[p], "%s pad", rows[0].pad[p].name);
             s[p] = (rp_series){dl[p], x, x + 15 + p, (size_t)n, W, "linespoints pt 7 lw 2", NULL};
         }
         pl[0] = (rp_panel){"Sq change from straight braking", "steering-wheel angle, right [deg]", "Sq / Sq(straight) - 1 [%]",
@@ -252,11 +159,11 @@ static int plots(const char *dir, const run_row *rows, int n, sq_error *err)
         if (rc != SQ_OK) goto done;
     }
     { /* the backplates' tilt against the friction ring under each pad */
-        char tl[RUN_MAX_PADS][2][64];
+        char tl[PL_MAX_PADS][2][64];
         int ns = 0;
-        for (p = 0; p < np && p < RUN_MAX_PADS && p < 4; p++) {
-            snprintf(tl[p][0], sizeof tl[p][0], "%s pad, about the radial axis", rows[0].pad[p]);
-            snprintf(tl[p][1], sizeof tl[p][1], "%s pad, about the tangential axis", rows[0].pad[p]);
+        for (p = 0; p < np && p < PL_MAX_PADS && p < 4; p++) {
+            snprintf(tl[p][0], sizeof tl[p][0], "%s pad, about the radial axis", rows[0].pad[p].name);
+            snprintf(tl[p][1], sizeof tl[p][1], "%s pad, about the tangential axis", rows[0].pad[p].name);
             s[ns++] = (rp_series){tl[p][0], x, x + 19 + 2 * p, (size_t)n, W, "linespoints pt 7 lw 2", NULL};
             s[ns++] = (rp_series){tl[p][1], x, x + 20 + 2 * p, (size_t)n, W, "linespoints pt 5 lw 2 dt 2", NULL};
         }
@@ -322,16 +229,53 @@ static void csv_table(sq_buf *h, const char *path)
     fclose(f);
 }
 
+/* text into HTML */
+static void html_text(sq_buf *h, const char *t)
+{
+    for (; *t; t++) {
+        if (*t == '<') sq_buf_puts(h, "&lt;");
+        else if (*t == '>') sq_buf_puts(h, "&gt;");
+        else if (*t == '&') sq_buf_puts(h, "&amp;");
+        else sq_buf_append(h, t, 1);
+    }
+}
+
+/* What the cases' stages warned of (ARPACK's partial convergence, a force balance, a basis that
+ * stops short, a corner with another piston), case by case. */
+static void warnings_html(sq_buf *h, const pl_case *rows, int n)
+{
+    int i, k, any = 0;
+    for (i = 0; i < n; i++) any += rows[i].warn.n + rows[i].warn.dropped;
+    sq_buf_printf(h, "<h2>Warnings</h2>\n<p class=\"note\">%d warning%s in %d case%s (each case's also in its "
+                     "<code>case.json</code>, <code>warnings</code>).</p>\n",
+                  any, any == 1 ? "" : "s", n, n == 1 ? "" : "s");
+    if (!any) return;
+    sq_buf_puts(h, "<table><tr><th>case</th><th>where</th><th>what</th></tr>\n");
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < rows[i].warn.n; k++) {
+            sq_buf_puts(h, "<tr><td>");
+            html_text(h, rows[i].name);
+            sq_buf_puts(h, "</td><td style=\"text-align:left\">");
+            html_text(h, rows[i].warn.w[k].where);
+            sq_buf_puts(h, "</td><td style=\"text-align:left\">");
+            html_text(h, rows[i].warn.w[k].what);
+            sq_buf_puts(h, "</td></tr>\n");
+        }
+        if (rows[i].warn.dropped) sq_buf_printf(h, "<tr><td>%s</td><td></td><td>%d more</td></tr>\n", rows[i].name, rows[i].warn.dropped);
+    }
+    sq_buf_puts(h, "</table>\n");
+}
+
 static const char *css =
     "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}"
     "table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #bbb;padding:3px 7px;"
     "text-align:right}th{background:#eee}img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}"
     "h2{border-bottom:2px solid #ccc;margin-top:2em}.note{color:#555}</style>\n";
 
-int cli_run_report(const char *dir, const char *config, const char *const *names, int n,
-                   const mbd_pipeline *pipe, sq_error *err)
+int pl_report(const char *dir, const char *config, const char *const *names, int n, const pl_config *pc,
+              sq_error *err)
 {
-    run_row *rows = sq_calloc((size_t)(n ? n : 1), sizeof *rows);
+    pl_case *rows = sq_calloc((size_t)(n ? n : 1), sizeof *rows);
     sq_buf h, js;
     sq_csv c, u;
     char path[4096];
@@ -347,9 +291,9 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
     for (i = 0; i < n; i++) {
         char cd[4096];
         FILE *f;
-        if ((rc = cli_path(cd, sizeof cd, err, "%s/cases/%s", dir, names[i])) != SQ_OK) goto done;
-        if ((rc = cli_run_row_read(cd, &rows[i], err)) != SQ_OK) goto done;
-        if ((rc = cli_path(path, sizeof path, err, "%s/case.json", cd)) != SQ_OK) goto done;
+        if ((rc = sq_pathf(cd, sizeof cd, err, "%s/cases/%s", dir, names[i])) != SQ_OK) goto done;
+        if ((rc = pl_case_read(cd, &rows[i], err)) != SQ_OK) goto done;
+        if ((rc = sq_pathf(path, sizeof path, err, "%s/case.json", cd)) != SQ_OK) goto done;
         if ((f = fopen(path, "r")) != NULL) { /* all results as JSON: the case files as they are */
             char b[8192];
             size_t got;
@@ -358,20 +302,20 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
             fclose(f);
         }
         for (p = 0; p < rows[i].npads; p++) {
-            const run_row *r = &rows[i];
+            const pl_case *r = &rows[i];
             sq_csv_str(&c, r->name);
             sq_csv_num(&c, r->swa);
             sq_csv_num(&c, r->ltr);
             sq_csv_num(&c, r->roll_deg);
-            sq_csv_str(&c, r->pad[p]);
-            sq_csv_num(&c, r->sq[p]);
-            sq_csv_num(&c, r->mean_p[p]);
-            sq_csv_num(&c, r->cr[p]);
-            sq_csv_num(&c, r->fn[p]);
-            sq_csv_num(&c, r->ct[p]);
-            sq_csv_num(&c, r->crad[p]);
+            sq_csv_str(&c, r->pad[p].name);
+            sq_csv_num(&c, r->pad[p].sq);
+            sq_csv_num(&c, r->pad[p].mean_p);
+            sq_csv_num(&c, r->pad[p].cr);
+            sq_csv_num(&c, r->pad[p].fn);
+            sq_csv_num(&c, r->pad[p].ct);
+            sq_csv_num(&c, r->pad[p].crad);
             for (k = 0; k < 4; k++) sq_csv_num(&c, r->defl[k]);
-            for (k = 0; k < 2; k++) sq_csv_num(&c, 1e6 * r->tilt[p][k]);
+            for (k = 0; k < 2; k++) sq_csv_num(&c, 1e6 * r->pad[p].tilt[k]);
             for (k = m = 0; m < r->nmu; m++) k += r->nun[m];
             sq_csv_num(&c, k);
             sq_csv_endrow(&c);
@@ -399,15 +343,15 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
                       "all results: <a href=\"report.json\">report.json</a>; per case: <code>cases/NAME/</code>.</p>\n",
                   config, SQ_VERSION, config, n, rows[0].dof, "FE model's", rows[sc].name);
     { /* what moved with steering, against seed 001's trend */
-        const run_row *a = &rows[lo], *b = &rows[sc];
+        const pl_case *a = &rows[lo], *b = &rows[sc];
         int rising = 0, nua = 0, nub = 0;
         sq_buf_puts(&h, "<h2>Summary</h2>\n<ul>\n");
         for (p = 0; p < a->npads && p < b->npads; p++) {
-            rising += b->sq[p] > a->sq[p];
+            rising += b->pad[p].sq > a->pad[p].sq;
             sq_buf_printf(&h, "<li>%s pad: Sq %.4g MPa (%s) &rarr; %.4g MPa (%s), %+.1f %%; contact ratio %.3f &rarr; %.3f; "
                               "centre of pressure moves %+.2f mm tangentially, %+.2f mm radially.</li>\n",
-                          a->pad[p], 1e-6 * a->sq[p], a->name, 1e-6 * b->sq[p], b->name,
-                          100 * (b->sq[p] - a->sq[p]) / a->sq[p], a->cr[p], b->cr[p], b->ct[p] - a->ct[p], b->crad[p] - a->crad[p]);
+                          a->pad[p].name, 1e-6 * a->pad[p].sq, a->name, 1e-6 * b->pad[p].sq, b->name,
+                          100 * (b->pad[p].sq - a->pad[p].sq) / a->pad[p].sq, a->pad[p].cr, b->pad[p].cr, b->pad[p].ct - a->pad[p].ct, b->pad[p].crad - a->pad[p].crad);
         }
         sq_buf_printf(&h, "<li>Seed 001 (Fig. 11): Sq rises with the steering angle. From %s to %s it rises on %d of %d pads.</li>\n",
                       a->name, b->name, rising, a->npads);
@@ -418,7 +362,7 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
             if (hm >= 0 && hm != sc) {
                 sq_buf_printf(&h, "<li>With the vehicle model's loads (%s to %s): Sq", a->name, rows[hm].name);
                 for (p = 0; p < a->npads && p < rows[hm].npads; p++)
-                    sq_buf_printf(&h, "%s %s %+.2f %%", p ? "," : "", a->pad[p], 100 * (rows[hm].sq[p] - a->sq[p]) / a->sq[p]);
+                    sq_buf_printf(&h, "%s %s %+.2f %%", p ? "," : "", a->pad[p].name, 100 * (rows[hm].pad[p].sq - a->pad[p].sq) / a->pad[p].sq);
                 sq_buf_puts(&h, ".</li>\n");
             }
         }
@@ -427,9 +371,9 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
         sq_buf_printf(&h, "<li>Unstable modes over the %d friction coefficients: %d in %s, %d in %s.</li>\n", b->nmu, nua,
                       a->name, nub, b->name);
         {
-            double bestf = NAN, bestr = 0, bestmu = 0, c0 = 0.5 * (pipe->squeal_band_hz[0] + pipe->squeal_band_hz[1]);
+            double bestf = NAN, bestr = 0, bestmu = 0, c0 = 0.5 * (pc->squeal_band_hz[0] + pc->squeal_band_hz[1]);
             for (m = 0; m < b->nmu; m++) {
-                int q = nearest_in_band(b, m, pipe->squeal_band_hz);
+                int q = nearest_in_band(b, m, pc->squeal_band_hz);
                 if (q >= 0 && (isnan(bestf) || fabs(b->un[m][q][0] - c0) < fabs(bestf - c0))) {
                     bestf = b->un[m][q][0];
                     bestr = b->un[m][q][1];
@@ -441,23 +385,24 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
             else
                 sq_buf_printf(&h, "<li>Measured squeal band (seed 001: 3289 Hz road test) %.0f&ndash;%.0f Hz: the nearest "
                                   "unstable mode of %s is %.0f Hz (%+.1f 1/s at mu = %.2f), %s the band.</li>\n",
-                              pipe->squeal_band_hz[0], pipe->squeal_band_hz[1], b->name, bestf, bestr, bestmu,
-                              bestf >= pipe->squeal_band_hz[0] && bestf <= pipe->squeal_band_hz[1] ? "inside" : "outside");
+                              pc->squeal_band_hz[0], pc->squeal_band_hz[1], b->name, bestf, bestr, bestmu,
+                              bestf >= pc->squeal_band_hz[0] && bestf <= pc->squeal_band_hz[1] ? "inside" : "outside");
         }
         sq_buf_puts(&h, "</ul>\n");
     }
+    warnings_html(&h, rows, n);
     sq_buf_puts(&h, "<h2>Vehicle: load transfer and roll</h2>\n");
     if (rows[0].from_mbd) sq_buf_puts(&h, "<img src=\"ltr_roll.png\" alt=\"LTR and roll against steering angle\">\n");
     else sq_buf_puts(&h, "<p>(cases from a bridge file: no vehicle model)</p>\n");
     sq_buf_puts(&h, "<table><tr><th>case</th><th>steering [deg]</th><th>LTR</th><th>LTR (roll)</th><th>roll [deg]</th>");
     for (p = 0; p < rows[0].npads; p++)
-        sq_buf_printf(&h, "<th>Sq %s [MPa]</th><th>contact ratio %s</th>", rows[0].pad[p], rows[0].pad[p]);
+        sq_buf_printf(&h, "<th>Sq %s [MPa]</th><th>contact ratio %s</th>", rows[0].pad[p].name, rows[0].pad[p].name);
     sq_buf_puts(&h, "<th>a_x1 [mrad]</th><th>a_z1</th><th>a_x2</th><th>a_z2</th></tr>\n");
     for (i = 0; i < n; i++) {
-        const run_row *r = &rows[i];
+        const pl_case *r = &rows[i];
         sq_buf_printf(&h, "<tr><td>%s</td><td>%.0f</td><td>%.4f</td><td>%.4f</td><td>%.3f</td>", r->name, r->swa, r->ltr,
                       r->ltr_roll, r->roll_deg);
-        for (p = 0; p < r->npads; p++) sq_buf_printf(&h, "<td>%.4f</td><td>%.3f</td>", 1e-6 * r->sq[p], r->cr[p]);
+        for (p = 0; p < r->npads; p++) sq_buf_printf(&h, "<td>%.4f</td><td>%.3f</td>", 1e-6 * r->pad[p].sq, r->pad[p].cr);
         for (k = 0; k < 4; k++) sq_buf_printf(&h, "<td>%.4f</td>", 1e3 * r->defl[k]);
         sq_buf_puts(&h, "</tr>\n");
     }
@@ -478,10 +423,10 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
                             "as given.</p>\n<img src=\"attribution.png\" alt=\"attribution of the Sq change\">\n"
                             "<table><tr><th>case</th><th>reference</th>");
             for (p = 0; p < rows[0].npads; p++)
-                sq_buf_printf(&h, "<th>%s: full [%%]</th><th>sum of parts [%%]</th><th>gap [%%]</th>", rows[0].pad[p]);
+                sq_buf_printf(&h, "<th>%s: full [%%]</th><th>sum of parts [%%]</th><th>gap [%%]</th>", rows[0].pad[p].name);
             sq_buf_puts(&h, "<th>points changed (full / parts)</th><th>largest input</th><th>gravity turn [mrad] (load bound [N])</th></tr>\n");
             for (i = 0; i < n; i++) {
-                const run_row *r = &rows[i];
+                const pl_case *r = &rows[i];
                 int big = 0, a;
                 double bv = -1;
                 if (!r->nattr) continue;
@@ -506,12 +451,12 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
                     "pad of length L is a misfit of theta L that the lining's compression (about 1.6 um at 1 MPa) must take up.</p>\n"
                     "<img src=\"tilt.png\" alt=\"backplate tilt relative to the ring\">\n<table><tr><th>case</th>");
     for (p = 0; p < rows[0].npads; p++)
-        sq_buf_printf(&h, "<th>%s about radial [urad]</th><th>%s about tangential [urad]</th>", rows[0].pad[p], rows[0].pad[p]);
+        sq_buf_printf(&h, "<th>%s about radial [urad]</th><th>%s about tangential [urad]</th>", rows[0].pad[p].name, rows[0].pad[p].name);
     sq_buf_puts(&h, "</tr>\n");
     for (i = 0; i < n; i++) {
         sq_buf_printf(&h, "<tr><td>%s</td>", rows[i].name);
         for (p = 0; p < rows[i].npads; p++)
-            sq_buf_printf(&h, "<td>%.2f</td><td>%.2f</td>", 1e6 * rows[i].tilt[p][0], 1e6 * rows[i].tilt[p][1]);
+            sq_buf_printf(&h, "<td>%.2f</td><td>%.2f</td>", 1e6 * rows[i].pad[p].tilt[0], 1e6 * rows[i].pad[p].tilt[1]);
         sq_buf_puts(&h, "</tr>\n");
     }
     sq_buf_puts(&h, "</table>\n");
@@ -526,8 +471,8 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
     }
     sq_buf_puts(&h, "<h2>Unstable modes against steering angle and mu</h2>\n<img src=\"unstable.png\" alt=\"unstable modes\">\n");
     sq_buf_printf(&h, "<h3>At the squeal case %s (seed 001 Table 5 layout): per mu, the unstable mode nearest the "
-                      "band %.0f&ndash;%.0f Hz</h3>\n<table><tr><th>mu</th>", rows[sc].name, pipe->squeal_band_hz[0],
-                  pipe->squeal_band_hz[1]);
+                      "band %.0f&ndash;%.0f Hz</h3>\n<table><tr><th>mu</th>", rows[sc].name, pc->squeal_band_hz[0],
+                  pc->squeal_band_hz[1]);
     for (m = 0; m < rows[sc].nmu; m++) sq_buf_printf(&h, "<th>%.3g</th>", rows[sc].mu[m]);
     {
         static const char *const what[3] = {"frequency [Hz]", "real part [1/s]", "damping ratio"};
@@ -535,7 +480,7 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
         for (w = 0; w < 3; w++) {
             sq_buf_printf(&h, "</tr>\n<tr><th>%s</th>", what[w]);
             for (m = 0; m < rows[sc].nmu; m++) {
-                int q = nearest_in_band(&rows[sc], m, pipe->squeal_band_hz);
+                int q = nearest_in_band(&rows[sc], m, pc->squeal_band_hz);
                 if (q < 0) sq_buf_puts(&h, "<td>-</td>");
                 else sq_buf_printf(&h, w == 2 ? "<td>%.4g</td>" : "<td>%.1f</td>", rows[sc].un[m][q][w]);
             }
@@ -554,7 +499,7 @@ int cli_run_report(const char *dir, const char *config, const char *const *names
                     "about the vehicle x and z axes, from the FE corner's static solution.</p>\n"
                     "<img src=\"deflection.png\" alt=\"knuckle deflection angles\">\n");
     sq_buf_printf(&h, "<h2>Connection points at %s (seed 001 Table 2; seed values beside ours)</h2>\n", rows[sc].name);
-    if ((rc = cli_path(path, sizeof path, err, "%s/cases/%s/table2.csv", dir, rows[sc].name)) != SQ_OK) goto done;
+    if ((rc = sq_pathf(path, sizeof path, err, "%s/cases/%s/table2.csv", dir, rows[sc].name)) != SQ_OK) goto done;
     csv_table(&h, path);
     sq_buf_puts(&h, "</body></html>\n");
     if (h.failed || js.failed) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
@@ -575,17 +520,17 @@ done:
     return rc;
 }
 
-int cli_run_compare(const char *dir, const char *a, const char *b, sq_error *err)
+int pl_compare(const char *dir, const char *a, const char *b, sq_error *err)
 {
-    run_row r[2];
+    pl_case r[2];
     const char *nm[2] = {a, b};
     sq_buf h;
     char path[4096];
     int i, p, m, k, rc;
     for (i = 0; i < 2; i++) {
         char cd[4096];
-        if ((rc = cli_path(cd, sizeof cd, err, "%s/cases/%s", dir, nm[i])) != SQ_OK) return rc;
-        if ((rc = cli_run_row_read(cd, &r[i], err)) != SQ_OK) return rc;
+        if ((rc = sq_pathf(cd, sizeof cd, err, "%s/cases/%s", dir, nm[i])) != SQ_OK) return rc;
+        if ((rc = pl_case_read(cd, &r[i], err)) != SQ_OK) return rc;
     }
     sq_buf_init(&h);
     sq_buf_printf(&h, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>squeal compare %s %s</title>\n%s</head><body>\n"
@@ -599,15 +544,15 @@ int cli_run_compare(const char *dir, const char *a, const char *b, sq_error *err
         static const char *const q[6] = {"Sq [MPa]", "mean pressure [MPa]", "contact ratio", "normal force [N]",
                                          "centre of pressure, tangential [mm]", "centre of pressure, radial [mm]"};
         for (i = 0; i < 2; i++) {
-            v[0][i] = 1e-6 * r[i].sq[p];
-            v[1][i] = 1e-6 * r[i].mean_p[p];
-            v[2][i] = r[i].cr[p];
-            v[3][i] = r[i].fn[p];
-            v[4][i] = r[i].ct[p];
-            v[5][i] = r[i].crad[p];
+            v[0][i] = 1e-6 * r[i].pad[p].sq;
+            v[1][i] = 1e-6 * r[i].pad[p].mean_p;
+            v[2][i] = r[i].pad[p].cr;
+            v[3][i] = r[i].pad[p].fn;
+            v[4][i] = r[i].pad[p].ct;
+            v[5][i] = r[i].pad[p].crad;
         }
         for (k = 0; k < 6; k++)
-            sq_buf_printf(&h, "<tr><th>%s pad: %s</th><td>%.4g</td><td>%.4g</td><td>%+.4g</td></tr>\n", r[0].pad[p], q[k],
+            sq_buf_printf(&h, "<tr><th>%s pad: %s</th><td>%.4g</td><td>%.4g</td><td>%+.4g</td></tr>\n", r[0].pad[p].name, q[k],
                           v[k][0], v[k][1], v[k][1] - v[k][0]);
     }
     for (k = 0; k < 4; k++) {

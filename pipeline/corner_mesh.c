@@ -2,11 +2,10 @@
  * meshes the corner recipe (data/meshes/corner.geo, its DefineConstants set with -setnumber) and
  * writes the joints' reference nodes that move with the dimensions; gmsh_post (built beside this
  * program) turns the export into solids and element-face surfaces; corner.inp includes the mesh,
- * the reference nodes and the joints and materials (corner_model.inp beside the recipe). */
+ * the reference nodes and the joints and materials (corner_model.inp beside the recipe). The
+ * programs' paths come in pl_tools; what is happening goes to the progress callback. */
 #define _XOPEN_SOURCE 700
-#include "cli.h"
-#include "../fe/fe.h"
-#include "../mbd/mbd.h"
+#include "pl.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -36,15 +35,14 @@ static int run_logged(char *const *argv, const char *log)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, int quiet, char *inp, size_t ninp,
-                    sq_error *err)
+int pl_corner_mesh(const char *config, const mbd_config *cfg, const pl_config *pc, const pl_tools *tools,
+                   const char *dir, const sq_progress *prog, char *inp, size_t ninp, sq_error *err)
 {
     const mbd_vehicle *v = &cfg->veh;
-    char geo[4096], model[4300], exe[4096], post[4200], ref[4200], raw[4200], mesh[4200], log[4200], params[4200];
+    char geo[4096], model[4300], post[4200], ref[4200], raw[4200], mesh[4200], log[4200], params[4200];
     char tmp[4300], val[12][32], lev[8], text[4600];
     char *argv[56];
     int rc, a = 0, k, st;
-    ssize_t len;
     FILE *f;
     const struct { const char *name; double value; } num[12] = {
         {"r_out", 0.5e-3 * v->front_disc_diameter_mm},       {"r_in", 0.5e-3 * v->front_ring_inner_diameter_mm},
@@ -54,30 +52,28 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
         {"r_piston", 0.5e-3 * v->front_piston_diameter_mm},  {"vented", v->front_disc_vented},
         {"n_vanes", v->front_vanes},                         {"t_vent", 1e-3 * v->front_vent_width_mm}};
     /* the recipe, its joints beside it, gmsh_post beside this program */
-    if ((rc = cli_beside(config, cfg->pipe.corner_geo, geo, sizeof geo, err)) != SQ_OK) return rc;
+    if ((rc = sq_path_beside(config, pc->corner_geo, geo, sizeof geo, err)) != SQ_OK) return rc;
     if (access(geo, R_OK) != 0)
         return sq_error_set(err, SQ_ERR_IO, config, 0, 0, "pipeline.corner_geo", NULL, NULL, "cannot read %s", geo);
-    if ((rc = cli_beside(geo, "corner_model.inp", model, sizeof model, err)) != SQ_OK) return rc;
+    if ((rc = sq_path_beside(geo, "corner_model.inp", model, sizeof model, err)) != SQ_OK) return rc;
     if (!realpath(model, tmp))
         return sq_error_set(err, SQ_ERR_IO, model, 0, 0, NULL, NULL, NULL, "the corner's joints are missing beside %s", geo);
     snprintf(model, sizeof model, "%s", tmp);
-    len = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (len <= 0) return sq_error_set(err, SQ_ERR_IO, "/proc/self/exe", 0, 0, NULL, NULL, NULL, "cannot find this program");
-    exe[len] = 0;
-    *strrchr(exe, '/') = 0;
-    if ((rc = cli_path(post, sizeof post, err, "%s/gmsh_post", exe)) != SQ_OK) return rc;
+    if (!tools || !tools->gmsh_post || !tools->gmsh_post[0])
+        return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "pl_tools.gmsh_post", NULL, NULL, "the path of gmsh_post is not given");
+    if ((rc = sq_pathf(post, sizeof post, err, "%s", tools->gmsh_post)) != SQ_OK) return rc;
     if (access(post, X_OK) != 0)
-        return sq_error_set(err, SQ_ERR_IO, post, 0, 0, NULL, NULL, NULL, "not found beside squeal (make builds it)");
+        return sq_error_set(err, SQ_ERR_IO, post, 0, 0, NULL, NULL, NULL, "gmsh_post not found (make builds it)");
     if ((rc = sq_mkdir_p(dir, err)) != SQ_OK) return rc;
     if (!realpath(dir, tmp)) return sq_error_set(err, SQ_ERR_IO, dir, 0, 0, NULL, NULL, NULL, "cannot resolve");
-    if ((rc = cli_path(ref, sizeof ref, err, "%s/corner_ref.inp", tmp)) != SQ_OK ||
-        (rc = cli_path(raw, sizeof raw, err, "%s/corner_gmsh.inp", tmp)) != SQ_OK ||
-        (rc = cli_path(mesh, sizeof mesh, err, "%s/corner_mesh.inp", tmp)) != SQ_OK ||
-        (rc = cli_path(log, sizeof log, err, "%s/gmsh.log", tmp)) != SQ_OK ||
-        (rc = cli_path(params, sizeof params, err, "%s/corner.params", tmp)) != SQ_OK ||
-        (rc = cli_path(inp, ninp, err, "%s/corner.inp", tmp)) != SQ_OK) return rc;
+    if ((rc = sq_pathf(ref, sizeof ref, err, "%s/corner_ref.inp", tmp)) != SQ_OK ||
+        (rc = sq_pathf(raw, sizeof raw, err, "%s/corner_gmsh.inp", tmp)) != SQ_OK ||
+        (rc = sq_pathf(mesh, sizeof mesh, err, "%s/corner_mesh.inp", tmp)) != SQ_OK ||
+        (rc = sq_pathf(log, sizeof log, err, "%s/gmsh.log", tmp)) != SQ_OK ||
+        (rc = sq_pathf(params, sizeof params, err, "%s/corner.params", tmp)) != SQ_OK ||
+        (rc = sq_pathf(inp, ninp, err, "%s/corner.inp", tmp)) != SQ_OK) return rc;
     /* the same recipe and dimensions as last time: keep the mesh */
-    k = snprintf(text, sizeof text, "squeal corner mesh: %s level %s", geo, level_name[cfg->pipe.corner_level]);
+    k = snprintf(text, sizeof text, "squeal corner mesh: %s level %s", geo, level_name[pc->corner_level]);
     for (a = 0; a < 12; a++) /* geo < 4096 characters: 12 numbers fit in the rest */
         k += snprintf(text + k, sizeof text - (size_t)k, " %s=%.9g", num[a].name, num[a].value);
     snprintf(text + k, sizeof text - (size_t)k, "\n");
@@ -87,14 +83,16 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
         old[n] = 0;
         fclose(f);
         if (!strcmp(old, text) && access(inp, R_OK) == 0 && access(mesh, R_OK) == 0 && access(ref, R_OK) == 0) {
-            if (!quiet) fprintf(stderr, "squeal: corner: %s (kept: the same dimensions)\n", inp);
+            char msg[4200];
+            snprintf(msg, sizeof msg, "corner mesh %s (kept: the same dimensions)", inp);
+            sq_progress_report(prog, msg, 1.0);
             return SQ_OK;
         }
     }
     remove(params);
-    snprintf(lev, sizeof lev, "%d", cfg->pipe.corner_level);
+    snprintf(lev, sizeof lev, "%d", pc->corner_level);
     a = 0;
-    argv[a++] = "gmsh";
+    argv[a++] = (char *)(tools->gmsh && tools->gmsh[0] ? tools->gmsh : "gmsh");
     argv[a++] = "-3";
     argv[a++] = geo;
     argv[a++] = "-setnumber";
@@ -114,7 +112,11 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
     argv[a++] = "-o";
     argv[a++] = raw;
     argv[a] = NULL;
-    if (!quiet) fprintf(stderr, "squeal: corner: meshing %s (%s) with Gmsh ...\n", geo, level_name[cfg->pipe.corner_level]);
+    {
+        char msg[4200];
+        snprintf(msg, sizeof msg, "corner mesh: Gmsh on %s (%s)", geo, level_name[pc->corner_level]);
+        sq_progress_report(prog, msg, 0.0);
+    }
     st = run_logged(argv, log);
     if (st != 0 || access(raw, R_OK) != 0) {
         remove(raw);
@@ -131,7 +133,7 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
     if (st != 0)
         return sq_error_set(err, SQ_ERR_EXTERNAL, mesh, 0, 0, NULL, NULL, NULL, "gmsh_post failed (exit %d); see %s", st, log);
     /* the wrapper, then the parameters: a corner.params names a complete mesh */
-    if ((rc = cli_path(tmp, sizeof tmp, err, "%s.tmp", inp)) != SQ_OK) return rc;
+    if ((rc = sq_pathf(tmp, sizeof tmp, err, "%s.tmp", inp)) != SQ_OK) return rc;
     if (!(f = fopen(tmp, "w"))) return sq_error_set(err, SQ_ERR_IO, tmp, 0, 0, NULL, NULL, NULL, "%s", strerror(errno));
     fprintf(f, "** The brake corner meshed by squeal from %s: %s", config, text);
     fprintf(f, "*INCLUDE, INPUT=corner_mesh.inp\n*INCLUDE, INPUT=corner_ref.inp\n*INCLUDE, INPUT=%s\n", model);
@@ -142,31 +144,10 @@ int cli_corner_mesh(const char *config, const mbd_config *cfg, const char *dir, 
     if (!(f = fopen(params, "w"))) return sq_error_set(err, SQ_ERR_IO, params, 0, 0, NULL, NULL, NULL, "%s", strerror(errno));
     fputs(text, f);
     if (fclose(f) != 0) return sq_error_set(err, SQ_ERR_IO, params, 0, 0, NULL, NULL, NULL, "cannot write");
-    if (!quiet) fprintf(stderr, "squeal: corner: %s\n", inp);
-    return SQ_OK;
-}
-
-/* squeal corner CONFIG: the corner FE model of the vehicle config's brake.front, in --out DIR
- * (default squeal_corner), and a line on what it is. */
-int cmd_corner(const cli_opts *o)
-{
-    mbd_config cfg;
-    sq_error err;
-    char inp[4096];
-    fe_mesh *m = NULL;
-    int rc;
-    sq_error_clear(&err);
-    memset(&cfg, 0, sizeof cfg);
-    if ((rc = mbd_config_load(o->pos[0], o->sets, o->nsets, &cfg, &err)) != SQ_OK) return cli_fail(&err, rc);
-    rc = cli_corner_mesh(o->pos[0], &cfg, o->out ? o->out : "squeal_corner", o->quiet, inp, sizeof inp, &err);
-    if (rc == SQ_OK) rc = fe_mesh_read_inp(inp, &m, &err);
-    if (rc == SQ_OK) {
-        printf("squeal corner: %s: %lld nodes, %lld elements; %s disc %.6g x %.6g mm, pads %.6g-%.6g mm over %.6g deg, "
-               "piston %.6g mm\n", inp, (long long)m->nn, (long long)m->ne, cfg.veh.front_disc_vented ? "vented" : "solid",
-               cfg.veh.front_disc_diameter_mm, cfg.veh.front_disc_thickness_mm, cfg.veh.front_pad_inner_radius_mm, cfg.veh.front_pad_outer_radius_mm,
-               cfg.veh.front_pad_arc_deg, cfg.veh.front_piston_diameter_mm);
+    {
+        char msg[4200];
+        snprintf(msg, sizeof msg, "corner mesh %s", inp);
+        sq_progress_report(prog, msg, 1.0);
     }
-    fe_mesh_free(&m);
-    mbd_config_free(&cfg);
-    return rc == SQ_OK ? 0 : cli_fail(&err, rc);
+    return SQ_OK;
 }

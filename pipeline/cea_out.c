@@ -1,0 +1,300 @@
+/* cea_out.c: the results of one CEA run as files -- cea.json (squeal.cea/1), the complex modes
+ * and pressures as CSV, the pads' filled pressure maps, the root locus, the VTU shapes and the
+ * stability map; shared by squeal cea and every case of the pipeline. */
+#include "pl.h"
+#include "../report/rp.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static void pads_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
+{
+    int i;
+    sq_json_array_begin(j, "pads");
+    for (i = 0; i < r->npads; i++) {
+        const fe_pressure_stats *st = &r->pad_stats[i];
+        double t, rad;
+        fe_cea_pad_plane(s, r, i, st->centre, &t, &rad);
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "name", s->pads[i].name);
+        sq_json_num(j, "sq_Pa", st->sq);
+        sq_json_num(j, "mean_pressure_Pa", st->mean_pressure);
+        sq_json_num(j, "contact_ratio", st->contact_ratio);
+        sq_json_num(j, "normal_force_N", st->normal_force);
+        sq_json_num(j, "ears_axial_force_N", r->pad_ears_axial[i]);
+        sq_json_nums(j, "centre_of_pressure_m", st->centre, 3);
+        sq_json_num(j, "centre_tangential_mm", t);
+        sq_json_num(j, "centre_radial_mm", rad);
+        sq_json_num(j, "nominal_area_m2", st->nominal_area);
+        if (r->pad_has_tilt[i]) { /* the backplate against the friction ring under the pad */
+            sq_json_num(j, "backplate_tilt_radial_rad", r->pad_tilt[i][0]);
+            sq_json_num(j, "backplate_tilt_tangential_rad", r->pad_tilt[i][1]);
+        }
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+    sq_json_array_begin(j, "joints");
+    for (i = 0; i < s->njoints; i++) {
+        int k;
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "name", s->joints[i].name);
+        sq_json_str(j, "model", s->joints[i].model ? "contact" : i >= 2 ? "bushing" : "tie");
+        for (k = 0; k < r->njcs; k++) {
+            const fe_joint_stats *js = &r->joint_stats[k];
+            if (r->jcs_joint[k] != i) continue;
+            sq_json_num(j, "normal_force_N", js->normal_force);
+            sq_json_num(j, "contact_ratio", js->contact_ratio);
+            sq_json_num(j, "stick_ratio", js->stick_ratio);
+            sq_json_nums(j, "tangential_force_N", js->traction, 3);
+            sq_json_nums(j, "centre_of_force_m", js->centre, 3);
+        }
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+}
+
+void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
+{
+    int i, k;
+    sq_json_object_begin(j, NULL);
+    sq_json_header(j, "squeal.cea/1");
+    sq_json_int(j, "dof", (long)r->dof);
+    sq_json_str(j, "damping_ratio_definition", "zeta = -Re(lambda)/|lambda| (Abaqus prints -2 Re/Im)");
+    sq_json_warnings(j, "warnings", &r->warn);
+    sq_json_num(j, "applied_force_N", r->applied_force);
+    sq_json_num(j, "disc_spin_rad_per_s", s->speed_kmh / 3.6 / s->rolling_radius);
+    sq_json_bool(j, "gyroscopic", r->gyro != NULL);
+    sq_json_int(j, "contact_iterations", r->contact.iterations);
+    sq_json_int(j, "contact_factorisations", r->contact.factorisations);
+    sq_json_str(j, "contact_law", s->law_curve ? "curve" : "linear");
+    sq_json_object_begin(j, "bearing");
+    sq_json_str(j, "model", s->bearing_model ? "hertz" : "deck");
+    if (s->bearing_model) { /* what the hub unit's connector was given */
+        sq_json_num(j, "radial_N_per_m", s->bearing.radial);
+        sq_json_num(j, "axial_N_per_m", s->bearing.axial);
+        sq_json_num(j, "tilting_Nm_per_rad", s->bearing.tilting);
+        sq_json_num(j, "tilting_factor", s->bearing_tilt_factor);
+        sq_json_num(j, "ball_load_N", s->bearing.ball_load);
+        sq_json_num(j, "ball_stiffness_N_per_m", s->bearing.ball_stiffness);
+        sq_json_nums(j, "contact_approach_m", s->bearing.delta, 2);
+        sq_json_nums(j, "contact_ellipse_aspect", s->bearing.kappa, 2);
+        sq_json_bool(j, "at_operating_load", s->bearing_at_load);
+        if (s->bearing_at_load) { /* where the static step linearised it (bearing frame: e1, e2, the axis) */
+            const double *K = r->bearing_state.K;
+            sq_json_int(j, "static_solves", r->bearing_passes);
+            sq_json_nums(j, "load_N", r->bearing_load, 3);
+            sq_json_nums(j, "load_Nm", r->bearing_load + 3, 3);
+            sq_json_int(j, "balls_loaded", r->bearing_state.loaded);
+            sq_json_num(j, "ball_load_max_N", r->bearing_state.qmax);
+            sq_json_num(j, "operating_radial_N_per_m", 0.5 * (K[0] + K[7]));
+            sq_json_num(j, "operating_axial_N_per_m", K[14]);
+            sq_json_num(j, "operating_tilting_Nm_per_rad", 0.5 * (K[21] + K[28]));
+        }
+    }
+    sq_json_object_end(j);
+    pads_json(s, r, j);
+    sq_json_array_begin(j, "real_modes_hz");
+    for (i = 0; i < r->modes.n; i++) sq_json_num(j, NULL, r->modes.freq_hz[i]);
+    sq_json_array_end(j);
+    sq_json_array_begin(j, "cea");
+    for (i = 0; i < r->nmu; i++) {
+        sq_json_object_begin(j, NULL);
+        sq_json_num(j, "mu", s->mu[i]);
+        sq_json_array_begin(j, "modes");
+        for (k = 0; k < r->ncmodes[i]; k++) {
+            const fe_cea_mode *md = &r->cmodes[i][k];
+            sq_json_object_begin(j, NULL);
+            sq_json_num(j, "freq_hz", md->freq_hz);
+            sq_json_num(j, "real_per_s", md->real_per_s);
+            sq_json_num(j, "damping_ratio", md->damping_ratio);
+            sq_json_bool(j, "unstable", md->unstable);
+            sq_json_object_end(j);
+        }
+        sq_json_array_end(j);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+    sq_json_int(j, "stability_map_unstable_points", r->nmap);
+    sq_json_config(j, "config", &fe_cea_schema, s);
+    sq_json_object_end(j);
+}
+
+int pl_pad_maps(const char *path, const fe_cea_study *s, const fe_cea_run *r, const double *ref_p,
+                 const char *ref_name, const double *ref_sq, sq_error *err)
+{
+    /* each pad in its own plane (tangential x radial), seed 001 Figure 10 style: the pressure, or
+     * its change from the reference */
+    double *x = sq_malloc(3 * (size_t)(r->cs.np ? r->cs.np : 1) * sizeof *x), *y, *pm;
+    char title[FE_MAX_PADS][240];
+    rp_patches mp[FE_MAX_PADS];
+    int (*quads[FE_MAX_PADS])[4];
+    int p, nq, i, rc = SQ_OK;
+    if (!x) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    y = x + r->cs.np;
+    pm = y + r->cs.np;
+    for (i = 0; i < r->cs.np; i++) pm[i] = 1e-6 * (r->contact.pressure[i] - (ref_p ? ref_p[i] : 0));
+    for (p = 0; p < r->npads; p++) quads[p] = NULL;
+    for (p = 0; p < r->npads; p++) {
+        const fe_pressure_stats *st = &r->pad_stats[p];
+        int a = r->pad_first[p];
+        for (i = a; i < a + r->pad_np[p]; i++)
+            fe_cea_pad_plane(s, r, p, s->base.mesh->x + 3 * r->cs.pairs[i].slave, &x[i], &y[i]);
+        if ((nq = fe_cea_pad_patches(s, r, p, &quads[p])) < 0) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            break;
+        }
+        if (ref_p)
+            snprintf(title[p], sizeof title[p], "%s pad: pressure change from %s (Sq %.3g -> %.3g MPa, %+.2f %%)",
+                     s->pads[p].name, ref_name ? ref_name : "the reference", 1e-6 * ref_sq[p], 1e-6 * st->sq,
+                     100 * (st->sq / ref_sq[p] - 1));
+        else
+            snprintf(title[p], sizeof title[p], "%s pad at %.3g MPa: Sq %.3g MPa, contact ratio %.2f, %.0f N",
+                     s->pads[p].name, s->pressure_MPa, 1e-6 * st->sq, st->contact_ratio, st->normal_force);
+        mp[p] = (rp_patches){title[p], "tangential (sliding direction) [mm]", "radius [mm]",
+                             ref_p ? "pressure change [MPa]" : "pressure [MPa]", x, y, pm,
+                             (const int(*)[4])quads[p], (size_t)nq, ref_p != NULL};
+    }
+    if (rc == SQ_OK) rc = rp_patch_plot(path, mp, r->npads, 900, 430 * r->npads, err);
+    for (p = 0; p < r->npads; p++) sq_free(quads[p]);
+    sq_free(x);
+    return rc;
+}
+
+int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, const char *json, sq_error *err)
+{
+    char path[4096];
+    sq_csv c;
+    int i, k, rc;
+    if ((rc = sq_mkdir_p(dir, err)) != SQ_OK) return rc;
+    if ((rc = sq_path_join(path, sizeof path, dir, "cea.json", err)) != SQ_OK) return rc;
+    if ((rc = sq_file_write_atomic(path, json, strlen(json), err)) != SQ_OK) return rc;
+    sq_csv_init(&c, "mu,mode,freq_hz,real_per_s,damping_ratio,unstable");
+    for (i = 0; i < r->nmu; i++)
+        for (k = 0; k < r->ncmodes[i]; k++) {
+            sq_csv_num(&c, s->mu[i]);
+            sq_csv_num(&c, k + 1);
+            sq_csv_num(&c, r->cmodes[i][k].freq_hz);
+            sq_csv_num(&c, r->cmodes[i][k].real_per_s);
+            sq_csv_num(&c, r->cmodes[i][k].damping_ratio);
+            sq_csv_num(&c, r->cmodes[i][k].unstable);
+            sq_csv_endrow(&c);
+        }
+    rc = sq_path_join(path, sizeof path, dir, "cea_modes.csv", err);
+    if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
+    sq_csv_free(&c);
+    if (rc != SQ_OK) return rc;
+    sq_csv_init(&c, "pad,node,x_m,y_m,z_m,area_m2,pressure_Pa,closed");
+    for (i = 0; i < r->cs.np; i++) {
+        const double *x = s->base.mesh->x + 3 * r->cs.pairs[i].slave;
+        int p = 0;
+        while (p + 1 < r->npads && i >= r->pad_first[p + 1]) p++;
+        sq_csv_str(&c, s->pads[p].name);
+        sq_csv_num(&c, (double)s->base.mesh->nlabel[r->cs.pairs[i].slave]);
+        sq_csv_num(&c, x[0]);
+        sq_csv_num(&c, x[1]);
+        sq_csv_num(&c, x[2]);
+        sq_csv_num(&c, r->cs.area[i]);
+        sq_csv_num(&c, r->contact.pressure[i]);
+        sq_csv_num(&c, r->contact.active[i]);
+        sq_csv_endrow(&c);
+    }
+    rc = sq_path_join(path, sizeof path, dir, "pad_pressure.csv", err);
+    if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
+    sq_csv_free(&c);
+    if (rc != SQ_OK) return rc;
+    if ((rc = sq_path_join(path, sizeof path, dir, "pad_pressure.png", err)) != SQ_OK) return rc;
+    if ((rc = pl_pad_maps(path, s, r, NULL, NULL, NULL, err)) != SQ_OK) return rc;
+    { /* root locus: frequency and real part of every complex mode against mu */
+        int tot = 0, q = 0;
+        double *buf;
+        rp_series a1, a2;
+        rp_panel pl[2];
+        for (i = 0; i < r->nmu; i++) tot += r->ncmodes[i];
+        buf = sq_malloc(3 * (size_t)(tot ? tot : 1) * sizeof *buf);
+        if (!buf) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        for (i = 0; i < r->nmu; i++)
+            for (k = 0; k < r->ncmodes[i]; k++, q++) {
+                buf[q] = s->mu[i];
+                buf[tot + q] = r->cmodes[i][k].freq_hz;
+                buf[2 * tot + q] = r->cmodes[i][k].real_per_s;
+            }
+        a1 = (rp_series){"modes", buf, buf + tot, (size_t)tot, 1, "points pt 7 ps 0.8 palette", buf + 2 * tot};
+        a2 = (rp_series){"modes", buf, buf + 2 * tot, (size_t)tot, 1, "points pt 7 ps 0.8", NULL};
+        pl[0] = (rp_panel){"Root locus: frequency against mu (colour: real part)", "friction coefficient mu",
+                           "frequency [Hz]", 0, &a1, 1, 0, 0, "real part [1/s]"};
+        pl[1] = (rp_panel){"Real part (> 0: unstable)", "friction coefficient mu", "real part [1/s]", 0, &a2, 1, 1, 0, NULL};
+        rc = sq_path_join(path, sizeof path, dir, "root_locus.png", err);
+        if (rc == SQ_OK) rc = rp_plot(path, pl, 2, 1000, 900, err);
+        sq_free(buf);
+        if (rc != SQ_OK) return rc;
+    }
+    { /* VTU: the contact pressure (as p n on the pad nodes) and the unstable complex modes */
+        const fe_mesh *m = s->base.mesh;
+        double *pf = sq_calloc((size_t)r->dofs->nfull, sizeof *pf);
+        fe_vtu_field fl[1 + 2 * 16];
+        char names[2 * 16][64];
+        int q, nf = 1;
+        if (!pf) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        for (q = 0; q < r->cs.np; q++)
+            for (k = 0; k < 3; k++) pf[6 * r->cs.pairs[q].slave + k] = r->contact.pressure[q] * r->cs.pairs[q].n[k];
+        fl[0].name = "contact_pressure_Pa";
+        fl[0].u_full = pf;
+        rc = sq_path_join(path, sizeof path, dir, "cea_pressure.vtu", err);
+        if (rc == SQ_OK) rc = fe_vtu_write(path, m, r->dofs, fl, 1, err);
+        for (i = 0; rc == SQ_OK && i < r->nmu; i++) {
+            char fname[64];
+            if (!r->shape[i] || r->nshape[i] == 0) continue;
+            nf = 0;
+            for (q = 0; q < r->nshape[i]; q++) {
+                snprintf(names[2 * q], sizeof names[0], "mode_%.0fHz_%+.0f_per_s_re", r->shape_freq[i][q], r->shape_real[i][q]);
+                snprintf(names[2 * q + 1], sizeof names[0], "mode_%.0fHz_%+.0f_per_s_im", r->shape_freq[i][q], r->shape_real[i][q]);
+                fl[nf].name = names[2 * q];
+                fl[nf++].u_full = r->shape[i] + (size_t)q * 2 * r->dofs->nfull;
+                fl[nf].name = names[2 * q + 1];
+                fl[nf++].u_full = r->shape[i] + (size_t)q * 2 * r->dofs->nfull + r->dofs->nfull;
+            }
+            snprintf(fname, sizeof fname, "cea_modes_mu%.3f.vtu", s->mu[i]);
+            rc = sq_path_join(path, sizeof path, dir, fname, err);
+            if (rc == SQ_OK) rc = fe_vtu_write(path, m, r->dofs, fl, nf, err);
+        }
+        sq_free(pf);
+        if (rc != SQ_OK) return rc;
+    }
+    if (r->nmap > 0) { /* stability map: unstable modes over mu, pressure, speed (seed 002 Fig. 8) */
+        double *buf = sq_malloc(5 * (size_t)r->nmap * sizeof *buf);
+        rp_series m1, m2, m3;
+        rp_panel pl[3];
+        int q;
+        if (!buf) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        sq_csv_init(&c, "mu,pressure_MPa,speed_kmh,freq_hz,real_per_s,damping_ratio");
+        for (q = 0; q < r->nmap; q++) {
+            for (k = 0; k < 6; k++) sq_csv_num(&c, r->map[q][k]);
+            sq_csv_endrow(&c);
+            buf[q] = r->map[q][0];
+            buf[r->nmap + q] = r->map[q][1];
+            buf[2 * r->nmap + q] = r->map[q][2];
+            buf[3 * r->nmap + q] = r->map[q][3];
+            buf[4 * r->nmap + q] = r->map[q][5];
+        }
+        rc = sq_path_join(path, sizeof path, dir, "stability_map.csv", err);
+        if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
+        sq_csv_free(&c);
+        if (rc == SQ_OK) {
+            double *f = buf + 3 * r->nmap, *z = buf + 4 * r->nmap;
+            m1 = (rp_series){"", buf, f, (size_t)r->nmap, 1, "points pt 7 ps 1 palette", z};
+            m2 = (rp_series){"", buf + r->nmap, f, (size_t)r->nmap, 1, "points pt 7 ps 1 palette", z};
+            m3 = (rp_series){"", buf + 2 * r->nmap, f, (size_t)r->nmap, 1, "points pt 7 ps 1 palette", z};
+            pl[0] = (rp_panel){"Unstable modes against mu (colour: damping ratio)", "friction coefficient mu", "frequency [Hz]", 0, &m1, 1, 0, 0, "zeta"};
+            pl[1] = (rp_panel){"against brake pressure", "brake pressure [MPa]", "frequency [Hz]", 0, &m2, 1, 0, 0, "zeta"};
+            pl[2] = (rp_panel){"against vehicle speed", "speed [km/h]", "frequency [Hz]", 0, &m3, 1, 0, 0, "zeta"};
+            rc = sq_path_join(path, sizeof path, dir, "stability_map.png", err);
+            if (rc == SQ_OK) rc = rp_plot(path, pl, 3, 1000, 1300, err);
+        }
+        sq_free(buf);
+    }
+    return rc;
+}
+
+/* Every pad carries the clamp force (the pads' abutments and pins take the rest): warn when one
+ * misses it by more than 1 %; and when the mode count, not f_max, ended the basis. */

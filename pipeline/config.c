@@ -1,0 +1,59 @@
+/* config.c: the pipeline's configuration, the vehicle config's pipeline.* keys, in its own
+ * struct (the MBD's schema leaves the section to this one). */
+#include "pl.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#define P(f) offsetof(pl_config, f)
+
+static const sq_key keys[] = {
+    {"pipeline.corner_config", SQ_T_STR, "", 0, 0, 0, P(corner_config), 0, 0, 0,
+     "corner_compact_ehps.yaml", NULL, NULL, "the FE corner study (a squeal cea config), relative to this file"},
+    {"pipeline.knuckle_condense", SQ_T_STR, "", 0, 0, 0, P(knuckle_condense), 0, 0, 0,
+     "benchmarks/knuckle_condense.yaml", NULL, NULL,
+     "condensation study of the knuckle mesh the MBD takes its knuckle stiffness from (\"\": beam knuckle)"},
+    {"pipeline.bridge_file", SQ_T_STR, "", 0, 0, 0, P(bridge_file), 0, 0, 0, NULL, NULL,
+     NULL, "squeal.bridge/1 file whose cases replace the vehicle and MBD stages (absent: run them)"},
+    {"pipeline.side", SQ_T_ENUM, "", 0, 0, 0, P(side), 0, 0, 0, "left",
+     (const char *const[]){"left", "right", NULL}, NULL, "the corner the FE model stands for"},
+    {"pipeline.corner_mesh", SQ_T_ENUM, "", 0, 0, 0, P(corner_mesh), 0, 0, 0, "generate",
+     (const char *const[]){"generate", "config", NULL}, NULL,
+     "generate: mesh the corner from brake.front with Gmsh (OUT/corner/); config: the corner config's mesh.inp"},
+    {"pipeline.corner_level", SQ_T_ENUM, "", 0, 0, 0, P(corner_level), 0, 0, 0, "medium",
+     (const char *const[]){"coarse", "medium", "fine", NULL}, NULL, "mesh level of the generated corner"},
+    {"pipeline.corner_geo", SQ_T_STR, "", 0, 0, 0, P(corner_geo), 0, 0, 0,
+     "../data/meshes/corner.geo", NULL, NULL,
+     "the corner's Gmsh recipe, relative to this file (its joints: corner_model.inp beside it)"},
+    {"pipeline.attribution", SQ_T_BOOL, "", 0, 0, 0, P(attribution), 0, 0, 0, "true",
+     NULL, NULL, "each input of a case alone on the reference case's state (attribution.csv)"},
+    {"pipeline.reference_case", SQ_T_STR, "", 0, 0, 0, P(reference_case), 0, 0, 0, NULL,
+     NULL, NULL, "the case the others are compared with (absent: the first straight case of the same loads)"},
+    {"pipeline.squeal_band_hz", SQ_T_VEC, "Hz", 0, 1e6, 0, P(squeal_band_hz),
+     P(n_band), 2, 2, "[3189, 3389]", NULL, NULL,
+     "measured squeal band (seed 001: 3289 Hz +- 100 Hz)"},
+};
+
+/* every other top-level section belongs to the vehicle's schema (mbd/vehicle_config.c) */
+static const char *const foreign[] = {"*", NULL};
+const sq_schema pl_schema = {"pipeline", keys, sizeof keys / sizeof keys[0], sizeof(pl_config), foreign};
+
+int pl_config_load(const char *path, const char *const *sets, int nsets, pl_config *pc, sq_error *err)
+{
+    sq_doc *doc = NULL;
+    int rc, i;
+    memset(pc, 0, sizeof *pc);
+    if ((rc = sq_doc_load_file(path, &doc, err)) != SQ_OK) return rc;
+    for (i = 0; i < nsets; i++)
+        if ((rc = sq_doc_override(doc, &pl_schema, sets[i], err)) != SQ_OK) goto done;
+    rc = sq_schema_fill(&pl_schema, sq_doc_root(doc), "", pc, err);
+done:
+    sq_doc_free(&doc);
+    if (rc != SQ_OK) pl_config_free(pc);
+    return rc;
+}
+
+void pl_config_free(pl_config *pc)
+{
+    if (pc) sq_schema_free(&pl_schema, pc);
+}

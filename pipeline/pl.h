@@ -1,0 +1,195 @@
+/* pl.h: the squeal pipeline as a library (prefix pl_) -- vehicle model -> McPherson axle (MBD) ->
+ * bridge file -> FE corner (coupled connection points, contact, Sq, CEA over mu) per load case,
+ * each case's result as a struct that carries its numbers and its warnings, the case file and
+ * the run's report written from those structs. The command line (cli/) parses, schedules and
+ * prints; any other driver (a study, an MPI launcher, a test) calls the same functions.
+ *
+ * A run: pl_open (configuration, cases, the knuckle's condensation, the corner's mesh and
+ * study), pl_case_run for every case (any order, any process: a case depends on the run only),
+ * pl_report; pl_close. Nothing here prints: progress goes to the sq_progress callback, warnings
+ * into the results. */
+#ifndef PL_H
+#define PL_H
+
+#include "../core/sq.h"
+#include "../mbd/mbd.h"
+#include "../bridge/br.h"
+#include "../fe/fe.h"
+#include "../fe/fe_study.h"
+
+#define PL_CASE_FORMAT "squeal.case/1"
+#define PL_MAX_PADS 4
+#define PL_MAX_MU 16
+#define PL_MAX_UNSTABLE 64
+#define PL_MAX_PARTS 40
+#define PL_MAX_JOINTS 8
+
+/* ---- configuration: the vehicle config's pipeline.* keys ------------------------------------ */
+typedef struct pl_config {
+    char *corner_config;      /* the FE corner study (squeal cea config), relative to the config */
+    char *knuckle_condense;   /* condensation study of the knuckle for the MBD ("": beams) */
+    char *bridge_file;        /* squeal.bridge/1 cases instead of the MBD ("": run the MBD) */
+    int side;                 /* 0 left, 1 right: the corner the FE model is (mirrored for right) */
+    double squeal_band_hz[2]; /* the measured squeal band the report compares with */
+    int n_band;
+    int corner_mesh;          /* 0 generate (Gmsh from brake.front), 1 the corner config's mesh.inp */
+    int corner_level;         /* 0 coarse, 1 medium, 2 fine (generated corner) */
+    char *corner_geo;         /* the corner recipe (Gmsh .geo) */
+    int attribution;          /* each input of a case alone on its reference's state */
+    char *reference_case;     /* the straight case the others are set against ("": automatic) */
+} pl_config;
+
+extern const sq_schema pl_schema; /* keys "pipeline.*" of the vehicle config */
+/* The pipeline.* keys of the vehicle config at path (--set assignments "pipeline.KEY=V"). */
+int pl_config_load(const char *path, const char *const *sets, int nsets, pl_config *pc, sq_error *err);
+void pl_config_free(pl_config *pc);
+
+/* ---- external programs ---------------------------------------------------------------------- */
+typedef struct pl_tools {
+    const char *gmsh;         /* Gmsh (a PATH search when no slash) */
+    const char *gmsh_post;    /* squeal's gmsh_post (build/gmsh_post) */
+} pl_tools;
+
+/* The brake corner FE model of the vehicle config's brake.front dimensions (Gmsh on
+ * pc->corner_geo at pc->corner_level, then gmsh_post) in dir: its path (dir/corner.inp) into
+ * inp. An unchanged mesh (dir/corner.params) is kept. */
+int pl_corner_mesh(const char *config, const mbd_config *cfg, const pl_config *pc, const pl_tools *tools,
+                   const char *dir, const sq_progress *prog, char *inp, size_t ninp, sq_error *err);
+
+/* ---- one case's result ---------------------------------------------------------------------- */
+typedef struct pl_pad {
+    char name[32];
+    double sq, mean_p, cr, fn;     /* Pa, Pa, -, N */
+    double ears_axial;             /* N: the axial friction of the pad's ears on their abutments */
+    double centre[3];              /* centre of pressure, m */
+    double ct, crad;               /* centre of pressure in the pad's plane: tangential, radial, mm */
+    double area;                   /* nominal, m^2 */
+    double tilt[2];                /* backplate against the ring, about radial and tangential, rad
+                                    * (NaN: not reported) */
+} pl_pad;
+
+typedef struct pl_joint {
+    char name[16], model[12];      /* "contact", "tie", "bushing" */
+    int have_stats;
+    double fn, cr, stick, traction[3], centre[3]; /* N, -, -, N, m */
+} pl_joint;
+
+typedef struct pl_case {
+    char name[64];
+    double swa;                    /* steering-wheel angle, deg */
+    char loads_source[16];         /* "model" or "measured" */
+    int measured, from_mbd, side;
+    double speed_kmh, pressure_MPa;
+    /* the vehicle model (from_mbd) */
+    double ltr, ltr_roll, roll_deg, ay, road_wheel_deg[2];
+    /* the FE corner's inputs */
+    int nconn;
+    char coupling[FE_MAX_CONN][32];
+    double conn_u[FE_MAX_CONN][3], conn_rot[FE_MAX_CONN][3];
+    int have_wheel;
+    char wheel_coupling[32];
+    double wheel_F[3], wheel_M[3];
+    /* the FE corner's results */
+    int dof, real_modes;
+    double clamp_force, real_modes_max_hz;
+    int npads;
+    pl_pad pad[PL_MAX_PADS];
+    int njoints;
+    pl_joint joint[PL_MAX_JOINTS];
+    double defl[4];                /* knuckle deflection a_x1 a_z1 a_x2 a_z2, rad */
+    int nmu;
+    double mu[PL_MAX_MU];
+    int nun[PL_MAX_MU];
+    double un[PL_MAX_MU][PL_MAX_UNSTABLE][3]; /* freq Hz, real 1/s, damping ratio */
+    /* the attribution against the reference case (none: nattr 0): per input, then the sum of
+     * the parts, the full change and the gap (full - sum), the Sq change per pad in % of the
+     * reference's Sq and the contact points that changed state */
+    int nattr;
+    char attr_ref[64];
+    char attr_name[PL_MAX_PARTS][48];
+    double attr_dsq[PL_MAX_PARTS + 3][PL_MAX_PADS];
+    int attr_changed[PL_MAX_PARTS + 3];
+    double gravity_mrad, gravity_bound_N, corner_mass_kg;
+    /* what the user must see: the FE run's (ARPACK, force balance, basis), the pipeline's */
+    sq_warnings warn;
+    /* while the case runs (pl_case_run), the attribution in full (case.json's "attribution");
+     * NULL when read back from a file: the summary above is what the report needs */
+    const fe_attribution *attr_full;
+    const fe_cea_study *corner;
+} pl_case;
+
+/* The case's squeal.case/1 object. */
+void pl_case_json(const pl_case *c, sq_json *j);
+/* Reads casedir/case.json back into c (the fields above; attr_full NULL). */
+int pl_case_read(const char *casedir, pl_case *c, sq_error *err);
+/* 1 if casedir/case.json is a complete result (format PL_CASE_FORMAT). */
+int pl_case_done(const char *casedir);
+
+/* ---- a run ---------------------------------------------------------------------------------- */
+#define PL_MAX_SETS 128
+
+typedef struct pl_run {
+    char config[4096];             /* the vehicle config */
+    char out[4096];                /* the run directory */
+    mbd_config cfg;
+    pl_config pc;
+    fe_cea_study corner;
+    int have_cfg, have_pc, have_corner;
+    br_case *given;                /* the cases of pipeline.bridge_file */
+    int ngiven;
+    char bridge_in[4096], corner_path[4096];
+    char condensed[4096];          /* the knuckle this run condensed ("" none) */
+    char corner_mesh[4096];        /* the corner this run meshed ("" none) */
+    const char *veh_sets[PL_MAX_SETS], *pipe_sets[PL_MAX_SETS], *corner_sets[PL_MAX_SETS + 1];
+    int nveh, npipe, ncorner;
+    char corner_mesh_set[4200];
+    int ncases;                    /* the selected cases, in the configuration's order */
+    const char *names[MBD_MAX_CASES];
+    int idx[MBD_MAX_CASES];
+} pl_run;
+
+typedef struct pl_open_opts {
+    const char *config;            /* the vehicle config */
+    const char *out;               /* the run directory */
+    const char *const *sets;       /* --set: pipeline.K=V, corner.K=V (the corner study), else the vehicle's */
+    int nsets;
+    const char *const *only;       /* these cases (nonly > 0), or one (case_name), or all */
+    int nonly;
+    const char *case_name;
+    int prepare;                   /* 1: condense the knuckle and mesh the corner (else the sets name them) */
+    pl_tools tools;
+} pl_open_opts;
+
+/* Loads the configuration, selects the cases, makes the run directory and (prepare) condenses
+ * the knuckle and meshes the corner; loads the corner study. r is freed by pl_close whatever
+ * this returns. */
+int pl_open(pl_run *r, const pl_open_opts *o, const sq_progress *prog, sq_error *err);
+void pl_close(pl_run *r);
+/* The --set assignments a process that runs cases of this run later needs to see it as this
+ * one does (the condensed knuckle, the meshed corner): into sets[*n...], at most max in all;
+ * the texts live in bufs[2][4300]. */
+int pl_run_sets(const pl_run *r, const char **sets, int *n, int max, char bufs[2][4300], sq_error *err);
+/* Case k of the run (0 .. ncases-1): its MBD (unless a bridge file gave it), bridge file, FE
+ * corner, attribution, the case's outputs in out/cases/NAME/ and last its case.json (atomic);
+ * c receives the result. */
+int pl_case_run(pl_run *r, int k, pl_case *c, const sq_progress *prog, sq_error *err);
+
+/* ---- outputs -------------------------------------------------------------------------------- */
+/* The outputs of one CEA run into dir (cea.json with the json text given, tables, pressure
+ * maps, root locus, VTU, stability map), shared by squeal cea and the pipeline. */
+int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, const char *json, sq_error *err);
+/* The squeal.cea/1 JSON of a run (an object). */
+void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j);
+/* The pads' filled pressure maps (PNG at path), or with ref_p (the reference's pressures per
+ * pair, its name and its Sq per pad) the maps of the change from it. */
+int pl_pad_maps(const char *path, const fe_cea_study *s, const fe_cea_run *r, const double *ref_p,
+                const char *ref_name, const double *ref_sq, sq_error *err);
+
+/* report.html, report_cases.csv, report_unstable.csv, report.json and the plots in dir from the
+ * case.json of the named cases. */
+int pl_report(const char *dir, const char *config, const char *const *names, int n, const pl_config *pc,
+              sq_error *err);
+/* compare.html of two finished cases side by side. */
+int pl_compare(const char *dir, const char *a, const char *b, sq_error *err);
+
+#endif

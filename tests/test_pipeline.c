@@ -1,0 +1,288 @@
+/* test_pipeline.c: the pipeline as a library (pipeline/pl.h), called without the command line:
+ * a case's result struct survives its case file (written and read back, every field); the
+ * pipeline's keys are their own configuration (an unknown pipeline key is named, the vehicle's
+ * loader leaves the section alone); and one case run through pl_open / pl_case_run carries the
+ * numbers its case file holds and the FE stage's warnings. */
+#define _POSIX_C_SOURCE 200809L
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "helpers.h"
+#include "pipeline/pl.h"
+
+/* equal to the 12 significant digits the JSON writer keeps (NaN written as null reads as NaN) */
+static int same(double a, double b)
+{
+    if (isnan(a) || isnan(b)) return isnan(a) && isnan(b);
+    return fabs(a - b) <= 1e-11 * fmax(fabs(a), fabs(b)) + 1e-300;
+}
+
+#define EXPECT_SAME(f) cr_expect(same(a->f, b->f), #f ": %.17g written, %.17g read", (double)a->f, (double)b->f)
+
+static void expect_same_case(const pl_case *a, const pl_case *b)
+{
+    int i, k, d;
+    cr_expect_str_eq(a->name, b->name);
+    cr_expect_str_eq(a->loads_source, b->loads_source);
+    EXPECT_SAME(swa);
+    EXPECT_SAME(measured);
+    EXPECT_SAME(from_mbd);
+    EXPECT_SAME(side);
+    EXPECT_SAME(speed_kmh);
+    EXPECT_SAME(pressure_MPa);
+    EXPECT_SAME(ltr);
+    EXPECT_SAME(ltr_roll);
+    EXPECT_SAME(roll_deg);
+    EXPECT_SAME(ay);
+    EXPECT_SAME(road_wheel_deg[0]);
+    EXPECT_SAME(road_wheel_deg[1]);
+    cr_assert_eq(a->nconn, b->nconn);
+    for (i = 0; i < a->nconn; i++) {
+        cr_expect_str_eq(a->coupling[i], b->coupling[i]);
+        for (d = 0; d < 3; d++) {
+            EXPECT_SAME(conn_u[i][d]);
+            EXPECT_SAME(conn_rot[i][d]);
+        }
+    }
+    EXPECT_SAME(have_wheel);
+    cr_expect_str_eq(a->wheel_coupling, b->wheel_coupling);
+    for (d = 0; d < 3; d++) {
+        EXPECT_SAME(wheel_F[d]);
+        EXPECT_SAME(wheel_M[d]);
+    }
+    EXPECT_SAME(dof);
+    EXPECT_SAME(real_modes);
+    EXPECT_SAME(clamp_force);
+    EXPECT_SAME(real_modes_max_hz);
+    cr_assert_eq(a->npads, b->npads);
+    for (i = 0; i < a->npads; i++) {
+        cr_expect_str_eq(a->pad[i].name, b->pad[i].name);
+        EXPECT_SAME(pad[i].sq);
+        EXPECT_SAME(pad[i].mean_p);
+        EXPECT_SAME(pad[i].cr);
+        EXPECT_SAME(pad[i].fn);
+        EXPECT_SAME(pad[i].ears_axial);
+        EXPECT_SAME(pad[i].ct);
+        EXPECT_SAME(pad[i].crad);
+        EXPECT_SAME(pad[i].area);
+        for (d = 0; d < 3; d++) EXPECT_SAME(pad[i].centre[d]);
+        for (d = 0; d < 2; d++) EXPECT_SAME(pad[i].tilt[d]);
+    }
+    cr_assert_eq(a->njoints, b->njoints);
+    for (i = 0; i < a->njoints; i++) {
+        cr_expect_str_eq(a->joint[i].name, b->joint[i].name);
+        cr_expect_str_eq(a->joint[i].model, b->joint[i].model);
+        EXPECT_SAME(joint[i].have_stats);
+        if (!a->joint[i].have_stats) continue;
+        EXPECT_SAME(joint[i].fn);
+        EXPECT_SAME(joint[i].cr);
+        EXPECT_SAME(joint[i].stick);
+        for (d = 0; d < 3; d++) {
+            EXPECT_SAME(joint[i].traction[d]);
+            EXPECT_SAME(joint[i].centre[d]);
+        }
+    }
+    for (d = 0; d < 4; d++) EXPECT_SAME(defl[d]);
+    cr_assert_eq(a->nmu, b->nmu);
+    for (i = 0; i < a->nmu; i++) {
+        EXPECT_SAME(mu[i]);
+        cr_assert_eq(a->nun[i], b->nun[i]);
+        for (k = 0; k < a->nun[i]; k++)
+            for (d = 0; d < 3; d++) EXPECT_SAME(un[i][k][d]);
+    }
+    cr_assert_eq(a->warn.n, b->warn.n);
+    for (i = 0; i < a->warn.n; i++) {
+        cr_expect_eq(a->warn.w[i].status, b->warn.w[i].status);
+        cr_expect_str_eq(a->warn.w[i].where, b->warn.w[i].where);
+        cr_expect_str_eq(a->warn.w[i].what, b->warn.w[i].what);
+    }
+}
+
+/* Every field of a case, written by pl_case_json and read by pl_case_read, comes back to the
+ * writer's 12 digits (values made distinct so a field read into another cannot pass). */
+Test(pipeline, a_case_file_reads_back_as_the_struct_it_was_written_from)
+{
+    static pl_case a, b;
+    char dir[1024];
+    sq_json j;
+    sq_error e;
+    char msg[512];
+    int i, k, d;
+    double v = 0.1234567891;
+#define NEXT() (v = v * 1.37 + 0.731)
+    memset(&a, 0, sizeof a);
+    snprintf(a.name, sizeof a.name, "right_480_measured");
+    snprintf(a.loads_source, sizeof a.loads_source, "measured");
+    a.measured = a.from_mbd = a.side = 1;
+    a.swa = -480;
+    a.speed_kmh = NEXT();
+    a.pressure_MPa = NEXT();
+    a.ltr = NEXT();
+    a.ltr_roll = NEXT();
+    a.roll_deg = -NEXT();
+    a.ay = NEXT();
+    a.road_wheel_deg[0] = -NEXT();
+    a.road_wheel_deg[1] = NEXT();
+    a.nconn = 3;
+    for (i = 0; i < a.nconn; i++) {
+        snprintf(a.coupling[i], sizeof a.coupling[i], "conn_%d", i);
+        for (d = 0; d < 3; d++) {
+            a.conn_u[i][d] = 1e-6 * NEXT();
+            a.conn_rot[i][d] = -1e-7 * NEXT();
+        }
+    }
+    a.have_wheel = 1;
+    snprintf(a.wheel_coupling, sizeof a.wheel_coupling, "hub_bearing");
+    for (d = 0; d < 3; d++) {
+        a.wheel_F[d] = 1e3 * NEXT();
+        a.wheel_M[d] = -1e2 * NEXT();
+    }
+    a.dof = 123456;
+    a.real_modes = 151;
+    a.clamp_force = 1e3 * NEXT();
+    a.real_modes_max_hz = 1e4 * NEXT();
+    a.npads = 2;
+    for (i = 0; i < 2; i++) {
+        pl_pad *p = &a.pad[i];
+        snprintf(p->name, sizeof p->name, i ? "outer" : "inner");
+        p->sq = 1e5 * NEXT();
+        p->mean_p = 1e5 * NEXT();
+        p->cr = 1 / NEXT();
+        p->fn = 1e3 * NEXT();
+        p->ears_axial = 10 * NEXT();
+        p->ct = NEXT();
+        p->crad = -NEXT();
+        p->area = 1e-3 * NEXT();
+        for (d = 0; d < 3; d++) p->centre[d] = 0.1 * NEXT();
+        p->tilt[0] = i ? NAN : 1e-5 * NEXT(); /* a pad without a backplate set: not reported */
+        p->tilt[1] = i ? NAN : -1e-5 * NEXT();
+    }
+    a.njoints = 3;
+    for (i = 0; i < 3; i++) {
+        pl_joint *q = &a.joint[i];
+        snprintf(q->name, sizeof q->name, "joint%c", (char)('a' + i));
+        snprintf(q->model, sizeof q->model, i == 2 ? "bushing" : "contact");
+        q->have_stats = i < 2;
+        if (!q->have_stats) continue;
+        q->fn = 1e3 * NEXT();
+        q->cr = 1 / NEXT();
+        q->stick = 1 / NEXT();
+        for (d = 0; d < 3; d++) {
+            q->traction[d] = 10 * NEXT();
+            q->centre[d] = 0.1 * NEXT();
+        }
+    }
+    for (d = 0; d < 4; d++) a.defl[d] = 1e-4 * NEXT();
+    a.nmu = 3;
+    for (i = 0; i < 3; i++) {
+        a.mu[i] = 0.3 + 0.05 * i;
+        a.nun[i] = i + 1;
+        for (k = 0; k < a.nun[i]; k++) {
+            a.un[i][k][0] = 1e3 * NEXT();
+            a.un[i][k][1] = NEXT();
+            a.un[i][k][2] = -1e-3 * NEXT();
+        }
+    }
+    sq_warn(&a.warn, SQ_WARN_NOT_CONVERGED, "FE corner: real modes", "ARPACK converged %d of the %d modes asked", 68, 100);
+    sq_warn(&a.warn, SQ_WARN_CHECK, "clamp force", "a text with \"quotes\", a back\\slash and 5 %% of it");
+#undef NEXT
+    th_tmpdir("pipeline_case", dir);
+    sq_json_init(&j);
+    pl_case_json(&a, &j);
+    cr_assert_not_null(sq_json_text(&j));
+    th_write(dir, "case.json", sq_json_text(&j));
+    sq_json_free(&j);
+    cr_assert(pl_case_done(dir));
+    sq_error_clear(&e);
+    cr_assert_eq(pl_case_read(dir, &b, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    expect_same_case(&a, &b);
+}
+
+/* The pipeline's keys are the pipeline's: an unknown one is named with its line; the vehicle's
+ * loader reads the same file and leaves the section to the pipeline's (its own typos still
+ * caught); --set pipeline.KEY reaches the pipeline's struct. */
+Test(pipeline, its_keys_are_its_own_configuration)
+{
+    char dir[1024], msg[512];
+    const char *path, *set[] = {"pipeline.side=right", "pipeline.squeal_band_hz=[1000, 1200]"};
+    pl_config pc;
+    mbd_config cfg;
+    sq_error e;
+    char *base = th_read("vehicle_configs/compact_ehps.yaml"), *text;
+    size_t n;
+    cr_assert_not_null(base);
+    n = strlen(base);
+    th_tmpdir("pipeline_keys", dir);
+    sq_error_clear(&e);
+    cr_assert_eq(pl_config_load("vehicle_configs/compact_ehps.yaml", set, 2, &pc, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_expect_eq(pc.side, 1);
+    cr_expect(pc.n_band == 2 && pc.squeal_band_hz[0] == 1000 && pc.squeal_band_hz[1] == 1200);
+    cr_expect_str_eq(pc.corner_config, "corner_compact_ehps.yaml");
+    pl_config_free(&pc);
+    /* an unknown pipeline key, appended as its own section line */
+    text = malloc(n + 64);
+    cr_assert_not_null(text);
+    snprintf(text, n + 64, "%s\npipeline:\n  corner_levels: coarse\n", base);
+    path = th_write(dir, "typo.yaml", text);
+    sq_error_clear(&e);
+    cr_expect_eq(pl_config_load(path, NULL, 0, &pc, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "pipeline.corner_levels") && strstr(msg, "unknown key"), "%s", msg);
+    free(text);
+    /* the vehicle's loader on the real file: the pipeline section is not its business */
+    sq_error_clear(&e);
+    cr_expect_eq(mbd_config_load("vehicle_configs/compact_ehps.yaml", NULL, 0, &cfg, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    mbd_config_free(&cfg);
+    /* ... but a --set of a pipeline key is refused by the vehicle's (the pipeline routes it) */
+    sq_error_clear(&e);
+    cr_expect_neq(mbd_config_load("vehicle_configs/compact_ehps.yaml", set, 1, &cfg, &e), SQ_OK);
+    free(base);
+}
+
+/* One case through the library alone (no command line, no worker): its result struct holds what
+ * its case file says and the FE corner's warning (a 24-mode basis stopping below 3 kHz), and the
+ * case's Sq is the FE run's. */
+Test(pipeline, a_case_run_by_the_library_carries_its_numbers_and_warnings, .timeout = 900)
+{
+    static pl_run r;
+    static pl_case c, back;
+    const char *sets[] = {"cases=[{name: straight, speed_kmh: 10, brake_pressure_MPa: 1.0, steering_wheel_angle_deg: 0}, "
+                          "{name: right_480, speed_kmh: 10, brake_pressure_MPa: 1.0, steering_wheel_angle_deg: -480}]",
+                          "corner.mesh.inp=../data/meshes/corner_coarse.inp", "corner.cea.modes=24",
+                          "corner.cea.f_max_hz=3000", "corner.cea.mu=[0.4]", "corner.output.vtu_modes=0",
+                          "pipeline.attribution=false"};
+    pl_open_opts o;
+    char dir[1024], cd[1200], msg[512];
+    sq_error e;
+    int i, found = 0;
+    th_tmpdir("pipeline_lib", dir);
+    memset(&o, 0, sizeof o);
+    o.config = "vehicle_configs/compact_ehps.yaml";
+    o.out = dir;
+    o.sets = sets;
+    o.nsets = 7;
+    o.case_name = "straight";
+    o.prepare = 1;
+    o.tools.gmsh = "gmsh";
+    o.tools.gmsh_post = "build/gmsh_post";
+    sq_error_clear(&e);
+    cr_assert_eq(pl_open(&r, &o, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(r.ncases, 1);
+    cr_assert_eq(pl_case_run(&r, 0, &c, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_expect(c.attr_full == NULL, "the result points into freed memory");
+    for (i = 0; i < c.warn.n; i++)
+        found |= strstr(c.warn.w[i].where, "FE corner: real modes") && strstr(c.warn.w[i].what, "cea.modes = 24");
+    cr_expect(found, "the FE corner's basis warning is not in the case's result (%d warnings)", c.warn.n);
+    cr_expect_eq(c.npads, 2);
+    cr_expect(c.pad[0].sq > 0 && c.pad[1].sq > 0 && c.clamp_force > 2000, "Sq %g / %g Pa, clamp %g N", c.pad[0].sq,
+              c.pad[1].sq, c.clamp_force);
+    snprintf(cd, sizeof cd, "%s/cases/straight", dir);
+    cr_assert_eq(pl_case_read(cd, &back, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    expect_same_case(&c, &back);
+    pl_close(&r);
+}
