@@ -481,6 +481,64 @@ static void run_checks(const fe_cea_study *s, fe_cea_run *r)
     }
 }
 
+/* The identities of the complex modes at mu step i (fe/track.c): the first step's modes by
+ * frequency, each later step's by MAC of the modal coordinates (on the M-orthonormal basis: the
+ * mass-weighted MAC of the shapes) with the previous step's (its coordinates in qprev); then the
+ * pairs that have coalesced: neighbours whose frequencies are equal to 1e-6 while their real parts
+ * split (> 1e-9 |lambda|: one grows, one decays; the frequencies of a merged pair are equal to
+ * round-off, those of a disc's doublet 1e-3 apart on the benchmark). */
+static int track_mu(fe_cea_run *out, int i, const double complex *q, const double complex *qprev, int *next_id,
+                    sq_error *err)
+{
+    int m = out->modes.n, n = out->ncmodes[i], np = i > 0 ? out->ncmodes[i - 1] : 0, k, j, na = 0, nb = 0, rc = SQ_OK;
+    fe_cea_mode *cm = out->cmodes[i], *pm = i > 0 ? out->cmodes[i - 1] : NULL;
+    int *ia = sq_malloc((size_t)(np + n + 2) * 2 * sizeof *ia), *ib, *ida, *idb;
+    double *fa = sq_malloc((size_t)(np + n + 2) * 2 * sizeof *fa), *fb, *macb, *mac = NULL;
+    if (!ia || !fa) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    ib = ia + np + 1;
+    ida = ib + n + 1;
+    idb = ida + np + 1;
+    fb = fa + np + 1;
+    macb = fb + n + 1;
+    for (k = 0; k < n; k++) {
+        cm[k].id = cm[k].coalesced = 0;
+        cm[k].mac_prev = 0;
+        if (cm[k].freq_hz > 0) { ib[nb] = k; fb[nb++] = cm[k].freq_hz; }
+    }
+    for (k = 0; k < np; k++)
+        if (pm[k].freq_hz > 0 && pm[k].id > 0) { ia[na] = k; fa[na] = pm[k].freq_hz; ida[na++] = pm[k].id; }
+    if (na == 0) {
+        for (k = 0; k < nb; k++) idb[k] = (*next_id)++, macb[k] = 0;
+    } else {
+        if (!(mac = sq_malloc((size_t)na * (size_t)(nb ? nb : 1) * sizeof *mac))) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            goto done;
+        }
+        for (k = 0; k < na; k++)
+            for (j = 0; j < nb; j++)
+                mac[(size_t)k * nb + j] = fe_mac(qprev + (size_t)pm[ia[k]].index * m, q + (size_t)cm[ib[j]].index * m,
+                                                 (size_t)m, NULL);
+        if ((rc = fe_track_step(mac, na, nb, fa, fb, ida, FE_TRACK_MAC_MIN, idb, macb, next_id, err)) != SQ_OK) goto done;
+    }
+    for (k = 0; k < nb; k++) {
+        cm[ib[k]].id = idb[k];
+        cm[ib[k]].mac_prev = macb[k];
+    }
+    for (k = 0; k + 1 < nb; k++) { /* neighbours in frequency (cm is sorted by it) that merged */
+        const fe_cea_mode *x = &cm[ib[k]], *y = &cm[ib[k + 1]];
+        double lam = hypot(x->freq_hz * 2 * SQ_PI, x->real_per_s);
+        if (fabs(y->freq_hz - x->freq_hz) <= 1e-6 * x->freq_hz && fabs(y->real_per_s - x->real_per_s) > 1e-9 * lam) {
+            cm[ib[k]].coalesced = y->id;
+            cm[ib[k + 1]].coalesced = x->id;
+        }
+    }
+done:
+    sq_free(ia);
+    sq_free(fa);
+    sq_free(mac);
+    return rc;
+}
+
 int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err)
 {
     fe_mesh *m = s->base.mesh;
@@ -508,18 +566,35 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         copt.gyro = out->gyro;
     }
     out->nmu = s->n_mu;
-    for (i = 0; i < s->n_mu; i++) {
-        fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
-        int na;
-        if (!act) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-        na = operating_pairs(s, out, s->pressure_MPa, s->speed_kmh, act);
-        out->cmodes[i] = sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof **out->cmodes);
-        if (!out->cmodes[i]) { sq_free(act); rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-        rc = fe_cea_solve(&out->modes, map, act, na, mu_at(s, out, s->mu[i], s->speed_kmh), &copt,
-                          out->cmodes[i], &out->ncmodes[i], err);
-        sq_free(act);
+    {
+        size_t nq = 4 * (size_t)(out->modes.n ? out->modes.n : 1) * (size_t)(out->modes.n ? out->modes.n : 1);
+        double complex *q = sq_malloc(nq * sizeof *q), *qprev = sq_malloc(nq * sizeof *qprev);
+        int next_id = 1;
+        if (!q || !qprev) rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        for (i = 0; rc == SQ_OK && i < s->n_mu; i++) {
+            fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
+            int na;
+            out->cmodes[i] = sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof **out->cmodes);
+            if (!act || !out->cmodes[i]) {
+                sq_free(act);
+                rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+                break;
+            }
+            na = operating_pairs(s, out, s->pressure_MPa, s->speed_kmh, act);
+            rc = fe_cea_solve_vectors(&out->modes, map, act, na, mu_at(s, out, s->mu[i], s->speed_kmh), &copt,
+                                      out->cmodes[i], &out->ncmodes[i], q, err);
+            sq_free(act);
+            if (rc == SQ_OK) rc = track_mu(out, i, q, qprev, &next_id, err);
+            if (rc == SQ_OK) {
+                double complex *t = q;
+                q = qprev;
+                qprev = t;
+            }
+            sq_progress_report(prog, "complex eigenvalues", (double)(i + 1) / s->n_mu);
+        }
+        sq_free(q);
+        sq_free(qprev);
         if (rc != SQ_OK) goto done;
-        sq_progress_report(prog, "complex eigenvalues", (double)(i + 1) / s->n_mu);
     }
     if (s->vtu_modes > 0) { /* complex shapes of the unstable modes: Phi q, real and imaginary */
         int nm = out->modes.n;

@@ -385,7 +385,25 @@ typedef struct fe_cea_mode {
     double damping_ratio;           /* zeta = -Re(lambda) / |lambda| */
     int unstable;                   /* Re(lambda) > 1e-9 |lambda| */
     int index;                      /* its column in the state-space eigenvectors */
+    /* its identity along the mu list (fe/track.c; fe_cea_study_run): 0 for the negative-frequency
+     * conjugates and real (overdamped) roots; coalesced: the identity of a mode it has merged
+     * with (the same frequency to 1e-6, real parts split), else 0 */
+    int id, coalesced;
+    double mac_prev;                /* MAC with the mode of this identity at the previous mu (0: new) */
 } fe_cea_mode;
+
+/* MAC of two complex shapes (seed 001 eq. 8), |a^H W b|^2 / ((a^H W a)(b^H W b)) with W the
+ * weights w (n, or NULL: the identity); 0 when a shape is zero. */
+double fe_mac(const double complex *a, const double complex *b, size_t n, const double *w);
+/* The same weighted by a symmetric matrix (the mass matrix: M-orthogonal shapes give 0). */
+int fe_mac_m(const fe_csc *M, const double complex *a, const double complex *b, double *mac, sq_error *err);
+/* One tracking step: the modes b (frequencies fb) take the identities ida of the modes a (fa)
+ * they match, by MAC (mac[a * nb + b]) >= mac_min in order of decreasing MAC (ties: the smaller
+ * relative frequency change); a mode b left over gets *next_id (then incremented). macb: the
+ * MAC with its predecessor (0 for a new identity). */
+int fe_track_step(const double *mac, int na, int nb, const double *fa, const double *fb, const int *ida,
+                  double mac_min, int *idb, double *macb, int *next_id, sq_error *err);
+#define FE_TRACK_MAC_MIN 0.5 /* a mode keeps its identity from one mu to the next at MAC >= this */
 
 /* Complex modes at friction mu on the real-mode basis md (of K + K_n, M): the modal friction
  * stiffness k_f = Phi^T K_f Phi and damping, then the 2m x 2m state-space eigenproblem

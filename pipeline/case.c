@@ -112,6 +112,56 @@ done:
 }
 
 
+/* The modes unstable at some mu, by identity, strongest growth first: their path over the mu
+ * list (seed 001 Table 5's layout). */
+static void track_fill(const fe_cea_run *r, pl_case *out)
+{
+    int ids[PL_MAX_TRACKED], n = 0, i, k, t, a;
+    double grow[PL_MAX_TRACKED];
+    for (i = 0; i < out->nmu; i++)
+        for (k = 0; k < r->ncmodes[i]; k++) {
+            const fe_cea_mode *md = &r->cmodes[i][k];
+            if (!md->unstable || md->id <= 0) continue;
+            for (t = 0; t < n && ids[t] != md->id; t++) ;
+            if (t == n) {
+                if (n == PL_MAX_TRACKED) { /* keep the strongest: replace the weakest if weaker */
+                    int w = 0;
+                    for (a = 1; a < n; a++) if (grow[a] < grow[w]) w = a;
+                    if (grow[w] >= md->real_per_s) continue;
+                    t = w;
+                } else {
+                    n++;
+                }
+                ids[t] = md->id;
+                grow[t] = md->real_per_s;
+            } else if (md->real_per_s > grow[t]) {
+                grow[t] = md->real_per_s;
+            }
+        }
+    for (t = 0; t < n; t++) /* strongest first */
+        for (a = t + 1; a < n; a++)
+            if (grow[a] > grow[t]) {
+                double g = grow[a];
+                int d = ids[a];
+                grow[a] = grow[t], ids[a] = ids[t];
+                grow[t] = g, ids[t] = d;
+            }
+    out->ntracked = n;
+    for (t = 0; t < n; t++) {
+        out->tr_id[t] = ids[t];
+        for (i = 0; i < out->nmu; i++) {
+            out->tr[t][i][0] = out->tr[t][i][1] = NAN;
+            out->tr_coal[t][i] = 0;
+            for (k = 0; k < r->ncmodes[i]; k++)
+                if (r->cmodes[i][k].id == ids[t]) {
+                    out->tr[t][i][0] = r->cmodes[i][k].freq_hz;
+                    out->tr[t][i][1] = r->cmodes[i][k].real_per_s;
+                    out->tr_coal[t][i] = r->cmodes[i][k].coalesced;
+                }
+        }
+    }
+}
+
 /* The case's numbers from its stages' results. */
 static void case_fill(const pl_run *c, const br_case *bc, const mbd_case *mc, const mbd_state *st,
                       const mbd_axle_result *ar, const fe_cea_run *r, const double defl[4], const case_attr *ca,
@@ -199,12 +249,14 @@ static void case_fill(const pl_run *c, const br_case *bc, const mbd_case *mc, co
                         PL_MAX_UNSTABLE, s->mu[i], PL_MAX_UNSTABLE);
                 break;
             }
+            out->un_id[i][out->nun[i]] = md->id;
             u = out->un[i][out->nun[i]++];
             u[0] = md->freq_hz;
             u[1] = md->real_per_s;
             u[2] = md->damping_ratio;
         }
     }
+    track_fill(r, out);
     if (ca->have) { /* the summary the report reads, and the whole for the case file */
         const fe_attribution *a = &ca->a;
         fe_static_summary gap;

@@ -103,6 +103,24 @@ void pl_case_json(const pl_case *c, sq_json *j)
             sq_json_num(j, "freq_hz", c->un[i][k][0]);
             sq_json_num(j, "real_per_s", c->un[i][k][1]);
             sq_json_num(j, "damping_ratio", c->un[i][k][2]);
+            sq_json_int(j, "mode_id", c->un_id[i][k]);
+            sq_json_object_end(j);
+        }
+        sq_json_array_end(j);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+    sq_json_array_begin(j, "tracked_modes"); /* the unstable ones over the mu list */
+    for (k = 0; k < c->ntracked; k++) {
+        sq_json_object_begin(j, NULL);
+        sq_json_int(j, "mode_id", c->tr_id[k]);
+        sq_json_array_begin(j, "path");
+        for (i = 0; i < c->nmu; i++) {
+            sq_json_object_begin(j, NULL);
+            sq_json_num(j, "mu", c->mu[i]);
+            sq_json_num(j, "freq_hz", c->tr[k][i][0]);
+            sq_json_num(j, "real_per_s", c->tr[k][i][1]);
+            sq_json_int(j, "coalesced_with", c->tr_coal[k][i]);
             sq_json_object_end(j);
         }
         sq_json_array_end(j);
@@ -263,6 +281,19 @@ int pl_case_read(const char *casedir, pl_case *c, sq_error *err)
             c->un[i][k][0] = num(u->kids[k], "freq_hz", NAN);
             c->un[i][k][1] = num(u->kids[k], "real_per_s", NAN);
             c->un[i][k][2] = num(u->kids[k], "damping_ratio", NAN);
+            c->un_id[i][k] = (int)num(u->kids[k], "mode_id", 0);
+        }
+    }
+    a = sq_node_get(root, "tracked_modes");
+    c->ntracked = seq_len(a, PL_MAX_TRACKED);
+    for (k = 0; k < c->ntracked; k++) {
+        const sq_node *pth = sq_node_get(a->kids[k], "path");
+        c->tr_id[k] = (int)num(a->kids[k], "mode_id", 0);
+        for (i = 0; i < c->nmu; i++) {
+            const sq_node *e = i < seq_len(pth, PL_MAX_MU) ? pth->kids[i] : NULL;
+            c->tr[k][i][0] = e ? num(e, "freq_hz", NAN) : NAN;
+            c->tr[k][i][1] = e ? num(e, "real_per_s", NAN) : NAN;
+            c->tr_coal[k][i] = e ? (int)num(e, "coalesced_with", 0) : 0;
         }
     }
     sq_doc_free(&doc);

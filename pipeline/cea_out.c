@@ -97,6 +97,10 @@ void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_array_begin(j, "real_modes_hz");
     for (i = 0; i < r->modes.n; i++) sq_json_num(j, NULL, r->modes.freq_hz[i]);
     sq_json_array_end(j);
+    sq_json_str(j, "mode_id_rule", "along the mu list: a mode keeps the identity of the previous mu's mode it "
+                                   "matches by MAC >= 0.5 of the modal coordinates (mass-weighted shapes), pairs in "
+                                   "order of decreasing MAC; coalesced_with: the mode it has merged with (frequencies equal to "
+                                   "1e-6, real parts split)");
     sq_json_array_begin(j, "cea");
     for (i = 0; i < r->nmu; i++) {
         sq_json_object_begin(j, NULL);
@@ -109,6 +113,11 @@ void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
             sq_json_num(j, "real_per_s", md->real_per_s);
             sq_json_num(j, "damping_ratio", md->damping_ratio);
             sq_json_bool(j, "unstable", md->unstable);
+            if (md->id > 0) {
+                sq_json_int(j, "mode_id", md->id);
+                sq_json_num(j, "mac_previous_mu", md->mac_prev);
+                if (md->coalesced) sq_json_int(j, "coalesced_with", md->coalesced);
+            }
             sq_json_object_end(j);
         }
         sq_json_array_end(j);
@@ -169,7 +178,7 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
     if ((rc = sq_mkdir_p(dir, err)) != SQ_OK) return rc;
     if ((rc = sq_path_join(path, sizeof path, dir, "cea.json", err)) != SQ_OK) return rc;
     if ((rc = sq_file_write_atomic(path, json, strlen(json), err)) != SQ_OK) return rc;
-    sq_csv_init(&c, "mu,mode,freq_hz,real_per_s,damping_ratio,unstable");
+    sq_csv_init(&c, "mu,mode,freq_hz,real_per_s,damping_ratio,unstable,mode_id,mac_previous_mu,coalesced_with");
     for (i = 0; i < r->nmu; i++)
         for (k = 0; k < r->ncmodes[i]; k++) {
             sq_csv_num(&c, s->mu[i]);
@@ -178,6 +187,9 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
             sq_csv_num(&c, r->cmodes[i][k].real_per_s);
             sq_csv_num(&c, r->cmodes[i][k].damping_ratio);
             sq_csv_num(&c, r->cmodes[i][k].unstable);
+            sq_csv_num(&c, r->cmodes[i][k].id);
+            sq_csv_num(&c, r->cmodes[i][k].mac_prev);
+            sq_csv_num(&c, r->cmodes[i][k].coalesced);
             sq_csv_endrow(&c);
         }
     rc = sq_path_join(path, sizeof path, dir, "cea_modes.csv", err);

@@ -23,6 +23,7 @@
 #define PL_MAX_UNSTABLE 64
 #define PL_MAX_PARTS 40
 #define PL_MAX_JOINTS 8
+#define PL_MAX_TRACKED 32
 
 /* ---- configuration: the vehicle config's pipeline.* keys ------------------------------------ */
 typedef struct pl_config {
@@ -101,6 +102,13 @@ typedef struct pl_case {
     double mu[PL_MAX_MU];
     int nun[PL_MAX_MU];
     double un[PL_MAX_MU][PL_MAX_UNSTABLE][3]; /* freq Hz, real 1/s, damping ratio */
+    int un_id[PL_MAX_MU][PL_MAX_UNSTABLE];    /* its mode identity along the mu list (0: none) */
+    /* the modes unstable at some mu, by identity (strongest growth first): frequency Hz and real
+     * part 1/s at every mu (NaN: not found there), the identity merged with (0: none) */
+    int ntracked;
+    int tr_id[PL_MAX_TRACKED];
+    double tr[PL_MAX_TRACKED][PL_MAX_MU][2];
+    int tr_coal[PL_MAX_TRACKED][PL_MAX_MU];
     /* the attribution against the reference case (none: nattr 0): per input, then the sum of
      * the parts, the full change and the gap (full - sum), the Sq change per pad in % of the
      * reference's Sq and the contact points that changed state */

@@ -229,6 +229,40 @@ static void csv_table(sq_buf *h, const char *path)
     fclose(f);
 }
 
+/* The case's tracked unstable modes over mu (seed 001 Table 5: one row per mode, its frequency
+ * and real part at each mu); a merged (coalesced) pair marked with its partner. */
+static void tracked_html(sq_buf *h, const pl_case *r)
+{
+    int t, m;
+    sq_buf_printf(h, "<h3>Tracked unstable modes of %s over mu</h3>\n<p class=\"note\">Each row is one complex mode "
+                     "followed along the mu list by MAC of its shape (mass-weighted, &ge; 0.5 with the previous mu's); "
+                     "frequency [Hz] / real part [1/s], growing ones in bold; &#8904;N: merged (coalesced) with mode N. "
+                     "Identities hold within a case.</p>\n",
+                  r->name);
+    if (r->ntracked == 0) {
+        sq_buf_puts(h, "<p>No unstable mode.</p>\n");
+        return;
+    }
+    sq_buf_puts(h, "<table><tr><th>mode</th>");
+    for (m = 0; m < r->nmu; m++) sq_buf_printf(h, "<th>mu = %.3g</th>", r->mu[m]);
+    sq_buf_puts(h, "</tr>\n");
+    for (t = 0; t < r->ntracked; t++) {
+        sq_buf_printf(h, "<tr><th>%d</th>", r->tr_id[t]);
+        for (m = 0; m < r->nmu; m++) {
+            double f = r->tr[t][m][0], re = r->tr[t][m][1];
+            if (isnan(f)) {
+                sq_buf_puts(h, "<td>-</td>");
+                continue;
+            }
+            sq_buf_printf(h, re > 0 ? "<td><b>%.1f / %+.1f</b>" : "<td>%.1f / %+.1f", f, re);
+            if (r->tr_coal[t][m]) sq_buf_printf(h, " &#8904;%d", r->tr_coal[t][m]);
+            sq_buf_puts(h, "</td>");
+        }
+        sq_buf_puts(h, "</tr>\n");
+    }
+    sq_buf_puts(h, "</table>\n");
+}
+
 /* text into HTML */
 static void html_text(sq_buf *h, const char *t)
 {
@@ -487,12 +521,14 @@ int pl_report(const char *dir, const char *config, const char *const *names, int
         }
         sq_buf_puts(&h, "</tr></table>\n");
     }
-    sq_buf_printf(&h, "<h3>Every unstable mode of %s</h3>\n<table><tr><th>mu</th><th>frequency [Hz]</th><th>real part [1/s]</th>"
-                      "<th>damping ratio</th></tr>\n", rows[sc].name);
+    tracked_html(&h, &rows[sc]);
+    if (lo != sc) tracked_html(&h, &rows[lo]);
+    sq_buf_printf(&h, "<h3>Every unstable mode of %s</h3>\n<table><tr><th>mu</th><th>mode</th><th>frequency [Hz]</th>"
+                      "<th>real part [1/s]</th><th>damping ratio</th></tr>\n", rows[sc].name);
     for (m = 0; m < rows[sc].nmu; m++)
         for (k = 0; k < rows[sc].nun[m]; k++)
-            sq_buf_printf(&h, "<tr><td>%.3g</td><td>%.1f</td><td>%.1f</td><td>%.4g</td></tr>\n", rows[sc].mu[m],
-                          rows[sc].un[m][k][0], rows[sc].un[m][k][1], rows[sc].un[m][k][2]);
+            sq_buf_printf(&h, "<tr><td>%.3g</td><td>%d</td><td>%.1f</td><td>%.1f</td><td>%.4g</td></tr>\n", rows[sc].mu[m],
+                          rows[sc].un_id[m][k], rows[sc].un[m][k][0], rows[sc].un[m][k][1], rows[sc].un[m][k][2]);
     sq_buf_puts(&h, "</table>\n<h2>Knuckle deflection angles (seed 001 Fig. 13)</h2>\n"
                     "<p class=\"note\">Rotation of the knuckle's outer flange (the hub bearing seat, coupling wheel_centre) "
                     "relative to the bracket mounts (caliper_mount_upper: a_x1, a_z1; caliper_mount_lower: a_x2, a_z2), "

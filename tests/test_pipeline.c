@@ -90,8 +90,19 @@ static void expect_same_case(const pl_case *a, const pl_case *b)
     for (i = 0; i < a->nmu; i++) {
         EXPECT_SAME(mu[i]);
         cr_assert_eq(a->nun[i], b->nun[i]);
-        for (k = 0; k < a->nun[i]; k++)
+        for (k = 0; k < a->nun[i]; k++) {
             for (d = 0; d < 3; d++) EXPECT_SAME(un[i][k][d]);
+            EXPECT_SAME(un_id[i][k]);
+        }
+    }
+    cr_assert_eq(a->ntracked, b->ntracked);
+    for (k = 0; k < a->ntracked; k++) {
+        EXPECT_SAME(tr_id[k]);
+        for (i = 0; i < a->nmu; i++) {
+            EXPECT_SAME(tr[k][i][0]);
+            EXPECT_SAME(tr[k][i][1]);
+            EXPECT_SAME(tr_coal[k][i]);
+        }
     }
     cr_assert_eq(a->warn.n, b->warn.n);
     for (i = 0; i < a->warn.n; i++) {
@@ -181,9 +192,19 @@ Test(pipeline, a_case_file_reads_back_as_the_struct_it_was_written_from)
         a.mu[i] = 0.3 + 0.05 * i;
         a.nun[i] = i + 1;
         for (k = 0; k < a.nun[i]; k++) {
+            a.un_id[i][k] = 7 + k;
             a.un[i][k][0] = 1e3 * NEXT();
             a.un[i][k][1] = NEXT();
             a.un[i][k][2] = -1e-3 * NEXT();
+        }
+    }
+    a.ntracked = 2;
+    for (k = 0; k < 2; k++) {
+        a.tr_id[k] = 7 + k;
+        for (i = 0; i < a.nmu; i++) {
+            a.tr[k][i][0] = i == 0 && k == 1 ? NAN : 1e3 * NEXT(); /* not found at the first mu */
+            a.tr[k][i][1] = i == 0 && k == 1 ? NAN : NEXT() - 2;
+            a.tr_coal[k][i] = i == 2 ? 8 - k : 0;
         }
     }
     sq_warn(&a.warn, SQ_WARN_NOT_CONVERGED, "FE corner: real modes", "ARPACK converged %d of the %d modes asked", 68, 100);

@@ -1,0 +1,157 @@
+/* test_track.c: the MAC of complex shapes (seed 001 eq. 8) and the identity of complex modes
+ * along the mu list (fe/track.c, fe_cea_study_run).
+ *  - MAC of a shape with itself and with any complex multiple of itself: 1 (1e-12);
+ *  - the disc-pad benchmark's real modes, M-orthogonal: mass-weighted MAC 0 between two (1e-10), 1
+ *    with itself; the plain MAC of modal coordinates is the mass-weighted MAC of the shapes they
+ *    make on the M-orthonormal basis (1e-10), which is what the tracking uses;
+ *  - one tracking step follows the MAC, not the frequency order, and gives a mode below the
+ *    threshold a new identity;
+ *  - over mu 0.0-0.6 in steps of 0.05 on the disc-pad benchmark each of the ten lowest modes keeps
+ *    one identity, the pair that coalesces is marked from the step it merges on, and every one of
+ *    these modes that is unstable is a marked coalesced one (with no damping, friction makes a
+ *    mode grow only by merging it with another: mode coupling). */
+#include <criterion/criterion.h>
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fe/fe.h"
+#include "fe/fe_study.h"
+
+Test(track, mac_of_a_shape_with_any_complex_multiple_of_itself_is_one)
+{
+    double complex a[7], b[7], c = 0.3 - 2.1 * I;
+    double w[7];
+    int i;
+    for (i = 0; i < 7; i++) {
+        a[i] = sin(1.0 + i) + I * cos(2.0 * i);
+        b[i] = c * a[i];
+        w[i] = 1.0 + 0.1 * i;
+    }
+    cr_expect(fabs(fe_mac(a, a, 7, NULL) - 1) < 1e-12);
+    cr_expect(fabs(fe_mac(a, b, 7, NULL) - 1) < 1e-12, "MAC %.17g", fe_mac(a, b, 7, NULL));
+    cr_expect(fabs(fe_mac(b, a, 7, w) - 1) < 1e-12);
+    b[3] += 0.5; /* another shape: below 1 */
+    cr_expect(fe_mac(a, b, 7, NULL) < 0.999);
+    for (i = 0; i < 7; i++) b[i] = 0;
+    cr_expect_eq(fe_mac(a, b, 7, NULL), 0, "a zero shape matches nothing");
+}
+
+Test(track, mass_weighted_mac_of_real_modes_and_of_modal_coordinates, .timeout = 120)
+{
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error e;
+    char msg[1024];
+    const char *sets[] = {"cea.mu=[0.0]", "cea.modes=20", "output.vtu_modes=0"};
+    const fe_csc *M;
+    fe_int n, f;
+    int i, k, m;
+    double complex *a, *b, x[20], y[20];
+    double mac;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", sets, 3, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    M = r.contact.sys.M;
+    n = r.modes.nfree;
+    m = r.modes.n;
+    cr_assert(m >= 10);
+    a = malloc((size_t)n * sizeof *a);
+    b = malloc((size_t)n * sizeof *b);
+    cr_assert(a && b);
+    for (i = 0; i < 4; i++)
+        for (k = 0; k < 4; k++) {
+            for (f = 0; f < n; f++) {
+                a[f] = r.modes.phi[(size_t)i * n + f];
+                b[f] = (1 - 0.5 * I) * r.modes.phi[(size_t)k * n + f];
+            }
+            cr_assert_eq(fe_mac_m(M, a, b, &mac, &e), SQ_OK);
+            if (i == k) cr_expect(fabs(mac - 1) < 1e-12, "mode %d with itself: %.17g", i + 1, mac);
+            else cr_expect(mac < 1e-10, "modes %d and %d: MAC %.3g", i + 1, k + 1, mac);
+        }
+    /* two complex combinations of the basis: the MAC of their coordinates is the mass-weighted
+     * MAC of the shapes */
+    for (i = 0; i < m; i++) {
+        x[i] = sin(0.7 * i) + I * cos(1.3 * i);
+        y[i] = cos(0.4 * i) - 0.3 * I * sin(2.1 * i) + (i == 3 ? 2.0 : 0.0);
+    }
+    for (f = 0; f < n; f++) {
+        a[f] = b[f] = 0;
+        for (i = 0; i < m; i++) {
+            a[f] += x[i] * r.modes.phi[(size_t)i * n + f];
+            b[f] += y[i] * r.modes.phi[(size_t)i * n + f];
+        }
+    }
+    cr_assert_eq(fe_mac_m(M, a, b, &mac, &e), SQ_OK);
+    cr_expect(fabs(mac - fe_mac(x, y, (size_t)m, NULL)) < 1e-10, "shapes %.15g, coordinates %.15g", mac,
+              fe_mac(x, y, (size_t)m, NULL));
+    free(a);
+    free(b);
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+}
+
+Test(track, a_step_follows_the_mac_not_the_frequency_order)
+{
+    /* old modes 1, 2, 3 at 100, 110, 120 Hz; the new ones at 105, 106, 130 Hz: the first new one
+     * is old 2's shape (MAC 0.9), the second old 1's (0.8), the third matches nothing (0.3) */
+    const double mac[9] = {0.1, 0.8, 0.0, /* old 1 against the new three */
+                           0.9, 0.2, 0.0, /* old 2 */
+                           0.0, 0.1, 0.3};
+    const double fa[3] = {100, 110, 120}, fb[3] = {105, 106, 130};
+    const int ida[3] = {1, 2, 3};
+    int idb[3], next = 4;
+    double macb[3];
+    sq_error e;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_track_step(mac, 3, 3, fa, fb, ida, FE_TRACK_MAC_MIN, idb, macb, &next, &e), SQ_OK);
+    cr_expect_eq(idb[0], 2);
+    cr_expect_eq(idb[1], 1);
+    cr_expect_eq(idb[2], 4, "a new mode gets a new identity");
+    cr_expect_eq(next, 5);
+    cr_expect(macb[0] == 0.9 && macb[1] == 0.8 && macb[2] == 0);
+}
+
+Test(track, disc_pad_modes_keep_their_identity_over_mu_and_coalescence_is_marked, .timeout = 300)
+{
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error e;
+    char msg[1024];
+    const char *sets[] = {"cea.mu=[0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6]",
+                          "output.vtu_modes=0"};
+    int a, k, id, ncoal = 0, first_coal = -1;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", sets, 2, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(r.nmu, 13);
+    for (k = 0; k < 10; k++) cr_expect_eq(r.cmodes[0][k].id, k + 1, "mu = 0: the %d-th mode's identity", k + 1);
+    for (a = 1; a < r.nmu; a++)
+        for (id = 1; id <= 10; id++) {
+            int count = 0;
+            for (k = 0; k < r.ncmodes[a]; k++) {
+                const fe_cea_mode *md = &r.cmodes[a][k];
+                if (md->id != id) continue;
+                count++;
+                cr_expect(md->mac_prev >= FE_TRACK_MAC_MIN, "mu %g, mode %d: MAC %g with its predecessor", s.mu[a], id,
+                          md->mac_prev);
+                if (md->coalesced) {
+                    ncoal++;
+                    if (first_coal < 0) first_coal = a;
+                    cr_expect(md->coalesced >= 1 && md->coalesced <= 10, "mode %d merged with %d", id, md->coalesced);
+                }
+                if (md->unstable)
+                    cr_expect(md->coalesced != 0, "mu %g: mode %d (%.1f Hz) grows by %.3g 1/s without a partner", s.mu[a],
+                              id, md->freq_hz, md->real_per_s);
+            }
+            cr_expect_eq(count, 1, "mu %g: mode %d appears %d times", s.mu[a], id, count);
+        }
+    cr_expect(ncoal > 0 && first_coal >= 1, "no coalescence marked among the ten lowest modes");
+    cr_log_info("disc-pad: the first coalescence among the ten lowest modes at mu = %g", first_coal >= 0 ? s.mu[first_coal] : -1);
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+}
