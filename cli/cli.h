@@ -37,6 +37,8 @@ int cli_fail(const sq_error *err, int status);
 void cli_progress(void *ctx, const char *stage, double fraction);
 /* "squeal: warning: [prefix]where: what" on stderr for each (whatever --quiet says). */
 void cli_warnings(const sq_warnings *w, const char *prefix);
+/* A result file on stdout (--json). */
+void cli_cat(const char *path);
 void cli_command_help(const cli_command *cmd);
 int cmd_minimal(const cli_opts *o);
 int cmd_vehicle(const cli_opts *o);
@@ -49,5 +51,6 @@ int cmd_cea(const cli_opts *o);
 int cmd_run(const cli_opts *o);
 int cmd_corner(const cli_opts *o);
 int cmd_compare(const cli_opts *o);
+int cmd_mac(const cli_opts *o);
 
 #endif

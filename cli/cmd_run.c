@@ -212,13 +212,8 @@ int cmd_run(const cli_opts *o)
     if (rc == SQ_OK && !o->worker) {
         if (o->json) {
             char path[4096];
-            FILE *f;
-            int ch;
             snprintf(path, sizeof path, "%s/report.json", out);
-            if ((f = fopen(path, "r")) != NULL) {
-                while ((ch = fgetc(f)) != EOF) putchar(ch);
-                fclose(f);
-            }
+            cli_cat(path);
         } else {
             printf("squeal run: %d case%s; report: %s/report.html\n", r->ncases, r->ncases == 1 ? "" : "s", out);
         }

@@ -89,3 +89,12 @@ void cli_warnings(const sq_warnings *w, const char *prefix)
                 w->w[i].where[0] ? ": " : "", w->w[i].what);
     if (w && w->dropped) fprintf(stderr, "squeal: warning: %s%d more warnings\n", prefix ? prefix : "", w->dropped);
 }
+
+void cli_cat(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    int ch;
+    if (!f) return;
+    while ((ch = fgetc(f)) != EOF) putchar(ch);
+    fclose(f);
+}

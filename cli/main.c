@@ -110,6 +110,17 @@ static const cli_command commands[] = {
      "modes per mu.\n\n"
      "Example: squeal compare vehicle_configs/compact_ehps.yaml straight right_480 --out build/run",
      cmd_compare},
+    {"mac", "MAC matrices between the complex modes of two finished runs (seed 001 eq. 8).",
+     "RUN_A RUN_B [--out DIR] [--json]",
+     "RUN_A and RUN_B are case directories of squeal run (cases/NAME) or squeal cea --out directories,\n"
+     "or their modes_shapes.bin files: every complex mode's shape at the tracking points\n"
+     "(output.mode_shape_nodes nodes spread over the mesh). At each mu the two share, the MAC\n"
+     "|a^H W b|^2 / ((a^H W a)(b^H W b)) with W the mass matrix's diagonal at those points.\n\n"
+     "  --out DIR   mac.json (each mode of RUN_A: its best match in RUN_B), mac_muMU.csv (the\n"
+     "              matrices), mac_muMU.png (default squeal_mac)\n"
+     "  --json      mac.json on stdout\n\n"
+     "Example: squeal mac build/demo/cases/straight build/demo/cases/right_480_measured",
+     cmd_mac},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

@@ -125,6 +125,8 @@ static const sq_key keys[] = {
     {"wheel_load.force_N", SQ_T_VEC, "N", -1e6, 1e6, 0, C(wheel_F), C(n_wheel_F), 3, 3, "[0, 0, 0]", NULL, NULL, "force of the road on the wheel"},
     {"wheel_load.moment_Nm", SQ_T_VEC, "N m", -1e6, 1e6, 0, C(wheel_M), C(n_wheel_M), 3, 3, "[0, 0, 0]", NULL, NULL, "moment about the point (My, the brake torque, goes through the pads' friction: leave it 0)"},
     {"output.vtu_modes", SQ_T_INT, "-", 0, 16, 0, C(vtu_modes), 0, 0, 0, "6", NULL, NULL, "unstable complex modes per mu to VTU"},
+    {"output.mode_shape_nodes", SQ_T_INT, "-", 0, 100000, 0, C(shape_nodes), 0, 0, 0, "1000", NULL, NULL,
+     "nodes at which every complex mode's shape is kept for MAC (modes_shapes.bin; 0: none)"},
     {"map.enabled", SQ_T_BOOL, "", 0, 0, 0, C(map), 0, 0, 0, "false", NULL, NULL, "compute the stability map"},
     {"map.pressure_MPa", SQ_T_VEC, "MPa", 0, 100, 0, C(map_p), C(n_map_p), 1, 64, "[0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6]", NULL, NULL, "seed 002 Table 1: 4-16 bar step 2"},
     {"map.speed_kmh", SQ_T_VEC, "km/h", 0, 300, 0, C(map_v), C(n_map_v), 1, 256, "[0.04, 0.076, 0.112, 0.148, 0.184, 0.22, 0.256, 0.292, 0.328, 0.364, 0.4]", NULL, NULL, "seed 002 Table 1 range, coarser step"},
@@ -481,64 +483,6 @@ static void run_checks(const fe_cea_study *s, fe_cea_run *r)
     }
 }
 
-/* The identities of the complex modes at mu step i (fe/track.c): the first step's modes by
- * frequency, each later step's by MAC of the modal coordinates (on the M-orthonormal basis: the
- * mass-weighted MAC of the shapes) with the previous step's (its coordinates in qprev); then the
- * pairs that have coalesced: neighbours whose frequencies are equal to 1e-6 while their real parts
- * split (> 1e-9 |lambda|: one grows, one decays; the frequencies of a merged pair are equal to
- * round-off, those of a disc's doublet 1e-3 apart on the benchmark). */
-static int track_mu(fe_cea_run *out, int i, const double complex *q, const double complex *qprev, int *next_id,
-                    sq_error *err)
-{
-    int m = out->modes.n, n = out->ncmodes[i], np = i > 0 ? out->ncmodes[i - 1] : 0, k, j, na = 0, nb = 0, rc = SQ_OK;
-    fe_cea_mode *cm = out->cmodes[i], *pm = i > 0 ? out->cmodes[i - 1] : NULL;
-    int *ia = sq_malloc((size_t)(np + n + 2) * 2 * sizeof *ia), *ib, *ida, *idb;
-    double *fa = sq_malloc((size_t)(np + n + 2) * 2 * sizeof *fa), *fb, *macb, *mac = NULL;
-    if (!ia || !fa) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-    ib = ia + np + 1;
-    ida = ib + n + 1;
-    idb = ida + np + 1;
-    fb = fa + np + 1;
-    macb = fb + n + 1;
-    for (k = 0; k < n; k++) {
-        cm[k].id = cm[k].coalesced = 0;
-        cm[k].mac_prev = 0;
-        if (cm[k].freq_hz > 0) { ib[nb] = k; fb[nb++] = cm[k].freq_hz; }
-    }
-    for (k = 0; k < np; k++)
-        if (pm[k].freq_hz > 0 && pm[k].id > 0) { ia[na] = k; fa[na] = pm[k].freq_hz; ida[na++] = pm[k].id; }
-    if (na == 0) {
-        for (k = 0; k < nb; k++) idb[k] = (*next_id)++, macb[k] = 0;
-    } else {
-        if (!(mac = sq_malloc((size_t)na * (size_t)(nb ? nb : 1) * sizeof *mac))) {
-            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-            goto done;
-        }
-        for (k = 0; k < na; k++)
-            for (j = 0; j < nb; j++)
-                mac[(size_t)k * nb + j] = fe_mac(qprev + (size_t)pm[ia[k]].index * m, q + (size_t)cm[ib[j]].index * m,
-                                                 (size_t)m, NULL);
-        if ((rc = fe_track_step(mac, na, nb, fa, fb, ida, FE_TRACK_MAC_MIN, idb, macb, next_id, err)) != SQ_OK) goto done;
-    }
-    for (k = 0; k < nb; k++) {
-        cm[ib[k]].id = idb[k];
-        cm[ib[k]].mac_prev = macb[k];
-    }
-    for (k = 0; k + 1 < nb; k++) { /* neighbours in frequency (cm is sorted by it) that merged */
-        const fe_cea_mode *x = &cm[ib[k]], *y = &cm[ib[k + 1]];
-        double lam = hypot(x->freq_hz * 2 * SQ_PI, x->real_per_s);
-        if (fabs(y->freq_hz - x->freq_hz) <= 1e-6 * x->freq_hz && fabs(y->real_per_s - x->real_per_s) > 1e-9 * lam) {
-            cm[ib[k]].coalesced = y->id;
-            cm[ib[k + 1]].coalesced = x->id;
-        }
-    }
-done:
-    sq_free(ia);
-    sq_free(fa);
-    sq_free(mac);
-    return rc;
-}
-
 int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err)
 {
     fe_mesh *m = s->base.mesh;
@@ -555,6 +499,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
                 "ARPACK converged %d of the %d modes asked within cea.arpack_max_restarts = %d: the basis "
                 "may miss modes (raise cea.arpack_max_restarts or lower cea.modes)",
                 out->modes.converged, out->modes.requested, s->modes.max_restarts);
+    rc = SQ_OK; /* the modes that converged stand; the warning says what is missing */
     copt = s->cea; /* the study's damping plus this run's gyroscopic matrix */
     copt.gyro = NULL;
     copt.omega = s->speed_kmh / 3.6 / s->rolling_radius;
@@ -571,6 +516,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         double complex *q = sq_malloc(nq * sizeof *q), *qprev = sq_malloc(nq * sizeof *qprev);
         int next_id = 1;
         if (!q || !qprev) rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        if (rc == SQ_OK) rc = fe_cea_track_points(s, out, err);
         for (i = 0; rc == SQ_OK && i < s->n_mu; i++) {
             fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
             int na;
@@ -584,7 +530,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             rc = fe_cea_solve_vectors(&out->modes, map, act, na, mu_at(s, out, s->mu[i], s->speed_kmh), &copt,
                                       out->cmodes[i], &out->ncmodes[i], q, err);
             sq_free(act);
-            if (rc == SQ_OK) rc = track_mu(out, i, q, qprev, &next_id, err);
+            if (rc == SQ_OK) rc = fe_cea_track_mu(s, out, i, q, qprev, &next_id, err);
             if (rc == SQ_OK) {
                 double complex *t = q;
                 q = qprev;
@@ -707,7 +653,11 @@ void fe_cea_run_free(fe_cea_run *r)
     for (i = 0; i < 64; i++) {
         sq_free(r->cmodes[i]);
         sq_free(r->shape[i]);
+        sq_free(r->sn_k[i]);
+        sq_free(r->sn_shape[i]);
     }
+    sq_free(r->sn_node);
+    sq_free(r->sn_w);
     sq_free(r->map);
     sq_free(r->gyro);
     fe_dofmap_free(&r->dofs);

@@ -42,5 +42,10 @@ int fe_cea_apply_bearing(struct fe_cea_study *s, const sq_doc *doc, sq_error *er
 int fe_cea_bearing_linearise(struct fe_cea_study *s, const double *u, int from_load, double tol, double *moved,
                              sq_error *err);
 void fe_cea_bearing_reset(struct fe_cea_study *s);
+/* The CEA run's tracking points, and one mu step's identities and shapes (fe/cea_track.c). */
+struct fe_cea_run;
+int fe_cea_track_points(const struct fe_cea_study *s, struct fe_cea_run *r, sq_error *err);
+int fe_cea_track_mu(const struct fe_cea_study *s, struct fe_cea_run *out, int i, const double complex *q,
+                    const double complex *qprev, int *next_id, sq_error *err);
 
 #endif

@@ -167,6 +167,7 @@ typedef struct fe_cea_study {
     double map_p[64], map_v[256];
     int n_map_p, n_map_v, map;
     int vtu_modes;           /* unstable complex modes per mu written to VTU (0: none) */
+    int shape_nodes;         /* nodes at which every complex mode's shape is kept (0: none) */
 } fe_cea_study;
 
 typedef struct fe_cea_run {
@@ -204,6 +205,14 @@ typedef struct fe_cea_run {
     double bearing_load[6];  /* what the hub puts on the bearing, N, N m (global) */
     fe_bearing_op bearing_state; /* the balls there (bearing frame) */
     sq_warnings warn;        /* the run's warnings: ARPACK's partial convergence, its checks */
+    /* every positive-frequency complex mode's shape at the tracking points (output.mode_shape_nodes
+     * nodes spread over the mesh), for MAC against other runs on the same mesh */
+    int nsn;                 /* tracking points */
+    fe_int *sn_node;         /* [nsn] mesh node indices */
+    double *sn_w;            /* [3 nsn] the mass matrix's diagonal at their DOFs (0: not free) */
+    int sn_count[64];        /* shapes kept per mu */
+    int *sn_k[64];           /* [sn_count]: their index in cmodes[mu] */
+    float complex *sn_shape[64]; /* [sn_count * 3 nsn]: x, y, z per point */
 } fe_cea_run;
 
 extern const sq_schema fe_cea_schema;

@@ -2,7 +2,7 @@
  * vehicle model through the MBD, the bridge file and the FE corner to its result and files
  * (pl_case_run), and the attribution of a case's change against its reference. */
 #define _XOPEN_SOURCE 700 /* realpath */
-#include "pl.h"
+#include "pl_impl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -112,6 +112,49 @@ done:
 }
 
 
+int pl_pads_of(const fe_cea_study *s, const fe_cea_run *r, pl_pad *pad, int max)
+{
+    int p, n = r->npads < max ? r->npads : max;
+    for (p = 0; p < n; p++) {
+        const fe_pressure_stats *ps = &r->pad_stats[p];
+        pl_pad *q = &pad[p];
+        snprintf(q->name, sizeof q->name, "%s", s->pads[p].name);
+        q->sq = ps->sq;
+        q->mean_p = ps->mean_pressure;
+        q->cr = ps->contact_ratio;
+        q->fn = ps->normal_force;
+        q->ears_axial = r->pad_ears_axial[p];
+        memcpy(q->centre, ps->centre, sizeof q->centre);
+        fe_cea_pad_plane(s, r, p, ps->centre, &q->ct, &q->crad);
+        q->area = ps->nominal_area;
+        q->tilt[0] = r->pad_has_tilt[p] ? r->pad_tilt[p][0] : NAN;
+        q->tilt[1] = r->pad_has_tilt[p] ? r->pad_tilt[p][1] : NAN;
+    }
+    return n;
+}
+
+int pl_joints_of(const fe_cea_study *s, const fe_cea_run *r, pl_joint *joint, int max)
+{
+    int i, k, n = s->njoints < max ? s->njoints : max;
+    for (i = 0; i < n; i++) {
+        pl_joint *q = &joint[i];
+        memset(q, 0, sizeof *q);
+        snprintf(q->name, sizeof q->name, "%s", s->joints[i].name);
+        snprintf(q->model, sizeof q->model, "%s", s->joints[i].model ? "contact" : i >= 2 ? "bushing" : "tie");
+        for (k = 0; k < r->njcs; k++) {
+            const fe_joint_stats *js = &r->joint_stats[k];
+            if (r->jcs_joint[k] != i) continue;
+            q->have_stats = 1;
+            q->fn = js->normal_force;
+            q->cr = js->contact_ratio;
+            q->stick = js->stick_ratio;
+            memcpy(q->traction, js->traction, sizeof q->traction);
+            memcpy(q->centre, js->centre, sizeof q->centre);
+        }
+    }
+    return n;
+}
+
 /* The modes unstable at some mu, by identity, strongest growth first: their path over the mu
  * list (seed 001 Table 5's layout). */
 static void track_fill(const fe_cea_run *r, pl_case *out)
@@ -203,38 +246,8 @@ static void case_fill(const pl_run *c, const br_case *bc, const mbd_case *mc, co
     out->clamp_force = r->applied_force;
     out->real_modes = r->modes.n;
     out->real_modes_max_hz = r->modes.n ? r->modes.freq_hz[r->modes.n - 1] : 0;
-    out->npads = r->npads < PL_MAX_PADS ? r->npads : PL_MAX_PADS;
-    for (p = 0; p < out->npads; p++) {
-        const fe_pressure_stats *ps = &r->pad_stats[p];
-        pl_pad *q = &out->pad[p];
-        snprintf(q->name, sizeof q->name, "%s", s->pads[p].name);
-        q->sq = ps->sq;
-        q->mean_p = ps->mean_pressure;
-        q->cr = ps->contact_ratio;
-        q->fn = ps->normal_force;
-        q->ears_axial = r->pad_ears_axial[p];
-        memcpy(q->centre, ps->centre, sizeof q->centre);
-        fe_cea_pad_plane(s, r, p, ps->centre, &q->ct, &q->crad);
-        q->area = ps->nominal_area;
-        q->tilt[0] = r->pad_has_tilt[p] ? r->pad_tilt[p][0] : NAN;
-        q->tilt[1] = r->pad_has_tilt[p] ? r->pad_tilt[p][1] : NAN;
-    }
-    out->njoints = s->njoints < PL_MAX_JOINTS ? s->njoints : PL_MAX_JOINTS;
-    for (i = 0; i < out->njoints; i++) {
-        pl_joint *q = &out->joint[i];
-        snprintf(q->name, sizeof q->name, "%s", s->joints[i].name);
-        snprintf(q->model, sizeof q->model, "%s", s->joints[i].model ? "contact" : i >= 2 ? "bushing" : "tie");
-        for (k = 0; k < r->njcs; k++) {
-            const fe_joint_stats *js = &r->joint_stats[k];
-            if (r->jcs_joint[k] != i) continue;
-            q->have_stats = 1;
-            q->fn = js->normal_force;
-            q->cr = js->contact_ratio;
-            q->stick = js->stick_ratio;
-            memcpy(q->traction, js->traction, sizeof q->traction);
-            memcpy(q->centre, js->centre, sizeof q->centre);
-        }
-    }
+    out->npads = pl_pads_of(s, r, out->pad, PL_MAX_PADS);
+    out->njoints = pl_joints_of(s, r, out->joint, PL_MAX_JOINTS);
     memcpy(out->defl, defl, sizeof out->defl);
     out->nmu = r->nmu < PL_MAX_MU ? r->nmu : PL_MAX_MU;
     for (i = 0; i < out->nmu; i++) {

@@ -1,7 +1,7 @@
 /* case_json.c: a case's result (pl_case) as its squeal.case/1 file and back. The writer
  * serialises the struct; the reader fills the same fields (the attribution as its summary), so
  * the report of a resumed or distributed run is built from exactly what the cases computed. */
-#include "pl.h"
+#include "pl_impl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -9,6 +9,53 @@
 #include <string.h>
 
 static const char *const defl_key[4] = {"a_x1", "a_z1", "a_x2", "a_z2"};
+
+void pl_pads_json(sq_json *j, const pl_pad *pad, int n)
+{
+    int i;
+    sq_json_array_begin(j, "pads");
+    for (i = 0; i < n; i++) {
+        const pl_pad *p = &pad[i];
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "name", p->name);
+        sq_json_num(j, "sq_Pa", p->sq);
+        sq_json_num(j, "mean_pressure_Pa", p->mean_p);
+        sq_json_num(j, "contact_ratio", p->cr);
+        sq_json_num(j, "normal_force_N", p->fn);
+        sq_json_num(j, "ears_axial_force_N", p->ears_axial);
+        sq_json_nums(j, "centre_of_pressure_m", p->centre, 3);
+        sq_json_num(j, "centre_tangential_mm", p->ct);
+        sq_json_num(j, "centre_radial_mm", p->crad);
+        sq_json_num(j, "nominal_area_m2", p->area);
+        if (!isnan(p->tilt[0])) { /* the backplate against the friction ring under the pad */
+            sq_json_num(j, "backplate_tilt_radial_rad", p->tilt[0]);
+            sq_json_num(j, "backplate_tilt_tangential_rad", p->tilt[1]);
+        }
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+}
+
+void pl_joints_json(sq_json *j, const pl_joint *joint, int n)
+{
+    int i;
+    sq_json_array_begin(j, "joints");
+    for (i = 0; i < n; i++) {
+        const pl_joint *q = &joint[i];
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "name", q->name);
+        sq_json_str(j, "model", q->model);
+        if (q->have_stats) {
+            sq_json_num(j, "normal_force_N", q->fn);
+            sq_json_num(j, "contact_ratio", q->cr);
+            sq_json_num(j, "stick_ratio", q->stick);
+            sq_json_nums(j, "tangential_force_N", q->traction, 3);
+            sq_json_nums(j, "centre_of_force_m", q->centre, 3);
+        }
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+}
 
 void pl_case_json(const pl_case *c, sq_json *j)
 {
@@ -53,43 +100,8 @@ void pl_case_json(const pl_case *c, sq_json *j)
     sq_json_num(j, "clamp_force_N", c->clamp_force);
     sq_json_int(j, "real_modes", c->real_modes);
     sq_json_num(j, "real_modes_max_hz", c->real_modes_max_hz);
-    sq_json_array_begin(j, "pads");
-    for (i = 0; i < c->npads; i++) {
-        const pl_pad *p = &c->pad[i];
-        sq_json_object_begin(j, NULL);
-        sq_json_str(j, "name", p->name);
-        sq_json_num(j, "sq_Pa", p->sq);
-        sq_json_num(j, "mean_pressure_Pa", p->mean_p);
-        sq_json_num(j, "contact_ratio", p->cr);
-        sq_json_num(j, "normal_force_N", p->fn);
-        sq_json_num(j, "ears_axial_force_N", p->ears_axial);
-        sq_json_nums(j, "centre_of_pressure_m", p->centre, 3);
-        sq_json_num(j, "centre_tangential_mm", p->ct);
-        sq_json_num(j, "centre_radial_mm", p->crad);
-        sq_json_num(j, "nominal_area_m2", p->area);
-        if (!isnan(p->tilt[0])) { /* the backplate against the friction ring under the pad */
-            sq_json_num(j, "backplate_tilt_radial_rad", p->tilt[0]);
-            sq_json_num(j, "backplate_tilt_tangential_rad", p->tilt[1]);
-        }
-        sq_json_object_end(j);
-    }
-    sq_json_array_end(j);
-    sq_json_array_begin(j, "joints");
-    for (i = 0; i < c->njoints; i++) {
-        const pl_joint *q = &c->joint[i];
-        sq_json_object_begin(j, NULL);
-        sq_json_str(j, "name", q->name);
-        sq_json_str(j, "model", q->model);
-        if (q->have_stats) {
-            sq_json_num(j, "normal_force_N", q->fn);
-            sq_json_num(j, "contact_ratio", q->cr);
-            sq_json_num(j, "stick_ratio", q->stick);
-            sq_json_nums(j, "tangential_force_N", q->traction, 3);
-            sq_json_nums(j, "centre_of_force_m", q->centre, 3);
-        }
-        sq_json_object_end(j);
-    }
-    sq_json_array_end(j);
+    pl_pads_json(j, c->pad, c->npads);
+    pl_joints_json(j, c->joint, c->njoints);
     sq_json_object_begin(j, "knuckle_deflection_rad");
     for (i = 0; i < 4; i++) sq_json_num(j, defl_key[i], c->defl[i]);
     sq_json_object_end(j);

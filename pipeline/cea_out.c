@@ -1,7 +1,7 @@
 /* cea_out.c: the results of one CEA run as files -- cea.json (squeal.cea/1), the complex modes
  * and pressures as CSV, the pads' filled pressure maps, the root locus, the VTU shapes and the
  * stability map; shared by squeal cea and every case of the pipeline. */
-#include "pl.h"
+#include "pl_impl.h"
 #include "../report/rp.h"
 
 #include <math.h>
@@ -10,48 +10,10 @@
 
 static void pads_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
 {
-    int i;
-    sq_json_array_begin(j, "pads");
-    for (i = 0; i < r->npads; i++) {
-        const fe_pressure_stats *st = &r->pad_stats[i];
-        double t, rad;
-        fe_cea_pad_plane(s, r, i, st->centre, &t, &rad);
-        sq_json_object_begin(j, NULL);
-        sq_json_str(j, "name", s->pads[i].name);
-        sq_json_num(j, "sq_Pa", st->sq);
-        sq_json_num(j, "mean_pressure_Pa", st->mean_pressure);
-        sq_json_num(j, "contact_ratio", st->contact_ratio);
-        sq_json_num(j, "normal_force_N", st->normal_force);
-        sq_json_num(j, "ears_axial_force_N", r->pad_ears_axial[i]);
-        sq_json_nums(j, "centre_of_pressure_m", st->centre, 3);
-        sq_json_num(j, "centre_tangential_mm", t);
-        sq_json_num(j, "centre_radial_mm", rad);
-        sq_json_num(j, "nominal_area_m2", st->nominal_area);
-        if (r->pad_has_tilt[i]) { /* the backplate against the friction ring under the pad */
-            sq_json_num(j, "backplate_tilt_radial_rad", r->pad_tilt[i][0]);
-            sq_json_num(j, "backplate_tilt_tangential_rad", r->pad_tilt[i][1]);
-        }
-        sq_json_object_end(j);
-    }
-    sq_json_array_end(j);
-    sq_json_array_begin(j, "joints");
-    for (i = 0; i < s->njoints; i++) {
-        int k;
-        sq_json_object_begin(j, NULL);
-        sq_json_str(j, "name", s->joints[i].name);
-        sq_json_str(j, "model", s->joints[i].model ? "contact" : i >= 2 ? "bushing" : "tie");
-        for (k = 0; k < r->njcs; k++) {
-            const fe_joint_stats *js = &r->joint_stats[k];
-            if (r->jcs_joint[k] != i) continue;
-            sq_json_num(j, "normal_force_N", js->normal_force);
-            sq_json_num(j, "contact_ratio", js->contact_ratio);
-            sq_json_num(j, "stick_ratio", js->stick_ratio);
-            sq_json_nums(j, "tangential_force_N", js->traction, 3);
-            sq_json_nums(j, "centre_of_force_m", js->centre, 3);
-        }
-        sq_json_object_end(j);
-    }
-    sq_json_array_end(j);
+    pl_pad pad[FE_MAX_PADS];
+    pl_joint joint[PL_MAX_JOINTS];
+    pl_pads_json(j, pad, pl_pads_of(s, r, pad, FE_MAX_PADS));
+    pl_joints_json(j, joint, pl_joints_of(s, r, joint, PL_MAX_JOINTS));
 }
 
 void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
@@ -196,6 +158,8 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
     if (rc == SQ_OK) rc = sq_csv_write(&c, path, err);
     sq_csv_free(&c);
     if (rc != SQ_OK) return rc;
+    if ((rc = sq_path_join(path, sizeof path, dir, "modes_shapes.bin", err)) != SQ_OK) return rc;
+    if ((rc = pl_shapes_write(path, s, r, err)) != SQ_OK) return rc;
     sq_csv_init(&c, "pad,node,x_m,y_m,z_m,area_m2,pressure_Pa,closed");
     for (i = 0; i < r->cs.np; i++) {
         const double *x = s->base.mesh->x + 3 * r->cs.pairs[i].slave;

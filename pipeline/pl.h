@@ -193,6 +193,34 @@ void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j);
 int pl_pad_maps(const char *path, const fe_cea_study *s, const fe_cea_run *r, const double *ref_p,
                 const char *ref_name, const double *ref_sq, sq_error *err);
 
+/* ---- complex mode shapes across runs ------------------------------------------------------- */
+/* A run's complex modes at its tracking points (modes_shapes.bin, "squeal.shapes/1"). */
+typedef struct pl_shapes {
+    int n;                          /* points */
+    long *label;                    /* [n] node labels */
+    double *x;                      /* [3n] positions, m */
+    double *w;                      /* [3n] weights (the mass matrix's diagonal) */
+    int nmu;
+    double mu[PL_MAX_MU];
+    int nmodes[PL_MAX_MU];
+    int *id[PL_MAX_MU];             /* [nmodes] identities along the mu list */
+    double *freq[PL_MAX_MU], *real[PL_MAX_MU];
+    float complex *shape[PL_MAX_MU]; /* [nmodes * 3n] */
+} pl_shapes;
+
+int pl_shapes_write(const char *path, const fe_cea_study *s, const fe_cea_run *r, sq_error *err);
+int pl_shapes_read(const char *path, pl_shapes *sh, sq_error *err);
+void pl_shapes_free(pl_shapes *sh);
+/* mac[j * nb + k]: the weighted MAC of mode j of a at mu step ia and mode k of b at ib (the same
+ * points, else SQ_ERR_INPUT). */
+int pl_shapes_mac(const pl_shapes *a, int ia, const pl_shapes *b, int ib, double *mac, sq_error *err);
+
+/* squeal mac: the MAC matrices between the complex modes of two finished runs (case directories,
+ * or their modes_shapes.bin) at each mu they share, into dir: mac_muMU.csv, mac_muMU.png and
+ * mac.json (each mode of the first's best match in the second). min_diag: the smallest MAC of a
+ * mode with itself when a and b are the same run (NaN otherwise). */
+int pl_mac(const char *a, const char *b, const char *dir, double *min_diag, sq_error *err);
+
 /* report.html, report_cases.csv, report_unstable.csv, report.json and the plots in dir from the
  * case.json of the named cases. */
 int pl_report(const char *dir, const char *config, const char *const *names, int n, const pl_config *pc,

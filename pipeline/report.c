@@ -2,7 +2,7 @@
  * case.json files: report.html (self-contained page, images beside it), the tables as CSV, all
  * results as JSON, and the plots (gnuplot PNG): LTR and roll, Sq and contact ratio per pad,
  * unstable modes and knuckle deflection angles against steering angle. */
-#include "pl.h"
+#include "pl_impl.h"
 #include "../report/rp.h"
 
 #include <math.h>
@@ -254,13 +254,25 @@ static void tracked_html(sq_buf *h, const pl_case *r)
                 sq_buf_puts(h, "<td>-</td>");
                 continue;
             }
-            sq_buf_printf(h, re > 0 ? "<td><b>%.1f / %+.1f</b>" : "<td>%.1f / %+.1f", f, re);
+            sq_buf_printf(h, pl_grows(f, re) ? "<td><b>%.1f / %+.1f</b>" : "<td>%.1f / %+.1f", f, re);
             if (r->tr_coal[t][m]) sq_buf_printf(h, " &#8904;%d", r->tr_coal[t][m]);
             sq_buf_puts(h, "</td>");
         }
         sq_buf_puts(h, "</tr>\n");
     }
     sq_buf_puts(h, "</table>\n");
+}
+
+/* The case the squeal case is set against: its attribution's reference, else the straight case
+ * of the same loads source, else the least steered one (lo). */
+static int reference_for(const pl_case *rows, int n, int sc, int lo)
+{
+    int i;
+    for (i = 0; rows[sc].nattr && i < n; i++)
+        if (!strcmp(rows[i].name, rows[sc].attr_ref)) return i;
+    for (i = 0; i < n; i++)
+        if (rows[i].swa == 0 && rows[i].measured == rows[sc].measured) return i;
+    return lo;
 }
 
 /* text into HTML */
@@ -523,6 +535,7 @@ int pl_report(const char *dir, const char *config, const char *const *names, int
     }
     tracked_html(&h, &rows[sc]);
     if (lo != sc) tracked_html(&h, &rows[lo]);
+    if ((rc = pl_report_modes(dir, rows, n, reference_for(rows, n, sc, lo), sc, &h, err)) != SQ_OK) goto done;
     sq_buf_printf(&h, "<h3>Every unstable mode of %s</h3>\n<table><tr><th>mu</th><th>mode</th><th>frequency [Hz]</th>"
                       "<th>real part [1/s]</th><th>damping ratio</th></tr>\n", rows[sc].name);
     for (m = 0; m < rows[sc].nmu; m++)

@@ -128,6 +128,36 @@ Test(run, killed_and_resumed_gives_the_uninterrupted_results, .timeout = 900)
     snprintf(pa, sizeof pa, "%s/report_cases.csv", a);
     snprintf(pb, sizeof pb, "%s/report_cases.csv", b);
     expect_same_file(pa, pb);
+    snprintf(pa, sizeof pa, "%s/report_modes.csv", a);
+    snprintf(pb, sizeof pb, "%s/report_modes.csv", b);
+    expect_same_file(pa, pb);
+    { /* the cases' modes against straight braking's by MAC: straight against itself is the
+       * identity (each mode its own counterpart, MAC 1 to 1e-9), and every case is listed */
+        char *csv = th_read(pa), *line, *save = NULL;
+        int nself = 0, nother = 0;
+        cr_assert_not_null(csv);
+        for (line = strtok_r(csv, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+            char cs[64], ref[64];
+            double mu, f, re, un, rf, rre, mac;
+            int id, rid;
+            if (sscanf(line, "%63[^,]", cs) != 1 || !strcmp(cs, "case")) continue;
+            if (strcmp(cs, "straight")) { /* a mode without a counterpart has empty reference fields */
+                nother++;
+                continue;
+            }
+            if (sscanf(line, "%63[^,],%lf,%d,%lf,%lf,%lf,%63[^,],%d,%lf,%lf,%lf", cs, &mu, &id, &f, &re, &un, ref, &rid, &rf,
+                       &rre, &mac) == 11) {
+                cr_expect_str_eq(ref, "straight");
+                nself++;
+                cr_expect(rid == id && fabs(mac - 1) < 1e-9, "straight mode %d at mu %g: counterpart %d, MAC %.12g", id, mu,
+                          rid, mac);
+            } else {
+                cr_expect(0, "straight against itself without a counterpart: %s", line);
+            }
+        }
+        cr_expect(nself >= 2 * 20 && nother == 2 * nself, "%d straight rows, %d others", nself, nother);
+        free(csv);
+    }
 
     { /* the report's images and links exist */
         char *html, *p;
@@ -146,7 +176,9 @@ Test(run, killed_and_resumed_gives_the_uninterrupted_results, .timeout = 900)
         }
         /* LTR/roll, Sq, Sq change from straight, relative tilts, deflection, unstable modes + one
          * pressure map per case */
-        cr_expect_eq(nimg, 6 + 3, "%d images", nimg);
+        /* ... and the tracked modes' growth against steering when one grows somewhere */
+        cr_expect_eq(nimg, 6 + 3 + (strstr(html, "tracked_steering.png") != NULL), "%d images", nimg);
+        cr_expect(strstr(html, "squeal criterion") && strstr(html, "Tracked unstable modes"), "a mode section is missing");
         cr_expect(strstr(html, "Table 5") && strstr(html, "Table 2") && strstr(html, "Fig. 13"), "a report section is missing");
         free(html);
     }
@@ -276,4 +308,28 @@ Test(run, a_workers_arpack_warning_reaches_its_case_file_and_the_report, .timeou
     cr_assert_not_null(text);
     cr_expect(strstr(text, "<h2>Warnings</h2>") && strstr(text, "ARPACK converged"), "no ARPACK warning in the report");
     free(text);
+    /* the modes that did converge stand: the case has its complex modes, unstable ones among them */
+    snprintf(path, sizeof path, "%s/cases/straight/case.json", d);
+    text = th_read(path);
+    cr_assert_not_null(text);
+    cr_expect(strstr(text, "\"real_modes\": 6") && strstr(strstr(text, "\"cea\""), "\"freq_hz\""),
+              "the partly converged basis lost its complex modes");
+    free(text);
+    /* squeal mac of the case against itself: the identity on the diagonal (MAC of a shape with
+     * itself, 1 to round-off) */
+    snprintf(cmd, sizeof cmd, "mac %s/cases/straight %s/cases/straight --out %s/mac", d, d, d);
+    rc = th_run(cmd, out, sizeof out, err, sizeof err);
+    cr_assert_eq(rc, 0, "%s", err);
+    {
+        const char *p = strstr(out, "smallest diagonal MAC ");
+        cr_assert_not_null(p, "%s", out);
+        cr_expect(fabs(strtod(p + 22, NULL) - 1) < 1e-12, "%s", out);
+    }
+    snprintf(path, sizeof path, "%s/mac/mac_mu0.4.csv", d);
+    cr_expect(th_exists(path), "no %s", path);
+    /* a run without shapes is named */
+    snprintf(cmd, sizeof cmd, "mac %s/cases %s/cases/straight", d, d);
+    rc = th_run(cmd, out, sizeof out, err, sizeof err);
+    cr_expect_eq(rc, 3, "%s", err);
+    cr_expect(strstr(err, "modes_shapes.bin") != NULL, "%s", err);
 }

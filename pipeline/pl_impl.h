@@ -1,0 +1,27 @@
+/* pl_impl.h: internal to pipeline/ -- the parts of the report in their own files. */
+#ifndef PL_IMPL_H
+#define PL_IMPL_H
+#include "pl.h"
+
+#include <math.h>
+
+/* A growing mode, as the CEA flags it (fe_cea_mode.unstable): Re(lambda) > 1e-9 |lambda|, so a
+ * neutral mode's round-off (1e-13 1/s) is not growth. */
+static inline int pl_grows(double freq_hz, double real_per_s)
+{
+    return real_per_s > 1e-9 * hypot(2 * 3.14159265358979323846 * freq_hz, real_per_s);
+}
+
+/* A run's pads and joints as the case file has them (at most max), and their JSON arrays "pads"
+ * and "joints" (shared by cea.json and case.json). */
+int pl_pads_of(const fe_cea_study *s, const fe_cea_run *r, pl_pad *pad, int max);
+int pl_joints_of(const fe_cea_study *s, const fe_cea_run *r, pl_joint *joint, int max);
+void pl_pads_json(sq_json *j, const pl_pad *pad, int n);
+void pl_joints_json(sq_json *j, const pl_joint *joint, int n);
+
+/* The modes of every case matched to the reference case's at each mu by MAC of their shapes
+ * (modes_shapes.bin): report_modes.csv in dir, and into h the seed's squeal criterion for case
+ * sc -- its modes unstable that are stable (or absent) in the reference ref. */
+int pl_report_modes(const char *dir, const pl_case *rows, int n, int ref, int sc, sq_buf *h, sq_error *err);
+
+#endif
