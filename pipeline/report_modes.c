@@ -5,7 +5,9 @@
  *
  * Rule: at each mu of the reference (the cases of a run share the mu list), the case's modes take
  * the identities of the reference's they match one to one, by decreasing MAC >= 0.5 (fe/track.c,
- * the rule along the mu list); a mode left over has no counterpart. */
+ * the rule along the mu list). A growing mode left over is set against the span of two reference
+ * modes (the pair, among its six best single matches, that holds most of its shape): a pair that
+ * has coalesced in one case is a combination of two modes that have not in the other. */
 #include "pl_impl.h"
 #include "../report/rp.h"
 
@@ -19,6 +21,75 @@ static int load(const char *dir, const char *name, pl_shapes *sh, sq_error *err)
     int rc;
     if ((rc = sq_pathf(path, sizeof path, err, "%s/cases/%s/modes_shapes.bin", dir, name)) != SQ_OK) return rc;
     return pl_shapes_read(path, sh, err);
+}
+
+/* How much of shape a lies in the span of b1 and b2 (W-weighted): a^H W B (B^H W B)^-1 B^H W a /
+ * (a^H W a), 1 when a is a combination of the two -- what a coalesced pair of one case is of the
+ * two modes that merged into it, seen from a case where they have not. */
+static double subspace_mac(const float complex *a, const float complex *b1, const float complex *b2, const double *w,
+                           size_t n3)
+{
+    double complex g11 = 0, g12 = 0, g22 = 0, r1 = 0, r2 = 0, det, x1, x2;
+    double aa = 0;
+    size_t t;
+    for (t = 0; t < n3; t++) {
+        double complex A = a[t], B1 = b1[t], B2 = b2[t];
+        g11 += w[t] * conj(B1) * B1;
+        g12 += w[t] * conj(B1) * B2;
+        g22 += w[t] * conj(B2) * B2;
+        r1 += w[t] * conj(B1) * A;
+        r2 += w[t] * conj(B2) * A;
+        aa += w[t] * creal(conj(A) * A);
+    }
+    det = g11 * g22 - g12 * conj(g12);
+    if (!(aa > 0) || cabs(det) <= 1e-14 * creal(g11) * creal(g22)) return 0;
+    x1 = (g22 * r1 - g12 * r2) / det; /* G^-1 r */
+    x2 = (g11 * r2 - conj(g12) * r1) / det;
+    return creal(conj(r1) * x1 + conj(r2) * x2) / aa;
+}
+
+/* For a mode k of case x at step i without a one-to-one counterpart: the pair of the reference's
+ * modes (among the six of highest MAC with it) whose span holds most of its shape; *p1, *p2 and
+ * that share, or -1 when the reference has fewer than two modes. */
+static double best_pair(const pl_shapes *x, int i, int k, const pl_shapes *r, int j, int *p1, int *p2)
+{
+    size_t n3 = 3 * (size_t)r->n, t;
+    const float complex *a = x->shape[i] + (size_t)k * n3;
+    int top[6], nt, q, u, v, nr = r->nmodes[j];
+    double best = -1, *m;
+    double complex *ad = sq_malloc(2 * n3 * sizeof *ad), *bd;
+    *p1 = *p2 = -1;
+    m = sq_malloc((size_t)(nr ? nr : 1) * sizeof *m);
+    if (!ad || !m) {
+        sq_free(ad);
+        sq_free(m);
+        return -1;
+    }
+    bd = ad + n3;
+    for (t = 0; t < n3; t++) ad[t] = a[t];
+    for (q = 0; q < nr; q++) { /* every single match */
+        for (t = 0; t < n3; t++) bd[t] = r->shape[j][(size_t)q * n3 + t];
+        m[q] = fe_mac(ad, bd, n3, r->w);
+    }
+    for (nt = 0; nt < 6 && nt < nr; nt++) { /* the six best */
+        int b = -1;
+        for (q = 0; q < nr; q++)
+            if (m[q] >= 0 && (b < 0 || m[q] > m[b])) b = q;
+        top[nt] = b;
+        m[b] = -1;
+    }
+    for (u = 0; u < nt; u++)
+        for (v = u + 1; v < nt; v++) {
+            double sm = subspace_mac(a, r->shape[j] + (size_t)top[u] * n3, r->shape[j] + (size_t)top[v] * n3, r->w, n3);
+            if (sm > best) {
+                best = sm;
+                *p1 = top[u] < top[v] ? top[u] : top[v];
+                *p2 = top[u] < top[v] ? top[v] : top[u];
+            }
+        }
+    sq_free(ad);
+    sq_free(m);
+    return best;
 }
 
 /* The reference's mu step of mu (the same value to 1e-12), or -1. */
@@ -186,10 +257,25 @@ int pl_report_modes(const char *dir, const pl_case *rows, int n, int ref, int sc
                         sq_buf_printf(h, "<tr><td>%.3g</td><td>%d</td><td>%.1f</td><td>%+.1f</td><td>%d</td><td>%.1f</td>"
                                          "<td>%+.1f</td><td>%.3f</td></tr>\n", x->mu[i], x->id[i][k], x->freq[i][k],
                                       x->real[i][k], rs.id[j][q], rs.freq[j][q], rs.real[j][q], macs[k]);
-                    else
-                        sq_buf_printf(h, "<tr><td>%.3g</td><td>%d</td><td>%.1f</td><td>%+.1f</td><td colspan=\"4\">no "
-                                         "counterpart (MAC &lt; 0.5 with every mode left)</td></tr>\n",
-                                      x->mu[i], x->id[i][k], x->freq[i][k], x->real[i][k]);
+                    else {
+                        int p1, p2;
+                        double sm = best_pair(x, i, k, &rs, j, &p1, &p2);
+                        if (sm >= FE_TRACK_MAC_MIN && (pl_grows(rs.freq[j][p1], rs.real[j][p1]) ||
+                                                       pl_grows(rs.freq[j][p2], rs.real[j][p2]))) {
+                            listed--; /* the merge of modes of which one grows there too: not the criterion */
+                            continue;
+                        }
+                        if (sm >= FE_TRACK_MAC_MIN)
+                            sq_buf_printf(h, "<tr><td>%.3g</td><td>%d</td><td>%.1f</td><td>%+.1f</td><td>%d + %d</td>"
+                                             "<td>%.1f, %.1f</td><td>%+.1f, %+.1f</td><td>%.3f (span of the two: a merged pair)"
+                                             "</td></tr>\n",
+                                          x->mu[i], x->id[i][k], x->freq[i][k], x->real[i][k], rs.id[j][p1], rs.id[j][p2],
+                                          rs.freq[j][p1], rs.freq[j][p2], rs.real[j][p1], rs.real[j][p2], sm);
+                        else
+                            sq_buf_printf(h, "<tr><td>%.3g</td><td>%d</td><td>%.1f</td><td>%+.1f</td><td colspan=\"4\">no "
+                                             "counterpart (MAC &lt; 0.5 with every mode left, %.2f with the span of any "
+                                             "two)</td></tr>\n", x->mu[i], x->id[i][k], x->freq[i][k], x->real[i][k], sm);
+                    }
                 }
             }
             sq_free(mk);
