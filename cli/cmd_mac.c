@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 int cmd_mac(const cli_opts *o)
 {
@@ -23,7 +24,12 @@ int cmd_mac(const cli_opts *o)
         snprintf(path, sizeof path, "%s/mac.json", out);
         cli_cat(path);
     } else {
-        printf("squeal mac: %s against %s: %s/mac.json, mac_mu*.csv, mac_mu*.png", o->pos[0], o->pos[1], out);
+        size_t nb = strlen(o->pos[1]);
+        if (nb > 4 && !strcmp(o->pos[1] + nb - 4, ".csv"))
+            printf("squeal mac: %s against the measured shape %s: %s/mac.json, mac_ods.csv, ods_points.csv", o->pos[0],
+                   o->pos[1], out);
+        else
+            printf("squeal mac: %s against %s: %s/mac.json, mac_mu*.csv, mac_mu*.png", o->pos[0], o->pos[1], out);
         if (!isnan(dmin)) printf(" (a run against itself: the smallest diagonal MAC %.15f)", dmin);
         printf("\n");
     }

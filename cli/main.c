@@ -111,7 +111,7 @@ static const cli_command commands[] = {
      "Example: squeal compare vehicle_configs/compact_ehps.yaml straight right_480 --out build/run",
      cmd_compare},
     {"mac", "MAC matrices between the complex modes of two finished runs (seed 001 eq. 8).",
-     "RUN_A RUN_B [--out DIR] [--json]",
+     "RUN_A RUN_B|ODS.csv [--out DIR] [--json]",
      "RUN_A and RUN_B are case directories of squeal run (cases/NAME) or squeal cea --out directories,\n"
      "or their modes_shapes.bin files: every complex mode's shape at the tracking points\n"
      "(output.mode_shape_nodes nodes spread over the mesh). At each mu the two share, the MAC\n"
@@ -119,6 +119,10 @@ static const cli_command commands[] = {
      "  --out DIR   mac.json (each mode of RUN_A: its best match in RUN_B), mac_muMU.csv (the\n"
      "              matrices), mac_muMU.png (default squeal_mac)\n"
      "  --json      mac.json on stdout\n\n"
+     "With a measured operating deflection shape as CSV instead of RUN_B (columns point, node or\n"
+     "x_m, y_m, z_m, direction (x, y, z, -x, -y, -z), re, im; pipeline/ods.c): each point at the\n"
+     "nearest tracking point (distance in ods_points.csv), the MAC over the measured directions\n"
+     "with every mode at each mu (mac_ods.csv, mac.json: the best per mu).\n\n"
      "Example: squeal mac build/demo/cases/straight build/demo/cases/right_480_measured",
      cmd_mac},
 };

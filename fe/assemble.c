@@ -490,3 +490,40 @@ done:
     sq_free(mab);
     return rc;
 }
+
+int fe_part_quadratic(const fe_mesh *m, const fe_dofmap *map, const int *part_of, int np, int nv, const double *ur,
+                      const double *ui, double *kq, double *mq, sq_error *err)
+{
+    double *ke = sq_malloc(MAXED * MAXED * sizeof *ke), *me = sq_malloc(MAXED * MAXED * sizeof *me);
+    fe_int e, dofs[MAXED];
+    int rc = SQ_OK, v;
+    memset(kq, 0, (size_t)nv * (size_t)np * sizeof *kq);
+    memset(mq, 0, (size_t)nv * (size_t)np * sizeof *mq);
+    if (!ke || !me) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    for (e = 0; e < m->ne; e++) {
+        int p = part_of[e], nd, a, b;
+        if (p < 0 || p >= np) continue;
+        if ((nd = element(m, e, 1, ke, me, dofs, err)) < 0) { rc = err && err->status ? err->status : SQ_ERR_INPUT; goto done; }
+        for (v = 0; v < nv; v++) {
+            const double *xr = ur + (size_t)v * (size_t)map->nfull, *xi = ui + (size_t)v * (size_t)map->nfull;
+            double sk = 0, sm = 0;
+            for (a = 0; a < nd; a++) {
+                double kr = 0, ki = 0, mr = 0, mi = 0;
+                for (b = 0; b < nd; b++) {
+                    kr += ke[a * nd + b] * xr[dofs[b]];
+                    ki += ke[a * nd + b] * xi[dofs[b]];
+                    mr += me[a * nd + b] * xr[dofs[b]];
+                    mi += me[a * nd + b] * xi[dofs[b]];
+                }
+                sk += xr[dofs[a]] * kr + xi[dofs[a]] * ki; /* u^H K u of a real symmetric K */
+                sm += xr[dofs[a]] * mr + xi[dofs[a]] * mi;
+            }
+            kq[(size_t)v * np + p] += sk;
+            mq[(size_t)v * np + p] += sm;
+        }
+    }
+done:
+    sq_free(ke);
+    sq_free(me);
+    return rc;
+}

@@ -185,6 +185,42 @@ static int cmp_mode(const void *x, const void *y)
     return (a->real_per_s > b->real_per_s) - (a->real_per_s < b->real_per_s);
 }
 
+/* A pair's modal vectors: a_i = a_t . phi_i (the slip direction's relative motion), b_i = b . phi_i
+ * (the normal gap's), over the modes of md. */
+static void pair_modal(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, double *am, double *bm)
+{
+    fe_int dof[3 * (FE_MAX_MASTER + 1)];
+    double bv[3 * (FE_MAX_MASTER + 1)], av[3 * (FE_MAX_MASTER + 1)];
+    int nd = pair_vectors(p, p->t, dof, bv, av), d, i;
+    for (i = 0; i < md->n; i++) {
+        double sb = 0, sa = 0;
+        for (d = 0; d < nd; d++) {
+            double ph = shape_at(md, map, i, dof[d]);
+            sb += bv[d] * ph;
+            sa += av[d] * ph;
+        }
+        bm[i] = sb;
+        am[i] = sa;
+    }
+}
+
+int fe_cea_friction_modal(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np, double mu,
+                          double *kf, sq_error *err)
+{
+    int m = md->n, i, j, q;
+    double *am = sq_malloc(2 * (size_t)(m ? m : 1) * sizeof *am), *bm;
+    if (!am) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    bm = am + m;
+    memset(kf, 0, (size_t)m * (size_t)m * sizeof *kf);
+    for (q = 0; q < np; q++) {
+        pair_modal(md, map, &p[q], am, bm);
+        for (i = 0; i < m; i++)
+            for (j = 0; j < m; j++) kf[i * m + j] += mu * p[q].kn * am[i] * bm[j];
+    }
+    sq_free(am);
+    return SQ_OK;
+}
+
 int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np,
                  double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout, sq_error *err)
 {
@@ -215,19 +251,7 @@ int fe_cea_solve_vectors(const fe_modes *md, const fe_dofmap *map, const fe_cont
     }
     /* k_f = Phi^T K_f Phi = mu sum_pairs kn (a_t . phi_i)(b . phi_j) */
     for (q = 0; q < np; q++) {
-        fe_int dof[3 * (FE_MAX_MASTER + 1)];
-        double bv[3 * (FE_MAX_MASTER + 1)], av[3 * (FE_MAX_MASTER + 1)];
-        int nd = pair_vectors(&p[q], p[q].t, dof, bv, av), d;
-        for (i = 0; i < m; i++) {
-            double sb = 0, sa = 0;
-            for (d = 0; d < nd; d++) {
-                double ph = shape_at(md, map, i, dof[d]);
-                sb += bv[d] * ph;
-                sa += av[d] * ph;
-            }
-            bm[i] = sb;
-            am[i] = sa;
-        }
+        pair_modal(md, map, &p[q], am, bm);
         for (i = 0; i < m; i++)
             for (j = 0; j < m; j++) {
                 kf[i * m + j] += mu * p[q].kn * am[i] * bm[j];

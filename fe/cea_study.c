@@ -125,6 +125,10 @@ static const sq_key keys[] = {
     {"wheel_load.force_N", SQ_T_VEC, "N", -1e6, 1e6, 0, C(wheel_F), C(n_wheel_F), 3, 3, "[0, 0, 0]", NULL, NULL, "force of the road on the wheel"},
     {"wheel_load.moment_Nm", SQ_T_VEC, "N m", -1e6, 1e6, 0, C(wheel_M), C(n_wheel_M), 3, 3, "[0, 0, 0]", NULL, NULL, "moment about the point (My, the brake torque, goes through the pads' friction: leave it 0)"},
     {"output.vtu_modes", SQ_T_INT, "-", 0, 16, 0, C(vtu_modes), 0, 0, 0, "6", NULL, NULL, "unstable complex modes per mu to VTU"},
+    {"energy.element_sets", SQ_T_STR, "", 0, 0, 0, C(energy_sets), 0, 0, 0, NULL, NULL, NULL,
+     "element sets (comma-separated) whose shares of each unstable mode's kinetic and strain energy are reported"},
+    {"cea.track_modes", SQ_T_BOOL, "", 0, 0, 0, C(track_modes), 0, 0, 0, "true", NULL, NULL,
+     "each complex mode's identity along the mu list and its shape at the tracking points (false: eigenvalues alone)"},
     {"output.mode_shape_nodes", SQ_T_INT, "-", 0, 100000, 0, C(shape_nodes), 0, 0, 0, "1000", NULL, NULL,
      "nodes at which every complex mode's shape is kept for MAC (modes_shapes.bin; 0: none)"},
     {"map.enabled", SQ_T_BOOL, "", 0, 0, 0, C(map), 0, 0, 0, "false", NULL, NULL, "compute the stability map"},
@@ -516,10 +520,11 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         double complex *q = sq_malloc(nq * sizeof *q), *qprev = sq_malloc(nq * sizeof *qprev);
         int next_id = 1;
         if (!q || !qprev) rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-        if (rc == SQ_OK) rc = fe_cea_track_points(s, out, err);
+        if (rc == SQ_OK && s->track_modes) rc = fe_cea_track_points(s, out, err);
         for (i = 0; rc == SQ_OK && i < s->n_mu; i++) {
             fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
             int na;
+            double mu_i;
             out->cmodes[i] = sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof **out->cmodes);
             if (!act || !out->cmodes[i]) {
                 sq_free(act);
@@ -527,10 +532,14 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
                 break;
             }
             na = operating_pairs(s, out, s->pressure_MPa, s->speed_kmh, act);
-            rc = fe_cea_solve_vectors(&out->modes, map, act, na, mu_at(s, out, s->mu[i], s->speed_kmh), &copt,
-                                      out->cmodes[i], &out->ncmodes[i], q, err);
+            mu_i = mu_at(s, out, s->mu[i], s->speed_kmh);
+            if (s->track_modes)
+                rc = fe_cea_solve_vectors(&out->modes, map, act, na, mu_i, &copt, out->cmodes[i], &out->ncmodes[i], q, err);
+            else /* eigenvalues alone: no identities, no shapes */
+                rc = fe_cea_solve(&out->modes, map, act, na, mu_i, &copt, out->cmodes[i], &out->ncmodes[i], err);
+            if (rc == SQ_OK && s->track_modes) rc = fe_cea_track_mu(s, out, i, q, qprev, &next_id, err);
+            if (rc == SQ_OK && s->track_modes) rc = fe_cea_energy_mu(s, out, i, q, act, na, mu_i, err);
             sq_free(act);
-            if (rc == SQ_OK) rc = fe_cea_track_mu(s, out, i, q, qprev, &next_id, err);
             if (rc == SQ_OK) {
                 double complex *t = q;
                 q = qprev;
@@ -655,6 +664,7 @@ void fe_cea_run_free(fe_cea_run *r)
         sq_free(r->shape[i]);
         sq_free(r->sn_k[i]);
         sq_free(r->sn_shape[i]);
+        sq_free(r->energy[i]);
     }
     sq_free(r->sn_node);
     sq_free(r->sn_w);

@@ -215,6 +215,11 @@ typedef struct fe_system {
 
 int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const double *f_ext,
                 fe_system *sys, const sq_progress *prog, sq_error *err);
+/* Element sets' shares of nv complex vectors' quadratic forms: for the elements e with
+ * part_of[e] = p (0..np-1; -1: none), kq[v * np + p] = sum u_e^H K_e u_e and mq likewise with M_e,
+ * u = ur + i ui on the full DOFs (vector v at ur + v * nfull). */
+int fe_part_quadratic(const fe_mesh *m, const fe_dofmap *map, const int *part_of, int np, int nv, const double *ur,
+                      const double *ui, double *kq, double *mq, sq_error *err);
 void fe_system_free(fe_system *sys);
 /* The reduced load of fe_assemble alone, T^T (f_ext - K g) into f [nfree], visiting only the
  * elements on a DOF with a prescribed value (K assembled once serves other loads and values). */
@@ -410,6 +415,10 @@ int fe_track_step(const double *mac, int na, int nb, const double *fa, const dou
  *   [[0, I], [-(W^2 + k_f), -c]]; out[] receives up to 2m modes sorted by frequency. */
 int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np,
                  double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout, sq_error *err);
+/* The modal friction stiffness of the pairs p alone, k_f = mu sum kn (a_t . phi_i)(b . phi_j), into
+ * kf (m x m, row-major, overwritten): the friction force on the modes is -k_f q. */
+int fe_cea_friction_modal(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np, double mu,
+                          double *kf, sq_error *err);
 /* The same, also returning the complex modal coordinates q (m per mode, the first half of each
  * state-space eigenvector, indexed by fe_cea_mode.index): q[(size_t)index * m + i]. */
 int fe_cea_solve_vectors(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p,

@@ -168,7 +168,22 @@ typedef struct fe_cea_study {
     int n_map_p, n_map_v, map;
     int vtu_modes;           /* unstable complex modes per mu written to VTU (0: none) */
     int shape_nodes;         /* nodes at which every complex mode's shape is kept (0: none) */
+    int track_modes;         /* mode identities along mu and the shapes (cea.track_modes) */
+    char *energy_sets;       /* element sets for the modes' energy shares, comma-separated ("": none) */
 } fe_cea_study;
+
+/* One unstable complex mode's energies (energy.element_sets; fe/cea_energy.c). */
+#define FE_MAX_ESETS 16
+#define FE_MAX_ENERGY 16         /* unstable modes per mu */
+typedef struct fe_cea_energy {
+    int cmode;                   /* its index in cmodes[mu] */
+    double kinetic[FE_MAX_ESETS], strain[FE_MAX_ESETS]; /* shares per element set */
+    double kinetic_rest, strain_rest; /* 1 - their sums: unlisted elements; the contact springs */
+    double kinetic_total, strain_total; /* phi^H M phi, phi^H K phi (q normalised as it came) */
+    double energy;               /* (w^2 phi^H M phi + phi^H (K + sym K_f) phi) / 4, J */
+    double friction_work[FE_MAX_PADS]; /* per pad per cycle, J: > 0 feeds the mode */
+    double growth_from_work;     /* sum of the works x w / (4 pi energy), 1/s */
+} fe_cea_energy;
 
 typedef struct fe_cea_run {
     fe_int dof;
@@ -213,6 +228,11 @@ typedef struct fe_cea_run {
     int sn_count[64];        /* shapes kept per mu */
     int *sn_k[64];           /* [sn_count]: their index in cmodes[mu] */
     float complex *sn_shape[64]; /* [sn_count * 3 nsn]: x, y, z per point */
+    /* the unstable modes' energies per mu (energy.element_sets) */
+    int nparts;
+    char energy_part[FE_MAX_ESETS][32];
+    int nenergy[64];
+    fe_cea_energy *energy[64];
 } fe_cea_run;
 
 extern const sq_schema fe_cea_schema;

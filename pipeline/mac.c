@@ -1,7 +1,8 @@
 /* mac.c: the MAC matrix (seed 001 eq. 8, mass-weighted at the tracking points) between the
  * complex modes of two finished CEA runs (case directories of squeal run, or squeal cea --out
  * directories) at each mu they share: per mu a CSV matrix and a picture, and mac.json with each
- * mode of the first run's best match in the second. */
+ * mode of the first run's best match in the second; or between a run's modes and a measured
+ * operating deflection shape (pipeline/ods.c). */
 #include "pl_impl.h"
 #include "../report/rp.h"
 
@@ -54,6 +55,100 @@ static int mac_png(const char *path, const char *title, const double *mac, int n
     return rc;
 }
 
+/* The run's modes against a measured ODS, at every mu. */
+static int mac_ods(const char *a, const pl_shapes *A, const char *b, const char *dir, sq_error *err)
+{
+    pl_ods o;
+    sq_csv c, pts;
+    sq_json j;
+    char path[4300];
+    int rc, i, k;
+    double far = 0;
+    if ((rc = pl_ods_read(b, A, &o, err)) != SQ_OK) return rc;
+    sq_csv_init(&pts, "row,point,node,x_m,y_m,z_m,direction,distance_mm");
+    for (k = 0; k < o.n; k++) {
+        static const char *const dn[3] = {"x", "y", "z"};
+        char d[4];
+        snprintf(d, sizeof d, "%s%s", o.row[k].sign < 0 ? "-" : "", dn[o.row[k].dir]);
+        sq_csv_num(&pts, k + 1);
+        sq_csv_str(&pts, o.row[k].point);
+        sq_csv_num(&pts, (double)A->label[o.row[k].at]);
+        sq_csv_num(&pts, o.row[k].x[0]);
+        sq_csv_num(&pts, o.row[k].x[1]);
+        sq_csv_num(&pts, o.row[k].x[2]);
+        sq_csv_str(&pts, d);
+        sq_csv_num(&pts, 1e3 * o.row[k].distance);
+        sq_csv_endrow(&pts);
+        far = fmax(far, o.row[k].distance);
+    }
+    snprintf(path, sizeof path, "%s/ods_points.csv", dir);
+    rc = sq_csv_write(&pts, path, err);
+    sq_csv_free(&pts);
+    sq_csv_init(&c, "mu,mode_id,freq_hz,real_per_s,mac");
+    sq_json_init(&j);
+    sq_json_object_begin(&j, NULL);
+    sq_json_header(&j, "squeal.mac/1");
+    sq_json_str(&j, "first", a);
+    sq_json_str(&j, "ods", b);
+    sq_json_str(&j, "definition", "|a^H b|^2 / ((a^H a)(b^H b)) over the measured directions, each point at its nearest tracking point");
+    sq_json_int(&j, "measured_directions", o.n);
+    sq_json_num(&j, "largest_point_distance_m", far);
+    sq_json_array_begin(&j, "mu");
+    for (i = 0; rc == SQ_OK && i < A->nmu; i++) {
+        double *mac = sq_malloc((size_t)(A->nmodes[i] ? A->nmodes[i] : 1) * sizeof *mac);
+        int best = -1;
+        if (!mac) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); break; }
+        if ((rc = pl_ods_mac(&o, A, i, mac, err)) != SQ_OK) { sq_free(mac); break; }
+        sq_json_object_begin(&j, NULL);
+        sq_json_num(&j, "mu", A->mu[i]);
+        sq_json_array_begin(&j, "modes");
+        for (k = 0; k < A->nmodes[i]; k++) {
+            sq_csv_num(&c, A->mu[i]);
+            sq_csv_num(&c, A->id[i][k]);
+            sq_csv_num(&c, A->freq[i][k]);
+            sq_csv_num(&c, A->real[i][k]);
+            sq_csv_num(&c, mac[k]);
+            sq_csv_endrow(&c);
+            if (best < 0 || mac[k] > mac[best]) best = k;
+            sq_json_object_begin(&j, NULL);
+            sq_json_int(&j, "mode_id", A->id[i][k]);
+            sq_json_num(&j, "freq_hz", A->freq[i][k]);
+            sq_json_num(&j, "real_per_s", A->real[i][k]);
+            sq_json_num(&j, "mac", mac[k]);
+            sq_json_object_end(&j);
+        }
+        sq_json_array_end(&j);
+        if (best >= 0) {
+            sq_json_int(&j, "best_mode_id", A->id[i][best]);
+            sq_json_num(&j, "best_freq_hz", A->freq[i][best]);
+            sq_json_num(&j, "best_mac", mac[best]);
+        }
+        sq_json_object_end(&j);
+        sq_free(mac);
+    }
+    sq_json_array_end(&j);
+    sq_json_object_end(&j);
+    if (rc == SQ_OK) {
+        snprintf(path, sizeof path, "%s/mac_ods.csv", dir);
+        rc = sq_csv_write(&c, path, err);
+    }
+    if (rc == SQ_OK && !sq_json_text(&j)) rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    if (rc == SQ_OK) {
+        snprintf(path, sizeof path, "%s/mac.json", dir);
+        rc = sq_file_write_atomic(path, sq_json_text(&j), strlen(sq_json_text(&j)), err);
+    }
+    sq_json_free(&j);
+    sq_csv_free(&c);
+    pl_ods_free(&o);
+    return rc;
+}
+
+static int is_csv(const char *p)
+{
+    size_t n = strlen(p);
+    return n > 4 && !strcmp(p + n - 4, ".csv");
+}
+
 int pl_mac(const char *a, const char *b, const char *dir, double *min_diag, sq_error *err)
 {
     pl_shapes A, B;
@@ -64,6 +159,10 @@ int pl_mac(const char *a, const char *b, const char *dir, double *min_diag, sq_e
     memset(&B, 0, sizeof B);
     *min_diag = NAN;
     if ((rc = shapes_of(a, &A, err)) != SQ_OK) return rc;
+    if (is_csv(b)) {
+        if ((rc = sq_mkdir_p(dir, err)) == SQ_OK) rc = mac_ods(a, &A, b, dir, err);
+        goto out;
+    }
     if ((rc = shapes_of(b, &B, err)) != SQ_OK) goto out;
     if ((rc = sq_mkdir_p(dir, err)) != SQ_OK) goto out;
     sq_json_init(&j);

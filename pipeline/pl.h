@@ -215,10 +215,32 @@ void pl_shapes_free(pl_shapes *sh);
  * points, else SQ_ERR_INPUT). */
 int pl_shapes_mac(const pl_shapes *a, int ia, const pl_shapes *b, int ib, double *mac, sq_error *err);
 
+/* A measured operating deflection shape (pipeline/ods.c has the CSV format): each row one
+ * measured direction at a point, matched to the nearest tracking point of a run. */
+typedef struct pl_ods_row {
+    char point[32];
+    double x[3];                    /* m, the mesh frame */
+    int dir, sign;                  /* 0 x, 1 y, 2 z; +1 or -1 */
+    double complex value;
+    int at;                         /* the tracking point (index into pl_shapes) */
+    double distance;                /* from it, m */
+} pl_ods_row;
+
+typedef struct pl_ods {
+    int n;
+    pl_ods_row *row;
+} pl_ods;
+
+int pl_ods_read(const char *path, const pl_shapes *sh, pl_ods *o, sq_error *err);
+void pl_ods_free(pl_ods *o);
+/* mac[k]: the MAC of the ODS with mode k of sh at mu step i, over the measured directions. */
+int pl_ods_mac(const pl_ods *o, const pl_shapes *sh, int i, double *mac, sq_error *err);
+
 /* squeal mac: the MAC matrices between the complex modes of two finished runs (case directories,
  * or their modes_shapes.bin) at each mu they share, into dir: mac_muMU.csv, mac_muMU.png and
  * mac.json (each mode of the first's best match in the second). min_diag: the smallest MAC of a
- * mode with itself when a and b are the same run (NaN otherwise). */
+ * mode with itself when a and b are the same run (NaN otherwise). b a .csv file: a measured ODS
+ * (pl_ods_read), against every mode of a at each mu: mac_ods.csv, ods_points.csv, mac.json. */
 int pl_mac(const char *a, const char *b, const char *dir, double *min_diag, sq_error *err);
 
 /* report.html, report_cases.csv, report_unstable.csv, report.json and the plots in dir from the

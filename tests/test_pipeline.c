@@ -307,3 +307,80 @@ Test(pipeline, a_case_run_by_the_library_carries_its_numbers_and_warnings, .time
     expect_same_case(&c, &back);
     pl_close(&r);
 }
+
+/* A measured operating deflection shape picks its mode: one complex mode of the disc-pad
+ * benchmark sampled at 30 scattered tracking points in x, y and z, with 10 % complex noise and
+ * the points given 1 mm off their nodes, is matched to those nodes (1 mm) and has MAC > 0.9 with
+ * that mode and < 0.5 with every other. */
+Test(pipeline, a_measured_shape_picks_its_mode_among_the_runs, .timeout = 120)
+{
+    fe_cea_study s;
+    fe_cea_run r;
+    static pl_shapes sh;
+    pl_ods o;
+    sq_error e;
+    char dir[1024], msg[512], path[1200];
+    const char *sets[] = {"cea.mu=[0.0]", "cea.modes=20", "output.vtu_modes=0"};
+    const int pick = 5;
+    sq_buf b;
+    double *mac, other = 0;
+    unsigned long long x = 12345;
+    int k, q, d, n3;
+    sq_error_clear(&e);
+    th_tmpdir("pipeline_ods", dir);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", sets, 3, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    snprintf(path, sizeof path, "%s/modes_shapes.bin", dir);
+    cr_assert_eq(pl_shapes_write(path, &s, &r, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+    cr_assert_eq(pl_shapes_read(path, &sh, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert(sh.n >= 60 && sh.nmu == 1 && sh.nmodes[0] > pick + 5, "%d points, %d modes", sh.n, sh.nmodes[0]);
+    n3 = 3 * sh.n;
+    sq_buf_init(&b);
+    sq_buf_puts(&b, "# a synthetic ODS\npoint,x_m,y_m,z_m,direction,re,im\n");
+    for (k = 0; k < 30; k++) {
+        q = (int)(((long)k * 7919) % sh.n);
+        for (d = 0; d < 3; d++) {
+            double complex v = sh.shape[0][(size_t)pick * n3 + 3 * (size_t)q + (size_t)d], noise;
+            double u[2];
+            int t;
+            for (t = 0; t < 2; t++) {
+                x = x * 6364136223846793005ull + 1442695040888963407ull;
+                u[t] = 2.0 * ((double)(x >> 11) / 9007199254740992.0) - 1.0;
+            }
+            noise = 0.1 * (u[0] + I * u[1]);
+            v *= 1 + noise;
+            sq_buf_printf(&b, "P%d,%.12g,%.12g,%.12g,%c,%.12g,%.12g\n", k + 1, sh.x[3 * q] + 1e-3, sh.x[3 * q + 1],
+                          sh.x[3 * q + 2], 'x' + d, creal(v), cimag(v));
+        }
+    }
+    th_write(dir, "ods.csv", b.data);
+    sq_buf_free(&b);
+    snprintf(path, sizeof path, "%s/ods.csv", dir);
+    cr_assert_eq(pl_ods_read(path, &sh, &o, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(o.n, 90);
+    for (k = 0; k < o.n; k++)
+        cr_expect(o.row[k].at == (int)(((long)(k / 3) * 7919) % sh.n) && fabs(o.row[k].distance - 1e-3) < 1e-9,
+                  "row %d at point %d, %.3g m away", k + 1, o.row[k].at, o.row[k].distance);
+    mac = malloc((size_t)sh.nmodes[0] * sizeof *mac);
+    cr_assert_not_null(mac);
+    cr_assert_eq(pl_ods_mac(&o, &sh, 0, mac, &e), SQ_OK);
+    for (k = 0; k < sh.nmodes[0]; k++) {
+        if (k != pick && mac[k] > other) other = mac[k];
+        if (k == pick) cr_expect(mac[k] > 0.9, "the measured mode: MAC %.3f", mac[k]);
+        else cr_expect(mac[k] < 0.5, "mode %d (%.1f Hz): MAC %.3f with the ODS of mode %d", k + 1, sh.freq[0][k], mac[k],
+                       pick + 1);
+    }
+    cr_log_info("ODS of mode %d: MAC %.4f; the largest other %.4f", pick + 1, mac[pick], other);
+    free(mac);
+    pl_ods_free(&o);
+    /* a bad cell is named with its line and column */
+    th_write(dir, "bad.csv", "x_m,y_m,z_m,direction,re,im\n0,0,0,x,1,0\n0,0,0,w,1,0\n");
+    snprintf(path, sizeof path, "%s/bad.csv", dir);
+    cr_expect_eq(pl_ods_read(path, &sh, &o, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "bad.csv:3:7") && strstr(msg, "direction"), "%s", msg);
+    pl_shapes_free(&sh);
+}
