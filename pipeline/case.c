@@ -205,6 +205,47 @@ static void track_fill(const fe_cea_run *r, pl_case *out)
     }
 }
 
+/* The strongest unstable modes' energies: each mode (identity) once, at the mu where it grows
+ * most. */
+static void energy_fill(const fe_cea_run *r, pl_case *out)
+{
+    int i, k, p, t, n = 0;
+    out->nparts = r->nparts;
+    for (p = 0; p < r->nparts; p++) snprintf(out->part[p], sizeof out->part[p], "%s", r->energy_part[p]);
+    for (i = 0; i < r->nmu && i < PL_MAX_MU; i++)
+        for (k = 0; k < r->nenergy[i]; k++) {
+            const fe_cea_energy *en = &r->energy[i][k];
+            const fe_cea_mode *md = &r->cmodes[i][en->cmode];
+            pl_energy *e;
+            int d;
+            for (d = 0; d < n && (md->id <= 0 || out->en[d].id != md->id); d++) ;
+            if (d < n) { /* a mode once, at the mu where it grows most */
+                if (out->en[d].real >= md->real_per_s) continue;
+                for (; d + 1 < n; d++) out->en[d] = out->en[d + 1];
+                n--;
+            }
+            for (t = n; t > 0 && out->en[t - 1].real < md->real_per_s; t--) /* sorted, strongest first */
+                if (t < PL_MAX_ENERGY) out->en[t] = out->en[t - 1];
+            if (t >= PL_MAX_ENERGY) continue;
+            if (n < PL_MAX_ENERGY) n++;
+            e = &out->en[t];
+            memset(e, 0, sizeof *e);
+            e->id = md->id;
+            e->mu = r->cmodes[i] ? out->mu[i] : NAN;
+            e->freq = md->freq_hz;
+            e->real = md->real_per_s;
+            for (p = 0; p < r->nparts; p++) {
+                e->kin[p] = en->kinetic[p];
+                e->strain[p] = en->strain[p];
+            }
+            e->kin_rest = en->kinetic_rest;
+            e->strain_rest = en->strain_rest;
+            for (p = 0; p < r->npads && p < PL_MAX_PADS; p++) e->work[p] = en->energy > 0 ? en->friction_work[p] / en->energy : 0;
+            e->growth = en->growth_from_work;
+        }
+    out->nenergy = n;
+}
+
 /* The case's numbers from its stages' results. */
 static void case_fill(const pl_run *c, const br_case *bc, const mbd_case *mc, const mbd_state *st,
                       const mbd_axle_result *ar, const fe_cea_run *r, const double defl[4], const case_attr *ca,
@@ -270,6 +311,7 @@ static void case_fill(const pl_run *c, const br_case *bc, const mbd_case *mc, co
         }
     }
     track_fill(r, out);
+    energy_fill(r, out);
     if (ca->have) { /* the summary the report reads, and the whole for the case file */
         const fe_attribution *a = &ca->a;
         fe_static_summary gap;

@@ -139,6 +139,31 @@ void pl_case_json(const pl_case *c, sq_json *j)
         sq_json_object_end(j);
     }
     sq_json_array_end(j);
+    sq_json_array_begin(j, "mode_energies"); /* the strongest unstable modes' */
+    for (k = 0; k < c->nenergy; k++) {
+        const pl_energy *e = &c->en[k];
+        int p;
+        sq_json_object_begin(j, NULL);
+        sq_json_int(j, "mode_id", e->id);
+        sq_json_num(j, "mu", e->mu);
+        sq_json_num(j, "freq_hz", e->freq);
+        sq_json_num(j, "real_per_s", e->real);
+        sq_json_array_begin(j, "parts");
+        for (p = 0; p < c->nparts; p++) {
+            sq_json_object_begin(j, NULL);
+            sq_json_str(j, "element_set", c->part[p]);
+            sq_json_num(j, "kinetic_share", e->kin[p]);
+            sq_json_num(j, "strain_share", e->strain[p]);
+            sq_json_object_end(j);
+        }
+        sq_json_array_end(j);
+        sq_json_num(j, "kinetic_share_rest", e->kin_rest);
+        sq_json_num(j, "strain_share_rest", e->strain_rest);
+        sq_json_nums(j, "friction_work_per_cycle_of_mode_energy", e->work, (size_t)c->npads);
+        sq_json_num(j, "growth_from_friction_work_per_s", e->growth);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
     if (c->attr_full && c->corner)
         br_attribution_json(j, "attribution", c->corner, c->attr_full, c->attr_ref, 1e-3 * c->gravity_mrad,
                             c->corner_mass_kg);
@@ -307,6 +332,27 @@ int pl_case_read(const char *casedir, pl_case *c, sq_error *err)
             c->tr[k][i][1] = e ? num(e, "real_per_s", NAN) : NAN;
             c->tr_coal[k][i] = e ? (int)num(e, "coalesced_with", 0) : 0;
         }
+    }
+    a = sq_node_get(root, "mode_energies");
+    c->nenergy = seq_len(a, PL_MAX_ENERGY);
+    for (k = 0; k < c->nenergy; k++) {
+        const sq_node *en = a->kids[k], *parts = sq_node_get(en, "parts");
+        pl_energy *e = &c->en[k];
+        int np = seq_len(parts, FE_MAX_ESETS);
+        e->id = (int)num(en, "mode_id", 0);
+        e->mu = num(en, "mu", NAN);
+        e->freq = num(en, "freq_hz", NAN);
+        e->real = num(en, "real_per_s", NAN);
+        if (k == 0) c->nparts = np;
+        for (p = 0; p < np; p++) {
+            if (k == 0) text(parts->kids[p], "element_set", c->part[p], sizeof c->part[p], "?");
+            e->kin[p] = num(parts->kids[p], "kinetic_share", NAN);
+            e->strain[p] = num(parts->kids[p], "strain_share", NAN);
+        }
+        e->kin_rest = num(en, "kinetic_share_rest", NAN);
+        e->strain_rest = num(en, "strain_share_rest", NAN);
+        nums(en, "friction_work_per_cycle_of_mode_energy", e->work, c->npads < PL_MAX_PADS ? c->npads : PL_MAX_PADS);
+        e->growth = num(en, "growth_from_friction_work_per_s", NAN);
     }
     sq_doc_free(&doc);
     return SQ_OK;

@@ -24,6 +24,7 @@
 #define PL_MAX_PARTS 40
 #define PL_MAX_JOINTS 8
 #define PL_MAX_TRACKED 32
+#define PL_MAX_ENERGY 4
 
 /* ---- configuration: the vehicle config's pipeline.* keys ------------------------------------ */
 typedef struct pl_config {
@@ -75,6 +76,17 @@ typedef struct pl_joint {
     double fn, cr, stick, traction[3], centre[3]; /* N, -, -, N, m */
 } pl_joint;
 
+/* An unstable mode's energies (energy.element_sets): shares per element set, the rest (the
+ * contact interface's strain; unlisted elements), each pad's friction work per cycle over the
+ * mode's energy, and the growth that work gives. */
+typedef struct pl_energy {
+    int id;
+    double mu, freq, real;
+    double kin[FE_MAX_ESETS], strain[FE_MAX_ESETS], kin_rest, strain_rest;
+    double work[PL_MAX_PADS];
+    double growth;
+} pl_energy;
+
 typedef struct pl_case {
     char name[64];
     double swa;                    /* steering-wheel angle, deg */
@@ -118,6 +130,10 @@ typedef struct pl_case {
     double attr_dsq[PL_MAX_PARTS + 3][PL_MAX_PADS];
     int attr_changed[PL_MAX_PARTS + 3];
     double gravity_mrad, gravity_bound_N, corner_mass_kg;
+    /* the strongest unstable modes' energies (by real part, over every mu) */
+    int nparts, nenergy;
+    char part[FE_MAX_ESETS][32];
+    pl_energy en[PL_MAX_ENERGY];
     /* what the user must see: the FE run's (ARPACK, force balance, basis), the pipeline's */
     sq_warnings warn;
     /* while the case runs (pl_case_run), the attribution in full (case.json's "attribution");

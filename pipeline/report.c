@@ -263,6 +263,58 @@ static void tracked_html(sq_buf *h, const pl_case *r)
     sq_buf_puts(h, "</table>\n");
 }
 
+/* The strongest unstable modes of case r: each element set's share of their kinetic and strain
+ * energy (energy.png, a panel per mode) and their pads' friction work. */
+static int energy_html(const char *dir, const pl_case *r, sq_buf *h, sq_error *err)
+{
+    static char tics[FE_MAX_ESETS + 1][40];
+    const char *tp[FE_MAX_ESETS + 1];
+    double x[PL_MAX_ENERGY][2][FE_MAX_ESETS + 1], y[PL_MAX_ENERGY][2][FE_MAX_ESETS + 1];
+    char title[PL_MAX_ENERGY][160], path[4096];
+    rp_series sr[PL_MAX_ENERGY][2];
+    rp_panel pl[PL_MAX_ENERGY];
+    rp_categories ct[PL_MAX_ENERGY];
+    int np = r->nparts > 0 && r->nparts <= FE_MAX_ESETS ? r->nparts : 0, k, p, nc = np + 1, rc;
+    if (r->nenergy == 0 || np == 0) return SQ_OK;
+    for (p = 0; p < np; p++) snprintf(tics[p], sizeof tics[p], "%s", r->part[p]);
+    snprintf(tics[np], sizeof tics[np], "rest (contact)");
+    for (p = 0; p < nc; p++) tp[p] = tics[p];
+    for (k = 0; k < r->nenergy && k < PL_MAX_ENERGY; k++) {
+        const pl_energy *e = &r->en[k];
+        for (p = 0; p < nc; p++) {
+            x[k][0][p] = p - 0.2;
+            x[k][1][p] = p + 0.2;
+            y[k][0][p] = p < np ? e->kin[p] : e->kin_rest;
+            y[k][1][p] = p < np ? e->strain[p] : e->strain_rest;
+        }
+        sr[k][0] = (rp_series){"kinetic", x[k][0], y[k][0], (size_t)nc, 1, "boxes lc rgb '#3b6fb6'", NULL};
+        sr[k][1] = (rp_series){"strain", x[k][1], y[k][1], (size_t)nc, 1, "boxes lc rgb '#d9822b'", NULL};
+        snprintf(title[k], sizeof title[k], "%s: mode %d, %.0f Hz, %+.1f 1/s at mu = %.3g", r->name, e->id, e->freq, e->real,
+                 e->mu);
+        pl[k] = (rp_panel){title[k], "", "share of the energy", 0, sr[k], 2, 1, 0, NULL};
+        ct[k] = (rp_categories){tp, nc, 0.4};
+    }
+    if ((rc = sq_path_join(path, sizeof path, dir, "energy.png", err)) != SQ_OK) return rc;
+    if ((rc = rp_plot_categories(path, pl, ct, r->nenergy, 1100, 360 * r->nenergy, err)) != SQ_OK) return rc;
+    sq_buf_printf(h, "<h3>Where the strongest unstable modes of %s live</h3>\n<p class=\"note\">Each element set's share "
+                     "of the mode's kinetic and strain energy (<code>energy.element_sets</code>; the strain the sets do not "
+                     "hold is the contact interface's). The friction of each pad does work on the mode each cycle "
+                     "(over the mode's energy; positive feeds it); by the energy balance it gives the growth rate in the "
+                     "last column, beside the eigenvalue's real part.</p>\n<img src=\"energy.png\" alt=\"energy shares\">\n"
+                     "<table><tr><th>mode</th><th>mu</th><th>frequency [Hz]</th><th>real part [1/s]</th>",
+                  r->name);
+    for (p = 0; p < r->npads; p++) sq_buf_printf(h, "<th>friction work, %s pad</th>", r->pad[p].name);
+    sq_buf_puts(h, "<th>growth from the work [1/s]</th></tr>\n");
+    for (k = 0; k < r->nenergy; k++) {
+        const pl_energy *e = &r->en[k];
+        sq_buf_printf(h, "<tr><td>%d</td><td>%.3g</td><td>%.1f</td><td>%+.1f</td>", e->id, e->mu, e->freq, e->real);
+        for (p = 0; p < r->npads; p++) sq_buf_printf(h, "<td>%+.4f</td>", e->work[p]);
+        sq_buf_printf(h, "<td>%+.1f</td></tr>\n", e->growth);
+    }
+    sq_buf_puts(h, "</table>\n");
+    return SQ_OK;
+}
+
 /* The case the squeal case is set against: its attribution's reference, else the straight case
  * of the same loads source, else the least steered one (lo). */
 static int reference_for(const pl_case *rows, int n, int sc, int lo)
@@ -536,6 +588,7 @@ int pl_report(const char *dir, const char *config, const char *const *names, int
     tracked_html(&h, &rows[sc]);
     if (lo != sc) tracked_html(&h, &rows[lo]);
     if ((rc = pl_report_modes(dir, rows, n, reference_for(rows, n, sc, lo), sc, &h, err)) != SQ_OK) goto done;
+    if ((rc = energy_html(dir, &rows[sc], &h, err)) != SQ_OK) goto done;
     sq_buf_printf(&h, "<h3>Every unstable mode of %s</h3>\n<table><tr><th>mu</th><th>mode</th><th>frequency [Hz]</th>"
                       "<th>real part [1/s]</th><th>damping ratio</th></tr>\n", rows[sc].name);
     for (m = 0; m < rows[sc].nmu; m++)

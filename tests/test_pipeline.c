@@ -104,6 +104,23 @@ static void expect_same_case(const pl_case *a, const pl_case *b)
             EXPECT_SAME(tr_coal[k][i]);
         }
     }
+    cr_assert_eq(a->nenergy, b->nenergy);
+    if (a->nenergy) cr_assert_eq(a->nparts, b->nparts);
+    for (k = 0; k < a->nenergy; k++) {
+        EXPECT_SAME(en[k].id);
+        EXPECT_SAME(en[k].mu);
+        EXPECT_SAME(en[k].freq);
+        EXPECT_SAME(en[k].real);
+        EXPECT_SAME(en[k].kin_rest);
+        EXPECT_SAME(en[k].strain_rest);
+        EXPECT_SAME(en[k].growth);
+        for (i = 0; i < a->nparts; i++) {
+            if (k == 0) cr_expect_str_eq(a->part[i], b->part[i]);
+            EXPECT_SAME(en[k].kin[i]);
+            EXPECT_SAME(en[k].strain[i]);
+        }
+        for (i = 0; i < a->npads; i++) EXPECT_SAME(en[k].work[i]);
+    }
     cr_assert_eq(a->warn.n, b->warn.n);
     for (i = 0; i < a->warn.n; i++) {
         cr_expect_eq(a->warn.w[i].status, b->warn.w[i].status);
@@ -206,6 +223,26 @@ Test(pipeline, a_case_file_reads_back_as_the_struct_it_was_written_from)
             a.tr[k][i][1] = i == 0 && k == 1 ? NAN : NEXT() - 2;
             a.tr_coal[k][i] = i == 2 ? 8 - k : 0;
         }
+    }
+    a.nparts = 3;
+    snprintf(a.part[0], sizeof a.part[0], "RING");
+    snprintf(a.part[1], sizeof a.part[1], "LINING_IN");
+    snprintf(a.part[2], sizeof a.part[2], "CALIPER");
+    a.nenergy = 2;
+    for (k = 0; k < 2; k++) {
+        pl_energy *en = &a.en[k];
+        en->id = 40 + k;
+        en->mu = 0.3 + 0.1 * k;
+        en->freq = 1e3 * NEXT();
+        en->real = NEXT();
+        for (i = 0; i < 3; i++) {
+            en->kin[i] = 1 / NEXT();
+            en->strain[i] = 1 / NEXT();
+        }
+        en->kin_rest = 1e-3 / NEXT();
+        en->strain_rest = 1 / NEXT();
+        for (i = 0; i < 2; i++) en->work[i] = (i ? -1 : 1) / NEXT();
+        en->growth = NEXT();
     }
     sq_warn(&a.warn, SQ_WARN_NOT_CONVERGED, "FE corner: real modes", "ARPACK converged %d of the %d modes asked", 68, 100);
     sq_warn(&a.warn, SQ_WARN_CHECK, "clamp force", "a text with \"quotes\", a back\\slash and 5 %% of it");

@@ -65,3 +65,7 @@ cea:
   f_max_hz: 16000
 damping:
   modal_ratio: 0.0
+# each unstable mode's kinetic and strain energy shares per part, and each pad's friction work
+# (cea.json modes[].energy; the strongest in case.json and the report)
+energy:
+  element_sets: RING, HAT, LINING_IN, LINING_OUT, BACK_IN, BACK_OUT, PISTON, CALIPER, BRACKET, HUB, KNUCKLE
