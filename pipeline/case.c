@@ -205,6 +205,25 @@ static void track_fill(const fe_cea_run *r, pl_case *out)
     }
 }
 
+void pl_energy_of(const fe_cea_run *r, int i, const fe_cea_energy *en, double mu, pl_energy *e)
+{
+    const fe_cea_mode *md = &r->cmodes[i][en->cmode];
+    int p;
+    memset(e, 0, sizeof *e);
+    e->id = md->id;
+    e->mu = mu;
+    e->freq = md->freq_hz;
+    e->real = md->real_per_s;
+    for (p = 0; p < r->nparts && p < FE_MAX_ESETS; p++) {
+        e->kin[p] = en->kinetic[p];
+        e->strain[p] = en->strain[p];
+    }
+    e->kin_rest = en->kinetic_rest;
+    e->strain_rest = en->strain_rest;
+    for (p = 0; p < r->npads && p < FE_MAX_PADS; p++) e->work[p] = en->energy > 0 ? en->friction_work[p] / en->energy : 0;
+    e->growth = en->growth_from_work;
+}
+
 /* The strongest unstable modes' energies: each mode (identity) once, at the mu where it grows
  * most. */
 static void energy_fill(const fe_cea_run *r, pl_case *out)
@@ -216,7 +235,6 @@ static void energy_fill(const fe_cea_run *r, pl_case *out)
         for (k = 0; k < r->nenergy[i]; k++) {
             const fe_cea_energy *en = &r->energy[i][k];
             const fe_cea_mode *md = &r->cmodes[i][en->cmode];
-            pl_energy *e;
             int d;
             for (d = 0; d < n && (md->id <= 0 || out->en[d].id != md->id); d++) ;
             if (d < n) { /* a mode once, at the mu where it grows most */
@@ -228,20 +246,7 @@ static void energy_fill(const fe_cea_run *r, pl_case *out)
                 if (t < PL_MAX_ENERGY) out->en[t] = out->en[t - 1];
             if (t >= PL_MAX_ENERGY) continue;
             if (n < PL_MAX_ENERGY) n++;
-            e = &out->en[t];
-            memset(e, 0, sizeof *e);
-            e->id = md->id;
-            e->mu = r->cmodes[i] ? out->mu[i] : NAN;
-            e->freq = md->freq_hz;
-            e->real = md->real_per_s;
-            for (p = 0; p < r->nparts; p++) {
-                e->kin[p] = en->kinetic[p];
-                e->strain[p] = en->strain[p];
-            }
-            e->kin_rest = en->kinetic_rest;
-            e->strain_rest = en->strain_rest;
-            for (p = 0; p < r->npads && p < PL_MAX_PADS; p++) e->work[p] = en->energy > 0 ? en->friction_work[p] / en->energy : 0;
-            e->growth = en->growth_from_work;
+            pl_energy_of(r, i, en, out->mu[i], &out->en[t]);
         }
     out->nenergy = n;
 }

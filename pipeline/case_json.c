@@ -57,6 +57,24 @@ void pl_joints_json(sq_json *j, const pl_joint *joint, int n)
     sq_json_array_end(j);
 }
 
+void pl_energy_json(sq_json *j, const pl_energy *e, const char (*part)[32], int np, int npads)
+{
+    int p;
+    sq_json_array_begin(j, "parts");
+    for (p = 0; p < np; p++) {
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "element_set", part[p]);
+        sq_json_num(j, "kinetic_share", e->kin[p]);
+        sq_json_num(j, "strain_share", e->strain[p]);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+    sq_json_num(j, "kinetic_share_rest", e->kin_rest);
+    sq_json_num(j, "strain_share_rest", e->strain_rest);
+    sq_json_nums(j, "friction_work_per_cycle_of_mode_energy", e->work, (size_t)(npads < FE_MAX_PADS ? npads : FE_MAX_PADS));
+    sq_json_num(j, "growth_from_friction_work_per_s", e->growth);
+}
+
 void pl_case_json(const pl_case *c, sq_json *j)
 {
     int i, k;
@@ -142,25 +160,12 @@ void pl_case_json(const pl_case *c, sq_json *j)
     sq_json_array_begin(j, "mode_energies"); /* the strongest unstable modes' */
     for (k = 0; k < c->nenergy; k++) {
         const pl_energy *e = &c->en[k];
-        int p;
         sq_json_object_begin(j, NULL);
         sq_json_int(j, "mode_id", e->id);
         sq_json_num(j, "mu", e->mu);
         sq_json_num(j, "freq_hz", e->freq);
         sq_json_num(j, "real_per_s", e->real);
-        sq_json_array_begin(j, "parts");
-        for (p = 0; p < c->nparts; p++) {
-            sq_json_object_begin(j, NULL);
-            sq_json_str(j, "element_set", c->part[p]);
-            sq_json_num(j, "kinetic_share", e->kin[p]);
-            sq_json_num(j, "strain_share", e->strain[p]);
-            sq_json_object_end(j);
-        }
-        sq_json_array_end(j);
-        sq_json_num(j, "kinetic_share_rest", e->kin_rest);
-        sq_json_num(j, "strain_share_rest", e->strain_rest);
-        sq_json_nums(j, "friction_work_per_cycle_of_mode_energy", e->work, (size_t)c->npads);
-        sq_json_num(j, "growth_from_friction_work_per_s", e->growth);
+        pl_energy_json(j, e, (const char(*)[32])c->part, c->nparts, c->npads);
         sq_json_object_end(j);
     }
     sq_json_array_end(j);

@@ -17,30 +17,12 @@ static void pads_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
 }
 
 /* An unstable mode's energy shares per element set and its pads' friction work. */
-static void energy_json(const fe_cea_study *s, const fe_cea_run *r, const fe_cea_energy *en, sq_json *j)
+static void energy_json(const fe_cea_run *r, int i, const fe_cea_energy *en, double mu, sq_json *j)
 {
-    int p;
+    pl_energy e;
+    pl_energy_of(r, i, en, mu, &e);
     sq_json_object_begin(j, "energy");
-    sq_json_array_begin(j, "parts");
-    for (p = 0; p < r->nparts; p++) {
-        sq_json_object_begin(j, NULL);
-        sq_json_str(j, "element_set", r->energy_part[p]);
-        sq_json_num(j, "kinetic_share", en->kinetic[p]);
-        sq_json_num(j, "strain_share", en->strain[p]);
-        sq_json_object_end(j);
-    }
-    sq_json_array_end(j);
-    sq_json_num(j, "kinetic_share_rest", en->kinetic_rest);
-    sq_json_num(j, "strain_share_rest", en->strain_rest);
-    sq_json_array_begin(j, "friction_work_per_cycle");
-    for (p = 0; p < r->npads; p++) {
-        sq_json_object_begin(j, NULL);
-        sq_json_str(j, "pad", s->pads[p].name);
-        sq_json_num(j, "of_mode_energy", en->energy > 0 ? en->friction_work[p] / en->energy : 0);
-        sq_json_object_end(j);
-    }
-    sq_json_array_end(j);
-    sq_json_num(j, "growth_from_friction_work_per_s", en->growth_from_work);
+    pl_energy_json(j, &e, (const char(*)[32])r->energy_part, r->nparts, r->npads);
     sq_json_object_end(j);
 }
 
@@ -109,7 +91,7 @@ void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
                 if (md->coalesced) sq_json_int(j, "coalesced_with", md->coalesced);
             }
             for (e = 0; e < r->nenergy[i]; e++)
-                if (r->energy[i][e].cmode == k) energy_json(s, r, &r->energy[i][e], j);
+                if (r->energy[i][e].cmode == k) energy_json(r, i, &r->energy[i][e], s->mu[i], j);
             sq_json_object_end(j);
         }
         sq_json_array_end(j);

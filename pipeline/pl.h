@@ -83,7 +83,7 @@ typedef struct pl_energy {
     int id;
     double mu, freq, real;
     double kin[FE_MAX_ESETS], strain[FE_MAX_ESETS], kin_rest, strain_rest;
-    double work[PL_MAX_PADS];
+    double work[FE_MAX_PADS];
     double growth;
 } pl_energy;
 

@@ -19,6 +19,12 @@ int pl_joints_of(const fe_cea_study *s, const fe_cea_run *r, pl_joint *joint, in
 void pl_pads_json(sq_json *j, const pl_pad *pad, int n);
 void pl_joints_json(sq_json *j, const pl_joint *joint, int n);
 
+/* An unstable mode's energies from the FE run (mode k of mu step i) as the case file has them,
+ * and their JSON (the parts' shares, the rests, the pads' friction work over the mode's energy,
+ * the growth it gives) into the current object (shared by cea.json and case.json). */
+void pl_energy_of(const fe_cea_run *r, int i, const fe_cea_energy *en, double mu, pl_energy *e);
+void pl_energy_json(sq_json *j, const pl_energy *e, const char (*part)[32], int np, int npads);
+
 /* The modes of every case matched to the reference case's at each mu by MAC of their shapes
  * (modes_shapes.bin): report_modes.csv in dir, and into h the seed's squeal criterion for case
  * sc -- its modes unstable that are stable (or absent) in the reference ref. */
