@@ -223,6 +223,17 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
             goto done;
         }
     }
+    if (s->energy_sets && s->energy_sets[0]) { /* every listed set exists, at most FE_MAX_ESETS */
+        char buf[1024], *tok, *save = NULL;
+        int n = 0;
+        snprintf(buf, sizeof buf, "%s", s->energy_sets);
+        for (tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save), n++)
+            if (!fe_mesh_elset(s->base.mesh, tok) || n == FE_MAX_ESETS) {
+                rc = sq_doc_error(doc, err, "energy.element_sets", tok,
+                                  n == FE_MAX_ESETS ? "at most 16 element sets" : "an *ELSET of the mesh", NULL);
+                goto done;
+            }
+    }
     { /* pressure surfaces: a comma-separated list */
         const char *q = s->press;
         s->npress = 0;

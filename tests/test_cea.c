@@ -214,6 +214,10 @@ Test(fe_cea, disc_pad_bad_inputs_name_the_key)
         {"materials=[{name: LINING, elastic: [1e9]}]", "materials[0].elastic, expected the constants of a stable elastic solid: LINING, expected 2 values (got 1)"},
         {"materials=[{name: LINING, elastic: [1e9, 0.3], engineering_constants: [1, 1, 1, 0, 0, 0, 1, 1, 1]}]",
          "materials[0].engineering_constants, expected elastic or engineering_constants, not both"},
+        /* a misspelt set is refused when the study loads, whether or not a mode grows */
+        {"energy.element_sets=EDISC, ELINNG", "energy.element_sets = ELINNG, expected an *ELSET of the mesh"},
+        {"cea.arpack_max_restarts=0", "cea.arpack_max_restarts = 0, expected"},
+        {"output.mode_shape_nodes=-1", "output.mode_shape_nodes = -1, expected"},
     };
     size_t i;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
