@@ -112,35 +112,50 @@ int sq_rigid_fit(int n, const double *p0, const double *p1, double *R, double *t
     return SQ_OK;
 }
 
-int sq_dense_eigvecs(int n, double *A, double complex *lambda, double complex *V, sq_error *err)
+/* Column j of the packed real vectors w (dgeev's form) as complex vectors into V: a conjugate
+ * pair's columns j (real part) and j+1 (imaginary part). */
+static void unpack_vectors(int n, const double *wi, const double *w, double complex *V)
 {
-    double *wr, *wi, *vr;
-    lapack_int info;
     int i, j;
-    if (n <= 0 || !A || !lambda || !V)
+    for (j = 0; j < n; j++) {
+        if (wi[j] != 0 && j + 1 < n) {
+            for (i = 0; i < n; i++) {
+                V[(size_t)i * n + j] = w[(size_t)i * n + j] + I * w[(size_t)i * n + j + 1];
+                V[(size_t)i * n + j + 1] = w[(size_t)i * n + j] - I * w[(size_t)i * n + j + 1];
+            }
+            j++;
+        } else {
+            for (i = 0; i < n; i++) V[(size_t)i * n + j] = w[(size_t)i * n + j];
+        }
+    }
+}
+
+int sq_dense_eigvecs_lr(int n, double *A, double complex *lambda, double complex *VL, double complex *VR,
+                        sq_error *err)
+{
+    double *wr, *wi, *vr, *vl;
+    lapack_int info;
+    int j;
+    if (n <= 0 || !A || !lambda || !VR)
         return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "sq_dense_eigvecs: bad argument");
-    wr = sq_malloc((2 * (size_t)n + (size_t)n * n) * sizeof *wr);
+    wr = sq_malloc((2 * (size_t)n + (VL ? 2 : 1) * (size_t)n * n) * sizeof *wr);
     if (!wr) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     wi = wr + n;
     vr = wi + n;
-    info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', n, A, n, wr, wi, NULL, 1, vr, n);
+    vl = VL ? vr + (size_t)n * n : NULL;
+    info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, VL ? 'V' : 'N', 'V', n, A, n, wr, wi, vl, n, vr, n);
     if (info != 0) {
         sq_free(wr);
         return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "dgeev", NULL, NULL, "LAPACK dgeev failed with info = %d", (int)info);
     }
-    for (j = 0; j < n; j++) {
-        lambda[j] = wr[j] + I * wi[j];
-        if (wi[j] != 0 && j + 1 < n) { /* a conjugate pair: columns j (re) and j+1 (im) */
-            for (i = 0; i < n; i++) {
-                V[i * n + j] = vr[i * n + j] + I * vr[i * n + j + 1];
-                V[i * n + j + 1] = vr[i * n + j] - I * vr[i * n + j + 1];
-            }
-            lambda[j + 1] = wr[j + 1] + I * wi[j + 1];
-            j++;
-        } else {
-            for (i = 0; i < n; i++) V[i * n + j] = vr[i * n + j];
-        }
-    }
+    for (j = 0; j < n; j++) lambda[j] = wr[j] + I * wi[j];
+    unpack_vectors(n, wi, vr, VR);
+    if (VL) unpack_vectors(n, wi, vl, VL);
     sq_free(wr);
     return SQ_OK;
+}
+
+int sq_dense_eigvecs(int n, double *A, double complex *lambda, double complex *V, sq_error *err)
+{
+    return sq_dense_eigvecs_lr(n, A, lambda, NULL, V, err);
 }

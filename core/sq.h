@@ -284,6 +284,10 @@ void sq_progress_report(const sq_progress *p, const char *stage, double fraction
 int sq_dense_eigvals(int n, double *A, double complex *lambda, sq_error *err);
 /* Eigenvalues and right eigenvectors: column j of V (row-major n x n) belongs to lambda[j]. */
 int sq_dense_eigvecs(int n, double *A, double complex *lambda, double complex *V, sq_error *err);
+/* The same with the left eigenvectors too (VL NULL: none): column j of VL is u_j with
+ * u_j^H A = lambda_j u_j^H. */
+int sq_dense_eigvecs_lr(int n, double *A, double complex *lambda, double complex *VL, double complex *VR,
+                        sq_error *err);
 /* Symmetric-definite K v = w M v: ascending w[n], K overwritten by the M-orthonormal
  * eigenvectors (column j of the row-major matrix is vector j), M by its Cholesky factor. */
 int sq_dense_sym_geneig(int n, double *K, double *M, double *w, sq_error *err);

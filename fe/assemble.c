@@ -265,6 +265,78 @@ void fe_csc_symv(const fe_csc *a, const double *x, double *y)
         }
 }
 
+int fe_part_bilinear(const fe_mesh *m, const int *part_of, int np, int nvec, const double complex *const *vec,
+                     int npair, const int *px, const int *py, const int *kind, double complex *kb, double complex *mb,
+                     sq_error *err)
+{
+    double *ke = sq_malloc(MAXED * MAXED * sizeof *ke), *me = sq_malloc(MAXED * MAXED * sizeof *me);
+    double complex *kx = sq_malloc((size_t)(nvec ? nvec : 1) * MAXED * sizeof *kx);
+    double complex *mx = sq_malloc((size_t)(nvec ? nvec : 1) * MAXED * sizeof *mx);
+    unsigned char *need = sq_calloc((size_t)(nvec ? nvec : 1), 2);
+    fe_int e, dofs[MAXED];
+    int rc = SQ_OK, v, pr;
+    memset(kb, 0, (size_t)npair * (size_t)np * sizeof *kb);
+    memset(mb, 0, (size_t)npair * (size_t)np * sizeof *mb);
+    if (!ke || !me || !kx || !mx || !need) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    for (pr = 0; pr < npair; pr++) { /* which x need K_e x, which M_e x */
+        if (kind[pr] != 1) need[2 * px[pr]] = 1;
+        if (kind[pr] != 0) need[2 * px[pr] + 1] = 1;
+    }
+    for (e = 0; e < m->ne; e++) {
+        int p = part_of[e], nd, a, b;
+        if (p < 0 || p >= np) continue;
+        if ((nd = element(m, e, 1, ke, me, dofs, err)) < 0) { rc = err && err->status ? err->status : SQ_ERR_INPUT; goto done; }
+        for (v = 0; v < nvec; v++) /* each vector through the element's matrices once */
+            for (a = 0; a < nd; a++) {
+                double complex sk = 0, sm = 0;
+                if (need[2 * v])
+                    for (b = 0; b < nd; b++) sk += ke[a * nd + b] * vec[v][dofs[b]];
+                if (need[2 * v + 1])
+                    for (b = 0; b < nd; b++) sm += me[a * nd + b] * vec[v][dofs[b]];
+                kx[(size_t)v * MAXED + a] = sk;
+                mx[(size_t)v * MAXED + a] = sm;
+            }
+        for (pr = 0; pr < npair; pr++) {
+            const double complex *y = vec[py[pr]];
+            const double complex *ky = kx + (size_t)px[pr] * MAXED, *my = mx + (size_t)px[pr] * MAXED;
+            double complex sk = 0, sm = 0;
+            for (a = 0; a < nd; a++) {
+                sk += y[dofs[a]] * ky[a];
+                sm += y[dofs[a]] * my[a];
+            }
+            if (kind[pr] != 1) kb[(size_t)pr * np + p] += sk;
+            if (kind[pr] != 0) mb[(size_t)pr * np + p] += sm;
+        }
+    }
+done:
+    sq_free(ke);
+    sq_free(me);
+    sq_free(kx);
+    sq_free(mx);
+    sq_free(need);
+    return rc;
+}
+
+int fe_part_apply(const fe_mesh *m, const int *part_of, int part, const double *u, double *y, sq_error *err)
+{
+    double *ke = sq_malloc(MAXED * MAXED * sizeof *ke);
+    fe_int e, dofs[MAXED];
+    int rc = SQ_OK;
+    if (!ke) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    for (e = 0; e < m->ne; e++) {
+        int nd, a, b;
+        if (part_of[e] != part) continue;
+        if ((nd = element(m, e, 0, ke, NULL, dofs, err)) < 0) { rc = err && err->status ? err->status : SQ_ERR_INPUT; break; }
+        for (a = 0; a < nd; a++) {
+            double s = 0;
+            for (b = 0; b < nd; b++) s += ke[a * nd + b] * u[dofs[b]];
+            y[dofs[a]] += s;
+        }
+    }
+    sq_free(ke);
+    return rc;
+}
+
 void fe_system_free(fe_system *s)
 {
     if (!s) return;

@@ -231,21 +231,30 @@ int fe_cea_solve_vectors(const fe_modes *md, const fe_dofmap *map, const fe_cont
                          int np, double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout,
                          double complex *qv, sq_error *err)
 {
+    return fe_cea_solve_lr(md, map, p, np, mu, o, out, nout, qv, NULL, NULL, err);
+}
+
+int fe_cea_solve_lr(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np, double mu,
+                    const fe_cea_opts *o, fe_cea_mode *out, int *nout, double complex *qv, double complex *ql,
+                    double complex *den, sq_error *err)
+{
     int m = md->n, i, j, q, rc, cnt = 0;
     size_t N = 2 * (size_t)m;
-    double *kf = NULL, *A = NULL, *bm = NULL, *am = NULL, *cf = NULL;
+    double *kf = NULL, *A = NULL, *bm = NULL, *am = NULL, *cf = NULL, *Cr = NULL;
     double complex *lam = NULL;
     *nout = 0;
     if (m < 1) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no real modes");
     if (!(mu >= 0 && mu <= 2))
         return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "mu", NULL, "in [0, 2]", "friction coefficient %g", mu);
+    if (ql && (!qv || !den)) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "fe_cea_solve_lr: left vectors need the right ones");
     kf = sq_calloc((size_t)m * m, sizeof *kf);
     cf = sq_calloc((size_t)m * m, sizeof *cf);
     A = sq_calloc(N * N, sizeof *A);
     bm = sq_malloc((size_t)m * sizeof *bm);
     am = sq_malloc((size_t)m * sizeof *am);
     lam = sq_malloc(N * sizeof *lam);
-    if (!kf || !cf || !A || !bm || !am || !lam) {
+    if (ql) Cr = sq_malloc((size_t)m * m * sizeof *Cr);
+    if (!kf || !cf || !A || !bm || !am || !lam || (ql && !Cr)) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
@@ -270,15 +279,35 @@ int fe_cea_solve_vectors(const fe_modes *md, const fe_dofmap *map, const fe_cont
         }
         A[(size_t)(m + i) * N + (size_t)(m + i)] -=
             o ? o->rayleigh_alpha + o->rayleigh_beta * w2 + 2 * o->modal_zeta * sqrt(w2) : 0;
+        if (Cr)
+            for (j = 0; j < m; j++) Cr[i * m + j] = -A[(size_t)(m + i) * N + (size_t)(m + j)];
     }
     if (qv) {
-        double complex *V = sq_malloc(N * N * sizeof *V);
+        double complex *V = sq_malloc(N * N * sizeof *V), *U = ql ? sq_malloc(N * N * sizeof *U) : NULL;
         size_t c, r2;
-        if (!V) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-        rc = sq_dense_eigvecs((int)N, A, lam, V, err);
-        for (c = 0; rc == SQ_OK && c < N; c++)
+        if (!V || (ql && !U)) {
+            sq_free(V);
+            sq_free(U);
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            goto done;
+        }
+        rc = sq_dense_eigvecs_lr((int)N, A, lam, U, V, err);
+        for (c = 0; rc == SQ_OK && c < N; c++) {
             for (r2 = 0; r2 < (size_t)m; r2++) qv[c * (size_t)m + r2] = V[r2 * N + c];
+            if (ql) { /* u^H A = lambda u^H gives u2^H (lambda^2 + lambda C + K) = 0: y = conj(u2) */
+                double complex d = 0;
+                for (r2 = 0; r2 < (size_t)m; r2++) ql[c * (size_t)m + r2] = conj(U[((size_t)m + r2) * N + c]);
+                for (r2 = 0; r2 < (size_t)m; r2++) { /* y^T (2 lambda I + C) q */
+                    double complex cq = 2 * lam[c] * V[r2 * N + c];
+                    size_t c2;
+                    for (c2 = 0; c2 < (size_t)m; c2++) cq += Cr[r2 * (size_t)m + c2] * V[c2 * N + c];
+                    d += ql[c * (size_t)m + r2] * cq;
+                }
+                den[c] = d;
+            }
+        }
         sq_free(V);
+        sq_free(U);
         if (rc != SQ_OK) goto done;
     } else if ((rc = sq_dense_eigvals((int)N, A, lam, err)) != SQ_OK) {
         goto done;
@@ -311,5 +340,6 @@ done:
     sq_free(bm);
     sq_free(am);
     sq_free(lam);
+    sq_free(Cr);
     return rc;
 }

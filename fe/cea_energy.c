@@ -21,8 +21,7 @@
 
 #define BATCH 8 /* modes per element loop */
 
-/* The study's element sets resolved to a part index per element; the count, < 0 on error. */
-static int parts_of(const fe_cea_study *s, int *part_of, char (*name)[32], sq_error *err)
+int fe_cea_parts_of(const fe_cea_study *s, int *part_of, char (*name)[32], sq_error *err)
 {
     const fe_mesh *m = s->base.mesh;
     char buf[1024], *tok, *save = NULL;
@@ -47,6 +46,25 @@ static int parts_of(const fe_cea_study *s, int *part_of, char (*name)[32], sq_er
         snprintf(name[np++], 32, "%s", tok);
     }
     return np;
+}
+
+void fe_cea_shape_full(const fe_dofmap *map, const fe_modes *md, const double complex *x, double *fr, double *fi,
+                       double *ur, double *ui)
+{
+    fe_int f2;
+    int j;
+    for (f2 = 0; f2 < map->nfree; f2++) {
+        double complex val = 0;
+        for (j = 0; j < md->n; j++) val += x[j] * md->phi[(size_t)j * map->nfree + f2];
+        fr[f2] = creal(val);
+        fi[f2] = cimag(val);
+    }
+    fe_expand(map, fr, ur);
+    fe_expand(map, fi, ui);
+    for (f2 = 0; f2 < map->nfull; f2++) { /* a shape, not the prescribed offsets */
+        ur[f2] -= map->g[f2];
+        ui[f2] -= map->g[f2];
+    }
 }
 
 int fe_cea_energy_mu(const fe_cea_study *s, fe_cea_run *out, int i, const double complex *q,
@@ -76,7 +94,7 @@ int fe_cea_energy_mu(const fe_cea_study *s, fe_cea_run *out, int i, const double
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
-    if ((np = parts_of(s, part_of, out->energy_part, err)) < 0) { rc = err->status; goto done; }
+    if ((np = fe_cea_parts_of(s, part_of, out->energy_part, err)) < 0) { rc = err->status; goto done; }
     out->nparts = np;
     if ((rc = fe_cea_friction_modal(&out->modes, map, act, na, mu, kf, err)) != SQ_OK) goto done;
     for (k = 0; k < nu; k++) { /* totals and the pads' friction work, in modal coordinates */
@@ -117,22 +135,9 @@ int fe_cea_energy_mu(const fe_cea_study *s, fe_cea_run *out, int i, const double
     }
     for (b = 0; b < nu; b += BATCH) { /* the parts' shares: the shapes on the full DOFs, one element loop */
         int nb = nu - b < BATCH ? nu - b : BATCH, v;
-        for (v = 0; v < nb; v++) {
-            const double complex *x = q + (size_t)out->cmodes[i][idx[b + v]].index * nm;
-            fe_int f2;
-            for (f2 = 0; f2 < map->nfree; f2++) {
-                double complex val = 0;
-                for (j = 0; j < nm; j++) val += x[j] * out->modes.phi[(size_t)j * map->nfree + f2];
-                fr[f2] = creal(val);
-                fi[f2] = cimag(val);
-            }
-            fe_expand(map, fr, ur + (size_t)v * map->nfull);
-            fe_expand(map, fi, ui + (size_t)v * map->nfull);
-            for (f2 = 0; f2 < map->nfull; f2++) { /* a shape, not the prescribed offsets */
-                ur[(size_t)v * map->nfull + f2] -= map->g[f2];
-                ui[(size_t)v * map->nfull + f2] -= map->g[f2];
-            }
-        }
+        for (v = 0; v < nb; v++)
+            fe_cea_shape_full(map, &out->modes, q + (size_t)out->cmodes[i][idx[b + v]].index * nm, fr, fi,
+                              ur + (size_t)v * map->nfull, ui + (size_t)v * map->nfull);
         if ((rc = fe_part_quadratic(m, map, part_of, np, nb, ur, ui, kq, mq, err)) != SQ_OK) goto done;
         for (v = 0; v < nb; v++) {
             fe_cea_energy *en = &out->energy[i][b + v];

@@ -129,6 +129,8 @@ static const sq_key keys[] = {
      "element sets (comma-separated) whose shares of each unstable mode's kinetic and strain energy are reported"},
     {"cea.track_modes", SQ_T_BOOL, "", 0, 0, 0, C(track_modes), 0, 0, 0, "true", NULL, NULL,
      "each complex mode's identity along the mu list and its shape at the tracking points (false: eigenvalues alone)"},
+    {"cea.sensitivities", SQ_T_BOOL, "", 0, 0, 0, C(sensitivities), 0, 0, 0, "true", NULL, NULL,
+     "each unstable mode's first-order eigenvalue change with mu, the pressure, each joint's stiffness and each energy.element_sets part's modulus and density (false: none)"},
     {"output.mode_shape_nodes", SQ_T_INT, "-", 0, 100000, 0, C(shape_nodes), 0, 0, 0, "1000", NULL, NULL,
      "nodes at which every complex mode's shape is kept for MAC (modes_shapes.bin; 0: none)"},
     {"map.enabled", SQ_T_BOOL, "", 0, 0, 0, C(map), 0, 0, 0, "false", NULL, NULL, "compute the stability map"},
@@ -498,6 +500,102 @@ static void run_checks(const fe_cea_study *s, fe_cea_run *r)
     }
 }
 
+/* A mu step's unstable modes kept for the sensitivities: their cmodes indices, right and left
+ * modal vectors and denominators. */
+typedef struct sens_keep {
+    int n, *idx;
+    double complex *q;       /* [n * nm] right, then [n * nm] left, then [n] denominators */
+} sens_keep;
+
+static int keep_unstable(const fe_cea_run *out, int i, const double complex *q, const double complex *ql,
+                         const double complex *den, sens_keep *k, sq_error *err)
+{
+    int nm = out->modes.n, c, n = 0;
+    for (c = 0; c < out->ncmodes[i]; c++) n += out->cmodes[i][c].unstable && out->cmodes[i][c].freq_hz > 0;
+    k->n = 0;
+    if (n == 0) return SQ_OK;
+    k->idx = sq_malloc((size_t)n * sizeof *k->idx);
+    k->q = sq_malloc(((2 * (size_t)nm + 1) * (size_t)n) * sizeof *k->q);
+    if (!k->idx || !k->q) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    for (c = 0; c < out->ncmodes[i]; c++) {
+        const fe_cea_mode *md = &out->cmodes[i][c];
+        if (!(md->unstable && md->freq_hz > 0)) continue;
+        k->idx[k->n] = c;
+        memcpy(k->q + (size_t)k->n * nm, q + (size_t)md->index * nm, (size_t)nm * sizeof *k->q);
+        memcpy(k->q + ((size_t)n + k->n) * nm, ql + (size_t)md->index * nm, (size_t)nm * sizeof *k->q);
+        k->q[2 * (size_t)n * nm + k->n] = den[md->index];
+        k->n++;
+    }
+    return SQ_OK;
+}
+
+/* The sensitivities of each tracked unstable mode at the mu where it grows fastest (the
+ * FE_MAX_ENERGY fastest identities; without tracking every unstable mode at every mu, the first
+ * FE_MAX_ENERGY per mu). */
+static int sensitivities(fe_cea_study *s, fe_cea_run *out, const sens_keep *kept, const fe_cea_opts *copt,
+                         sq_error *err)
+{
+    int nm = out->modes.n, i, c, rc = SQ_OK, nbest = 0, b;
+    int best_i[FE_MAX_ENERGY], best_c[FE_MAX_ENERGY], best_id[FE_MAX_ENERGY];
+    fe_contact_pair *act = NULL;
+    double complex *q = NULL;
+    int *sel = NULL;
+    if (nm < 1) return SQ_OK;
+    for (i = 0; i < s->n_mu; i++) /* each identity's strongest step */
+        for (c = 0; c < kept[i].n; c++) {
+            const fe_cea_mode *md = &out->cmodes[i][kept[i].idx[c]];
+            int id = s->track_modes ? md->id : 0, slot = -1;
+            if (id > 0)
+                for (b = 0; b < nbest; b++)
+                    if (best_id[b] == id) slot = b;
+            if (slot >= 0) {
+                if (md->real_per_s > out->cmodes[best_i[slot]][kept[best_i[slot]].idx[best_c[slot]]].real_per_s)
+                    best_i[slot] = i, best_c[slot] = c;
+                continue;
+            }
+            if (nbest == FE_MAX_ENERGY) { /* full: replace the slowest */
+                int w = 0;
+                for (b = 1; b < nbest; b++)
+                    if (out->cmodes[best_i[b]][kept[best_i[b]].idx[best_c[b]]].real_per_s <
+                        out->cmodes[best_i[w]][kept[best_i[w]].idx[best_c[w]]].real_per_s)
+                        w = b;
+                if (md->real_per_s <= out->cmodes[best_i[w]][kept[best_i[w]].idx[best_c[w]]].real_per_s) continue;
+                slot = w;
+            } else {
+                slot = nbest++;
+            }
+            best_i[slot] = i, best_c[slot] = c, best_id[slot] = id > 0 ? id : -1 - slot;
+        }
+    if (nbest == 0) return SQ_OK;
+    act = sq_malloc((size_t)(out->cs.np ? out->cs.np : 1) * sizeof *act);
+    q = sq_malloc((2 * (size_t)nm + 1) * FE_MAX_ENERGY * sizeof *q);
+    sel = sq_malloc(FE_MAX_ENERGY * sizeof *sel);
+    if (!act || !q || !sel) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
+    for (i = 0; i < s->n_mu && rc == SQ_OK; i++) {
+        int n = 0, na = operating_pairs(s, out, s->pressure_MPa, s->speed_kmh, act), kn = kept[i].n;
+        for (b = 0; b < nbest; b++) /* this step's chosen modes, compacted */
+            if (best_i[b] == i) {
+                c = best_c[b];
+                sel[n] = kept[i].idx[c];
+                memcpy(q + (size_t)n * nm, kept[i].q + (size_t)c * nm, (size_t)nm * sizeof *q);
+                memcpy(q + ((size_t)FE_MAX_ENERGY + n) * nm, kept[i].q + ((size_t)kn + c) * nm, (size_t)nm * sizeof *q);
+                q[2 * (size_t)FE_MAX_ENERGY * nm + n] = kept[i].q[2 * (size_t)kn * nm + c];
+                n++;
+            }
+        if (n > 0)
+            rc = fe_cea_sens_mu(s, out, i, n, sel, q, q + (size_t)FE_MAX_ENERGY * nm, q + 2 * (size_t)FE_MAX_ENERGY * nm,
+                                act, na, mu_at(s, out, s->mu[i], s->speed_kmh), copt, err);
+    }
+done:
+    sq_free(act);
+    sq_free(q);
+    sq_free(sel);
+    return rc;
+}
+
 int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, sq_error *err)
 {
     fe_mesh *m = s->base.mesh;
@@ -529,9 +627,15 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     {
         size_t nq = 4 * (size_t)(out->modes.n ? out->modes.n : 1) * (size_t)(out->modes.n ? out->modes.n : 1);
         double complex *q = sq_malloc(nq * sizeof *q), *qprev = sq_malloc(nq * sizeof *qprev);
+        double complex *ql = s->sensitivities ? sq_malloc(nq * sizeof *ql) : NULL;
+        double complex *den = s->sensitivities ? sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof *den) : NULL;
         int next_id = 1;
-        if (!q || !qprev) rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        sens_keep kept[64];
+        memset(kept, 0, sizeof kept);
+        if (!q || !qprev || (s->sensitivities && (!ql || !den)))
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         if (rc == SQ_OK && s->track_modes) rc = fe_cea_track_points(s, out, err);
+        if (rc == SQ_OK && s->sensitivities) rc = fe_cea_sens_setup(s, out, prog, err);
         for (i = 0; rc == SQ_OK && i < s->n_mu; i++) {
             fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
             int na;
@@ -544,12 +648,14 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             }
             na = operating_pairs(s, out, s->pressure_MPa, s->speed_kmh, act);
             mu_i = mu_at(s, out, s->mu[i], s->speed_kmh);
-            if (s->track_modes)
-                rc = fe_cea_solve_vectors(&out->modes, map, act, na, mu_i, &copt, out->cmodes[i], &out->ncmodes[i], q, err);
+            if (s->track_modes || s->sensitivities)
+                rc = fe_cea_solve_lr(&out->modes, map, act, na, mu_i, &copt, out->cmodes[i], &out->ncmodes[i], q, ql,
+                                     den, err);
             else /* eigenvalues alone: no identities, no shapes */
                 rc = fe_cea_solve(&out->modes, map, act, na, mu_i, &copt, out->cmodes[i], &out->ncmodes[i], err);
             if (rc == SQ_OK && s->track_modes) rc = fe_cea_track_mu(s, out, i, q, qprev, &next_id, err);
             if (rc == SQ_OK && s->track_modes) rc = fe_cea_energy_mu(s, out, i, q, act, na, mu_i, err);
+            if (rc == SQ_OK && s->sensitivities) rc = keep_unstable(out, i, q, ql, den, &kept[i], err);
             sq_free(act);
             if (rc == SQ_OK) {
                 double complex *t = q;
@@ -558,8 +664,15 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             }
             sq_progress_report(prog, "complex eigenvalues", (double)(i + 1) / s->n_mu);
         }
+        if (rc == SQ_OK && s->sensitivities) rc = sensitivities(s, out, kept, &copt, err);
+        for (i = 0; i < 64; i++) {
+            sq_free(kept[i].q);
+            sq_free(kept[i].idx);
+        }
         sq_free(q);
         sq_free(qprev);
+        sq_free(ql);
+        sq_free(den);
         if (rc != SQ_OK) goto done;
     }
     if (s->vtu_modes > 0) { /* complex shapes of the unstable modes: Phi q, real and imaginary */
@@ -676,7 +789,11 @@ void fe_cea_run_free(fe_cea_run *r)
         sq_free(r->sn_k[i]);
         sq_free(r->sn_shape[i]);
         sq_free(r->energy[i]);
+        sq_free(r->sens[i]);
     }
+    sq_free(r->sens_dkn);
+    sq_free(r->sens_dN0);
+    fe_chol_free(&r->sens_F);
     sq_free(r->sn_node);
     sq_free(r->sn_w);
     sq_free(r->map);

@@ -235,6 +235,18 @@ double fe_contact_law_eval(const fe_contact_law *L, double d, double *dp_dd)
            (t3 - t2) * h * L->s[k + 1];
 }
 
+double fe_contact_law_curvature(const fe_contact_law *L, double d)
+{
+    int k = 0, n = L->n;
+    double h, t;
+    if (d <= 0 || d >= L->d[n - 1]) return 0; /* the linear ends */
+    while (k + 2 < n && d >= L->d[k + 1]) k++;
+    h = L->d[k + 1] - L->d[k];
+    t = (d - L->d[k]) / h;
+    return ((12 * t - 6) * L->p[k] + (6 * t - 4) * h * L->s[k] + (6 - 12 * t) * L->p[k + 1] +
+            (6 * t - 2) * h * L->s[k + 1]) / (h * h);
+}
+
 int fe_contact_law_from_strain(const double *p, const double *eps, int n, double h, double E_c,
                                fe_contact_law *L, sq_error *err)
 {
@@ -275,16 +287,6 @@ typedef struct pair_ref {
     const fe_contact_set *s;
     int i;
 } pair_ref;
-
-/* Scatter a full-DOF force into the reduced vector: r += T^T f */
-static void add_reduced(const fe_dofmap *map, const double *f, double *r)
-{
-    fe_int k, q;
-    for (k = 0; k < map->nfull; k++) {
-        if (f[k] == 0) continue;
-        for (q = map->ptr[k]; q < map->ptr[k + 1]; q++) r[map->col[q]] += map->coef[q] * f[k];
-    }
-}
 
 /* A unit vector perpendicular to n. */
 static void any_tangent(const double *n, double *t)
@@ -594,7 +596,7 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
         /* r = f - K q + T^T f_c(u) */
         fe_csc_symv(K0, q, Kq);
         for (k = 0; k < map->nfree; k++) r[k] = base.f[k] - Kq[k];
-        add_reduced(map, fc, r);
+        fe_restrict_add(map, fc, r);
         if ((rc = fe_chol_solve(F, r, 1, err)) != SQ_OK) goto done;
         if (refactor || flips) aa_k = -1; /* a new iteration matrix or stick-slip state: a fresh history */
         for (k = 0; k < map->nfree; k++) du = fmax(du, fabs(r[k]));
@@ -727,6 +729,135 @@ done:
     sq_free(aa_x0);
     sq_free(aa_f0);
     if (rc != SQ_OK) fe_contact_result_free(res);
+    return rc;
+}
+
+/* The pair references of sets (set by set), or NULL (no memory). */
+static pair_ref *pair_refs(const fe_contact_set *sets, int nsets, int *np)
+{
+    pair_ref *pr;
+    int i, j, k = 0;
+    *np = 0;
+    for (i = 0; i < nsets; i++) *np += sets[i].np;
+    if (!(pr = sq_malloc((size_t)(*np ? *np : 1) * sizeof *pr))) return NULL;
+    for (i = 0; i < nsets; i++)
+        for (j = 0; j < sets[i].np; j++, k++) {
+            pr[k].s = &sets[i];
+            pr[k].i = j;
+        }
+    return pr;
+}
+
+/* y += K_p v for one linearised pair (kn along n, kt across t, ks along t: fe_contact_add_normal's). */
+static void pair_apply(const fe_contact_pair *p, const double *v, double *y)
+{
+    double r[3], F[3], b[3], len;
+    int d, j;
+    rel_disp(p, v, r);
+    for (d = 0; d < 3; d++) F[d] = p->kn * sq_v3_dot(p->n, r) * p->n[d];
+    if (p->kt > 0) {
+        sq_v3_cross(p->n, p->t, b);
+        if ((len = sq_v3_norm(b)) > 0)
+            for (d = 0; d < 3; d++) F[d] += p->kt * sq_v3_dot(b, r) / (len * len) * b[d];
+    }
+    if (p->ks > 0 && sq_v3_norm(p->t) > 0)
+        for (d = 0; d < 3; d++) F[d] += p->ks * sq_v3_dot(p->t, r) * p->t[d];
+    for (d = 0; d < 3; d++) {
+        y[6 * p->slave + d] += F[d];
+        for (j = 0; j < p->nm; j++) y[6 * p->master[j] + d] -= p->w[j] * F[d];
+    }
+}
+
+int fe_contact_tangent_defect(const fe_dofmap *map, const fe_contact_set *sets, int nsets,
+                              const fe_contact_result *res, const double *v, double *y, sq_error *err)
+{
+    fe_contact_result scratch;
+    fe_contact_pair *lin = NULL;
+    double *up = NULL, *fp = NULL, *fm = NULL, un = 0, vn = 0, eps;
+    pair_ref *pr;
+    int np, k, rc = SQ_OK;
+    fe_int i;
+    memset(&scratch, 0, sizeof scratch);
+    if (!(pr = pair_refs(sets, nsets, &np)) || np != res->np) {
+        sq_free(pr);
+        return pr ? sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "contact sets and result differ")
+                  : sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    lin = sq_malloc((size_t)(np ? np : 1) * sizeof *lin);
+    up = sq_malloc((size_t)map->nfull * sizeof *up);
+    fp = sq_calloc((size_t)map->nfull, sizeof *fp);
+    fm = sq_calloc((size_t)map->nfull, sizeof *fm);
+    scratch.traction = sq_calloc((size_t)(np ? np : 1), sizeof *scratch.traction);
+    scratch.stick = sq_calloc((size_t)(np ? np : 1), 1);
+    if (!lin || !up || !fp || !fm || !scratch.traction || !scratch.stick) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
+    for (i = 0; i < map->nfull; i++) {
+        un = fmax(un, fabs(res->u[i]));
+        vn = fmax(vn, fabs(v[i]));
+    }
+    memset(y, 0, (size_t)map->nfull * sizeof *y);
+    if (vn == 0) goto done;
+    /* the forces' derivative along v by central differences, the state frozen: exact for the linear
+     * laws and the return map away from its stick limit, O(eps^2) on a curved law */
+    eps = 1e-7 * fmax(un, 1e-9) / vn;
+    for (i = 0; i < map->nfull; i++) up[i] = res->u[i] + eps * v[i];
+    evaluate(pr, np, up, res->active, fp, lin, &scratch, NULL, NULL);
+    for (i = 0; i < map->nfull; i++) up[i] = res->u[i] - eps * v[i];
+    evaluate(pr, np, up, res->active, fm, lin, &scratch, NULL, NULL);
+    for (i = 0; i < map->nfull; i++) y[i] = -(fp[i] - fm[i]) / (2 * eps);
+    /* minus the final system's pairs (K_sys = K0 + theirs; the pads with the CEA's lateral stiffness) */
+    evaluate(pr, np, res->u, res->active, fp, lin, &scratch, NULL, NULL);
+    memset(fm, 0, (size_t)map->nfull * sizeof *fm);
+    for (k = 0; k < np; k++) {
+        if (!res->active[k]) continue;
+        if (!pr[k].s->joint) lin[k].kt = pr[k].s->pairs[pr[k].i].kt;
+        pair_apply(&lin[k], v, fm);
+    }
+    for (i = 0; i < map->nfull; i++) y[i] -= fm[i];
+done:
+    sq_free(pr);
+    sq_free(lin);
+    sq_free(up);
+    sq_free(fp);
+    sq_free(fm);
+    sq_free(scratch.traction);
+    sq_free(scratch.stick);
+    return rc;
+}
+int fe_contact_set_forces(const fe_dofmap *map, const fe_contact_set *sets, int nsets, int set,
+                          const fe_contact_result *res, double *f, sq_error *err)
+{
+    fe_contact_result scratch;
+    fe_contact_pair *lin = NULL;
+    unsigned char *act = NULL;
+    pair_ref *pr;
+    int np, k, first = 0, rc = SQ_OK;
+    memset(&scratch, 0, sizeof scratch);
+    if (!(pr = pair_refs(sets, nsets, &np)) || np != res->np || set < 0 || set >= nsets) {
+        sq_free(pr);
+        return pr ? sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "contact sets and result differ")
+                  : sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    lin = sq_malloc((size_t)(np ? np : 1) * sizeof *lin);
+    act = sq_malloc((size_t)(np ? np : 1));
+    scratch.traction = sq_calloc((size_t)(np ? np : 1), sizeof *scratch.traction);
+    scratch.stick = sq_calloc((size_t)(np ? np : 1), 1);
+    if (!lin || !act || !scratch.traction || !scratch.stick) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
+    for (k = 0; k < set; k++) first += sets[k].np;
+    for (k = 0; k < np; k++) act[k] = res->active[k] && k >= first && k < first + sets[set].np;
+    memset(f, 0, (size_t)map->nfull * sizeof *f);
+    evaluate(pr, np, res->u, act, f, lin, &scratch, NULL, NULL);
+done:
+    sq_free(pr);
+    sq_free(lin);
+    sq_free(act);
+    sq_free(scratch.traction);
+    sq_free(scratch.stick);
     return rc;
 }
 

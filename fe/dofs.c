@@ -580,6 +580,15 @@ done:
     return SQ_OK;
 }
 
+void fe_restrict_add(const fe_dofmap *map, const double *f, double *r)
+{
+    fe_int k, q;
+    for (k = 0; k < map->nfull; k++) {
+        if (f[k] == 0) continue;
+        for (q = map->ptr[k]; q < map->ptr[k + 1]; q++) r[map->col[q]] += map->coef[q] * f[k];
+    }
+}
+
 void fe_expand(const fe_dofmap *map, const double *q, double *u)
 {
     fe_int i, k;

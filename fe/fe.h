@@ -220,6 +220,15 @@ int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const dou
  * u = ur + i ui on the full DOFs (vector v at ur + v * nfull). */
 int fe_part_quadratic(const fe_mesh *m, const fe_dofmap *map, const int *part_of, int np, int nv, const double *ur,
                       const double *ui, double *kq, double *mq, sq_error *err);
+/* Bilinear forms (no conjugate) of vector pairs per element set: for pair r, y = vec[py[r]] and
+ * x = vec[px[r]] (complex, full DOFs), kb[r * np + p] = sum y_e^T K_e x_e and mb likewise with M_e
+ * over the elements with part_of[e] = p; kind[r] 0 forms K only, 1 M only, 2 both (each x goes
+ * through an element's matrices once, whatever the number of pairs it is in). */
+int fe_part_bilinear(const fe_mesh *m, const int *part_of, int np, int nvec, const double complex *const *vec,
+                     int npair, const int *px, const int *py, const int *kind, double complex *kb, double complex *mb,
+                     sq_error *err);
+/* y += K_p u over the elements with part_of[e] = part (full DOFs). */
+int fe_part_apply(const fe_mesh *m, const int *part_of, int part, const double *u, double *y, sq_error *err);
 void fe_system_free(fe_system *sys);
 /* The reduced load of fe_assemble alone, T^T (f_ext - K g) into f [nfree], visiting only the
  * elements on a DOF with a prescribed value (K assembled once serves other loads and values). */
@@ -229,6 +238,8 @@ int fe_internal_force(const fe_mesh *m, const fe_dofmap *map, const double *u_fu
                       sq_error *err);
 /* u_full = T q + g. */
 void fe_expand(const fe_dofmap *map, const double *q, double *u_full);
+/* r += T^T f: a load on the full DOFs onto the free ones (r [nfree]). */
+void fe_restrict_add(const fe_dofmap *map, const double *f, double *r);
 
 /* ---------------------------------------------------------------------------------------------
  * Hub bearing stiffness (fe/bearing.c): a preloaded double-row angular-contact ball bearing, rows
@@ -424,6 +435,12 @@ int fe_cea_friction_modal(const fe_modes *md, const fe_dofmap *map, const fe_con
 int fe_cea_solve_vectors(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p,
                          int np, double mu, const fe_cea_opts *o, fe_cea_mode *out, int *nout,
                          double complex *q, sq_error *err);
+/* The same with the left eigenvectors of the reduced quadratic problem: ql like q, the y with
+ * y^T (lambda^2 I + lambda C + K) = 0, and den[index] = y^T (2 lambda I + C) q, the denominator of
+ * the first-order change d lambda = -y^T (lambda^2 dM + lambda dC + dK) q / den (fe/cea_sens.c). */
+int fe_cea_solve_lr(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np, double mu,
+                    const fe_cea_opts *o, fe_cea_mode *out, int *nout, double complex *q, double complex *ql,
+                    double complex *den, sq_error *err);
 
 /* ---------------------------------------------------------------------------------------------
  * Contact: node-to-surface, small sliding, penalty, active set (fe/contact.c).
@@ -550,6 +567,19 @@ typedef struct fe_pressure_stats {
     double nominal_area;     /* m^2 */
 } fe_pressure_stats;
 
+/* The static step's tangent against the final system at res (active set and stick states frozen):
+ * y = (K_t - K_sys) v on the full DOFs (v full, its prescribed part 0). K_t has the pads' sliding
+ * friction mu N t, the slipping joints' mu N along their traction and the laws' tangents; K_sys
+ * (res->sys.K) the stick stiffness at every closed joint point and the pads' CEA lateral stiffness
+ * instead. K_t dv = g is then K_sys dv = g - T^T y(dv), iterated (fe/cea_sens.c). */
+int fe_contact_tangent_defect(const fe_dofmap *map, const fe_contact_set *sets, int nsets,
+                              const fe_contact_result *res, const double *v, double *y, sq_error *err);
+/* The contact forces of sets[set] alone at res (on the slave and master nodes, full DOFs, f
+ * overwritten): with a linear law, the derivative of the residual by a scale on that set's stiffness. */
+int fe_contact_set_forces(const fe_dofmap *map, const fe_contact_set *sets, int nsets, int set,
+                          const fe_contact_result *res, double *f, sq_error *err);
+/* d^2 p / d d^2 of the law at closure d, Pa/m^2 (0 beyond its ends, where it is linear). */
+double fe_contact_law_curvature(const fe_contact_law *L, double d);
 void fe_contact_stats(const fe_mesh *m, const fe_contact_set *cs, const fe_contact_result *r,
                       fe_pressure_stats *st);
 /* The same over the pairs first .. first + n - 1 (one pad of several). */

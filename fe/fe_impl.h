@@ -51,5 +51,22 @@ int fe_cea_track_mu(const struct fe_cea_study *s, struct fe_cea_run *out, int i,
  * operating pairs (the pads' in order), mu the friction coefficient of the step. */
 int fe_cea_energy_mu(const struct fe_cea_study *s, struct fe_cea_run *out, int i, const double complex *q,
                      const struct fe_contact_pair *act, int na, double mu, sq_error *err);
+/* The study's energy.element_sets resolved to a part index per element (the first set listed wins;
+ * -1: none), their names into name; the count, < 0 on error (fe/cea_energy.c). */
+int fe_cea_parts_of(const struct fe_cea_study *s, int *part_of, char (*name)[32], sq_error *err);
+/* Phi x on the full DOFs without the prescribed offsets (a shape), real and imaginary parts into
+ * ur, ui [nfull]; fr, fi [nfree] scratch. */
+struct fe_modes;
+void fe_cea_shape_full(const fe_dofmap *map, const struct fe_modes *md, const double complex *x, double *fr,
+                       double *fi, double *ur, double *ui);
+/* The sensitivities' parameters and the static state's change with each (once per run), and those
+ * of the nsel complex modes sel (indices into cmodes[i]) at mu step i (fe/cea_sens.c): q, ql their
+ * right and left modal vectors (nm each, in the order of sel), den their denominators
+ * (fe_cea_solve_lr), act, na, mu as for the energies. */
+struct fe_cea_opts;
+int fe_cea_sens_setup(struct fe_cea_study *s, struct fe_cea_run *out, const sq_progress *prog, sq_error *err);
+int fe_cea_sens_mu(const struct fe_cea_study *s, struct fe_cea_run *out, int i, int nsel, const int *sel,
+                   const double complex *q, const double complex *ql, const double complex *den,
+                   const struct fe_contact_pair *act, int na, double mu, const struct fe_cea_opts *o, sq_error *err);
 
 #endif

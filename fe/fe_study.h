@@ -170,6 +170,7 @@ typedef struct fe_cea_study {
     int shape_nodes;         /* nodes at which every complex mode's shape is kept (0: none) */
     int track_modes;         /* mode identities along mu and the shapes (cea.track_modes) */
     char *energy_sets;       /* element sets for the modes' energy shares, comma-separated ("": none) */
+    int sensitivities;       /* the unstable modes' eigenvalue sensitivities (cea.sensitivities) */
 } fe_cea_study;
 
 /* One unstable complex mode's energies (energy.element_sets; fe/cea_energy.c). */
@@ -184,6 +185,23 @@ typedef struct fe_cea_energy {
     double friction_work[FE_MAX_PADS]; /* per pad per cycle, J: > 0 feeds the mode */
     double growth_from_work;     /* sum of the works x w / (4 pi energy), 1/s */
 } fe_cea_energy;
+
+/* First-order sensitivities of the unstable complex modes (cea.sensitivities; fe/cea_sens.c): the
+ * change of each eigenvalue with mu, the brake pressure, a scale on each joint's stiffness and on
+ * each part's Young's modulus and density, from the left and right eigenvectors of the reduced
+ * problem on the fixed real basis. */
+#define FE_MAX_SENS (3 + FE_MAX_JOINTS + 1 + 2 * FE_MAX_ESETS)
+typedef struct fe_cea_sparam {
+    char name[64];           /* "mu", "pressure", "pad interface", "joint piston", "bearing", "E RING", "density RING" */
+    char unit[8];            /* of the parameter: "-" (mu), "MPa", "x" (a factor on the value as built) */
+    double value;            /* at the operating point (mu: each mode's step; MPa; 1 for a factor) */
+    int statics;             /* 1: the static state's change with it is in (contact.law curve, friction.static_excess) */
+} fe_cea_sparam;
+typedef struct fe_cea_sens {
+    int cmode;               /* its index in cmodes[mu] */
+    double d_real[FE_MAX_SENS]; /* d Re(lambda) / d parameter, 1/s per unit */
+    double d_freq[FE_MAX_SENS]; /* d f / d parameter, Hz per unit */
+} fe_cea_sens;
 
 typedef struct fe_cea_run {
     fe_int dof;
@@ -233,6 +251,14 @@ typedef struct fe_cea_run {
     char energy_part[FE_MAX_ESETS][32];
     int nenergy[64];
     fe_cea_energy *energy[64];
+    /* the unstable modes' sensitivities per mu (cea.sensitivities) */
+    int nsparam;
+    fe_cea_sparam sparam[FE_MAX_SENS];
+    int nsens[64];
+    fe_cea_sens *sens[64];
+    double *sens_dkn;        /* [nsparam * cs.np] the pads' tangent change by the static state, N/m per unit (NULL: none) */
+    double *sens_dN0;        /* [nsparam * cs.np] their normal force's, N per unit */
+    struct fe_chol *sens_F;  /* the factor of contact.sys.K the sensitivities solve with */
 } fe_cea_run;
 
 extern const sq_schema fe_cea_schema;

@@ -1,0 +1,157 @@
+/* test_sens.c: eigenvalue sensitivities (fe/cea_sens.c) against central finite differences of
+ * full re-analyses (static step, real modes, CEA each time) on the disc-pad benchmark, and the
+ * left/right-eigenvector formula against the closed-form derivative of the pad-on-belt model. */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "core/sq.h"
+#include "fe/fe_study.h"
+#include "lumped/lm.h"
+
+#define NSETS_MAX 12
+/* The modes checked: those of the benchmark's CEA band (its cea.f_max_hz); the basis runs to
+ * 40 kHz so that they sit well inside it (a mode near the basis' top has a truncated-model
+ * derivative dominated by the modes just outside, fe/cea_sens.c) */
+#define F_CHECK 16000
+
+/* Runs the disc-pad study with the base settings plus extra ones; the caller frees r and s. */
+static void run_disc_pad(const char *const *base, int nbase, const char *extra, const char *extra2, fe_cea_study *s,
+                         fe_cea_run *r)
+{
+    const char *sets[NSETS_MAX];
+    sq_error e;
+    char msg[1024];
+    int n = 0, k;
+    for (k = 0; k < nbase; k++) sets[n++] = base[k];
+    if (extra) sets[n++] = extra;
+    if (extra2) sets[n++] = extra2;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", sets, n, s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(s, r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+}
+
+/* The complex mode of r (mu step 0) nearest to md's eigenvalue (a coupled pair's two members
+ * share a frequency: the real part tells them apart). */
+static const fe_cea_mode *nearest(const fe_cea_run *r, const fe_cea_mode *md)
+{
+    const fe_cea_mode *best = NULL;
+    double bd = HUGE_VAL;
+    int k;
+    for (k = 0; k < r->ncmodes[0]; k++) {
+        const fe_cea_mode *c = &r->cmodes[0][k];
+        double d = hypot(c->real_per_s - md->real_per_s, 2 * SQ_PI * (c->freq_hz - md->freq_hz));
+        if (c->freq_hz > 0 && d < bd) {
+            bd = d;
+            best = c;
+        }
+    }
+    return best;
+}
+
+static int param_index(const fe_cea_run *r, const char *name)
+{
+    int j;
+    for (j = 0; j < r->nsparam; j++)
+        if (!strcmp(r->sparam[j].name, name)) return j;
+    return -1;
+}
+
+typedef struct fd_case {
+    const char *param;   /* the sensitivity's name */
+    const char *fmt;     /* the setting, %g the parameter's value */
+    const char *fmt2;    /* a second setting with the same value (NULL: none) */
+    double value, scale; /* the value at the base; the setting's value = scale x parameter */
+    double h;            /* relative step */
+} fd_case;
+
+/* Central differences of full re-analyses against the sensitivities of every unstable mode of the
+ * base run below F_CHECK: within 1 % of the real part's derivative and ftol of the frequency's
+ * (or 1e-3 of the parameter's largest derivative in the table, for a mode it barely moves). The
+ * differences converge (steps 1e-4 and 1e-3 agree to 1e-5); what is left is the series of the
+ * basis' change (fe/cea_sens.c, NK terms), slowest for the modes that lean on the basis' top. */
+static void check_fd(const char *const *base, int nbase, const fd_case *c, int nc, double ftol)
+{
+    fe_cea_study s0;
+    fe_cea_run r0;
+    int i, k, checked = 0;
+    run_disc_pad(base, nbase, NULL, NULL, &s0, &r0);
+    cr_assert(r0.nsens[0] > 0, "no unstable mode at the base");
+    for (i = 0; i < nc; i++) {
+        int j = param_index(&r0, c[i].param);
+        char a[128], b[128], a2[128], b2[128];
+        fe_cea_study sp, sm;
+        fe_cea_run rp, rm;
+        double vp = c[i].value * (1 + c[i].h), vm = c[i].value * (1 - c[i].h), dmax = 0, fmax_ = 0;
+        cr_assert(j >= 0, "no sensitivity to %s", c[i].param);
+        snprintf(a, sizeof a, c[i].fmt, c[i].scale * vp);
+        snprintf(b, sizeof b, c[i].fmt, c[i].scale * vm);
+        if (c[i].fmt2) {
+            snprintf(a2, sizeof a2, c[i].fmt2, c[i].scale * vp);
+            snprintf(b2, sizeof b2, c[i].fmt2, c[i].scale * vm);
+        }
+        run_disc_pad(base, nbase, a, c[i].fmt2 ? a2 : NULL, &sp, &rp);
+        run_disc_pad(base, nbase, b, c[i].fmt2 ? b2 : NULL, &sm, &rm);
+        cr_log_info("%s: %d / %d / %d points closed", c[i].param, r0.contact.nactive, rp.contact.nactive, rm.contact.nactive);
+        for (k = 0; k < r0.nsens[0]; k++) {
+            dmax = fmax(dmax, fabs(r0.sens[0][k].d_real[j]));
+            fmax_ = fmax(fmax_, fabs(r0.sens[0][k].d_freq[j]));
+        }
+        for (k = 0; k < r0.nsens[0]; k++) {
+            const fe_cea_sens *sv = &r0.sens[0][k];
+            const fe_cea_mode *md = &r0.cmodes[0][sv->cmode], *p = nearest(&rp, md), *m = nearest(&rm, md);
+            double fd_re = (p->real_per_s - m->real_per_s) / (vp - vm); /* per unit (a factor: 1 as built) */
+            double fd_f = (p->freq_hz - m->freq_hz) / (vp - vm);
+            cr_log_info("%-14s %8.1f Hz %+9.3f 1/s: d Re %+.6g (fd %+.6g), d f %+.6g (fd %+.6g)", c[i].param,
+                        md->freq_hz, md->real_per_s, sv->d_real[j], fd_re, sv->d_freq[j], fd_f);
+            if (md->freq_hz > F_CHECK) continue;
+            cr_expect(fabs(sv->d_real[j] - fd_re) <= fmax(0.01 * fabs(fd_re), 1e-3 * dmax),
+                      "%s, %.1f Hz: d Re / d = %.6g 1/s, finite differences %.6g", c[i].param, md->freq_hz,
+                      sv->d_real[j], fd_re);
+            cr_expect(fabs(sv->d_freq[j] - fd_f) <= fmax(ftol * fabs(fd_f), 1e-3 * fmax_),
+                      "%s, %.1f Hz: d f / d = %.6g Hz, finite differences %.6g", c[i].param, md->freq_hz, sv->d_freq[j],
+                      fd_f);
+            checked++;
+        }
+        fe_cea_run_free(&rp);
+        fe_cea_run_free(&rm);
+        fe_cea_study_free(&sp);
+        fe_cea_study_free(&sm);
+    }
+    cr_expect(checked > 0);
+    fe_cea_run_free(&r0);
+    fe_cea_study_free(&s0);
+}
+
+Test(sens, disc_pad_mu_interface_and_parts_match_finite_differences_of_full_reanalyses, .timeout = 900)
+{
+    const char *base[] = {"cea.mu=[0.5]", "output.vtu_modes=0", "energy.element_sets=EDISC, ELINING, EBACK", "cea.modes=150", "cea.f_max_hz=40000"};
+    const fd_case c[] = {
+        {"mu", "cea.mu=[%.12g]", NULL, 0.5, 1, 1e-3},
+        {"pad interface", "contact.penalty_Pa_per_m=%.12g", NULL, 1, 1e13, 1e-3},
+        {"E ELINING", "materials=[{name: LINING, elastic: [%.12g, 0.25]}]", NULL, 1, 5.0e9, 1e-3},
+        {"density EBACK", "materials=[{name: STEEL, elastic: [2.1e11, 0.3], density_kg_per_m3: %.12g}]", NULL, 1, 7850,
+         1e-3},
+    };
+    /* measured: real parts within 0.5 %, frequencies within 0.1 % but for the 15.7 kHz pair
+     * (growth 2729 1/s): 0.40 % on the pad interface (a spring 20 x stiffer than the lining behind
+     * it), 0.25 % on the backplate's density */
+    check_fd(base, 5, c, 4, 5e-3);
+}
+
+Test(sens, disc_pad_pressure_on_a_curved_lining_law_matches_finite_differences, .timeout = 900)
+{
+    /* the lining's compressibility as the interface law: its tangent stiffens with the local
+     * pressure, so the pressure moves the eigenvalues through the static state (K_t du = dF/dp) */
+    const char *base[] = {"cea.mu=[0.5]", "output.vtu_modes=0", "cea.modes=150", "cea.f_max_hz=40000",
+                          "contact.law=curve", "contact.curve.pressure_MPa=[0.5, 1, 2, 4, 8]",
+                          "contact.curve.strain=[0.002, 0.0032, 0.005, 0.0078, 0.012]",
+                          "contact.curve.lining_thickness_m=0.01", "contact.curve.lining_modulus_Pa=5.0e9"};
+    const fd_case c[] = {
+        {"pressure", "brake.pressure_MPa=%.12g", NULL, 1, 1, 1e-3},
+        {"mu", "cea.mu=[%.12g]", NULL, 0.5, 1, 1e-3},
+    };
+    check_fd(base, 9, c, 2, 5e-3);
+}
