@@ -67,6 +67,8 @@ typedef struct lm_mode {
     double real_per_s;    /* Re(lambda), 1/s (> 0: growing) */
     double damping_ratio; /* zeta = -Re(lambda) / |lambda|, - */
     int unstable;         /* Re(lambda) > LM_UNSTABLE_TOL |lambda| */
+    double d_real;        /* d Re(lambda) / d mu, 1/s (lm_point_solve; first order, left and right vectors) */
+    double d_freq;        /* d f / d mu, Hz */
 } lm_mode;
 
 /* A mode is unstable when Re(lambda) > 1e-9 |lambda|: an undamped, stable system comes out of
@@ -123,9 +125,12 @@ const sq_schema *lm_config_schema(const lm_config *cfg);
 void lm_linear_matrices(const lm_config *cfg, double mu, double d, double *M, double *C,
                         double *K);
 /* Modes of M q'' + C q' + K q = 0 (n dof, dense row-major) from the 2n x 2n state-space
- * eigenproblem, sorted by frequency; returns the count through *n_modes. */
-int lm_cea_modes(int n, const double *M, const double *C, const double *K, lm_mode *modes,
-                 int *n_modes, sq_error *err);
+ * eigenproblem, sorted by frequency; returns the count through *n_modes. With dM, dC, dK (the
+ * matrices' derivatives by a parameter; NULL: none) each mode's d_real, d_freq are the first-order
+ * change d lambda = -y^T (lambda^2 dM + lambda dC + dK) x / y^T (2 lambda M + C) x (x, y its right
+ * and left vectors), else 0. */
+int lm_cea_modes(int n, const double *M, const double *C, const double *K, const double *dM, const double *dC,
+                 const double *dK, lm_mode *modes, int *n_modes, sq_error *err);
 /* Modes of the configured model at (mu, d). */
 int lm_point_solve(const lm_config *cfg, double mu, double d, lm_point *pt, sq_error *err);
 /* Smallest mu in [0, mu_max] with a growing mode, by a scan of 200 steps and bisection to tol;

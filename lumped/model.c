@@ -114,11 +114,12 @@ static int cmp_mode(const lm_mode *a, const lm_mode *b)
     return a->real_per_s < b->real_per_s ? -1 : a->real_per_s > b->real_per_s;
 }
 
-int lm_cea_modes(int n, const double *M, const double *C, const double *K, lm_mode *modes,
-                 int *n_modes, sq_error *err)
+int lm_cea_modes(int n, const double *M, const double *C, const double *K, const double *dM, const double *dC,
+                 const double *dK, lm_mode *modes, int *n_modes, sq_error *err)
 {
-    double A[4 * LM_NDOF * LM_NDOF], Mi[LM_NDOF * LM_NDOF], MK[2 * LM_NDOF * LM_NDOF];
-    double complex lam[2 * LM_NDOF];
+    double A[4 * LM_NDOF * LM_NDOF], Mi[LM_NDOF * LM_NDOF], MK[2 * LM_NDOF * LM_NDOF], MT[LM_NDOF * LM_NDOF];
+    double complex lam[2 * LM_NDOF], VL[4 * LM_NDOF * LM_NDOF], VR[4 * LM_NDOF * LM_NDOF];
+    int sens = dM && dC && dK;
     int i, j, m = 2 * n, rc, cnt = 0;
     if (n < 1 || n > LM_NDOF)
         return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL,
@@ -140,7 +141,8 @@ int lm_cea_modes(int n, const double *M, const double *C, const double *K, lm_mo
             A[(n + i) * m + n + j] = -MK[i * 2 * n + n + j];
         }
     }
-    if ((rc = sq_dense_eigvals(m, A, lam, err)) != SQ_OK) return rc;
+    if ((rc = sens ? sq_dense_eigvecs_lr(m, A, lam, VL, VR, err) : sq_dense_eigvals(m, A, lam, err)) != SQ_OK)
+        return rc;
     for (i = 0; i < m; i++) {
         double re = creal(lam[i]), im = cimag(lam[i]), mag = cabs(lam[i]);
         if (im < 0) continue;                             /* one of each conjugate pair */
@@ -148,6 +150,36 @@ int lm_cea_modes(int n, const double *M, const double *C, const double *K, lm_mo
         modes[cnt].real_per_s = re;
         modes[cnt].damping_ratio = mag > 0 ? -re / mag : 0.0;
         modes[cnt].unstable = re > LM_UNSTABLE_TOL * mag;
+        modes[cnt].d_real = modes[cnt].d_freq = 0;
+        if (sens) { /* u^H A = lambda u^H: u2^H M^-1 (lambda^2 M + lambda C + K) = 0, y = M^-T conj(u2) */
+            double complex x[LM_NDOF], y[LM_NDOF], num = 0, den = 0, l = lam[i];
+            int a, c2;
+            memcpy(MT, M, (size_t)(n * n) * sizeof *MT);
+            for (a = 0; a < n; a++) {
+                x[a] = VR[a * m + i];
+                y[a] = conj(VL[(n + a) * m + i]);
+            }
+            { /* y <- M^-T y: M^T y' = y, real and imaginary parts */
+                double B[2 * LM_NDOF], Tm[LM_NDOF * LM_NDOF];
+                for (a = 0; a < n; a++)
+                    for (c2 = 0; c2 < n; c2++) Tm[a * n + c2] = MT[c2 * n + a];
+                for (a = 0; a < n; a++) {
+                    B[a * 2] = creal(y[a]);
+                    B[a * 2 + 1] = cimag(y[a]);
+                }
+                if ((rc = sq_dense_solve(n, 2, Tm, B, err)) != SQ_OK) return rc;
+                for (a = 0; a < n; a++) y[a] = B[a * 2] + I * B[a * 2 + 1];
+            }
+            for (a = 0; a < n; a++)
+                for (c2 = 0; c2 < n; c2++) {
+                    num += y[a] * (l * l * dM[a * n + c2] + l * dC[a * n + c2] + dK[a * n + c2]) * x[c2];
+                    den += y[a] * (2 * l * M[a * n + c2] + C[a * n + c2]) * x[c2];
+                }
+            if (den != 0) {
+                modes[cnt].d_real = creal(-num / den);
+                modes[cnt].d_freq = cimag(-num / den) / (2 * SQ_PI);
+            }
+        }
         cnt++;
     }
     /* insertion sort, at most 2n entries */
@@ -162,11 +194,19 @@ int lm_cea_modes(int n, const double *M, const double *C, const double *K, lm_mo
 
 int lm_point_solve(const lm_config *cfg, double mu, double d, lm_point *pt, sq_error *err)
 {
-    double M[4], C[4], K[4];
+    double M[4], C[4], K[4], M0[4], C0[4], K0[4], M1[4], C1[4], K1[4], dM[4], dC[4], dK[4];
+    int k;
     lm_linear_matrices(cfg, mu, d, M, C, K);
+    lm_linear_matrices(cfg, 0, d, M0, C0, K0); /* both models are linear in mu: the derivative exactly */
+    lm_linear_matrices(cfg, 1, d, M1, C1, K1);
+    for (k = 0; k < 4; k++) {
+        dM[k] = M1[k] - M0[k];
+        dC[k] = C1[k] - C0[k];
+        dK[k] = K1[k] - K0[k];
+    }
     pt->mu = mu;
     pt->d = d;
-    return lm_cea_modes(LM_NDOF, M, C, K, pt->modes, &pt->n_modes, err);
+    return lm_cea_modes(LM_NDOF, M, C, K, dM, dC, dK, pt->modes, &pt->n_modes, err);
 }
 
 /* Largest real part, the frequency of that mode, and whether any mode is unstable. */

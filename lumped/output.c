@@ -13,7 +13,7 @@ static int write_csvs(const char *dir, const lm_config *cfg, const lm_result *re
     sq_csv c;
     int i, k, rc;
     size_t s;
-    sq_csv_init(&c, "mu,pressure_centre_m,mode,freq_hz,real_per_s,damping_ratio,unstable");
+    sq_csv_init(&c, "mu,pressure_centre_m,mode,freq_hz,real_per_s,damping_ratio,unstable,d_real_d_mu_per_s,d_freq_d_mu_hz");
     for (i = 0; i < res->n_points; i++)
         for (k = 0; k < res->points[i].n_modes; k++) {
             const lm_mode *m = &res->points[i].modes[k];
@@ -24,6 +24,8 @@ static int write_csvs(const char *dir, const lm_config *cfg, const lm_result *re
             sq_csv_num(&c, m->real_per_s);
             sq_csv_num(&c, m->damping_ratio);
             sq_csv_num(&c, m->unstable);
+            sq_csv_num(&c, m->d_real);
+            sq_csv_num(&c, m->d_freq);
             sq_csv_endrow(&c);
         }
     rc = sq_path_join(path, sizeof path, dir, "minimal_sweep.csv", err);

@@ -155,3 +155,41 @@ Test(sens, disc_pad_pressure_on_a_curved_lining_law_matches_finite_differences, 
     };
     check_fd(base, 9, c, 2, 5e-3);
 }
+
+Test(sens, pad_on_belt_eigenvalue_derivative_matches_the_closed_form)
+{
+    /* det(s + K11, K12; K21, s + K22) = 0 with s = m lambda^2 + c lambda, K12 = k12 + mu k3: by
+     * implicit differentiation d lambda / d mu = k3 k12 / ((2 m lambda + c)(2 s + K11 + K22)) */
+    lm_config cfg;
+    sq_error e;
+    char msg[512];
+    double mus[] = {0.2, 0.35}, Ks[4] = {0, 0, 0, 0};
+    int a, k, i;
+    sq_error_clear(&e);
+    cr_assert_eq(lm_config_load("vehicle_configs/pad_on_belt_2dof.yaml", NULL, 0, &cfg, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    for (i = 0; i < 2; i++) {
+        double c = cos(cfg.belt.angle_deg[i] * SQ_DEG), s = sin(cfg.belt.angle_deg[i] * SQ_DEG);
+        Ks[0] += cfg.belt.k_spring[i] * c * c;
+        Ks[1] += cfg.belt.k_spring[i] * c * s;
+        Ks[3] += cfg.belt.k_spring[i] * s * s;
+    }
+    for (a = 0; a < 2; a++) {
+        lm_point pt;
+        int unstable = 0;
+        cr_assert_eq(lm_point_solve(&cfg, mus[a], 0, &pt, &e), SQ_OK);
+        for (k = 0; k < pt.n_modes; k++) {
+            const lm_mode *md = &pt.modes[k];
+            double complex l = md->real_per_s + I * 2 * SQ_PI * md->freq_hz;
+            double m = cfg.belt.mass, cd = cfg.belt.damping, k3 = cfg.belt.k_contact;
+            double complex sl = m * l * l + cd * l, K22 = Ks[3] + k3;
+            double complex dl = k3 * Ks[1] / ((2 * m * l + cd) * (2 * sl + Ks[0] + K22));
+            unstable += md->unstable;
+            cr_expect(fabs(md->d_real - creal(dl)) <= 1e-8 * cabs(dl) &&
+                          fabs(md->d_freq - cimag(dl) / (2 * SQ_PI)) <= 1e-8 * cabs(dl),
+                      "mu %.2f, %.2f Hz: d lambda / d mu = %.10g %+.10gi, closed form %.10g %+.10gi", mus[a], md->freq_hz,
+                      md->d_real, 2 * SQ_PI * md->d_freq, creal(dl), cimag(dl));
+        }
+        cr_expect(unstable == (a == 1), "mu %.2f: %d unstable (critical 0.2887 undamped)", mus[a], unstable);
+    }
+}
