@@ -251,6 +251,52 @@ static void energy_fill(const fe_cea_run *r, pl_case *out)
     out->nenergy = n;
 }
 
+int pl_sparams_of(const fe_cea_run *r, pl_sparam *sp)
+{
+    int j, n = r->nsparam < PL_MAX_SPARAM ? r->nsparam : PL_MAX_SPARAM;
+    for (j = 0; j < n; j++) {
+        snprintf(sp[j].name, sizeof sp[j].name, "%s", r->sparam[j].name);
+        snprintf(sp[j].unit, sizeof sp[j].unit, "%s", r->sparam[j].unit);
+        sp[j].value = r->sparam[j].value;
+        sp[j].statics = r->sparam[j].statics;
+    }
+    return n;
+}
+
+void pl_sens_of(const fe_cea_run *r, int i, const fe_cea_sens *sv, double mu, pl_sens *e)
+{
+    const fe_cea_mode *md = &r->cmodes[i][sv->cmode];
+    int j;
+    memset(e, 0, sizeof *e);
+    e->id = md->id;
+    e->mu = mu;
+    e->freq = md->freq_hz;
+    e->real = md->real_per_s;
+    for (j = 0; j < r->nsparam && j < PL_MAX_SPARAM; j++) {
+        e->d_real[j] = sv->d_real[j];
+        e->d_freq[j] = sv->d_freq[j];
+        e->step[j] = 0.1 * (strcmp(r->sparam[j].name, "mu") ? r->sparam[j].value : mu);
+    }
+}
+
+/* The strongest unstable modes' sensitivities, strongest first (each mode once: fe_cea_study_run
+ * keeps an identity's at the mu where it grows most). */
+static void sens_fill(const fe_cea_run *r, pl_case *out)
+{
+    int i, k, t, n = 0;
+    out->nsparam = pl_sparams_of(r, out->sp);
+    for (i = 0; i < r->nmu && i < PL_MAX_MU; i++)
+        for (k = 0; k < r->nsens[i]; k++) {
+            const fe_cea_mode *md = &r->cmodes[i][r->sens[i][k].cmode];
+            for (t = n; t > 0 && out->se[t - 1].real < md->real_per_s; t--)
+                if (t < PL_MAX_ENERGY) out->se[t] = out->se[t - 1];
+            if (t >= PL_MAX_ENERGY) continue;
+            if (n < PL_MAX_ENERGY) n++;
+            pl_sens_of(r, i, &r->sens[i][k], out->mu[i], &out->se[t]);
+        }
+    out->nsens = n;
+}
+
 /* The case's numbers from its stages' results. */
 static void case_fill(const pl_run *c, const br_case *bc, const mbd_case *mc, const mbd_state *st,
                       const mbd_axle_result *ar, const fe_cea_run *r, const double defl[4], const case_attr *ca,
@@ -317,6 +363,7 @@ static void case_fill(const pl_run *c, const br_case *bc, const mbd_case *mc, co
     }
     track_fill(r, out);
     energy_fill(r, out);
+    sens_fill(r, out);
     if (ca->have) { /* the summary the report reads, and the whole for the case file */
         const fe_attribution *a = &ca->a;
         fe_static_summary gap;

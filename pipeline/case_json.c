@@ -75,6 +75,39 @@ void pl_energy_json(sq_json *j, const pl_energy *e, const char (*part)[32], int 
     sq_json_num(j, "growth_from_friction_work_per_s", e->growth);
 }
 
+void pl_sparams_json(sq_json *j, const pl_sparam *sp, int n)
+{
+    int k;
+    sq_json_array_begin(j, "sensitivity_parameters");
+    for (k = 0; k < n; k++) {
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "name", sp[k].name);
+        sq_json_str(j, "unit", sp[k].unit);
+        sq_json_num(j, "value", sp[k].value);
+        sq_json_bool(j, "static_state_included", sp[k].statics);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+}
+
+void pl_sens_json(sq_json *j, const pl_sens *e, const pl_sparam *sp, int n)
+{
+    int k;
+    sq_json_array_begin(j, "sensitivities");
+    for (k = 0; k < n; k++) {
+        sq_json_object_begin(j, NULL);
+        sq_json_str(j, "parameter", sp[k].name);
+        sq_json_str(j, "unit", sp[k].unit);
+        sq_json_num(j, "d_real_per_s", e->d_real[k]);
+        sq_json_num(j, "d_freq_hz", e->d_freq[k]);
+        sq_json_num(j, "step", e->step[k]);
+        sq_json_num(j, "real_change_per_s", e->d_real[k] * e->step[k]);
+        sq_json_num(j, "freq_change_hz", e->d_freq[k] * e->step[k]);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+}
+
 void pl_case_json(const pl_case *c, sq_json *j)
 {
     int i, k;
@@ -166,6 +199,19 @@ void pl_case_json(const pl_case *c, sq_json *j)
         sq_json_num(j, "freq_hz", e->freq);
         sq_json_num(j, "real_per_s", e->real);
         pl_energy_json(j, e, (const char(*)[32])c->part, c->nparts, c->npads);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+    pl_sparams_json(j, c->sp, c->nsparam);
+    sq_json_array_begin(j, "mode_sensitivities"); /* the strongest unstable modes' */
+    for (k = 0; k < c->nsens; k++) {
+        const pl_sens *e = &c->se[k];
+        sq_json_object_begin(j, NULL);
+        sq_json_int(j, "mode_id", e->id);
+        sq_json_num(j, "mu", e->mu);
+        sq_json_num(j, "freq_hz", e->freq);
+        sq_json_num(j, "real_per_s", e->real);
+        pl_sens_json(j, e, c->sp, c->nsparam);
         sq_json_object_end(j);
     }
     sq_json_array_end(j);
@@ -358,6 +404,30 @@ int pl_case_read(const char *casedir, pl_case *c, sq_error *err)
         e->strain_rest = num(en, "strain_share_rest", NAN);
         nums(en, "friction_work_per_cycle_of_mode_energy", e->work, c->npads < PL_MAX_PADS ? c->npads : PL_MAX_PADS);
         e->growth = num(en, "growth_from_friction_work_per_s", NAN);
+    }
+    a = sq_node_get(root, "sensitivity_parameters");
+    c->nsparam = seq_len(a, PL_MAX_SPARAM);
+    for (k = 0; k < c->nsparam; k++) {
+        text(a->kids[k], "name", c->sp[k].name, sizeof c->sp[k].name, "?");
+        text(a->kids[k], "unit", c->sp[k].unit, sizeof c->sp[k].unit, "?");
+        c->sp[k].value = num(a->kids[k], "value", NAN);
+        c->sp[k].statics = (int)num(a->kids[k], "static_state_included", 0);
+    }
+    a = sq_node_get(root, "mode_sensitivities");
+    c->nsens = seq_len(a, PL_MAX_ENERGY);
+    for (k = 0; k < c->nsens; k++) {
+        const sq_node *en = a->kids[k], *ps = sq_node_get(en, "sensitivities");
+        pl_sens *e = &c->se[k];
+        int np = seq_len(ps, PL_MAX_SPARAM);
+        e->id = (int)num(en, "mode_id", 0);
+        e->mu = num(en, "mu", NAN);
+        e->freq = num(en, "freq_hz", NAN);
+        e->real = num(en, "real_per_s", NAN);
+        for (p = 0; p < np && p < c->nsparam; p++) {
+            e->d_real[p] = num(ps->kids[p], "d_real_per_s", NAN);
+            e->d_freq[p] = num(ps->kids[p], "d_freq_hz", NAN);
+            e->step[p] = num(ps->kids[p], "step", NAN);
+        }
     }
     sq_doc_free(&doc);
     return SQ_OK;

@@ -40,6 +40,15 @@ void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     sq_json_int(j, "contact_iterations", r->contact.iterations);
     sq_json_int(j, "contact_factorisations", r->contact.factorisations);
     sq_json_str(j, "contact_law", s->law_curve ? "curve" : "linear");
+    if (r->nsparam > 0) { /* what the modes' "sensitivities" are with respect to, and what they leave out */
+        pl_sparam sp[PL_MAX_SPARAM];
+        pl_sparams_json(j, sp, pl_sparams_of(r, sp));
+        sq_json_str(j, "sensitivities_leave_out",
+                    "changes of the active set and of the joints' stick/slip states (jumps, not slopes), the hub "
+                    "bearing's relinearisation at its new load, the modal damping ratio's 2 zeta w with w, the "
+                    "gyroscopic matrix with the disc's density; the static state's change enters with contact.law "
+                    "curve or friction.static_excess > 0 (the linear penalty's tangents are constant)");
+    }
     sq_json_object_begin(j, "bearing");
     sq_json_str(j, "model", s->bearing_model ? "hertz" : "deck");
     if (s->bearing_model) { /* what the hub unit's connector was given */
@@ -92,6 +101,14 @@ void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
             }
             for (e = 0; e < r->nenergy[i]; e++)
                 if (r->energy[i][e].cmode == k) energy_json(r, i, &r->energy[i][e], s->mu[i], j);
+            for (e = 0; e < r->nsens[i]; e++)
+                if (r->sens[i][e].cmode == k) {
+                    pl_sens ps;
+                    pl_sparam sp[PL_MAX_SPARAM];
+                    int nsp = pl_sparams_of(r, sp);
+                    pl_sens_of(r, i, &r->sens[i][e], s->mu[i], &ps);
+                    pl_sens_json(j, &ps, sp, nsp);
+                }
             sq_json_object_end(j);
         }
         sq_json_array_end(j);

@@ -87,6 +87,22 @@ typedef struct pl_energy {
     double growth;
 } pl_energy;
 
+/* A parameter of the sensitivities (fe_cea_sparam) and an unstable mode's first-order changes:
+ * d Re(lambda) and d f per unit of each, and for the tornado the change a 10 % increase gives
+ * (of mu, of the pressure, of a factor's 1). */
+#define PL_MAX_SPARAM FE_MAX_SENS
+typedef struct pl_sparam {
+    char name[64], unit[8];
+    double value;                  /* at the operating point (mu: that of the mode's step) */
+    int statics;                   /* the static state's change is in */
+} pl_sparam;
+typedef struct pl_sens {
+    int id;
+    double mu, freq, real;
+    double d_real[PL_MAX_SPARAM], d_freq[PL_MAX_SPARAM]; /* per unit */
+    double step[PL_MAX_SPARAM];    /* the tornado's step: 10 % of the parameter's value */
+} pl_sens;
+
 typedef struct pl_case {
     char name[64];
     double swa;                    /* steering-wheel angle, deg */
@@ -134,6 +150,10 @@ typedef struct pl_case {
     int nparts, nenergy;
     char part[FE_MAX_ESETS][32];
     pl_energy en[PL_MAX_ENERGY];
+    /* the strongest unstable modes' sensitivities (each at the mu where it grows most) */
+    int nsparam, nsens;
+    pl_sparam sp[PL_MAX_SPARAM];
+    pl_sens se[PL_MAX_ENERGY];
     /* what the user must see: the FE run's (ARPACK, force balance, basis), the pipeline's */
     sq_warnings warn;
     /* while the case runs (pl_case_run), the attribution in full (case.json's "attribution");

@@ -24,6 +24,13 @@ void pl_joints_json(sq_json *j, const pl_joint *joint, int n);
  * the growth it gives) into the current object (shared by cea.json and case.json). */
 void pl_energy_of(const fe_cea_run *r, int i, const fe_cea_energy *en, double mu, pl_energy *e);
 void pl_energy_json(sq_json *j, const pl_energy *e, const char (*part)[32], int np, int npads);
+/* The sensitivities' parameters of run r into sp (the count), an unstable mode's (sens at mu step
+ * i) into e; the JSON of one mode's: an array "sensitivities" of {parameter, unit, d_real_per_s,
+ * d_freq_hz, and the changes a 10 % increase of the parameter gives}. */
+int pl_sparams_of(const fe_cea_run *r, pl_sparam *sp);
+void pl_sens_of(const fe_cea_run *r, int i, const fe_cea_sens *sv, double mu, pl_sens *e);
+void pl_sens_json(sq_json *j, const pl_sens *e, const pl_sparam *sp, int n);
+void pl_sparams_json(sq_json *j, const pl_sparam *sp, int n);
 
 /* The modes of every case matched to the reference case's at each mu by MAC of their shapes
  * (modes_shapes.bin): report_modes.csv in dir, and into h the seed's squeal criterion for case

@@ -315,6 +315,72 @@ static int energy_html(const char *dir, const pl_case *r, sq_buf *h, sq_error *e
     return SQ_OK;
 }
 
+/* The strongest unstable modes' sensitivities (tornado.png, a panel per mode): the change of the
+ * real part a 10 % increase of each parameter gives, the largest first. */
+#define TORNADO_BARS 10
+static int tornado_html(const char *dir, const pl_case *r, sq_buf *h, sq_error *err)
+{
+    static char tics[PL_MAX_ENERGY][TORNADO_BARS][72];
+    const char *tp[PL_MAX_ENERGY][TORNADO_BARS];
+    double x[PL_MAX_ENERGY][2][TORNADO_BARS], y[PL_MAX_ENERGY][2][TORNADO_BARS];
+    int order[PL_MAX_ENERGY][TORNADO_BARS], nb[PL_MAX_ENERGY];
+    char title[PL_MAX_ENERGY][160], path[4096];
+    rp_series sr[PL_MAX_ENERGY][2];
+    rp_panel pl[PL_MAX_ENERGY];
+    rp_categories ct[PL_MAX_ENERGY];
+    int k, p, q, rc, n = r->nsens < PL_MAX_ENERGY ? r->nsens : PL_MAX_ENERGY;
+    if (n == 0 || r->nsparam == 0) return SQ_OK;
+    for (k = 0; k < n; k++) {
+        const pl_sens *e = &r->se[k];
+        int used[PL_MAX_SPARAM] = {0};
+        for (nb[k] = 0; nb[k] < TORNADO_BARS && nb[k] < r->nsparam; nb[k]++) { /* the largest |change| first */
+            int best = -1;
+            for (p = 0; p < r->nsparam; p++)
+                if (!used[p] && (best < 0 || fabs(e->d_real[p] * e->step[p]) > fabs(e->d_real[best] * e->step[best])))
+                    best = p;
+            used[best] = 1;
+            order[k][nb[k]] = best;
+        }
+        for (q = 0; q < nb[k]; q++) {
+            double d = e->d_real[order[k][q]] * e->step[order[k][q]];
+            snprintf(tics[k][q], sizeof tics[k][q], "%s", r->sp[order[k][q]].name);
+            tp[k][q] = tics[k][q];
+            x[k][0][q] = x[k][1][q] = q;
+            y[k][0][q] = d > 0 ? d : 0; /* grows faster: red; slower: blue */
+            y[k][1][q] = d < 0 ? d : 0;
+        }
+        sr[k][0] = (rp_series){"+10 %: grows faster", x[k][0], y[k][0], (size_t)nb[k], 1, "boxes lc rgb '#c0392b'", NULL};
+        sr[k][1] = (rp_series){"+10 %: grows slower", x[k][1], y[k][1], (size_t)nb[k], 1, "boxes lc rgb '#3b6fb6'", NULL};
+        snprintf(title[k], sizeof title[k], "%s: mode %d, %.0f Hz, %+.1f 1/s at mu = %.3g", r->name, e->id, e->freq, e->real,
+                 e->mu);
+        pl[k] = (rp_panel){title[k], "", "change of the real part [1/s]", 0, sr[k], 2, 1, 0, NULL};
+        ct[k] = (rp_categories){tp[k], nb[k], 0.6};
+    }
+    if ((rc = sq_path_join(path, sizeof path, dir, "tornado.png", err)) != SQ_OK) return rc;
+    if ((rc = rp_plot_categories(path, pl, ct, n, 1100, 380 * n, err)) != SQ_OK) return rc;
+    sq_buf_printf(h, "<h3>What moves the strongest unstable modes of %s</h3>\n<p class=\"note\">The change of each "
+                     "mode's growth rate (real part) and frequency that a 10 %% increase of a parameter gives, to first "
+                     "order (<code>cea.sensitivities</code>: the left and right eigenvectors of the reduced problem, the "
+                     "real basis' change and, with a curved lining law, the static contact state's; a factor on a "
+                     "joint's stiffness or a part's modulus or density is 1 as built). Not in the slopes: contact points "
+                     "opening or starting to slip, the hub bearing's relinearisation, the modal damping ratio's change "
+                     "with frequency.</p>\n<img src=\"tornado.png\" alt=\"sensitivities\">\n",
+                  r->name);
+    for (k = 0; k < n; k++) {
+        const pl_sens *e = &r->se[k];
+        sq_buf_printf(h, "<table><tr><th>mode %d, %.1f Hz, %+.1f 1/s (mu %.3g): +10 %% of</th><th>real part [1/s]</th>"
+                         "<th>frequency [Hz]</th><th>static state in</th></tr>\n",
+                      e->id, e->freq, e->real, e->mu);
+        for (q = 0; q < nb[k]; q++) {
+            int j = order[k][q];
+            sq_buf_printf(h, "<tr><td>%s</td><td>%+.2f</td><td>%+.2f</td><td>%s</td></tr>\n", r->sp[j].name,
+                          e->d_real[j] * e->step[j], e->d_freq[j] * e->step[j], r->sp[j].statics ? "yes" : "no");
+        }
+        sq_buf_puts(h, "</table>\n");
+    }
+    return SQ_OK;
+}
+
 /* The case the squeal case is set against: its attribution's reference, else the straight case
  * of the same loads source, else the least steered one (lo). */
 static int reference_for(const pl_case *rows, int n, int sc, int lo)
@@ -589,6 +655,7 @@ int pl_report(const char *dir, const char *config, const char *const *names, int
     if (lo != sc) tracked_html(&h, &rows[lo]);
     if ((rc = pl_report_modes(dir, rows, n, reference_for(rows, n, sc, lo), sc, &h, err)) != SQ_OK) goto done;
     if ((rc = energy_html(dir, &rows[sc], &h, err)) != SQ_OK) goto done;
+    if ((rc = tornado_html(dir, &rows[sc], &h, err)) != SQ_OK) goto done;
     sq_buf_printf(&h, "<h3>Every unstable mode of %s</h3>\n<table><tr><th>mu</th><th>mode</th><th>frequency [Hz]</th>"
                       "<th>real part [1/s]</th><th>damping ratio</th></tr>\n", rows[sc].name);
     for (m = 0; m < rows[sc].nmu; m++)
