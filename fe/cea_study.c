@@ -131,6 +131,8 @@ static const sq_key keys[] = {
      "each complex mode's identity along the mu list and its shape at the tracking points (false: eigenvalues alone)"},
     {"cea.sensitivities", SQ_T_BOOL, "", 0, 0, 0, C(sensitivities), 0, 0, 0, "true", NULL, NULL,
      "each unstable mode's first-order eigenvalue change with mu, the pressure, each joint's stiffness and each energy.element_sets part's modulus and density (false: none)"},
+    {"cea.sensitivity_modes", SQ_T_INT, "-", 1, 16, 0, C(sens_modes), 0, 0, 0, "4", NULL, NULL,
+     "the sensitivities of this many unstable modes: the fastest-growing identities, each at its strongest mu"},
     {"output.mode_shape_nodes", SQ_T_INT, "-", 0, 100000, 0, C(shape_nodes), 0, 0, 0, "1000", NULL, NULL,
      "nodes at which every complex mode's shape is kept for MAC (modes_shapes.bin; 0: none)"},
     {"map.enabled", SQ_T_BOOL, "", 0, 0, 0, C(map), 0, 0, 0, "false", NULL, NULL, "compute the stability map"},
@@ -529,13 +531,12 @@ static int keep_unstable(const fe_cea_run *out, int i, const double complex *q, 
     return SQ_OK;
 }
 
-/* The sensitivities of each tracked unstable mode at the mu where it grows fastest (the
- * FE_MAX_ENERGY fastest identities; without tracking every unstable mode at every mu, the first
- * FE_MAX_ENERGY per mu). */
+/* The sensitivities of the cea.sensitivity_modes fastest-growing tracked modes, each at the mu
+ * where it grows fastest (without tracking: the fastest unstable modes, any mu). */
 static int sensitivities(fe_cea_study *s, fe_cea_run *out, const sens_keep *kept, const fe_cea_opts *copt,
                          sq_error *err)
 {
-    int nm = out->modes.n, i, c, rc = SQ_OK, nbest = 0, b;
+    int nm = out->modes.n, i, c, rc = SQ_OK, nbest = 0, b, cap = s->sens_modes < FE_MAX_ENERGY ? s->sens_modes : FE_MAX_ENERGY;
     int best_i[FE_MAX_ENERGY], best_c[FE_MAX_ENERGY], best_id[FE_MAX_ENERGY];
     fe_contact_pair *act = NULL;
     double complex *q = NULL;
@@ -553,7 +554,7 @@ static int sensitivities(fe_cea_study *s, fe_cea_run *out, const sens_keep *kept
                     best_i[slot] = i, best_c[slot] = c;
                 continue;
             }
-            if (nbest == FE_MAX_ENERGY) { /* full: replace the slowest */
+            if (nbest == cap) { /* full: replace the slowest */
                 int w = 0;
                 for (b = 1; b < nbest; b++)
                     if (out->cmodes[best_i[b]][kept[best_i[b]].idx[best_c[b]]].real_per_s <

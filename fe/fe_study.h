@@ -171,6 +171,7 @@ typedef struct fe_cea_study {
     int track_modes;         /* mode identities along mu and the shapes (cea.track_modes) */
     char *energy_sets;       /* element sets for the modes' energy shares, comma-separated ("": none) */
     int sensitivities;       /* the unstable modes' eigenvalue sensitivities (cea.sensitivities) */
+    int sens_modes;          /* for this many fastest-growing modes (cea.sensitivity_modes) */
 } fe_cea_study;
 
 /* One unstable complex mode's energies (energy.element_sets; fe/cea_energy.c). */

@@ -121,6 +121,25 @@ static void expect_same_case(const pl_case *a, const pl_case *b)
         }
         for (i = 0; i < a->npads; i++) EXPECT_SAME(en[k].work[i]);
     }
+    cr_assert_eq(a->nsparam, b->nsparam);
+    for (i = 0; i < a->nsparam; i++) {
+        cr_expect_str_eq(a->sp[i].name, b->sp[i].name);
+        cr_expect_str_eq(a->sp[i].unit, b->sp[i].unit);
+        EXPECT_SAME(sp[i].value);
+        EXPECT_SAME(sp[i].statics);
+    }
+    cr_assert_eq(a->nsens, b->nsens);
+    for (k = 0; k < a->nsens; k++) {
+        EXPECT_SAME(se[k].id);
+        EXPECT_SAME(se[k].mu);
+        EXPECT_SAME(se[k].freq);
+        EXPECT_SAME(se[k].real);
+        for (i = 0; i < a->nsparam; i++) {
+            EXPECT_SAME(se[k].d_real[i]);
+            EXPECT_SAME(se[k].d_freq[i]);
+            EXPECT_SAME(se[k].step[i]);
+        }
+    }
     cr_assert_eq(a->warn.n, b->warn.n);
     for (i = 0; i < a->warn.n; i++) {
         cr_expect_eq(a->warn.w[i].status, b->warn.w[i].status);
@@ -243,6 +262,30 @@ Test(pipeline, a_case_file_reads_back_as_the_struct_it_was_written_from)
         en->strain_rest = 1 / NEXT();
         for (i = 0; i < 2; i++) en->work[i] = (i ? -1 : 1) / NEXT();
         en->growth = NEXT();
+    }
+    a.nsparam = 3;
+    snprintf(a.sp[0].name, sizeof a.sp[0].name, "mu");
+    snprintf(a.sp[0].unit, sizeof a.sp[0].unit, "-");
+    snprintf(a.sp[1].name, sizeof a.sp[1].name, "pressure");
+    snprintf(a.sp[1].unit, sizeof a.sp[1].unit, "MPa");
+    snprintf(a.sp[2].name, sizeof a.sp[2].name, "E RING");
+    snprintf(a.sp[2].unit, sizeof a.sp[2].unit, "x");
+    for (i = 0; i < 3; i++) {
+        a.sp[i].value = NEXT();
+        a.sp[i].statics = i == 1;
+    }
+    a.nsens = 2;
+    for (k = 0; k < 2; k++) {
+        pl_sens *se = &a.se[k];
+        se->id = 40 + k;
+        se->mu = 0.3 + 0.1 * k;
+        se->freq = 1e3 * NEXT();
+        se->real = NEXT();
+        for (i = 0; i < 3; i++) {
+            se->d_real[i] = (i ? -1 : 1) * 1e2 * NEXT();
+            se->d_freq[i] = NEXT();
+            se->step[i] = 0.1 * NEXT();
+        }
     }
     sq_warn(&a.warn, SQ_WARN_NOT_CONVERGED, "FE corner: real modes", "ARPACK converged %d of the %d modes asked", 68, 100);
     sq_warn(&a.warn, SQ_WARN_CHECK, "clamp force", "a text with \"quotes\", a back\\slash and 5 %% of it");

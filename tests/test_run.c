@@ -314,7 +314,18 @@ Test(run, a_workers_arpack_warning_reaches_its_case_file_and_the_report, .timeou
     cr_assert_not_null(text);
     cr_expect(strstr(text, "\"real_modes\": 6") && strstr(strstr(text, "\"cea\""), "\"freq_hz\""),
               "the partly converged basis lost its complex modes");
+    /* the strongest unstable modes' sensitivities, and the report's tornado chart of them */
+    cr_expect(strstr(text, "\"mode_sensitivities\": [{") && strstr(text, "\"parameter\": \"E RING\"") &&
+                  strstr(text, "\"real_change_per_s\""),
+              "no sensitivities in the case file");
     free(text);
+    snprintf(path, sizeof path, "%s/report.html", d);
+    text = th_read(path);
+    cr_assert_not_null(text);
+    cr_expect(strstr(text, "What moves the strongest unstable modes") && strstr(text, "tornado.png"), "no tornado chart");
+    free(text);
+    snprintf(path, sizeof path, "%s/tornado.png", d);
+    cr_expect(th_exists(path), "no %s", path);
     /* squeal mac of the case against itself: the identity on the diagonal (MAC of a shape with
      * itself, 1 to round-off) */
     snprintf(cmd, sizeof cmd, "mac %s/cases/straight %s/cases/straight --out %s/mac", d, d, d);

@@ -15,10 +15,11 @@
  * 40 kHz so that they sit well inside it (a mode near the basis' top has a truncated-model
  * derivative dominated by the modes just outside, fe/cea_sens.c) */
 #define F_CHECK 16000
+#define DISC_PAD "vehicle_configs/benchmarks/disc_pad.yaml"
 
-/* Runs the disc-pad study with the base settings plus extra ones; the caller frees r and s. */
-static void run_disc_pad(const char *const *base, int nbase, const char *extra, const char *extra2, fe_cea_study *s,
-                         fe_cea_run *r)
+/* Runs the study of config with the base settings plus extra ones; the caller frees r and s. */
+static void run_study(const char *config, const char *const *base, int nbase, const char *extra, const char *extra2,
+                      fe_cea_study *s, fe_cea_run *r)
 {
     const char *sets[NSETS_MAX];
     sq_error e;
@@ -28,8 +29,7 @@ static void run_disc_pad(const char *const *base, int nbase, const char *extra, 
     if (extra) sets[n++] = extra;
     if (extra2) sets[n++] = extra2;
     sq_error_clear(&e);
-    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", sets, n, s, &e), SQ_OK, "%s",
-                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_load(config, sets, n, s, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(fe_cea_study_run(s, r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
 }
 
@@ -72,12 +72,13 @@ typedef struct fd_case {
  * (or 1e-3 of the parameter's largest derivative in the table, for a mode it barely moves). The
  * differences converge (steps 1e-4 and 1e-3 agree to 1e-5); what is left is the series of the
  * basis' change (fe/cea_sens.c, NK terms), slowest for the modes that lean on the basis' top. */
-static void check_fd(const char *const *base, int nbase, const fd_case *c, int nc, double ftol)
+static void check_fd(const char *config, const char *const *base, int nbase, const fd_case *c, int nc, double ftol,
+                     double fcheck)
 {
     fe_cea_study s0;
     fe_cea_run r0;
     int i, k, checked = 0;
-    run_disc_pad(base, nbase, NULL, NULL, &s0, &r0);
+    run_study(config, base, nbase, NULL, NULL, &s0, &r0);
     cr_assert(r0.nsens[0] > 0, "no unstable mode at the base");
     for (i = 0; i < nc; i++) {
         int j = param_index(&r0, c[i].param);
@@ -92,8 +93,8 @@ static void check_fd(const char *const *base, int nbase, const fd_case *c, int n
             snprintf(a2, sizeof a2, c[i].fmt2, c[i].scale * vp);
             snprintf(b2, sizeof b2, c[i].fmt2, c[i].scale * vm);
         }
-        run_disc_pad(base, nbase, a, c[i].fmt2 ? a2 : NULL, &sp, &rp);
-        run_disc_pad(base, nbase, b, c[i].fmt2 ? b2 : NULL, &sm, &rm);
+        run_study(config, base, nbase, a, c[i].fmt2 ? a2 : NULL, &sp, &rp);
+        run_study(config, base, nbase, b, c[i].fmt2 ? b2 : NULL, &sm, &rm);
         cr_log_info("%s: %d / %d / %d points closed", c[i].param, r0.contact.nactive, rp.contact.nactive, rm.contact.nactive);
         for (k = 0; k < r0.nsens[0]; k++) {
             dmax = fmax(dmax, fabs(r0.sens[0][k].d_real[j]));
@@ -106,7 +107,7 @@ static void check_fd(const char *const *base, int nbase, const fd_case *c, int n
             double fd_f = (p->freq_hz - m->freq_hz) / (vp - vm);
             cr_log_info("%-14s %8.1f Hz %+9.3f 1/s: d Re %+.6g (fd %+.6g), d f %+.6g (fd %+.6g)", c[i].param,
                         md->freq_hz, md->real_per_s, sv->d_real[j], fd_re, sv->d_freq[j], fd_f);
-            if (md->freq_hz > F_CHECK) continue;
+            if (md->freq_hz > fcheck) continue;
             cr_expect(fabs(sv->d_real[j] - fd_re) <= fmax(0.01 * fabs(fd_re), 1e-3 * dmax),
                       "%s, %.1f Hz: d Re / d = %.6g 1/s, finite differences %.6g", c[i].param, md->freq_hz,
                       sv->d_real[j], fd_re);
@@ -127,7 +128,8 @@ static void check_fd(const char *const *base, int nbase, const fd_case *c, int n
 
 Test(sens, disc_pad_mu_interface_and_parts_match_finite_differences_of_full_reanalyses, .timeout = 900)
 {
-    const char *base[] = {"cea.mu=[0.5]", "output.vtu_modes=0", "energy.element_sets=EDISC, ELINING, EBACK", "cea.modes=150", "cea.f_max_hz=40000"};
+    const char *base[] = {"cea.mu=[0.5]", "output.vtu_modes=0", "energy.element_sets=EDISC, ELINING, EBACK",
+                          "cea.modes=150", "cea.f_max_hz=40000", "cea.sensitivity_modes=16"};
     const fd_case c[] = {
         {"mu", "cea.mu=[%.12g]", NULL, 0.5, 1, 1e-3},
         {"pad interface", "contact.penalty_Pa_per_m=%.12g", NULL, 1, 1e13, 1e-3},
@@ -138,7 +140,7 @@ Test(sens, disc_pad_mu_interface_and_parts_match_finite_differences_of_full_rean
     /* measured: real parts within 0.5 %, frequencies within 0.1 % but for the 15.7 kHz pair
      * (growth 2729 1/s): 0.40 % on the pad interface (a spring 20 x stiffer than the lining behind
      * it), 0.25 % on the backplate's density */
-    check_fd(base, 5, c, 4, 5e-3);
+    check_fd(DISC_PAD, base, 6, c, 4, 5e-3, F_CHECK);
 }
 
 Test(sens, disc_pad_pressure_on_a_curved_lining_law_matches_finite_differences, .timeout = 900)
@@ -146,14 +148,14 @@ Test(sens, disc_pad_pressure_on_a_curved_lining_law_matches_finite_differences, 
     /* the lining's compressibility as the interface law: its tangent stiffens with the local
      * pressure, so the pressure moves the eigenvalues through the static state (K_t du = dF/dp) */
     const char *base[] = {"cea.mu=[0.5]", "output.vtu_modes=0", "cea.modes=150", "cea.f_max_hz=40000",
-                          "contact.law=curve", "contact.curve.pressure_MPa=[0.5, 1, 2, 4, 8]",
+                          "cea.sensitivity_modes=16", "contact.law=curve", "contact.curve.pressure_MPa=[0.5, 1, 2, 4, 8]",
                           "contact.curve.strain=[0.002, 0.0032, 0.005, 0.0078, 0.012]",
                           "contact.curve.lining_thickness_m=0.01", "contact.curve.lining_modulus_Pa=5.0e9"};
     const fd_case c[] = {
         {"pressure", "brake.pressure_MPa=%.12g", NULL, 1, 1, 1e-3},
         {"mu", "cea.mu=[%.12g]", NULL, 0.5, 1, 1e-3},
     };
-    check_fd(base, 9, c, 2, 5e-3);
+    check_fd(DISC_PAD, base, 10, c, 2, 5e-3, F_CHECK);
 }
 
 Test(sens, pad_on_belt_eigenvalue_derivative_matches_the_closed_form)
