@@ -111,7 +111,7 @@ static const cli_command commands[] = {
      "Example: squeal compare vehicle_configs/compact_ehps.yaml straight right_480 --out build/run",
      cmd_compare},
     {"mac", "MAC matrices between the complex modes of two finished runs (seed 001 eq. 8).",
-     "RUN_A RUN_B|ODS.csv [--out DIR] [--json]",
+     "RUN_A RUN_B|ODS.csv [--set ods.rotation_deg=[A,B,C]] [--set ods.origin_m=[X,Y,Z]] [--out DIR] [--json]",
      "RUN_A and RUN_B are case directories of squeal run (cases/NAME) or squeal cea --out directories,\n"
      "or their modes_shapes.bin files: every complex mode's shape at the tracking points\n"
      "(output.mode_shape_nodes nodes spread over the mesh). At each mu the two share, the MAC\n"
@@ -122,7 +122,11 @@ static const cli_command commands[] = {
      "With a measured operating deflection shape as CSV instead of RUN_B (columns point, node or\n"
      "x_m, y_m, z_m, direction (x, y, z, -x, -y, -z), re, im; pipeline/ods.c): each point at the\n"
      "nearest tracking point (distance in ods_points.csv), the MAC over the measured directions\n"
-     "with every mode at each mu (mac_ods.csv, mac.json: the best per mu).\n\n"
+     "with every mode at each mu (mac_ods.csv, mac.json: the best per mu). The points and directions\n"
+     "are in the mesh's frame unless the measurement's frame is given:\n\n"
+     "  --set ods.rotation_deg=[A,B,C]  its axes turned by A, B, C degrees about the mesh's x, y, z\n"
+     "                                  (in that order): x_mesh = Rz(C) Ry(B) Rx(A) x + origin\n"
+     "  --set ods.origin_m=[X,Y,Z]      its origin in the mesh frame, m\n\n"
      "Example: squeal mac build/demo/cases/straight build/demo/cases/right_480_measured",
      cmd_mac},
 };

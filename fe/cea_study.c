@@ -531,6 +531,8 @@ static int keep_unstable(const fe_cea_run *out, int i, const double complex *q, 
     return SQ_OK;
 }
 
+#define SENS_TOP 0.75 /* a mode above this share of the basis' top frequency gets a warning */
+
 /* The sensitivities of the cea.sensitivity_modes fastest-growing tracked modes, each at the mu
  * where it grows fastest (without tracking: the fastest unstable modes, any mu). */
 static int sensitivities(fe_cea_study *s, fe_cea_run *out, const sens_keep *kept, const fe_cea_opts *copt,
@@ -568,6 +570,16 @@ static int sensitivities(fe_cea_study *s, fe_cea_run *out, const sens_keep *kept
             best_i[slot] = i, best_c[slot] = c, best_id[slot] = id > 0 ? id : -1 - slot;
         }
     if (nbest == 0) return SQ_OK;
+    for (b = 0; b < nbest; b++) { /* a mode near the basis' top leans on the modes just beyond it */
+        const fe_cea_mode *md = &out->cmodes[best_i[b]][kept[best_i[b]].idx[best_c[b]]];
+        double top = out->modes.freq_hz[nm - 1];
+        if (md->freq_hz > SENS_TOP * top)
+            sq_warn(&out->warn, SQ_WARN_CHECK, "sensitivities",
+                    "the %.0f Hz mode (mu %.3g) lies within %.0f %% of the real basis' top (%.0f Hz): its slopes lean on "
+                    "the modes beyond the basis, where the basis' change is least accurate; raise cea.f_max_hz and "
+                    "cea.modes to about %.0f Hz to trust them", md->freq_hz, s->mu[best_i[b]], 100 * (1 - SENS_TOP),
+                    top, md->freq_hz / SENS_TOP);
+    }
     act = sq_malloc((size_t)(out->cs.np ? out->cs.np : 1) * sizeof *act);
     q = sq_malloc((2 * (size_t)nm + 1) * FE_MAX_ENERGY * sizeof *q);
     sel = sq_malloc(FE_MAX_ENERGY * sizeof *sel);

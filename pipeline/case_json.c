@@ -411,7 +411,10 @@ int pl_case_read(const char *casedir, pl_case *c, sq_error *err)
         text(a->kids[k], "name", c->sp[k].name, sizeof c->sp[k].name, "?");
         text(a->kids[k], "unit", c->sp[k].unit, sizeof c->sp[k].unit, "?");
         c->sp[k].value = num(a->kids[k], "value", NAN);
-        c->sp[k].statics = (int)num(a->kids[k], "static_state_included", 0);
+        {
+            const sq_node *st = sq_node_get(a->kids[k], "static_state_included");
+            c->sp[k].statics = st && st->text && !strcmp(st->text, "true");
+        }
     }
     a = sq_node_get(root, "mode_sensitivities");
     c->nsens = seq_len(a, PL_MAX_ENERGY);

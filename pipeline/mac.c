@@ -56,7 +56,7 @@ static int mac_png(const char *path, const char *title, const double *mac, int n
 }
 
 /* The run's modes against a measured ODS, at every mu. */
-static int mac_ods(const char *a, const pl_shapes *A, const char *b, const char *dir, sq_error *err)
+static int mac_ods(const char *a, const pl_shapes *A, const char *b, const char *dir, const pl_frame *fr, sq_error *err)
 {
     pl_ods o;
     sq_csv c, pts;
@@ -64,8 +64,8 @@ static int mac_ods(const char *a, const pl_shapes *A, const char *b, const char 
     char path[4300];
     int rc, i, k;
     double far = 0;
-    if ((rc = pl_ods_read(b, A, &o, err)) != SQ_OK) return rc;
-    sq_csv_init(&pts, "row,point,node,x_m,y_m,z_m,direction,distance_mm");
+    if ((rc = pl_ods_read(b, A, fr, &o, err)) != SQ_OK) return rc;
+    sq_csv_init(&pts, "row,point,node,x_m,y_m,z_m,direction,mesh_dir_x,mesh_dir_y,mesh_dir_z,distance_mm");
     for (k = 0; k < o.n; k++) {
         static const char *const dn[3] = {"x", "y", "z"};
         char d[4];
@@ -77,6 +77,9 @@ static int mac_ods(const char *a, const pl_shapes *A, const char *b, const char 
         sq_csv_num(&pts, o.row[k].x[1]);
         sq_csv_num(&pts, o.row[k].x[2]);
         sq_csv_str(&pts, d);
+        sq_csv_num(&pts, o.row[k].u[0]);
+        sq_csv_num(&pts, o.row[k].u[1]);
+        sq_csv_num(&pts, o.row[k].u[2]);
         sq_csv_num(&pts, 1e3 * o.row[k].distance);
         sq_csv_endrow(&pts);
         far = fmax(far, o.row[k].distance);
@@ -149,7 +152,7 @@ static int is_csv(const char *p)
     return n > 4 && !strcmp(p + n - 4, ".csv");
 }
 
-int pl_mac(const char *a, const char *b, const char *dir, double *min_diag, sq_error *err)
+int pl_mac(const char *a, const char *b, const char *dir, const pl_frame *fr, double *min_diag, sq_error *err)
 {
     pl_shapes A, B;
     sq_json j;
@@ -160,7 +163,7 @@ int pl_mac(const char *a, const char *b, const char *dir, double *min_diag, sq_e
     *min_diag = NAN;
     if ((rc = shapes_of(a, &A, err)) != SQ_OK) return rc;
     if (is_csv(b)) {
-        if ((rc = sq_mkdir_p(dir, err)) == SQ_OK) rc = mac_ods(a, &A, b, dir, err);
+        if ((rc = sq_mkdir_p(dir, err)) == SQ_OK) rc = mac_ods(a, &A, b, dir, fr, err);
         goto out;
     }
     if ((rc = shapes_of(b, &B, err)) != SQ_OK) goto out;

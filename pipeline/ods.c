@@ -8,9 +8,11 @@
  *   x_m, y_m, z_m   the point in the mesh's frame, m
  *   direction x, y, z, -x, -y or -z (the mesh's axes)
  *   re, im    the response's real and imaginary parts (any one unit for all rows)
- * Lines starting with '#' are comments. Each point is matched to the nearest tracking point of
- * the run (output.mode_shape_nodes), its distance reported; the MAC is over the measured
- * directions only, unweighted (a measurement has no mass). */
+ * Lines starting with '#' are comments. The points and directions are in the measurement's frame,
+ * given to the mesh's by a rotation and an origin (pl_frame; none: the mesh's frame); a node's
+ * position is the mesh's own, its direction still the measurement's. Each point is matched to the
+ * nearest tracking point of the run (output.mode_shape_nodes), its distance reported; the MAC is
+ * over the measured directions only, unweighted (a measurement has no mass). */
 #include "pl_impl.h"
 
 #include <ctype.h>
@@ -44,7 +46,18 @@ static int cell_error(sq_error *err, const char *path, int line, int col, const 
     return sq_error_set(err, SQ_ERR_INPUT, path, line, col, NULL, value, NULL, "%s", what);
 }
 
-int pl_ods_read(const char *path, const pl_shapes *sh, pl_ods *o, sq_error *err)
+void pl_frame_set(pl_frame *f, const double rot_deg[3], const double origin_m[3])
+{
+    double ca = cos(rot_deg[0] * SQ_DEG), sa = sin(rot_deg[0] * SQ_DEG), cb = cos(rot_deg[1] * SQ_DEG);
+    double sb = sin(rot_deg[1] * SQ_DEG), cc = cos(rot_deg[2] * SQ_DEG), sc = sin(rot_deg[2] * SQ_DEG);
+    /* Rz(c) Ry(b) Rx(a) */
+    f->R[0] = cc * cb, f->R[1] = cc * sb * sa - sc * ca, f->R[2] = cc * sb * ca + sc * sa;
+    f->R[3] = sc * cb, f->R[4] = sc * sb * sa + cc * ca, f->R[5] = sc * sb * ca - cc * sa;
+    f->R[6] = -sb, f->R[7] = cb * sa, f->R[8] = cb * ca;
+    memcpy(f->t, origin_m, sizeof f->t);
+}
+
+int pl_ods_read(const char *path, const pl_shapes *sh, const pl_frame *fr, pl_ods *o, sq_error *err)
 {
     FILE *f = fopen(path, "r");
     char line[4096];
@@ -102,6 +115,8 @@ int pl_ods_read(const char *path, const pl_shapes *sh, pl_ods *o, sq_error *err)
                 goto out;
             }
             r->dir = d[0] - 'x';
+            for (k = 0; k < 3; k++) /* R e_dir: the measured axis in the mesh frame */
+                r->u[k] = r->sign * (fr ? fr->R[3 * k + r->dir] : (k == r->dir));
             for (k = 0; k < 2; k++) {
                 int cc = at[k ? C_IM : C_RE];
                 double v = strtod(cell[cc], &end);
@@ -121,11 +136,14 @@ int pl_ods_read(const char *path, const pl_shapes *sh, pl_ods *o, sq_error *err)
                 r->distance = 0;
                 for (k = 0; k < 3; k++) r->x[k] = sh->x[3 * q + k];
             } else {
+                double xm[3];
                 for (k = 0; k < 3; k++) {
                     int cc = at[C_X + k];
-                    r->x[k] = strtod(cell[cc], &end);
-                    if (end == cell[cc] || *end || !isfinite(r->x[k])) { rc = cell_error(err, path, ln, colpos[cc], "expected a coordinate in m", cell[cc]); goto out; }
+                    xm[k] = strtod(cell[cc], &end);
+                    if (end == cell[cc] || *end || !isfinite(xm[k])) { rc = cell_error(err, path, ln, colpos[cc], "expected a coordinate in m", cell[cc]); goto out; }
                 }
+                for (k = 0; k < 3; k++) /* into the mesh frame */
+                    r->x[k] = fr ? fr->R[3 * k] * xm[0] + fr->R[3 * k + 1] * xm[1] + fr->R[3 * k + 2] * xm[2] + fr->t[k] : xm[k];
                 for (q = 0; q < sh->n; q++) { /* the nearest tracking point */
                     double dx = sh->x[3 * q] - r->x[0], dy = sh->x[3 * q + 1] - r->x[1], dz = sh->x[3 * q + 2] - r->x[2];
                     double dd = sqrt(dx * dx + dy * dy + dz * dz);
@@ -152,8 +170,11 @@ int pl_ods_mac(const pl_ods *o, const pl_shapes *sh, int i, double *mac, sq_erro
     b = a + o->n;
     for (r = 0; r < o->n; r++) a[r] = o->row[r].value;
     for (k = 0; k < sh->nmodes[i]; k++) {
-        for (r = 0; r < o->n; r++)
-            b[r] = o->row[r].sign * (double complex)sh->shape[i][(size_t)k * 3 * sh->n + 3 * (size_t)o->row[r].at + (size_t)o->row[r].dir];
+        for (r = 0; r < o->n; r++) { /* the mode's motion along the measured direction */
+            const float complex *v = sh->shape[i] + (size_t)k * 3 * sh->n + 3 * (size_t)o->row[r].at;
+            b[r] = o->row[r].u[0] * (double complex)v[0] + o->row[r].u[1] * (double complex)v[1] +
+                   o->row[r].u[2] * (double complex)v[2];
+        }
         mac[k] = fe_mac(a, b, (size_t)o->n, NULL);
     }
     sq_free(a);

@@ -256,7 +256,8 @@ int pl_shapes_mac(const pl_shapes *a, int ia, const pl_shapes *b, int ib, double
 typedef struct pl_ods_row {
     char point[32];
     double x[3];                    /* m, the mesh frame */
-    int dir, sign;                  /* 0 x, 1 y, 2 z; +1 or -1 */
+    int dir, sign;                  /* as measured: 0 x, 1 y, 2 z of the measurement frame; +1 or -1 */
+    double u[3];                    /* that direction in the mesh frame (the sign in), unit */
     double complex value;
     int at;                         /* the tracking point (index into pl_shapes) */
     double distance;                /* from it, m */
@@ -267,7 +268,15 @@ typedef struct pl_ods {
     pl_ods_row *row;
 } pl_ods;
 
-int pl_ods_read(const char *path, const pl_shapes *sh, pl_ods *o, sq_error *err);
+/* The measurement frame in the mesh's: x_mesh = R x + t (R row-major). */
+typedef struct pl_frame {
+    double R[9], t[3];
+} pl_frame;
+/* R = Rz(c) Ry(b) Rx(a) of the rotations a, b, c (deg) about the mesh's x, y, z axes in that order;
+ * t the measurement frame's origin in the mesh frame, m. */
+void pl_frame_set(pl_frame *f, const double rot_deg[3], const double origin_m[3]);
+/* fr NULL: the points and directions are in the mesh frame. */
+int pl_ods_read(const char *path, const pl_shapes *sh, const pl_frame *fr, pl_ods *o, sq_error *err);
 void pl_ods_free(pl_ods *o);
 /* mac[k]: the MAC of the ODS with mode k of sh at mu step i, over the measured directions. */
 int pl_ods_mac(const pl_ods *o, const pl_shapes *sh, int i, double *mac, sq_error *err);
@@ -276,8 +285,9 @@ int pl_ods_mac(const pl_ods *o, const pl_shapes *sh, int i, double *mac, sq_erro
  * or their modes_shapes.bin) at each mu they share, into dir: mac_muMU.csv, mac_muMU.png and
  * mac.json (each mode of the first's best match in the second). min_diag: the smallest MAC of a
  * mode with itself when a and b are the same run (NaN otherwise). b a .csv file: a measured ODS
- * (pl_ods_read), against every mode of a at each mu: mac_ods.csv, ods_points.csv, mac.json. */
-int pl_mac(const char *a, const char *b, const char *dir, double *min_diag, sq_error *err);
+ * (pl_ods_read; its points and directions in the frame fr, NULL: the mesh's), against every mode
+ * of a at each mu: mac_ods.csv, ods_points.csv, mac.json. */
+int pl_mac(const char *a, const char *b, const char *dir, const pl_frame *fr, double *min_diag, sq_error *err);
 
 /* report.html, report_cases.csv, report_unstable.csv, report.json and the plots in dir from the
  * case.json of the named cases. */

@@ -15,7 +15,7 @@
 
 #define CORNER "corner vehicle_configs/compact_ehps.yaml --set pipeline.corner_level=coarse "
 
-static char out[1 << 14], err[1 << 14];
+static char out[1 << 18], err[1 << 14]; /* out: a cea.json on stdout (--json) */
 
 /* the text of a file after its first n lines (the header names the source) */
 static const char *after_lines(const char *s, int n)

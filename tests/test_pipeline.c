@@ -439,7 +439,7 @@ Test(pipeline, a_measured_shape_picks_its_mode_among_the_runs, .timeout = 120)
     th_write(dir, "ods.csv", b.data);
     sq_buf_free(&b);
     snprintf(path, sizeof path, "%s/ods.csv", dir);
-    cr_assert_eq(pl_ods_read(path, &sh, &o, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(pl_ods_read(path, &sh, NULL, &o, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(o.n, 90);
     for (k = 0; k < o.n; k++)
         cr_expect(o.row[k].at == (int)(((long)(k / 3) * 7919) % sh.n) && fabs(o.row[k].distance - 1e-3) < 1e-9,
@@ -454,12 +454,52 @@ Test(pipeline, a_measured_shape_picks_its_mode_among_the_runs, .timeout = 120)
                        pick + 1);
     }
     cr_log_info("ODS of mode %d: MAC %.4f; the largest other %.4f", pick + 1, mac[pick], other);
+    { /* the same ODS measured in a frame turned by (20, -35, 110) deg with its origin at (0.1, -0.2,
+       * 0.05) m: points x = R^T (x_mesh - t), each axis d reading (R e_d) . u; read with that frame,
+       * the same points and the same MAC to round-off */
+        const double rot[3] = {20, -35, 110}, org[3] = {0.1, -0.2, 0.05};
+        pl_frame fr;
+        pl_ods o2;
+        double *mac2 = malloc((size_t)sh.nmodes[0] * sizeof *mac2);
+        cr_assert_not_null(mac2);
+        pl_frame_set(&fr, rot, org);
+        sq_buf_init(&b);
+        sq_buf_puts(&b, "point,x_m,y_m,z_m,direction,re,im\n");
+        for (k = 0; k < 30; k++) {
+            const pl_ods_row *r3 = &o.row[3 * k];
+            double xm[3], dx[3];
+            int a;
+            for (a = 0; a < 3; a++) dx[a] = r3->x[a] - fr.t[a];
+            for (a = 0; a < 3; a++) xm[a] = fr.R[a] * dx[0] + fr.R[3 + a] * dx[1] + fr.R[6 + a] * dx[2];
+            for (d = 0; d < 3; d++) { /* axis d of the measurement frame: R e_d in the mesh's */
+                double complex v = 0;
+                for (a = 0; a < 3; a++) v += fr.R[3 * a + d] * o.row[3 * k + a].value;
+                sq_buf_printf(&b, "P%d,%.15g,%.15g,%.15g,%c,%.15g,%.15g\n", k + 1, xm[0], xm[1], xm[2], 'x' + d, creal(v),
+                              cimag(v));
+            }
+        }
+        th_write(dir, "ods_frame.csv", b.data);
+        sq_buf_free(&b);
+        snprintf(path, sizeof path, "%s/ods_frame.csv", dir);
+        cr_assert_eq(pl_ods_read(path, &sh, &fr, &o2, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        cr_assert_eq(o2.n, 90);
+        cr_assert_eq(pl_ods_mac(&o2, &sh, 0, mac2, &e), SQ_OK);
+        for (k = 0; k < o2.n; k++)
+            cr_expect(o2.row[k].at == o.row[k].at && fabs(o2.row[k].distance - o.row[k].distance) < 1e-12,
+                      "row %d: point %d at %.6g m (the mesh frame's: %d at %.6g)", k + 1, o2.row[k].at, o2.row[k].distance,
+                      o.row[k].at, o.row[k].distance);
+        for (k = 0; k < sh.nmodes[0]; k++)
+            cr_expect(fabs(mac2[k] - mac[k]) < 1e-12, "mode %d: MAC %.15f in the turned frame, %.15f in the mesh's", k + 1,
+                      mac2[k], mac[k]);
+        free(mac2);
+        pl_ods_free(&o2);
+    }
     free(mac);
     pl_ods_free(&o);
     /* a bad cell is named with its line and column */
     th_write(dir, "bad.csv", "x_m,y_m,z_m,direction,re,im\n0,0,0,x,1,0\n0,0,0,w,1,0\n");
     snprintf(path, sizeof path, "%s/bad.csv", dir);
-    cr_expect_eq(pl_ods_read(path, &sh, &o, &e), SQ_ERR_INPUT);
+    cr_expect_eq(pl_ods_read(path, &sh, NULL, &o, &e), SQ_ERR_INPUT);
     sq_error_format(&e, msg, sizeof msg);
     cr_expect(strstr(msg, "bad.csv:3:7") && strstr(msg, "direction"), "%s", msg);
     pl_shapes_free(&sh);

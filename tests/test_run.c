@@ -315,7 +315,7 @@ Test(run, a_workers_arpack_warning_reaches_its_case_file_and_the_report, .timeou
     cr_expect(strstr(text, "\"real_modes\": 6") && strstr(strstr(text, "\"cea\""), "\"freq_hz\""),
               "the partly converged basis lost its complex modes");
     /* the strongest unstable modes' sensitivities, and the report's tornado chart of them */
-    cr_expect(strstr(text, "\"mode_sensitivities\": [{") && strstr(text, "\"parameter\": \"E RING\"") &&
+    cr_expect(strstr(text, "\"mode_sensitivities\": [\n    {") && strstr(text, "\"parameter\": \"E RING\"") &&
                   strstr(text, "\"real_change_per_s\""),
               "no sensitivities in the case file");
     free(text);
@@ -338,6 +338,13 @@ Test(run, a_workers_arpack_warning_reaches_its_case_file_and_the_report, .timeou
     }
     snprintf(path, sizeof path, "%s/mac/mac_mu0.4.csv", d);
     cr_expect(th_exists(path), "no %s", path);
+    /* the measurement frame's keys are checked: a wrong key or value is named */
+    snprintf(cmd, sizeof cmd, "mac %s/cases/straight %s/cases/straight --set ods.rotation=[1,2,3] --out %s/mac2", d, d, d);
+    rc = th_run(cmd, out, sizeof out, err, sizeof err);
+    cr_expect(rc == 1 && strstr(err, "ods.rotation=[1,2,3]") && strstr(err, "ods.rotation_deg"), "rc %d: %s", rc, err);
+    snprintf(cmd, sizeof cmd, "mac %s/cases/straight %s/cases/straight --set ods.origin_m=[1,2] --out %s/mac2", d, d, d);
+    rc = th_run(cmd, out, sizeof out, err, sizeof err);
+    cr_expect(rc == 1 && strstr(err, "expected three numbers"), "rc %d: %s", rc, err);
     /* a run without shapes is named */
     snprintf(cmd, sizeof cmd, "mac %s/cases %s/cases/straight", d, d);
     rc = th_run(cmd, out, sizeof out, err, sizeof err);
