@@ -536,7 +536,7 @@ static int keep_unstable(const fe_cea_run *out, int i, const double complex *q, 
 /* The sensitivities of the cea.sensitivity_modes fastest-growing tracked modes, each at the mu
  * where it grows fastest (without tracking: the fastest unstable modes, any mu). */
 static int sensitivities(fe_cea_study *s, fe_cea_run *out, const sens_keep *kept, const fe_cea_opts *copt,
-                         sq_error *err)
+                         const sq_progress *prog, sq_error *err)
 {
     int nm = out->modes.n, i, c, rc = SQ_OK, nbest = 0, b, cap = s->sens_modes < FE_MAX_ENERGY ? s->sens_modes : FE_MAX_ENERGY;
     int best_i[FE_MAX_ENERGY], best_c[FE_MAX_ENERGY], best_id[FE_MAX_ENERGY];
@@ -570,6 +570,9 @@ static int sensitivities(fe_cea_study *s, fe_cea_run *out, const sens_keep *kept
             best_i[slot] = i, best_c[slot] = c, best_id[slot] = id > 0 ? id : -1 - slot;
         }
     if (nbest == 0) return SQ_OK;
+    /* the parameters, the pressed system's factor and the static state's change: only for a run
+     * with a mode to differentiate */
+    if ((rc = fe_cea_sens_setup(s, out, prog, err)) != SQ_OK) return rc;
     for (b = 0; b < nbest; b++) { /* a mode near the basis' top leans on the modes just beyond it */
         const fe_cea_mode *md = &out->cmodes[best_i[b]][kept[best_i[b]].idx[best_c[b]]];
         double top = out->modes.freq_hz[nm - 1];
@@ -648,7 +651,6 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         if (!q || !qprev || (s->sensitivities && (!ql || !den)))
             rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         if (rc == SQ_OK && s->track_modes) rc = fe_cea_track_points(s, out, err);
-        if (rc == SQ_OK && s->sensitivities) rc = fe_cea_sens_setup(s, out, prog, err);
         for (i = 0; rc == SQ_OK && i < s->n_mu; i++) {
             fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
             int na;
@@ -677,7 +679,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             }
             sq_progress_report(prog, "complex eigenvalues", (double)(i + 1) / s->n_mu);
         }
-        if (rc == SQ_OK && s->sensitivities) rc = sensitivities(s, out, kept, &copt, err);
+        if (rc == SQ_OK && s->sensitivities) rc = sensitivities(s, out, kept, &copt, prog, err);
         for (i = 0; i < 64; i++) {
             sq_free(kept[i].q);
             sq_free(kept[i].idx);
