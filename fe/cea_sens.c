@@ -6,8 +6,9 @@
  * with K = W^2 + k_f, C = diag(alpha + beta w^2 + 2 zeta w) + c_f + Omega G; y its left vector
  * (fe_cea_solve_lr). A parameter that changes the physical matrices by dM, dC, dK moves lambda by
  *   d lambda = -y^T Phi^T (lambda^2 dM + lambda dC + dK) Phi q / y^T (2 lambda I + C) q,
- * the basis held (its own change is second order where the basis spans the mode: the tests measure
- * the difference against full re-analyses). The bilinear forms are taken in physical space with
+ * the basis held, plus the basis' own change where it leaves the span (below: the part of each
+ * real mode's change outside the basis, through the friction's coupling; inside the span the
+ * reduced eigenvalue does not depend on the basis' rotation). The bilinear forms are taken in physical space with
  * X = Phi q, Y = Phi y: each pad pair's gap and slip rates (b . X, a_t . X), each joint pair's
  * relative motion, each part's y^T K_p x and y^T M_p x in one element loop.
  *
@@ -245,23 +246,30 @@ static void pair_force(const fe_contact_pair *p, const double *v, double complex
     }
 }
 
+/* A complex vector on the free DOFs onto the full DOFs (a shape: no prescribed offsets). */
+static void expand_c(const fe_dofmap *map, const double complex *f, double complex *u)
+{
+    fe_int k, q;
+    for (k = 0; k < map->nfull; k++) {
+        double complex v = 0;
+        for (q = map->ptr[k]; q < map->ptr[k + 1]; q++) v += map->coef[q] * f[map->col[q]];
+        u[k] = v;
+    }
+}
+
 /* Phi c (weights w per mode, NULL: 1) on the free DOFs into f, and on the full DOFs (a shape, no
  * prescribed offsets) into u (NULL: not). */
 static void shape_c(const fe_dofmap *map, const fe_modes *md, const double complex *c, const double *w,
                     double complex *f, double complex *u)
 {
-    fe_int k, q;
+    fe_int k;
     int j;
     for (k = 0; k < map->nfree; k++) {
         double complex v = 0;
         for (j = 0; j < md->n; j++) v += (w ? w[j] : 1) * c[j] * md->phi[(size_t)j * map->nfree + k];
         f[k] = v;
     }
-    for (k = 0; u && k < map->nfull; k++) {
-        double complex v = 0;
-        for (q = map->ptr[k]; q < map->ptr[k + 1]; q++) v += map->coef[q] * f[map->col[q]];
-        u[k] = v;
-    }
+    if (u) expand_c(map, f, u);
 }
 
 /* F (full) onto the free DOFs, real and imaginary parts into re, im [nfree]. */
@@ -300,35 +308,187 @@ static double complex joint_form(const fe_cea_run *out, int jn, int first, const
     return t;
 }
 
-/* The vectors of one mode (full DOFs): X_k = Phi W^2k q (X_0 = X = Phi q), Y_k likewise with y
- * (k = 0..NK), and the basis' change G_X,k = S_k A_f X, G_Y,k = S_k A_f^T Y (k = 0..NK-1) with
- * S_k = sum over the modes outside the basis of phi_j phi_j^T / w_j^(2k+2)
- *     = (K^-1 M)^k K^-1 - Phi W^-(2k+2) Phi^T.
- * The out-of-span part of the real modes' change, -sum_j phi_j phi_j^T (dK - w_i^2 dM) phi_i /
- * (w_j^2 - w_i^2), is the series sum_k w_i^2k S_k (dK - w_i^2 dM) phi_i (ratio w_i^2 / w_j^2 < 1),
- * so its effect through the friction's coupling is -sum_k (G_Y,k^T (dK X_k - dM X_k+1) +
- * G_X,k^T (dK Y_k - dM Y_k+1)): NK terms kept. */
-#define NK 6
-#define NVEC (4 * NK + 2)
-#define XV(k) (k)                /* X_k, k = 0..NK */
-#define YV(k) (NK + 1 + (k))     /* Y_k */
-#define GXV(k) (2 * NK + 2 + (k)) /* G_X,k, k = 0..NK-1 */
-#define GYV(k) (3 * NK + 2 + (k))
-/* The bilinear forms y^T (.) x: pair 0 (X, Y) with dK and dM; then per k, (X_k, G_Y,k) and
- * (Y_k, G_X,k) with dK, (X_k+1, G_Y,k) and (Y_k+1, G_X,k) with dM. */
-#define NPAIR (1 + 4 * NK)
-static void pair_of(int p, int *x, int *y, int *mass)
-{
-    int k = (p - 1) / 4, r = (p - 1) % 4;
-    if (p == 0) { /* both forms */
-        *x = XV(0), *y = YV(0), *mass = 2;
-        return;
-    }
-    *mass = r >= 2;
-    *x = r == 0 ? XV(k) : r == 1 ? YV(k) : r == 2 ? XV(k + 1) : YV(k + 1);
-    *y = (r == 0 || r == 2) ? GYV(k) : GXV(k);
-}
+/* The basis' change. The real modes' change has a part outside the basis' span,
+ *   d phi_i = -G(w_i^2) (dK - w_i^2 dM) phi_i,   G(s) = P (K - s M)^-1 P^T,  P = I - Phi Phi^T M,
+ * met through the friction's coupling (the symmetric system's residual lies in the span): with
+ * F_X = A_f X, F_Y = A_f^T Y its effect on the eigenvalue is
+ *   -sum_i ( y_i [G(w_i^2) F_X]^T + x_i [G(w_i^2) F_Y]^T ) (dK - w_i^2 dM) phi_i.
+ * G(s) F = (I - s T)^-1 g0 with T = P K^-1 M (M-self-adjoint on the complement, its eigenvalues
+ * 1 / w_j^2 of the modes outside the basis) and g0 = P K^-1 F: one Krylov space of T from g0
+ * serves every shift. Lanczos in the M-inner product (complex vectors, Hermitian; full
+ * re-orthogonalisation, and the projection P after every solve, without which K^-1 drifts back
+ * into the basis' low modes) gives T ~ V H V^H M and its Ritz pairs (theta_l, u_l = V z_l):
+ *   G(s) F ~ sum_l u_l c_l(s),   c_l(s) = beta0 z_l[0] / (1 - s theta_l).
+ * So the effect is -sum_l (u_l^T dK X_l - u_l^T dM X'_l) per side, X_l = sum_i w_i c_l(w_i^2)
+ * phi_i, X'_l = sum_i w_i w_i^2 c_l(w_i^2) phi_i (w = y with F_X, x with F_Y). The power series
+ * sum_k s^k T^k g0 converges as (w_i / w_N+1)^2k, not at all for the basis' top modes; Lanczos
+ * resolves the lowest modes outside the basis (the poles that matter) in its first steps. A side
+ * stops when the shifted systems' residuals, sigma_i beta_m |c_m(sigma_i)| over the distance to
+ * the nearest pole, weighted by |w_i| w_i^2, fall below LTOL of the solution's size: 8 to 20
+ * steps on the benchmarks. */
+#define LM_MAX 30
+#define LTOL 1e-4
+#define NSIDE 2
 #define SBATCH 2
+#define NPAIR_MAX (1 + 2 * NSIDE * LM_MAX)
+
+/* x^H y of two complex vectors held as real and imaginary parts (re, re + n). */
+static double complex herm_dot(fe_int n, const double *x, const double *y)
+{
+    double a = 0, b = 0;
+    fe_int k;
+    for (k = 0; k < n; k++) {
+        a += x[k] * y[k] + x[n + k] * y[n + k];
+        b += x[k] * y[n + k] - x[n + k] * y[k];
+    }
+    return a + I * b;
+}
+
+/* w (ncol real columns) out of the span of the real basis: w -= Phi Phi^T M w. */
+static void project_out(const fe_csc *Mf, const fe_modes *md, fe_int nf, double *w, int ncol, double *mr, double *c)
+{
+    int col, j;
+    fe_int k;
+    for (col = 0; col < ncol; col++) {
+        double *x = w + (size_t)col * nf;
+        fe_csc_symv(Mf, x, mr);
+        for (j = 0; j < md->n; j++) {
+            const double *ph = md->phi + (size_t)j * nf;
+            double sum = 0;
+            for (k = 0; k < nf; k++) sum += ph[k] * mr[k];
+            c[j] = sum;
+        }
+        for (j = 0; j < md->n; j++) {
+            const double *ph = md->phi + (size_t)j * nf;
+            for (k = 0; k < nf; k++) x[k] -= c[j] * ph[k];
+        }
+    }
+}
+
+/* M w of a complex vector (re, im) into mw. */
+static void mass_c(const fe_csc *Mf, fe_int nf, const double *w, double *mw)
+{
+    fe_csc_symv(Mf, w, mw);
+    fe_csc_symv(Mf, w + nf, mw + nf);
+}
+
+/* w against the nv vectors v (two passes of classical Gram-Schmidt in the M-inner product), the
+ * coefficients' real parts added to h[0..nv-1] (T is M-self-adjoint); mw = M w on return and
+ * ||w||_M returned. */
+static double lanczos_orth(const fe_csc *Mf, fe_int nf, const double *v, int nv, double *w, double *mw, double *h)
+{
+    int pass, k;
+    fe_int d;
+    mass_c(Mf, nf, w, mw);
+    for (pass = 0; pass < 2 && nv > 0; pass++) {
+        for (k = 0; k < nv; k++) {
+            const double *vk = v + (size_t)k * 2 * nf;
+            double complex c = herm_dot(nf, vk, mw);
+            for (d = 0; d < nf; d++) {
+                w[d] -= creal(c) * vk[d] - cimag(c) * vk[nf + d];
+                w[nf + d] -= creal(c) * vk[nf + d] + cimag(c) * vk[d];
+            }
+            h[k] += creal(c);
+        }
+        mass_c(Mf, nf, w, mw);
+    }
+    return sqrt(fmax(creal(herm_dot(nf, w, mw)), 0));
+}
+
+/* The Ritz pairs of the leading m x m block of h (row-major, stride LM_MAX): z (m x m, row-major,
+ * the pairs in columns, orthonormal), theta. */
+static int ritz_pairs(int m, const double *h, double *z, double *theta, sq_error *err)
+{
+    double id[LM_MAX * LM_MAX];
+    int r, c;
+    for (r = 0; r < m; r++)
+        for (c = 0; c < m; c++) {
+            z[r * m + c] = 0.5 * (h[r * LM_MAX + c] + h[c * LM_MAX + r]);
+            id[r * m + c] = r == c;
+        }
+    return sq_dense_sym_geneig(m, z, id, theta, err);
+}
+
+/* Whether m Lanczos steps (the next vector's norm beta) give every shift sigma_i = w_i^2 of the
+ * basis its solution (I - sigma_i T)^-1 g0 to LTOL, weighted by |wt_i| sigma_i; *res the ratio. */
+static int lanczos_converged(int m, const double *h, double beta, int nm, const double *w2,
+                             const double complex *wt, double *res, sq_error *err)
+{
+    double z[LM_MAX * LM_MAX], th[LM_MAX], num = 0, size = 0;
+    int j, l;
+    if (ritz_pairs(m, h, z, th, err) != SQ_OK) return -1;
+    for (j = 0; j < nm; j++) {
+        double cm = 0, c2 = 0, g = cabs(wt[j]) * w2[j];
+        for (l = 0; l < m; l++) {
+            double d = 1 - w2[j] * th[l], cl = z[l] / (d > 1e-12 ? d : 1e-12);
+            cm += z[(m - 1) * m + l] * cl;
+            c2 += cl * cl;
+        }
+        num += g * w2[j] * beta * fabs(cm);
+        size += g * sqrt(c2);
+    }
+    *res = size > 0 ? num / size : 0;
+    return *res <= LTOL;
+}
+
+/* One batch's Krylov spaces: side sd = NSIDE v + c of mode v (c = 0: F_X, 1: F_Y) starts from its
+ * force in rhs (columns 2 sd, 2 sd + 1: real and imaginary parts, free DOFs); its M-orthonormal
+ * vectors go to lv + sd LM_MAX 2 nf, H to hm + sd LM_MAX^2, the steps to msz[sd], ||g0||_M to
+ * beta0[sd]; *worst the largest residual ratio of a side that used every step. */
+static int lanczos_batch(const fe_cea_run *out, int ns, const double complex *const *wt, double *rhs, double *lv,
+                         double *hm, double *mws, int *msz, double *beta0, double *w2, double *mr, double *pc,
+                         double *worst, sq_error *err)
+{
+    const fe_csc *Mf = out->contact.sys.M;
+    fe_int nf = out->dofs->nfree, d;
+    int st, sd, live, rc, nm = out->modes.n;
+    memset(hm, 0, (size_t)ns * LM_MAX * LM_MAX * sizeof *hm);
+    for (sd = 0; sd < ns; sd++) msz[sd] = -1; /* -1: running */
+    for (st = 0; st <= LM_MAX; st++) {
+        if ((rc = fe_chol_solve(out->sens_F, rhs, 2 * ns, err)) != SQ_OK) return rc;
+        project_out(Mf, &out->modes, nf, rhs, 2 * ns, mr, pc);
+        for (sd = 0, live = 0; sd < ns; sd++) {
+            double *w = rhs + (size_t)(2 * sd) * nf, *mw = mws + (size_t)sd * 2 * nf, hc[LM_MAX], nrm, res = 0;
+            double *vb = lv + (size_t)sd * LM_MAX * 2 * nf, *h = hm + (size_t)sd * LM_MAX * LM_MAX;
+            int r, done;
+            if (msz[sd] >= 0) { /* ended: its columns stay zero */
+                memset(w, 0, 2 * (size_t)nf * sizeof *w);
+                continue;
+            }
+            for (r = 0; r < LM_MAX; r++) hc[r] = 0;
+            nrm = lanczos_orth(Mf, nf, vb, st, w, mw, hc); /* w = T v_(st-1): column st-1 of H */
+            for (r = 0; r < st; r++) h[r * LM_MAX + st - 1] = hc[r];
+            if (st == 0) {
+                beta0[sd] = nrm;
+                done = nrm == 0; /* no force: nothing to add */
+            } else if (nrm <= 1e-12 * fabs(h[(st - 1) * LM_MAX + st - 1])) {
+                done = 1; /* the Krylov space is exhausted: exact */
+            } else {
+                if ((done = lanczos_converged(st, h, nrm, nm, w2, wt[sd], &res, err)) < 0) return err->status;
+                if (!done && st == LM_MAX) {
+                    *worst = fmax(*worst, res);
+                    done = 1;
+                }
+            }
+            if (done) {
+                msz[sd] = st;
+                memset(w, 0, 2 * (size_t)nf * sizeof *w);
+                continue;
+            }
+            if (st > 0) h[st * LM_MAX + st - 1] = nrm;
+            {
+                double *vj = vb + (size_t)st * 2 * nf;
+                for (d = 0; d < 2 * nf; d++) {
+                    vj[d] = w[d] / nrm;
+                    w[d] = mw[d] / nrm; /* the next right-hand side: M v_st */
+                }
+            }
+            live++;
+        }
+        if (!live) break;
+    }
+    return SQ_OK;
+}
 
 int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, const int *sel, const double complex *q,
                    const double complex *ql, const double complex *den, const fe_contact_pair *act, int na, double mu,
@@ -337,29 +497,36 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
     const fe_mesh *m = s->base.mesh;
     const fe_dofmap *map = out->dofs;
     const fe_csc *Mf = out->contact.sys.M;
-    int nm = out->modes.n, nu = 0, k, b, v, j, rc = SQ_OK, np = out->nparts, npart = 0, bearing = -1, pr;
-    int *part_of = NULL, px_i[NPAIR], py_i[NPAIR], pm[NPAIR], bpx[SBATCH * NPAIR], bpy[SBATCH * NPAIR],
-        bkind[SBATCH * NPAIR];
-    fe_int nf = map->nfree, nF = map->nfull, f2;
-    double *rhs = NULL, *w2 = NULL, *wk = NULL, *mr = NULL;
-    double complex *vec = NULL, *kb = NULL, *mb = NULL, *tmp = NULL;
-    const double complex *bvec[SBATCH * NVEC];
+    int nm = out->modes.n, nu = 0, b, v, j, rc = SQ_OK, np = out->nparts, npart = 0, bearing = -1, pr, nvmax = 0;
+    int *part_of = NULL, bpx[SBATCH * NPAIR_MAX], bpy[SBATCH * NPAIR_MAX], bkind[SBATCH * NPAIR_MAX],
+        pstart[SBATCH + 1], msz[SBATCH * NSIDE];
+    fe_int nf = map->nfree, nF = map->nfull;
+    double *rhs = NULL, *w2 = NULL, *wk = NULL, *mr = NULL, *pc = NULL, *lv = NULL, *mws = NULL, *hm = NULL;
+    double beta0[SBATCH * NSIDE], worst = 0;
+    double complex *xy = NULL, *ritz = NULL, *kb = NULL, *mb = NULL, *tmp = NULL;
+    const double complex *bvec[SBATCH * (2 + 3 * NSIDE * LM_MAX)], *wt[SBATCH * NSIDE];
+    double complex (*t_st)[NPAIR_MAX] = NULL;
     double alpha = o ? o->rayleigh_alpha : 0, beta = o ? o->rayleigh_beta : 0;
     out->nsens[i] = 0;
     if (nm < 1 || out->nsparam < 1 || !out->sens_F || !Mf || nsel < 1) return SQ_OK;
     nu = nsel;
-    for (pr = 0; pr < NPAIR; pr++) pair_of(pr, &px_i[pr], &py_i[pr], &pm[pr]);
     out->sens[i] = sq_calloc((size_t)nu, sizeof *out->sens[i]);
     part_of = sq_malloc((size_t)(m->ne ? m->ne : 1) * sizeof *part_of);
-    vec = sq_calloc((size_t)SBATCH * NVEC * (size_t)nF, sizeof *vec);
+    xy = sq_calloc((size_t)(2 * SBATCH + 2) * (size_t)nF, sizeof *xy); /* X, Y of each mode; F_X, F_Y */
     tmp = sq_malloc((size_t)(nf ? nf : 1) * sizeof *tmp);
     w2 = sq_malloc((size_t)nm * sizeof *w2);
     wk = sq_malloc((size_t)nm * sizeof *wk);
     mr = sq_malloc((size_t)(nf ? nf : 1) * sizeof *mr);
-    rhs = sq_malloc((size_t)SBATCH * 4 * (size_t)(nf ? nf : 1) * sizeof *rhs);
-    kb = sq_malloc((size_t)SBATCH * NPAIR * (FE_MAX_ESETS + 1) * sizeof *kb);
-    mb = sq_malloc((size_t)SBATCH * NPAIR * (FE_MAX_ESETS + 1) * sizeof *mb);
-    if (!out->sens[i] || !part_of || !vec || !tmp || !w2 || !wk || !mr || !rhs || !kb || !mb) {
+    rhs = sq_malloc((size_t)SBATCH * NSIDE * 2 * (size_t)(nf ? nf : 1) * sizeof *rhs);
+    pc = sq_malloc((size_t)nm * sizeof *pc);
+    lv = sq_malloc((size_t)SBATCH * NSIDE * LM_MAX * 2 * (size_t)(nf ? nf : 1) * sizeof *lv);
+    mws = sq_malloc((size_t)SBATCH * NSIDE * 2 * (size_t)(nf ? nf : 1) * sizeof *mws);
+    hm = sq_malloc((size_t)SBATCH * NSIDE * LM_MAX * LM_MAX * sizeof *hm);
+    kb = sq_malloc((size_t)SBATCH * NPAIR_MAX * (FE_MAX_ESETS + 1) * sizeof *kb);
+    mb = sq_malloc((size_t)SBATCH * NPAIR_MAX * (FE_MAX_ESETS + 1) * sizeof *mb);
+    t_st = sq_malloc(FE_MAX_SENS * sizeof *t_st);
+    if (!out->sens[i] || !part_of || !xy || !tmp || !w2 || !wk || !mr || !rhs || !kb || !mb || !pc || !lv || !mws ||
+        !hm || !t_st) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
@@ -380,119 +547,110 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
             npart = np + 1;
         }
     for (b = 0; b < nu; b += SBATCH) {
-        int nb = nu - b < SBATCH ? nu - b : SBATCH, kk;
+        int nb = nu - b < SBATCH ? nu - b : SBATCH, ns = NSIDE * nb, sd, l, nvec, npair;
+        double complex *FX = xy + (size_t)(2 * SBATCH) * nF, *FY = FX + nF;
         for (v = 0; v < nb; v++) { /* the shapes; the friction's forces A_f X, A_f^T Y onto the free DOFs */
             const fe_cea_mode *md = &out->cmodes[i][sel[b + v]];
             const double complex *qx = q + (size_t)(b + v) * nm, *qy = ql + (size_t)(b + v) * nm;
             double complex lam = md->real_per_s + I * 2 * SQ_PI * md->freq_hz;
-            double complex *V = vec + (size_t)v * NVEC * nF;
-            double complex *FX = V + (size_t)GXV(0) * nF, *FY = V + (size_t)GYV(0) * nF; /* until G replaces them */
+            double complex *X = xy + (size_t)(2 * v) * nF, *Y = X + nF;
             int a = 0, c;
-            for (kk = 0; kk <= NK; kk++) {
-                for (j = 0; j < nm; j++) wk[j] = pow(w2[j], kk);
-                shape_c(map, &out->modes, qx, wk, tmp, V + (size_t)XV(kk) * nF);
-                shape_c(map, &out->modes, qy, wk, tmp, V + (size_t)YV(kk) * nF);
-            }
-            memset(FX, 0, (size_t)nF * sizeof *FX);
-            memset(FY, 0, (size_t)nF * sizeof *FY);
+            shape_c(map, &out->modes, qx, NULL, tmp, X);
+            shape_c(map, &out->modes, qy, NULL, tmp, Y);
+            memset(FX, 0, 2 * (size_t)nF * sizeof *FX);
             for (c = 0; c < out->cs.np && a < na; c++) {
                 const fe_contact_pair *p;
                 double complex rX[3], rY[3], cq;
                 if (!out->contact.active[c]) continue;
                 p = &act[a++];
-                rel_c(p, V + (size_t)XV(0) * nF, rX);
-                rel_c(p, V + (size_t)YV(0) * nF, rY);
+                rel_c(p, X, rX);
+                rel_c(p, Y, rY);
                 cq = lam * p->dmu_dv * p->N0;
                 pair_force(p, p->t, mu * p->kn * dot_c(p->n, rX) + cq * dot_c(p->t, rX), FX);
                 pair_force(p, p->n, mu * p->kn * dot_c(p->t, rY), FY);
                 pair_force(p, p->t, cq * dot_c(p->t, rY), FY);
             }
-            for (c = 0; c < 2; c++) {
-                double *re = rhs + (size_t)(4 * v + 2 * c) * nf;
+            for (c = 0; c < NSIDE; c++) {
+                double *re = rhs + (size_t)(2 * (NSIDE * v + c)) * nf;
                 restrict_c(map, c ? FY : FX, re, re + nf);
+                wt[NSIDE * v + c] = c ? qx : qy; /* F_X's shifted solutions weigh with y, F_Y's with x */
             }
         }
-        for (kk = 0; kk < NK; kk++) { /* G_k = P K^-1 M G_k-1 from G_-1 = M^-1 F: P = I - Phi Phi^T M, the
-                                        * M-orthogonal projection out of the basis after every solve (the
-                                        * powers of K^-1 M would otherwise drown the out-of-span part in
-                                        * the low modes' by (w_n / w_1)^2k) */
-            int col;
-            if (kk > 0)
-                for (col = 0; col < 4 * nb; col++) { /* rhs <- M rhs */
-                    double *c2 = rhs + (size_t)col * nf;
-                    fe_csc_symv(Mf, c2, mr);
-                    memcpy(c2, mr, (size_t)nf * sizeof *c2);
-                }
-            if ((rc = fe_chol_solve(out->sens_F, rhs, 4 * nb, err)) != SQ_OK) goto done;
-            for (col = 0; col < 4 * nb; col++) {
-                double *c2 = rhs + (size_t)col * nf;
-                fe_csc_symv(Mf, c2, mr);
-                for (j = 0; j < nm; j++) {
-                    const double *ph = out->modes.phi + (size_t)j * nf;
-                    double sum = 0;
-                    for (f2 = 0; f2 < nf; f2++) sum += ph[f2] * mr[f2];
-                    wk[j] = sum;
-                }
-                for (j = 0; j < nm; j++) {
-                    const double *ph = out->modes.phi + (size_t)j * nf;
-                    for (f2 = 0; f2 < nf; f2++) c2[f2] -= wk[j] * ph[f2];
-                }
-            }
-            for (v = 0; v < nb; v++) {
-                double complex *V = vec + (size_t)v * NVEC * nF;
-                int c;
-                for (c = 0; c < 2; c++) {
-                    const double *re = rhs + (size_t)(4 * v + 2 * c) * nf, *im = re + nf;
-                    double complex *G = V + (size_t)(c ? GYV(kk) : GXV(kk)) * nF;
-                    for (f2 = 0; f2 < nF; f2++) {
-                        double complex g = 0;
-                        fe_int q2;
-                        for (q2 = map->ptr[f2]; q2 < map->ptr[f2 + 1]; q2++)
-                            g += map->coef[q2] * (re[map->col[q2]] + I * im[map->col[q2]]);
-                        G[f2] = g;
+        if ((rc = lanczos_batch(out, ns, wt, rhs, lv, hm, mws, msz, beta0, w2, mr, pc, &worst, err)) != SQ_OK) goto done;
+        /* the vectors: X, Y of each mode, then per side and Ritz pair u_l, X_l, X'_l (full DOFs) */
+        for (nvec = 2 * nb, sd = 0; sd < ns; sd++) nvec += 3 * msz[sd];
+        if (nvec - 2 * nb > nvmax) {
+            double complex *r2 = sq_realloc(ritz, (size_t)(nvec - 2 * nb) * (size_t)nF * sizeof *r2);
+            if (!r2) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+            ritz = r2;
+            nvmax = nvec - 2 * nb;
+        }
+        for (v = 0; v < 2 * nb; v++) bvec[v] = xy + (size_t)v * nF;
+        for (nvec = 2 * nb, npair = 0, v = 0; v < nb; v++) {
+            pstart[v] = npair;
+            bpx[npair] = 2 * v, bpy[npair] = 2 * v + 1, bkind[npair++] = 2; /* (X, Y): both forms */
+            for (sd = NSIDE * v; sd < NSIDE * (v + 1); sd++) {
+                double z[LM_MAX * LM_MAX], th[LM_MAX];
+                const double *vb = lv + (size_t)sd * LM_MAX * 2 * nf;
+                int ms = msz[sd], r;
+                if (ms == 0) continue;
+                if ((rc = ritz_pairs(ms, hm + (size_t)sd * LM_MAX * LM_MAX, z, th, err)) != SQ_OK) goto done;
+                for (l = 0; l < ms; l++, nvec += 3) {
+                    double complex *U = ritz + (size_t)(nvec - 2 * nb) * nF;
+                    fe_int d;
+                    for (d = 0; d < nf; d++) {
+                        double complex u = 0;
+                        for (r = 0; r < ms; r++) {
+                            const double *vr = vb + (size_t)r * 2 * nf;
+                            u += z[r * ms + l] * (vr[d] + I * vr[nf + d]);
+                        }
+                        tmp[d] = u;
                     }
+                    expand_c(map, tmp, U);
+                    for (j = 0; j < nm; j++) {
+                        double dd = 1 - w2[j] * th[l];
+                        wk[j] = beta0[sd] * z[l] / (dd > 1e-12 ? dd : 1e-12);
+                    }
+                    shape_c(map, &out->modes, wt[sd], wk, tmp, U + nF);
+                    for (j = 0; j < nm; j++) wk[j] *= w2[j];
+                    shape_c(map, &out->modes, wt[sd], wk, tmp, U + 2 * (size_t)nF);
+                    for (r = 0; r < 3; r++) bvec[nvec + r] = U + (size_t)r * nF;
+                    bpx[npair] = nvec + 1, bpy[npair] = nvec, bkind[npair++] = 0; /* (X_l, u_l): dK */
+                    bpx[npair] = nvec + 2, bpy[npair] = nvec, bkind[npair++] = 1; /* (X'_l, u_l): dM */
                 }
             }
         }
-        for (v = 0; v < nb; v++) {
-            for (k = 0; k < NVEC; k++) bvec[v * NVEC + k] = vec + ((size_t)v * NVEC + k) * nF;
-            for (pr = 0; pr < NPAIR; pr++) {
-                bpx[v * NPAIR + pr] = v * NVEC + px_i[pr];
-                bpy[v * NPAIR + pr] = v * NVEC + py_i[pr];
-                bkind[v * NPAIR + pr] = pm[pr];
-            }
-        }
-        if (npart > 0 && (rc = fe_part_bilinear(m, part_of, npart, NVEC * nb, bvec, NPAIR * nb, bpx, bpy, bkind, kb, mb,
-                                                err)) != SQ_OK)
+        pstart[nb] = npair;
+        if (npart > 0 &&
+            (rc = fe_part_bilinear(m, part_of, npart, nvec, bvec, npair, bpx, bpy, bkind, kb, mb, err)) != SQ_OK)
             goto done;
         for (v = 0; v < nb; v++) {
             const fe_cea_mode *md = &out->cmodes[i][sel[b + v]];
-            const double complex *V = vec + (size_t)v * NVEC * nF;
-            const double complex *X = V + (size_t)XV(0) * nF, *Y = V + (size_t)YV(0) * nF;
+            const double complex *X = bvec[2 * v], *Y = bvec[2 * v + 1];
             double complex lam = md->real_per_s + I * 2 * SQ_PI * md->freq_hz, dn = den[b + v];
-            double complex t_mu = 0, t_pen[NPAIR], t_penf = 0, t_stf[FE_MAX_SENS], t_c[FE_MAX_SENS];
-            double complex (*t_st)[NPAIR] = sq_calloc(FE_MAX_SENS, sizeof *t_st);
+            double complex t_mu = 0, t_pen[NPAIR_MAX], t_penf = 0, t_stf[FE_MAX_SENS], t_c[FE_MAX_SENS];
             fe_cea_sens *sv = &out->sens[i][b + v];
-            int a = 0, c, first, jn;
-            const double complex *kv = kb + (size_t)v * NPAIR * npart, *mv = mb + (size_t)v * NPAIR * npart;
-            if (!t_st) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-            for (pr = 0; pr < NPAIR; pr++) t_pen[pr] = 0;
+            int a = 0, c, first, jn, p0 = pstart[v], n_p = pstart[v + 1] - p0;
+            const int *px = bpx + p0, *py = bpy + p0, *pm = bkind + p0;
+            const double complex *kv = kb + (size_t)p0 * npart, *mv = mb + (size_t)p0 * npart;
+            memset(t_st, 0, FE_MAX_SENS * sizeof *t_st);
+            for (pr = 0; pr < n_p; pr++) t_pen[pr] = 0;
             for (j = 0; j < out->nsparam; j++) t_stf[j] = t_c[j] = 0;
             for (c = 0; c < out->cs.np && a < na; c++) { /* the pads' pairs: act holds the active ones in order */
                 const fe_contact_pair *p;
-                double complex rX[3], rY[3], aX, aY, bb[NPAIR];
+                double complex rX[3], rY[3], aX, aY, bb[NPAIR_MAX];
                 if (!out->contact.active[c]) continue;
                 p = &act[a++];
                 rel_c(p, X, rX);
                 rel_c(p, Y, rY);
                 aX = dot_c(p->t, rX);
                 aY = dot_c(p->t, rY);
-                for (pr = 0; pr < NPAIR; pr++) { /* the normal spring's forms (the stiffness pairs) */
+                for (pr = 0; pr < n_p; pr++) { /* the normal spring's forms (the stiffness pairs) */
                     double complex rU[3], rV[3];
                     bb[pr] = 0;
                     if (pm[pr] == 1) continue;
-                    rel_c(p, V + (size_t)px_i[pr] * nF, rU);
-                    rel_c(p, V + (size_t)py_i[pr] * nF, rV);
+                    rel_c(p, bvec[px[pr]], rU);
+                    rel_c(p, bvec[py[pr]], rV);
                     bb[pr] = dot_c(p->n, rU) * dot_c(p->n, rV);
                     t_pen[pr] += p->kn * bb[pr];
                 }
@@ -501,7 +659,7 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
                 for (j = 0; out->sens_dkn && j < out->nsparam; j++) {
                     double dk = out->sens_dkn[(size_t)j * out->cs.np + c], dN = out->sens_dN0[(size_t)j * out->cs.np + c];
                     if (!out->sparam[j].statics) continue;
-                    for (pr = 0; pr < NPAIR; pr++) t_st[j][pr] += dk * bb[pr];
+                    for (pr = 0; pr < n_p; pr++) t_st[j][pr] += dk * bb[pr];
                     t_stf[j] += dk * mu * aY * dot_c(p->n, rX);
                     t_c[j] += p->dmu_dv * dN * aY * aX;
                 }
@@ -511,58 +669,67 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
                 const fe_cea_sparam *p = &out->sparam[j];
                 /* the symmetric system's change as forms on the pairs (dK on the stiffness pairs, dM on
                  * the mass pairs; pair 0 both), the friction's dKf, dCf on (X, Y) */
-                double complex dK[NPAIR], dM[NPAIR], dKf = 0, dCf = 0, num, dl;
+                double complex dK[NPAIR_MAX], dM[NPAIR_MAX], dKf = 0, dCf = 0, num, dl;
                 int part;
-                for (pr = 0; pr < NPAIR; pr++) dK[pr] = dM[pr] = 0;
+                for (pr = 0; pr < n_p; pr++) dK[pr] = dM[pr] = 0;
                 if (!strcmp(p->name, "mu")) {
                     dKf = t_mu;
                 } else if (!strcmp(p->name, "pad interface")) {
-                    for (pr = 0; pr < NPAIR; pr++) dK[pr] = t_pen[pr];
+                    for (pr = 0; pr < n_p; pr++) dK[pr] = t_pen[pr];
                     dKf = t_penf;
                 } else if (!strncmp(p->name, "joint ", 6)) {
                     for (jn = 0, first = out->cs.np; jn < out->njcs; first += out->jcs[jn].np, jn++)
                         if (!strcmp(p->name + 6, s->joints[out->jcs_joint[jn]].name))
-                            for (pr = 0; pr < NPAIR; pr++)
-                                if (pm[pr] != 1)
-                                    dK[pr] = joint_form(out, jn, first, V + (size_t)px_i[pr] * nF, V + (size_t)py_i[pr] * nF);
+                            for (pr = 0; pr < n_p; pr++)
+                                if (pm[pr] != 1) dK[pr] = joint_form(out, jn, first, bvec[px[pr]], bvec[py[pr]]);
                 } else if (!strcmp(p->name, "bearing")) {
-                    for (pr = 0; pr < NPAIR; pr++) dK[pr] = kv[pr * npart + bearing];
+                    for (pr = 0; pr < n_p; pr++) dK[pr] = kv[pr * npart + bearing];
                 } else if (!strncmp(p->name, "E ", 2) || !strncmp(p->name, "density ", 8)) {
                     int is_e = p->name[0] == 'E';
                     const char *pn = p->name + (is_e ? 2 : 8);
                     for (part = 0; part < np; part++)
                         if (!strcmp(pn, out->energy_part[part])) break;
-                    for (pr = 0; part < np && pr < NPAIR; pr++) {
+                    for (pr = 0; part < np && pr < n_p; pr++) {
                         if (is_e) dK[pr] = kv[pr * npart + part];
                         else dM[pr] = mv[pr * npart + part];
                     }
                 }
                 if (p->statics) {
-                    for (pr = 0; pr < NPAIR; pr++) dK[pr] += t_st[j][pr];
+                    for (pr = 0; pr < n_p; pr++) dK[pr] += t_st[j][pr];
                     dKf += t_stf[j];
                     dCf += t_c[j];
                 }
                 /* y^T dA x on the held basis, then minus the basis' change: its part outside the
                  * span met by the friction's coupling */
                 num = lam * lam * dM[0] + lam * (alpha * dM[0] + beta * dK[0] + dCf) + dK[0] + dKf;
-                for (pr = 1; pr < NPAIR; pr++) num -= pm[pr] == 1 ? -dM[pr] : dK[pr];
+                for (pr = 1; pr < n_p; pr++) num -= pm[pr] == 1 ? -dM[pr] : dK[pr];
                 dl = dn != 0 ? -num / dn : 0;
                 sv->d_real[j] = creal(dl);
                 sv->d_freq[j] = cimag(dl) / (2 * SQ_PI);
             }
-            sq_free(t_st);
         }
     }
+    if (worst > 0)
+        sq_warn(&out->warn, SQ_WARN_CHECK, "sensitivities",
+                "mu %g: the basis' change took all %d Lanczos steps and stopped at a residual %.2g of its size "
+                "(the aim: %.0e); the slopes of the stiffness and mass parameters may be off by about that share",
+                mu, LM_MAX, worst, LTOL);
     out->nsens[i] = nu;
 done:
     sq_free(part_of);
-    sq_free(vec);
+    sq_free(xy);
+    sq_free(ritz);
     sq_free(tmp);
     sq_free(w2);
     sq_free(wk);
     sq_free(mr);
     sq_free(rhs);
+    sq_free(pc);
+    sq_free(lv);
+    sq_free(mws);
+    sq_free(hm);
     sq_free(kb);
     sq_free(mb);
+    sq_free(t_st);
     return rc;
 }

@@ -578,9 +578,9 @@ static int sensitivities(fe_cea_study *s, fe_cea_run *out, const sens_keep *kept
         double top = out->modes.freq_hz[nm - 1];
         if (md->freq_hz > SENS_TOP * top)
             sq_warn(&out->warn, SQ_WARN_CHECK, "sensitivities",
-                    "the %.0f Hz mode (mu %.3g) lies within %.0f %% of the real basis' top (%.0f Hz): its slopes lean on "
-                    "the modes beyond the basis, where the basis' change is least accurate; raise cea.f_max_hz and "
-                    "cea.modes to about %.0f Hz to trust them", md->freq_hz, s->mu[best_i[b]], 100 * (1 - SENS_TOP),
+                    "the %.0f Hz mode (mu %.3g) lies within %.0f %% of the real basis' top (%.0f Hz), where slopes "
+                    "against full re-analyses were off by up to 2.5 %% (disc-pad benchmark; 0.03 %% below half the top): "
+                    "raise cea.f_max_hz and cea.modes to about %.0f Hz to trust them", md->freq_hz, s->mu[best_i[b]], 100 * (1 - SENS_TOP),
                     top, md->freq_hz / SENS_TOP);
     }
     act = sq_malloc((size_t)(out->cs.np ? out->cs.np : 1) * sizeof *act);

@@ -70,8 +70,8 @@ typedef struct fd_case {
 /* Central differences of full re-analyses against the sensitivities of every unstable mode of the
  * base run below F_CHECK: within 1 % of the real part's derivative and ftol of the frequency's
  * (or 1e-3 of the parameter's largest derivative in the table, for a mode it barely moves). The
- * differences converge (steps 1e-4 and 1e-3 agree to 1e-5); what is left is the series of the
- * basis' change (fe/cea_sens.c, NK terms), slowest for the modes that lean on the basis' top. */
+ * differences converge (steps 1e-4 and 1e-3 agree to 1e-5); what is left is the basis' change
+ * (fe/cea_sens.c: Lanczos to a residual of 1e-4), largest for the modes near the basis' top. */
 static void check_fd(const char *config, const char *const *base, int nbase, const fd_case *c, int nc, double ftol,
                      double fcheck)
 {
@@ -137,10 +137,10 @@ Test(sens, disc_pad_mu_interface_and_parts_match_finite_differences_of_full_rean
         {"density EBACK", "materials=[{name: STEEL, elastic: [2.1e11, 0.3], density_kg_per_m3: %.12g}]", NULL, 1, 7850,
          1e-3},
     };
-    /* measured: real parts within 0.5 %, frequencies within 0.1 % but for the 15.7 kHz pair
-     * (growth 2729 1/s): 0.40 % on the pad interface (a spring 20 x stiffer than the lining behind
-     * it), 0.25 % on the backplate's density */
-    check_fd(DISC_PAD, base, 6, c, 4, 5e-3, F_CHECK);
+    /* measured: real parts within 0.03 %, frequencies within 0.01 % (the power series of the
+     * basis' change that Lanczos replaced missed the 15.7 kHz pair's frequency by 0.40 % on the pad
+     * interface, a spring 20 x stiffer than the lining behind it) */
+    check_fd(DISC_PAD, base, 6, c, 4, 1e-3, F_CHECK);
 }
 
 Test(sens, disc_pad_pressure_on_a_curved_lining_law_matches_finite_differences, .timeout = 900)
@@ -155,7 +155,7 @@ Test(sens, disc_pad_pressure_on_a_curved_lining_law_matches_finite_differences, 
         {"pressure", "brake.pressure_MPa=%.12g", NULL, 1, 1, 1e-3},
         {"mu", "cea.mu=[%.12g]", NULL, 0.5, 1, 1e-3},
     };
-    check_fd(DISC_PAD, base, 10, c, 2, 5e-3, F_CHECK);
+    check_fd(DISC_PAD, base, 10, c, 2, 1e-3, F_CHECK);
 }
 
 Test(sens, pad_on_belt_eigenvalue_derivative_matches_the_closed_form)
