@@ -1,6 +1,8 @@
-/* linalg.c: dense eigenvalues and solves through LAPACK (the only core file that includes it). */
+/* linalg.c: dense eigenvalues and solves through LAPACK, products through BLAS (the only core
+ * file that includes them). */
 #include "sq.h"
 
+#include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
 
@@ -158,4 +160,18 @@ int sq_dense_eigvecs_lr(int n, double *A, double complex *lambda, double complex
 int sq_dense_eigvecs(int n, double *A, double complex *lambda, double complex *V, sq_error *err)
 {
     return sq_dense_eigvecs_lr(n, A, lambda, NULL, V, err);
+}
+
+void sq_gemm(int ta, int m, int n, int k, double alpha, const double *A, int lda, const double *B, int ldb,
+             double beta, double *C, int ldc)
+{
+    if (m <= 0 || n <= 0) return;
+    if (k <= 0) { /* BLAS leaves C alone only for beta 1: make k = 0 mean the empty sum */
+        int j, i;
+        for (j = 0; j < n; j++)
+            for (i = 0; i < m; i++) C[(size_t)j * ldc + i] *= beta;
+        return;
+    }
+    cblas_dgemm(CblasColMajor, ta ? CblasTrans : CblasNoTrans, CblasNoTrans, m, n, k, alpha, A, lda, B, ldb, beta,
+                C, ldc);
 }

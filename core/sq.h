@@ -293,6 +293,11 @@ int sq_dense_eigvecs_lr(int n, double *A, double complex *lambda, double complex
 int sq_dense_sym_geneig(int n, double *K, double *M, double *w, sq_error *err);
 /* Solves A X = B for X (A n x n overwritten, B n x nrhs overwritten with X). */
 int sq_dense_solve(int n, int nrhs, double *A, double *B, sq_error *err);
+/* C = alpha op(A) B + beta C, column-major (BLAS dgemm): op(A) = A (ta 0) or A^T (ta 1), m x k;
+ * lda, ldb, ldc the leading dimensions. For the tall products of a mode basis with coefficient
+ * blocks. */
+void sq_gemm(int ta, int m, int n, int k, double alpha, const double *A, int lda, const double *B, int ldb,
+             double beta, double *C, int ldc);
 
 /* ---------------------------------------------------------------------------------------------
  * ODE integration: Dormand-Prince 5(4) with error control (SUNDIALS ARKODE behind one file).

@@ -257,19 +257,20 @@ static void expand_c(const fe_dofmap *map, const double complex *f, double compl
     }
 }
 
-/* Phi c (weights w per mode, NULL: 1) on the free DOFs into f, and on the full DOFs (a shape, no
- * prescribed offsets) into u (NULL: not). */
-static void shape_c(const fe_dofmap *map, const fe_modes *md, const double complex *c, const double *w,
-                    double complex *f, double complex *u)
+/* n complex shapes Phi c_v (full DOFs, no prescribed offsets) into u[v], in one product with the
+ * basis: coef holds the coefficients column-major, nm x 2n (real and imaginary parts of c_v in
+ * columns 2v, 2v + 1); r (nfree x 2n) and f (nfree) are scratch. */
+static void shapes_c(const fe_dofmap *map, const fe_modes *md, int n, const double *coef, double *r,
+                     double complex *f, double complex *const *u)
 {
-    fe_int k;
-    int j;
-    for (k = 0; k < map->nfree; k++) {
-        double complex v = 0;
-        for (j = 0; j < md->n; j++) v += (w ? w[j] : 1) * c[j] * md->phi[(size_t)j * map->nfree + k];
-        f[k] = v;
+    fe_int nf = map->nfree, k;
+    int v;
+    sq_gemm(0, (int)nf, 2 * n, md->n, 1, md->phi, (int)nf, coef, md->n, 0, r, (int)nf);
+    for (v = 0; v < n; v++) {
+        const double *re = r + (size_t)(2 * v) * nf, *im = re + nf;
+        for (k = 0; k < nf; k++) f[k] = re[k] + I * im[k];
+        expand_c(map, f, u[v]);
     }
-    if (u) expand_c(map, f, u);
 }
 
 /* F (full) onto the free DOFs, real and imaginary parts into re, im [nfree]. */
@@ -344,25 +345,14 @@ static double complex herm_dot(fe_int n, const double *x, const double *y)
     return a + I * b;
 }
 
-/* w (ncol real columns) out of the span of the real basis: w -= Phi Phi^T M w. */
-static void project_out(const fe_csc *Mf, const fe_modes *md, fe_int nf, double *w, int ncol, double *mr, double *c)
+/* w (ncol real columns) out of the span of the real basis: w -= Phi Phi^T M w; mw (nf x ncol)
+ * and c (nm x ncol) scratch. */
+static void project_out(const fe_csc *Mf, const fe_modes *md, fe_int nf, double *w, int ncol, double *mw, double *c)
 {
-    int col, j;
-    fe_int k;
-    for (col = 0; col < ncol; col++) {
-        double *x = w + (size_t)col * nf;
-        fe_csc_symv(Mf, x, mr);
-        for (j = 0; j < md->n; j++) {
-            const double *ph = md->phi + (size_t)j * nf;
-            double sum = 0;
-            for (k = 0; k < nf; k++) sum += ph[k] * mr[k];
-            c[j] = sum;
-        }
-        for (j = 0; j < md->n; j++) {
-            const double *ph = md->phi + (size_t)j * nf;
-            for (k = 0; k < nf; k++) x[k] -= c[j] * ph[k];
-        }
-    }
+    int col;
+    for (col = 0; col < ncol; col++) fe_csc_symv(Mf, w + (size_t)col * nf, mw + (size_t)col * nf);
+    sq_gemm(1, md->n, ncol, (int)nf, 1, md->phi, (int)nf, mw, (int)nf, 0, c, md->n);
+    sq_gemm(0, (int)nf, ncol, md->n, -1, md->phi, (int)nf, c, md->n, 1, w, (int)nf);
 }
 
 /* M w of a complex vector (re, im) into mw. */
@@ -501,9 +491,10 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
     int *part_of = NULL, bpx[SBATCH * NPAIR_MAX], bpy[SBATCH * NPAIR_MAX], bkind[SBATCH * NPAIR_MAX],
         pstart[SBATCH + 1], msz[SBATCH * NSIDE];
     fe_int nf = map->nfree, nF = map->nfull;
-    double *rhs = NULL, *w2 = NULL, *wk = NULL, *mr = NULL, *pc = NULL, *lv = NULL, *mws = NULL, *hm = NULL;
+    double *rhs = NULL, *w2 = NULL, *mr = NULL, *pc = NULL, *lv = NULL, *mws = NULL, *hm = NULL;
     double beta0[SBATCH * NSIDE], worst = 0;
-    double complex *xy = NULL, *ritz = NULL, *kb = NULL, *mb = NULL, *tmp = NULL;
+    double complex *xy = NULL, *ritz = NULL, *kb = NULL, *mb = NULL, *tmp = NULL, *uv[2 * LM_MAX];
+    double *cf = NULL, *rr = NULL; /* coefficient blocks (nm x 4 LM_MAX), their shapes (nfree x 4 LM_MAX) */
     const double complex *bvec[SBATCH * (2 + 3 * NSIDE * LM_MAX)], *wt[SBATCH * NSIDE];
     double complex (*t_st)[NPAIR_MAX] = NULL;
     double alpha = o ? o->rayleigh_alpha : 0, beta = o ? o->rayleigh_beta : 0;
@@ -515,18 +506,19 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
     xy = sq_calloc((size_t)(2 * SBATCH + 2) * (size_t)nF, sizeof *xy); /* X, Y of each mode; F_X, F_Y */
     tmp = sq_malloc((size_t)(nf ? nf : 1) * sizeof *tmp);
     w2 = sq_malloc((size_t)nm * sizeof *w2);
-    wk = sq_malloc((size_t)nm * sizeof *wk);
-    mr = sq_malloc((size_t)(nf ? nf : 1) * sizeof *mr);
+    mr = sq_malloc((size_t)(nf ? nf : 1) * 2 * SBATCH * NSIDE * sizeof *mr);
     rhs = sq_malloc((size_t)SBATCH * NSIDE * 2 * (size_t)(nf ? nf : 1) * sizeof *rhs);
-    pc = sq_malloc((size_t)nm * sizeof *pc);
+    pc = sq_malloc((size_t)nm * 2 * SBATCH * NSIDE * sizeof *pc);
     lv = sq_malloc((size_t)SBATCH * NSIDE * LM_MAX * 2 * (size_t)(nf ? nf : 1) * sizeof *lv);
     mws = sq_malloc((size_t)SBATCH * NSIDE * 2 * (size_t)(nf ? nf : 1) * sizeof *mws);
     hm = sq_malloc((size_t)SBATCH * NSIDE * LM_MAX * LM_MAX * sizeof *hm);
     kb = sq_malloc((size_t)SBATCH * NPAIR_MAX * (FE_MAX_ESETS + 1) * sizeof *kb);
     mb = sq_malloc((size_t)SBATCH * NPAIR_MAX * (FE_MAX_ESETS + 1) * sizeof *mb);
     t_st = sq_malloc(FE_MAX_SENS * sizeof *t_st);
-    if (!out->sens[i] || !part_of || !xy || !tmp || !w2 || !wk || !mr || !rhs || !kb || !mb || !pc || !lv || !mws ||
-        !hm || !t_st) {
+    cf = sq_malloc((size_t)nm * 4 * LM_MAX * sizeof *cf);
+    rr = sq_malloc((size_t)(nf ? nf : 1) * 4 * LM_MAX * sizeof *rr);
+    if (!out->sens[i] || !part_of || !xy || !tmp || !w2 || !mr || !rhs || !kb || !mb || !pc || !lv || !mws ||
+        !hm || !t_st || !cf || !rr) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
@@ -555,8 +547,13 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
             double complex lam = md->real_per_s + I * 2 * SQ_PI * md->freq_hz;
             double complex *X = xy + (size_t)(2 * v) * nF, *Y = X + nF;
             int a = 0, c;
-            shape_c(map, &out->modes, qx, NULL, tmp, X);
-            shape_c(map, &out->modes, qy, NULL, tmp, Y);
+            double complex *xyv[2];
+            xyv[0] = X, xyv[1] = Y;
+            for (j = 0; j < nm; j++) {
+                cf[j] = creal(qx[j]), cf[nm + j] = cimag(qx[j]);
+                cf[2 * nm + j] = creal(qy[j]), cf[3 * nm + j] = cimag(qy[j]);
+            }
+            shapes_c(map, &out->modes, 2, cf, rr, tmp, xyv);
             memset(FX, 0, 2 * (size_t)nF * sizeof *FX);
             for (c = 0; c < out->cs.np && a < na; c++) {
                 const fe_contact_pair *p;
@@ -590,31 +587,37 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
             pstart[v] = npair;
             bpx[npair] = 2 * v, bpy[npair] = 2 * v + 1, bkind[npair++] = 2; /* (X, Y): both forms */
             for (sd = NSIDE * v; sd < NSIDE * (v + 1); sd++) {
-                double z[LM_MAX * LM_MAX], th[LM_MAX];
+                double z[LM_MAX * LM_MAX], zt[LM_MAX * LM_MAX], th[LM_MAX];
                 const double *vb = lv + (size_t)sd * LM_MAX * 2 * nf;
                 int ms = msz[sd], r;
                 if (ms == 0) continue;
                 if ((rc = ritz_pairs(ms, hm + (size_t)sd * LM_MAX * LM_MAX, z, th, err)) != SQ_OK) goto done;
-                for (l = 0; l < ms; l++, nvec += 3) {
-                    double complex *U = ritz + (size_t)(nvec - 2 * nb) * nF;
+                /* u_l = V z_l (real and imaginary parts: V's columns at stride 2 nf; z row-major) */
+                for (r = 0; r < ms; r++)
+                    for (l = 0; l < ms; l++) zt[l * ms + r] = z[r * ms + l];
+                sq_gemm(0, (int)nf, ms, ms, 1, vb, 2 * (int)nf, zt, ms, 0, rr, (int)nf);
+                sq_gemm(0, (int)nf, ms, ms, 1, vb + nf, 2 * (int)nf, zt, ms, 0, rr + (size_t)ms * nf, (int)nf);
+                for (l = 0; l < ms; l++) {
+                    double complex *U = ritz + (size_t)(nvec - 2 * nb + 3 * l) * nF;
+                    const double *ur = rr + (size_t)l * nf, *ui = rr + (size_t)(ms + l) * nf;
                     fe_int d;
-                    for (d = 0; d < nf; d++) {
-                        double complex u = 0;
-                        for (r = 0; r < ms; r++) {
-                            const double *vr = vb + (size_t)r * 2 * nf;
-                            u += z[r * ms + l] * (vr[d] + I * vr[nf + d]);
-                        }
-                        tmp[d] = u;
-                    }
+                    for (d = 0; d < nf; d++) tmp[d] = ur[d] + I * ui[d];
                     expand_c(map, tmp, U);
+                }
+                /* X_l, X'_l: the weights w_i c_l(w_i^2) and w_i w_i^2 c_l(w_i^2), one product */
+                for (l = 0; l < ms; l++) {
+                    double *c0 = cf + (size_t)(4 * l) * nm;
                     for (j = 0; j < nm; j++) {
-                        double dd = 1 - w2[j] * th[l];
-                        wk[j] = beta0[sd] * z[l] / (dd > 1e-12 ? dd : 1e-12);
+                        double dd = 1 - w2[j] * th[l], cl = beta0[sd] * z[l] / (dd > 1e-12 ? dd : 1e-12);
+                        c0[j] = cl * creal(wt[sd][j]), c0[nm + j] = cl * cimag(wt[sd][j]);
+                        c0[2 * nm + j] = w2[j] * c0[j], c0[3 * nm + j] = w2[j] * c0[nm + j];
                     }
-                    shape_c(map, &out->modes, wt[sd], wk, tmp, U + nF);
-                    for (j = 0; j < nm; j++) wk[j] *= w2[j];
-                    shape_c(map, &out->modes, wt[sd], wk, tmp, U + 2 * (size_t)nF);
-                    for (r = 0; r < 3; r++) bvec[nvec + r] = U + (size_t)r * nF;
+                    uv[2 * l] = ritz + (size_t)(nvec - 2 * nb + 3 * l + 1) * nF;
+                    uv[2 * l + 1] = uv[2 * l] + nF;
+                }
+                shapes_c(map, &out->modes, 2 * ms, cf, rr, tmp, uv);
+                for (l = 0; l < ms; l++, nvec += 3) {
+                    for (r = 0; r < 3; r++) bvec[nvec + r] = ritz + (size_t)(nvec - 2 * nb + r) * nF;
                     bpx[npair] = nvec + 1, bpy[npair] = nvec, bkind[npair++] = 0; /* (X_l, u_l): dK */
                     bpx[npair] = nvec + 2, bpy[npair] = nvec, bkind[npair++] = 1; /* (X'_l, u_l): dM */
                 }
@@ -721,7 +724,6 @@ done:
     sq_free(ritz);
     sq_free(tmp);
     sq_free(w2);
-    sq_free(wk);
     sq_free(mr);
     sq_free(rhs);
     sq_free(pc);
@@ -731,5 +733,7 @@ done:
     sq_free(kb);
     sq_free(mb);
     sq_free(t_st);
+    sq_free(cf);
+    sq_free(rr);
     return rc;
 }

@@ -17,9 +17,10 @@
 #define F_CHECK 16000
 #define DISC_PAD "vehicle_configs/benchmarks/disc_pad.yaml"
 
-/* Runs the study of config with the base settings plus extra ones; the caller frees r and s. */
+/* Runs the study of config with the base settings plus up to three extra ones (NULL: none); the
+ * caller frees r and s. */
 static void run_study(const char *config, const char *const *base, int nbase, const char *extra, const char *extra2,
-                      fe_cea_study *s, fe_cea_run *r)
+                      const char *extra3, fe_cea_study *s, fe_cea_run *r)
 {
     const char *sets[NSETS_MAX];
     sq_error e;
@@ -28,6 +29,7 @@ static void run_study(const char *config, const char *const *base, int nbase, co
     for (k = 0; k < nbase; k++) sets[n++] = base[k];
     if (extra) sets[n++] = extra;
     if (extra2) sets[n++] = extra2;
+    if (extra3) sets[n++] = extra3;
     sq_error_clear(&e);
     cr_assert_eq(fe_cea_study_load(config, sets, n, s, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(fe_cea_study_run(s, r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
@@ -78,7 +80,7 @@ static void check_fd(const char *config, const char *const *base, int nbase, con
     fe_cea_study s0;
     fe_cea_run r0;
     int i, k, checked = 0;
-    run_study(config, base, nbase, NULL, NULL, &s0, &r0);
+    run_study(config, base, nbase, NULL, NULL, NULL, &s0, &r0);
     cr_assert(r0.nsens[0] > 0, "no unstable mode at the base");
     for (i = 0; i < nc; i++) {
         int j = param_index(&r0, c[i].param);
@@ -93,8 +95,8 @@ static void check_fd(const char *config, const char *const *base, int nbase, con
             snprintf(a2, sizeof a2, c[i].fmt2, c[i].scale * vp);
             snprintf(b2, sizeof b2, c[i].fmt2, c[i].scale * vm);
         }
-        run_study(config, base, nbase, a, c[i].fmt2 ? a2 : NULL, &sp, &rp);
-        run_study(config, base, nbase, b, c[i].fmt2 ? b2 : NULL, &sm, &rm);
+        run_study(config, base, nbase, a, c[i].fmt2 ? a2 : NULL, "cea.sensitivities=false", &sp, &rp);
+        run_study(config, base, nbase, b, c[i].fmt2 ? b2 : NULL, "cea.sensitivities=false", &sm, &rm);
         cr_log_info("%s: %d / %d / %d points closed", c[i].param, r0.contact.nactive, rp.contact.nactive, rm.contact.nactive);
         for (k = 0; k < r0.nsens[0]; k++) {
             dmax = fmax(dmax, fabs(r0.sens[0][k].d_real[j]));
@@ -194,4 +196,21 @@ Test(sens, pad_on_belt_eigenvalue_derivative_matches_the_closed_form)
         }
         cr_expect(unstable == (a == 1), "mu %.2f: %d unstable (critical 0.2887 undamped)", mus[a], unstable);
     }
+}
+
+Test(sens, corner_joint_stiffnesses_match_finite_differences_of_full_reanalyses, .timeout = 1800)
+{
+    /* the coarse corner, its basis to 10 kHz (96 modes), the modes below 70 % of it (4.1 and
+     * 6.2 kHz); the bearing at its deck stiffness (its relinearisation at the new load is what the
+     * sensitivities leave out). A factor on a joint's penalty is one on its stick stiffness too
+     * (joints.*.stick_ratio x penalty). Measured: real parts within 0.17 %, frequencies within
+     * 0.05 % (with the basis to 15.8 kHz: 0.7 % and 0.1 % for every mode below 99 % of its top). */
+    const char *base[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.mu=[0.4]", "cea.modes=200",
+                          "cea.f_max_hz=10000", "output.vtu_modes=0", "cea.sensitivity_modes=16",
+                          "bearing.at_operating_load=false"};
+    const fd_case c[] = {
+        {"joint piston", "joints.piston.penalty_Pa_per_m=%.12g", NULL, 1, 2e12, 1e-3},
+        {"joint fingers", "joints.fingers.penalty_Pa_per_m=%.12g", NULL, 1, 2e12, 1e-3},
+    };
+    check_fd("vehicle_configs/corner_compact_ehps.yaml", base, 7, c, 2, 1e-3, 7000);
 }
