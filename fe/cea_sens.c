@@ -98,7 +98,7 @@ static int static_state(fe_cea_study *s, fe_cea_run *out, const int *part_of, co
     fe_contact_set sets[1 + FE_MAX_JOINTS];
     fe_int nf = map->nfree, nF = map->nfull, k;
     int j, i, it, rc, nsets = 1 + out->njcs, nst = 0;
-    double *g = NULL, *rhs = NULL, *dq = NULL, *dv = NULL, *y = NULL;
+    double *g = NULL, *rhs = NULL, *dq = NULL, *dv = NULL, *y = NULL, *mx = NULL;
     fe_chol *F = NULL;
     for (j = 0; j < out->nsparam; j++) nst += out->sparam[j].statics;
     if (nst == 0) return SQ_OK;
@@ -109,9 +109,10 @@ static int static_state(fe_cea_study *s, fe_cea_run *out, const int *part_of, co
     dq = sq_calloc((size_t)out->nsparam * (size_t)(nf ? nf : 1), sizeof *dq);
     dv = sq_malloc((size_t)nF * sizeof *dv);
     y = sq_malloc((size_t)nF * sizeof *y);
+    mx = sq_malloc((size_t)(nf ? nf : 1) * sizeof *mx);
     out->sens_dkn = sq_calloc((size_t)out->nsparam * (size_t)(out->cs.np ? out->cs.np : 1), sizeof *out->sens_dkn);
     out->sens_dN0 = sq_calloc((size_t)out->nsparam * (size_t)(out->cs.np ? out->cs.np : 1), sizeof *out->sens_dN0);
-    if (!g || !rhs || !dq || !dv || !y || !out->sens_dkn || !out->sens_dN0) {
+    if (!g || !rhs || !dq || !dv || !y || !mx || !out->sens_dkn || !out->sens_dN0) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
@@ -132,6 +133,10 @@ static int static_state(fe_cea_study *s, fe_cea_run *out, const int *part_of, co
             if ((rc = fe_contact_tangent_defect(map, sets, nsets, &out->contact, dv, y, err)) != SQ_OK) goto done;
             for (k = 0; k < nF; k++) y[k] = -y[k];
             fe_restrict_add(map, y, r);
+            if (out->sens_sigma != 0) { /* the factor is of K_sys - sigma M: its sigma M x too */
+                fe_csc_symv(out->contact.sys.M, x, mx);
+                for (k = 0; k < nf; k++) r[k] -= out->sens_sigma * mx[k];
+            }
             if ((rc = fe_chol_solve(F, r, 1, err)) != SQ_OK) goto done;
             change = size = 0;
             for (k = 0; k < nf; k++) {
@@ -178,6 +183,7 @@ done:
     sq_free(dq);
     sq_free(dv);
     sq_free(y);
+    sq_free(mx);
     return rc;
 }
 
@@ -214,8 +220,12 @@ int fe_cea_sens_setup(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog,
         }
     }
     /* the factor of the pressed system: the static state's change and the basis' */
-    if ((rc = fe_chol_factor(out->contact.sys.K, NULL, 0, &out->sens_F, NULL, err)) == SQ_OK)
-        rc = static_state(s, out, part_of, prog, err);
+    rc = SQ_OK;
+    if (!out->sens_F) { /* the real modes took the dense path: a factor of K itself */
+        out->sens_sigma = 0;
+        rc = fe_chol_factor(out->contact.sys.K, NULL, 0, &out->sens_F, NULL, err);
+    }
+    if (rc == SQ_OK) rc = static_state(s, out, part_of, prog, err);
     sq_free(part_of);
     return rc;
 }
@@ -314,12 +324,13 @@ static double complex joint_form(const fe_cea_run *out, int jn, int first, const
  * met through the friction's coupling (the symmetric system's residual lies in the span): with
  * F_X = A_f X, F_Y = A_f^T Y its effect on the eigenvalue is
  *   -sum_i ( y_i [G(w_i^2) F_X]^T + x_i [G(w_i^2) F_Y]^T ) (dK - w_i^2 dM) phi_i.
- * G(s) F = (I - s T)^-1 g0 with T = P K^-1 M (M-self-adjoint on the complement, its eigenvalues
- * 1 / w_j^2 of the modes outside the basis) and g0 = P K^-1 F: one Krylov space of T from g0
- * serves every shift. Lanczos in the M-inner product (complex vectors, Hermitian; full
+ * G(s) F = (I - (s - sigma) T)^-1 g0 with T = P (K - sigma M)^-1 M (M-self-adjoint on the
+ * complement, its eigenvalues 1 / (w_j^2 - sigma) of the modes outside the basis; sigma the real
+ * modes' shift, below every mode, whose factor is kept for this) and g0 = P (K - sigma M)^-1 F:
+ * one Krylov space of T from g0 serves every shift. Lanczos in the M-inner product (complex vectors, Hermitian; full
  * re-orthogonalisation, and the projection P after every solve, without which K^-1 drifts back
  * into the basis' low modes) gives T ~ V H V^H M and its Ritz pairs (theta_l, u_l = V z_l):
- *   G(s) F ~ sum_l u_l c_l(s),   c_l(s) = beta0 z_l[0] / (1 - s theta_l).
+ *   G(s) F ~ sum_l u_l c_l(s),   c_l(s) = beta0 z_l[0] / (1 - (s - sigma) theta_l).
  * So the effect is -sum_l (u_l^T dK X_l - u_l^T dM X'_l) per side, X_l = sum_i w_i c_l(w_i^2)
  * phi_i, X'_l = sum_i w_i w_i^2 c_l(w_i^2) phi_i (w = y with F_X, x with F_Y). The power series
  * sum_k s^k T^k g0 converges as (w_i / w_N+1)^2k, not at all for the basis' top modes; Lanczos
@@ -401,7 +412,7 @@ static int ritz_pairs(int m, const double *h, double *z, double *theta, sq_error
 
 /* Whether m Lanczos steps (the next vector's norm beta) give every shift sigma_i = w_i^2 of the
  * basis its solution (I - sigma_i T)^-1 g0 to LTOL, weighted by |wt_i| sigma_i; *res the ratio. */
-static int lanczos_converged(int m, const double *h, double beta, int nm, const double *w2,
+static int lanczos_converged(int m, const double *h, double beta, int nm, const double *w2, double sigma,
                              const double complex *wt, double *res, sq_error *err)
 {
     double z[LM_MAX * LM_MAX], th[LM_MAX], num = 0, size = 0;
@@ -410,11 +421,11 @@ static int lanczos_converged(int m, const double *h, double beta, int nm, const 
     for (j = 0; j < nm; j++) {
         double cm = 0, c2 = 0, g = cabs(wt[j]) * w2[j];
         for (l = 0; l < m; l++) {
-            double d = 1 - w2[j] * th[l], cl = z[l] / (d > 1e-12 ? d : 1e-12);
+            double d = 1 - (w2[j] - sigma) * th[l], cl = z[l] / (d > 1e-12 ? d : 1e-12);
             cm += z[(m - 1) * m + l] * cl;
             c2 += cl * cl;
         }
-        num += g * w2[j] * beta * fabs(cm);
+        num += g * (w2[j] - sigma) * beta * fabs(cm);
         size += g * sqrt(c2);
     }
     *res = size > 0 ? num / size : 0;
@@ -454,7 +465,7 @@ static int lanczos_batch(const fe_cea_run *out, int ns, const double complex *co
             } else if (nrm <= 1e-12 * fabs(h[(st - 1) * LM_MAX + st - 1])) {
                 done = 1; /* the Krylov space is exhausted: exact */
             } else {
-                if ((done = lanczos_converged(st, h, nrm, nm, w2, wt[sd], &res, err)) < 0) return err->status;
+                if ((done = lanczos_converged(st, h, nrm, nm, w2, out->sens_sigma, wt[sd], &res, err)) < 0) return err->status;
                 if (!done && st == LM_MAX) {
                     *worst = fmax(*worst, res);
                     done = 1;
@@ -608,7 +619,8 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
                 for (l = 0; l < ms; l++) {
                     double *c0 = cf + (size_t)(4 * l) * nm;
                     for (j = 0; j < nm; j++) {
-                        double dd = 1 - w2[j] * th[l], cl = beta0[sd] * z[l] / (dd > 1e-12 ? dd : 1e-12);
+                        double dd = 1 - (w2[j] - out->sens_sigma) * th[l];
+                        double cl = beta0[sd] * z[l] / (dd > 1e-12 ? dd : 1e-12);
                         c0[j] = cl * creal(wt[sd][j]), c0[nm + j] = cl * cimag(wt[sd][j]);
                         c0[2 * nm + j] = w2[j] * c0[j], c0[3 * nm + j] = w2[j] * c0[nm + j];
                     }

@@ -569,7 +569,10 @@ static int sensitivities(fe_cea_study *s, fe_cea_run *out, const sens_keep *kept
             }
             best_i[slot] = i, best_c[slot] = c, best_id[slot] = id > 0 ? id : -1 - slot;
         }
-    if (nbest == 0) return SQ_OK;
+    if (nbest == 0) {
+        fe_chol_free(&out->sens_F); /* nothing to differentiate: the kept factor goes */
+        return SQ_OK;
+    }
     /* the parameters, the pressed system's factor and the static state's change: only for a run
      * with a mode to differentiate */
     if ((rc = fe_cea_sens_setup(s, out, prog, err)) != SQ_OK) return rc;
@@ -621,7 +624,10 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     if ((rc = fe_cea_study_static(s, out, NULL, 1, NULL, prog, err)) != SQ_OK) return rc;
     map = out->dofs;
     sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
-    rc = fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
+    /* the factor of K - sigma M is the sensitivities' too (their basis' change and static state) */
+    rc = s->sensitivities ? fe_modes_solve_keep(&out->contact.sys, &s->modes, &out->modes, &out->sens_F,
+                                                &out->sens_sigma, prog, err)
+                          : fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
     if (rc < 0) goto done;
     if (rc == SQ_WARN_NOT_CONVERGED)
         sq_warn(&out->warn, rc, "real modes",

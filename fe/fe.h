@@ -329,6 +329,11 @@ typedef struct fe_modes {
 
 int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
                    const sq_progress *prog, sq_error *err);
+/* The same, handing the factor of K - sigma M it solved with to *factor (and sigma, below every
+ * mode, to *sigma) for the caller to reuse and free; *factor NULL where it took none (a small
+ * model's dense path, or an error). */
+int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *out, struct fe_chol **factor,
+                        double *sigma, const sq_progress *prog, sq_error *err);
 void fe_modes_free(fe_modes *md);
 
 /* Static (Guyan) condensation of the stiffness onto the 6 DOFs of each reference node:

@@ -259,7 +259,9 @@ typedef struct fe_cea_run {
     fe_cea_sens *sens[64];
     double *sens_dkn;        /* [nsparam * cs.np] the pads' tangent change by the static state, N/m per unit (NULL: none) */
     double *sens_dN0;        /* [nsparam * cs.np] their normal force's, N per unit */
-    struct fe_chol *sens_F;  /* the factor of contact.sys.K the sensitivities solve with */
+    struct fe_chol *sens_F;  /* the factor of contact.sys.K - sens_sigma M the sensitivities solve with
+                              * (the real modes' own, kept; or one of K, sigma 0) */
+    double sens_sigma;
 } fe_cea_run;
 
 extern const sq_schema fe_cea_schema;

@@ -96,6 +96,12 @@ done:
 int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
                    const sq_progress *prog, sq_error *err)
 {
+    return fe_modes_solve_keep(sys, o, out, NULL, NULL, prog, err);
+}
+
+int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *out, fe_chol **factor,
+                        double *sigma_out, const sq_progress *prog, sq_error *err)
+{
     const fe_int n = sys->K->n;
     fe_chol *F = NULL;
     double sigma = -pow(2 * SQ_PI * (o->shift_hz > 0 ? o->shift_hz : 1.0), 2);
@@ -103,6 +109,7 @@ int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
     double *resid = NULL, *v = NULL, *workd = NULL, *workl = NULL, *d = NULL, *z = NULL, *tmp = NULL;
     int rc = SQ_OK, iter = 0, i, k;
     memset(out, 0, sizeof *out);
+    if (factor) *factor = NULL;
     if (!sys->M) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no mass matrix");
     if (n < 2) return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, NULL, NULL, NULL,
                                    "the model has %lld free DOFs", (long long)n);
@@ -221,6 +228,11 @@ int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
     }
     sq_progress_report(prog, "modes", 1.0);
 done:
+    if (factor && rc >= 0) { /* the caller's now */
+        *factor = F;
+        *sigma_out = sigma;
+        F = NULL;
+    }
     fe_chol_free(&F);
     sq_free(resid);
     sq_free(v);
