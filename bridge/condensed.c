@@ -60,11 +60,12 @@ static int cerr(sq_error *err, const char *path, int line, const char *what)
 
 int br_condensed_read(const char *path, br_condensed *c, sq_error *err)
 {
-    FILE *f = fopen(path, "r");
+    const char *why = NULL;
+    FILE *f = sq_input_open(path, "r", &why);
     char line[65536];
     int ln = 0, have_format = 0, nref = -1, nnode = 0, n = -1, row = 0, rc = SQ_OK, ended = 0;
     memset(c, 0, sizeof *c);
-    if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s", strerror(errno));
+    if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s", why);
     while (fgets(line, sizeof line, f)) {
         char key[32];
         ln++;

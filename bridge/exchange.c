@@ -136,13 +136,14 @@ static int rerr(sq_error *err, const char *path, int line, const char *fmt, cons
 
 int br_read(const char *path, br_case **out, int *nout, sq_error *err)
 {
-    FILE *f = fopen(path, "r");
+    const char *why = NULL;
+    FILE *f = sq_input_open(path, "r", &why);
     char line[4096];
     int ln = 0, have_format = 0, have_units = 0, rc = SQ_OK, n = 0, cap = 0;
     br_case *cases = NULL, *cur = NULL;
     *out = NULL;
     *nout = 0;
-    if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s", strerror(errno));
+    if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s", why);
     while (fgets(line, sizeof line, f)) {
         char key[32];
         ln++;

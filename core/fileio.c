@@ -1,4 +1,5 @@
-/* fileio.c: atomic file writes (temporary name + rename) and directory creation. */
+/* fileio.c: atomic file writes (temporary name + rename), directory creation, and the input side:
+ * regular files only, lines with their control bytes found. */
 #define _POSIX_C_SOURCE 200809L
 #include "sq.h"
 
@@ -92,4 +93,41 @@ int sq_path_beside(const char *file, const char *rel, char *out, size_t n, sq_er
     const char *slash = strrchr(file, '/');
     if (rel[0] == '/' || !slash) return sq_pathf(out, n, err, "%s", rel);
     return sq_pathf(out, n, err, "%.*s/%s", (int)(slash - file), file, rel);
+}
+
+FILE *sq_input_open(const char *path, const char *mode, const char **why)
+{
+    struct stat st;
+    FILE *f;
+    if (stat(path, &st) != 0) { /* before fopen: opening a pipe would wait for a writer */
+        *why = strerror(errno);
+        return NULL;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        errno = S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
+        *why = S_ISDIR(st.st_mode) ? "it is a directory, not a file"
+                                   : "not a regular file (a device, pipe or socket has no end a reader can trust)";
+        return NULL;
+    }
+    if (!(f = fopen(path, mode))) *why = strerror(errno);
+    return f;
+}
+
+int sq_read_line(FILE *f, char **buf, size_t *cap, size_t *len, size_t *bad_col)
+{
+    ssize_t n;
+    size_t k;
+    errno = 0;
+    n = getline(buf, cap, f);
+    if (n < 0) return errno == ENOMEM ? SQ_ERR_NOMEM : 0;
+    *len = (size_t)n;
+    *bad_col = 0;
+    for (k = 0; k < *len; k++) {
+        unsigned char c = (unsigned char)(*buf)[k];
+        if ((c < 0x20 && c != '\t' && c != '\r' && c != '\n') || c == 0x7f) {
+            *bad_col = k + 1;
+            break;
+        }
+    }
+    return 1;
 }

@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <stdarg.h>
 #include <complex.h>
+#include <stdio.h>
 
 #define SQ_VERSION "0.1.0"
 #define SQ_PI 3.14159265358979323846
@@ -125,6 +126,14 @@ int sq_pathf(char *out, size_t n, sq_error *err, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
+/* Opens an input file for reading: NULL if it cannot be opened or is not a regular file (a
+ * directory, a device such as /dev/zero, a pipe: none has an end a reader can trust), *why then
+ * the reason (a static text). */
+FILE *sq_input_open(const char *path, const char *mode, const char **why);
+/* Reads one line of a text file into *buf (grown as needed, NUL-terminated, the newline kept):
+ * 1 a line, 0 end of file, SQ_ERR_NOMEM. *bad_col is the 1-based column of its first control byte
+ * (NUL or below 0x20 other than tab, CR, LF; or DEL), 0 for none: text input holds none. */
+int sq_read_line(FILE *f, char **buf, size_t *cap, size_t *len, size_t *bad_col);
 /* rel against the directory of file (rel absolute: itself), as configs name their files. */
 int sq_path_beside(const char *file, const char *rel, char *out, size_t n, sq_error *err);
 
@@ -140,6 +149,7 @@ typedef struct sq_node {
     const char *file;      /* owned by the document */
     int line, col;         /* 1-based; line 0 for override nodes */
     size_t n;              /* number of children */
+    size_t cap;            /* room in kids (and keys, key_line, key_col) */
     char **keys;           /* [n] map keys (MAP) */
     int *key_line, *key_col; /* [n] marks of the keys (MAP) */
     struct sq_node **kids; /* [n] children */

@@ -43,32 +43,37 @@ void sq_node_free(sq_node *n)
     sq_free(n);
 }
 
-/* Appends kid (and key for maps); takes ownership of kid and key even on failure. */
+/* Appends kid (and key for maps); takes ownership of kid and key even on failure. Room grows
+ * by doubling: a list of n items costs O(n), not n reallocations. */
 int sq_node_add(sq_node *parent, char *key, int kline, int kcol, sq_node *kid)
 {
-    size_t m = parent->n + 1;
-    sq_node **kids = sq_realloc(parent->kids, m * sizeof *kids);
-    if (!kids) goto fail;
-    parent->kids = kids;
+    if (parent->n == parent->cap) {
+        size_t m = parent->cap ? 2 * parent->cap : 4;
+        sq_node **kids = sq_realloc(parent->kids, m * sizeof *kids);
+        if (!kids) goto fail;
+        parent->kids = kids;
+        if (parent->kind == SQ_NODE_MAP) {
+            char **keys = sq_realloc(parent->keys, m * sizeof *keys);
+            int *kl, *kc;
+            if (!keys) goto fail;
+            parent->keys = keys;
+            kl = sq_realloc(parent->key_line, m * sizeof *kl);
+            if (!kl) goto fail;
+            parent->key_line = kl;
+            kc = sq_realloc(parent->key_col, m * sizeof *kc);
+            if (!kc) goto fail;
+            parent->key_col = kc;
+        }
+        parent->cap = m;
+    }
     if (parent->kind == SQ_NODE_MAP) {
-        char **keys = sq_realloc(parent->keys, m * sizeof *keys);
-        int *kl, *kc;
-        if (!keys) goto fail;
-        parent->keys = keys;
-        kl = sq_realloc(parent->key_line, m * sizeof *kl);
-        if (!kl) goto fail;
-        parent->key_line = kl;
-        kc = sq_realloc(parent->key_col, m * sizeof *kc);
-        if (!kc) goto fail;
-        parent->key_col = kc;
-        keys[parent->n] = key;
-        kl[parent->n] = kline;
-        kc[parent->n] = kcol;
+        parent->keys[parent->n] = key;
+        parent->key_line[parent->n] = kline;
+        parent->key_col[parent->n] = kcol;
     } else {
         sq_free(key);
     }
-    kids[parent->n] = kid;
-    parent->n = m;
+    parent->kids[parent->n++] = kid;
     return SQ_OK;
 fail:
     sq_free(key);
@@ -168,7 +173,59 @@ typedef struct frame {
     sq_node *node;
     char *key; /* pending key of a map, NULL when a key is expected */
     int kline, kcol;
+    size_t *ht, hcap; /* a map's keys hashed (index + 1; 0 empty), past HASH_FROM keys */
 } frame;
+
+#define HASH_FROM 16 /* keys a map scans linearly for a duplicate before it hashes them */
+
+static size_t key_hash(const char *s)
+{
+    size_t h = 1469598103934665603u; /* FNV-1a */
+    for (; *s; s++) h = (h ^ (unsigned char)*s) * 1099511628211u;
+    return h;
+}
+
+/* The index of key in the map of frame f, or -1; the hash table grown (rebuilt at half load) as
+ * the map grows. SQ_ERR_NOMEM through *rc. */
+static long find_key(frame *f, const char *key, int *rc)
+{
+    sq_node *m = f->node;
+    size_t i, h;
+    *rc = SQ_OK;
+    if (m->n < HASH_FROM) {
+        for (i = 0; i < m->n; i++)
+            if (strcmp(m->keys[i], key) == 0) return (long)i;
+        return -1;
+    }
+    if (2 * m->n >= f->hcap) { /* (re)build: a power of two, at most half full */
+        size_t c = 64, *t;
+        while (c < 4 * m->n) c *= 2;
+        if (!(t = sq_calloc(c, sizeof *t))) {
+            *rc = SQ_ERR_NOMEM;
+            return -1;
+        }
+        sq_free(f->ht);
+        f->ht = t;
+        f->hcap = c;
+        for (i = 0; i < m->n; i++) {
+            for (h = key_hash(m->keys[i]) & (c - 1); t[h]; h = (h + 1) & (c - 1)) {}
+            t[h] = i + 1;
+        }
+    }
+    for (h = key_hash(key) & (f->hcap - 1); f->ht[h]; h = (h + 1) & (f->hcap - 1))
+        if (strcmp(m->keys[f->ht[h] - 1], key) == 0) return (long)(f->ht[h] - 1);
+    return -1;
+}
+
+/* Records the map's newest key (index n - 1) in its hash table, if it has one. */
+static void hash_newest(frame *f)
+{
+    sq_node *m = f->node;
+    size_t h;
+    if (!f->ht || 2 * m->n >= f->hcap) return; /* none yet, or the next find_key rebuilds it */
+    for (h = key_hash(m->keys[m->n - 1]) & (f->hcap - 1); f->ht[h]; h = (h + 1) & (f->hcap - 1)) {}
+    f->ht[h] = m->n;
+}
 
 #define MAX_DEPTH 64
 
@@ -182,7 +239,6 @@ static int parse_err(sq_error *err, const char *file, int line, int col, const c
 static int attach(frame *st, int depth, sq_node *n, const char *file, sq_error *err)
 {
     frame *top = &st[depth - 1];
-    size_t i;
     if (top->node->kind == SQ_NODE_SEQ) {
         if (sq_node_add(top->node, NULL, 0, 0, n) != SQ_OK)
             return sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
@@ -194,9 +250,16 @@ static int attach(frame *st, int depth, sq_node *n, const char *file, sq_error *
             sq_node_free(n);
             return parse_err(err, file, l, c, "%s", "a mapping key must be a plain scalar");
         }
-        for (i = 0; i < top->node->n; i++) {
-            if (strcmp(top->node->keys[i], n->text) == 0) {
+        {
+            int hrc;
+            long at = find_key(top, n->text, &hrc);
+            if (hrc != SQ_OK) {
+                sq_node_free(n);
+                return sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
+            }
+            if (at >= 0) {
                 char first[64], path[512];
+                size_t i = (size_t)at;
                 int l = n->line, c = n->col, d;
                 size_t k = 0;
                 path[0] = '\0';
@@ -229,6 +292,7 @@ static int attach(frame *st, int depth, sq_node *n, const char *file, sq_error *
         return sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
     }
     top->key = NULL;
+    hash_newest(top);
     return SQ_OK;
 }
 
@@ -314,6 +378,9 @@ static int build(yaml_parser_t *p, const char *file, sq_node **root, sq_error *e
         case YAML_MAPPING_END_EVENT: {
             sq_node *n = st[--depth].node;
             st[depth].node = NULL;
+            sq_free(st[depth].ht);
+            st[depth].ht = NULL;
+            st[depth].hcap = 0;
             if (depth == 0) {
                 if (result) sq_node_free(result);
                 result = n;
@@ -331,6 +398,7 @@ static int build(yaml_parser_t *p, const char *file, sq_node **root, sq_error *e
     while (depth > 0) {
         depth--;
         sq_free(st[depth].key);
+        sq_free(st[depth].ht);
         sq_node_free(st[depth].node);
     }
     if (rc != SQ_OK) {
@@ -373,13 +441,13 @@ int sq_doc_load_file(const char *path, sq_doc **doc, sq_error *err)
 {
     yaml_parser_t p;
     FILE *f;
+    const char *why = NULL;
     int rc;
     if (!path || !doc) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL,
                                            "sq_doc_load_file: NULL argument");
     *doc = NULL;
-    f = fopen(path, "rb");
-    if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s",
-                                strerror(errno));
+    f = sq_input_open(path, "rb", &why);
+    if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s", why);
     if (!yaml_parser_initialize(&p)) {
         fclose(f);
         return sq_error_set(err, SQ_ERR_NOMEM, path, 0, 0, NULL, NULL, NULL, NULL);

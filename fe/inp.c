@@ -52,12 +52,14 @@ static int push_file(reader *r, const char *path)
 {
     FILE *f;
     char *name;
+    const char *why = NULL;
     if (r->depth == MAXINC) return fe_inp_rd_err(r, "*INCLUDE nested deeper than %d files", MAXINC);
-    f = fopen(path, "r");
-    if (!f)
-        return sq_error_set(r->err, r->depth ? SQ_ERR_INPUT : SQ_ERR_IO, r->depth ? r->cur_file : path,
-                            r->depth ? r->cur_line : 0, 0, NULL, NULL, NULL, "cannot open %s%s: %s",
-                            r->depth ? "included file " : "", r->depth ? path : "", strerror(errno));
+    errno = 0;
+    f = sq_input_open(path, "r", &why);
+    if (!f) /* an unreadable or non-regular file is an I/O error (3); a missing include the deck's (1) */
+        return sq_error_set(r->err, r->depth && errno == ENOENT ? SQ_ERR_INPUT : SQ_ERR_IO,
+                            r->depth ? r->cur_file : path, r->depth ? r->cur_line : 0, 0, NULL, NULL, NULL,
+                            "cannot open%s%s: %s", r->depth ? " included file " : "", r->depth ? path : "", why);
     if (r->nfiles == 256 || !(name = sq_strdup(path))) {
         fclose(f);
         return fe_inp_nomem(r);
@@ -80,8 +82,10 @@ int fe_inp_next_line(reader *r)
     while (r->depth > 0) {
         FILE *f = r->fp[r->depth - 1];
         char *s;
-        size_t len;
-        if (!fgets(r->line, sizeof r->line, f)) {
+        size_t len, bad;
+        int rc = sq_read_line(f, &r->lbuf, &r->lcap, &len, &bad);
+        if (rc < 0) return fe_inp_nomem(r);
+        if (rc == 0) {
             fclose(f);
             r->depth--;
             continue;
@@ -89,9 +93,12 @@ int fe_inp_next_line(reader *r)
         r->lineno[r->depth - 1]++;
         r->cur_file = r->fname[r->depth - 1];
         r->cur_line = r->lineno[r->depth - 1];
-        len = strlen(r->line);
-        if (len == sizeof r->line - 1 && r->line[len - 1] != '\n')
-            return fe_inp_rd_err(r, "line longer than %d characters", MAXLINE - 2);
+        if (bad)
+            return sq_error_set(r->err, SQ_ERR_INPUT, r->cur_file, r->cur_line, (int)bad, NULL, NULL, NULL,
+                                "control byte 0x%02x in the text (a binary or damaged file?)",
+                                (unsigned char)r->lbuf[bad - 1]);
+        if (len > MAXLINE - 2) return fe_inp_rd_err(r, "line longer than %d characters", MAXLINE - 2);
+        memcpy(r->line, r->lbuf, len + 1);
         s = fe_inp_trim(r->line);
         if (!*s || (s[0] == '*' && s[1] == '*')) continue;
         memmove(r->line, s, strlen(s) + 1);
@@ -622,6 +629,7 @@ static void reader_free(reader *r)
 {
     int i;
     while (r->depth > 0) fclose(r->fp[--r->depth]);
+    free(r->lbuf);
     for (i = 0; i < r->nsets; i++) {
         sq_free(r->sets[i].labels);
         sq_free(r->sets[i].names);

@@ -102,6 +102,8 @@ typedef struct reader {
     int lineno[MAXINC];
     int depth;
     char line[MAXLINE];
+    char *lbuf;           /* the raw line as read (sq_read_line; malloc'ed by getline) */
+    size_t lcap;
     int have_line;        /* line[] holds a pushed-back line */
     const char *cur_file;
     int cur_line;

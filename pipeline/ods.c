@@ -59,12 +59,13 @@ void pl_frame_set(pl_frame *f, const double rot_deg[3], const double origin_m[3]
 
 int pl_ods_read(const char *path, const pl_shapes *sh, const pl_frame *fr, pl_ods *o, sq_error *err)
 {
-    FILE *f = fopen(path, "r");
+    const char *why = NULL;
+    FILE *f = sq_input_open(path, "r", &why);
     char line[4096];
     int ln = 0, at[C_N], have_header = 0, rc = SQ_OK, cap = 0, i;
     memset(o, 0, sizeof *o);
     for (i = 0; i < C_N; i++) at[i] = -1;
-    if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s", strerror(errno));
+    if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s", why);
     while (fgets(line, sizeof line, f)) {
         char *cell[16], *p = line, *s;
         int nc = 0, c, colpos[16];

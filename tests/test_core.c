@@ -219,3 +219,39 @@ Test(core, every_allocation_failure_is_reported)
     }
     cr_expect(ok_seen, "never succeeded within 400 allocations");
 }
+
+/* A map of many keys: each found once (its hash table rebuilt as the map grows past 16, 64, ...
+ * keys), a duplicate among thousands named with the first one's place; a list of thousands kept
+ * in order (room grows by doubling). Issue 17: 80k keys took 18 s in the linear scan. */
+Test(core, large_maps_and_lists_load_and_find_a_late_duplicate)
+{
+    size_t n = 5000, i, k = 0, cap = n * 24 + 64;
+    char *t = malloc(cap), msg[512];
+    sq_doc *d = NULL;
+    sq_error e;
+    const sq_node *root, *lst;
+    cr_assert_not_null(t);
+    for (i = 0; i < n; i++) k += (size_t)snprintf(t + k, cap - k, "key_%zu: %zu\n", i, i);
+    k += (size_t)snprintf(t + k, cap - k, "list: [");
+    for (i = 0; i < n; i++) k += (size_t)snprintf(t + k, cap - k, "%s%zu", i ? ", " : "", i);
+    snprintf(t + k, cap - k, "]\n");
+    sq_error_clear(&e);
+    cr_assert_eq(sq_doc_load_string(t, "big.yaml", &d, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    root = sq_doc_root(d);
+    cr_expect_eq(root->n, n + 1);
+    cr_expect_str_eq(sq_node_get(root, "key_4321")->text, "4321");
+    lst = sq_node_get(root, "list");
+    cr_assert_not_null(lst);
+    cr_expect_eq(lst->n, n);
+    cr_expect_str_eq(lst->kids[n - 1]->text, "4999");
+    sq_doc_free(&d);
+    k = 0;
+    for (i = 0; i < n; i++) k += (size_t)snprintf(t + k, cap - k, "key_%zu: %zu\n", i, i);
+    snprintf(t + k, cap - k, "key_1234: again\n");
+    sq_error_clear(&e);
+    cr_expect_eq(sq_doc_load_string(t, "big.yaml", &d, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "big.yaml:5001:1: key_1234: duplicate key (first given at 1235:1)") != NULL, "%s", msg);
+    sq_doc_free(&d);
+    free(t);
+}

@@ -434,6 +434,63 @@ Test(fe_input, broken_decks_give_one_clear_error)
     }
 }
 
+/* Input that is not text, or not a file (issue 17's reproducers): a NUL or other control byte in
+ * a line is an error at its line and column (it used to drop the line: 5.64 instead of 5.89 kg);
+ * an *INCLUDE of /dev/zero (it never ended), of a directory (it read as empty) and a directory as
+ * the deck are I/O errors (exit 3) naming the file. */
+static int read_deck_bytes(const char *dir, const char *bytes, size_t n, sq_error *e)
+{
+    char path[1200];
+    fe_mesh *m = NULL;
+    FILE *f;
+    int rc;
+    snprintf(path, sizeof path, "%s/deck.inp", dir);
+    cr_assert((f = fopen(path, "wb")) != NULL);
+    cr_assert_eq(fwrite(bytes, 1, n, f), n);
+    fclose(f);
+    sq_error_clear(e);
+    rc = fe_mesh_read_inp(path, &m, e);
+    fe_mesh_free(&m);
+    return rc;
+}
+
+Test(fe_input, control_bytes_and_non_regular_files_are_refused)
+{
+    static const char deck[] = HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n" MAT;
+    const char *cases[][2] = {{"\0", "deck.inp:11:1: control byte 0x00"},
+                              {"1, 1, 2,\0 3", "deck.inp:11:9: control byte 0x00"},
+                              {"1, 1,\x01 2", "deck.inp:11:6: control byte 0x01"}};
+    char dbuf[1024], msg[1200], text[2048];
+    const char *dir = th_tmpdir("ctl", dbuf);
+    size_t head = strlen(HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n"), i;
+    const size_t lens[] = {1, 11, 8};
+    fe_mesh *m = NULL;
+    sq_error e;
+    for (i = 0; i < 3; i++) { /* the control byte put in front of (or inside) the element line */
+        size_t n = 0;
+        memcpy(text, deck, head), n = head;
+        memcpy(text + n, cases[i][0], lens[i]), n += lens[i];
+        memcpy(text + n, deck + head, strlen(deck) - head), n += strlen(deck) - head;
+        cr_expect_eq(read_deck_bytes(dir, text, n, &e), SQ_ERR_INPUT, "case %zu", i);
+        sq_error_format(&e, msg, sizeof msg);
+        cr_expect(strstr(msg, cases[i][1]) != NULL, "case %zu: %s", i, msg);
+    }
+    cr_assert_eq(read_deck_bytes(dir, deck, strlen(deck), &e), SQ_OK, "the clean deck reads");
+    snprintf(text, sizeof text, "%s*INCLUDE, INPUT=/dev/zero\n", deck);
+    cr_expect_eq(read_deck_bytes(dir, text, strlen(text), &e), SQ_ERR_IO);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "deck.inp:18: cannot open included file /dev/zero: not a regular file") != NULL, "%s", msg);
+    snprintf(text, sizeof text, "%s*INCLUDE, INPUT=.\n", deck); /* the deck's own directory */
+    cr_expect_eq(read_deck_bytes(dir, text, strlen(text), &e), SQ_ERR_IO);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "it is a directory") != NULL, "%s", msg);
+    sq_error_clear(&e);
+    cr_expect_eq(fe_mesh_read_inp(dir, &m, &e), SQ_ERR_IO);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "cannot open: it is a directory") != NULL, "%s", msg);
+    fe_mesh_free(&m);
+}
+
 /* Every allocation of reading a deck, building its DOF map and solving it statically can fail:
  * each failure is reported as SQ_ERR_NOMEM (or the error of the step it broke) without a crash or
  * a leak (LeakSanitizer). */
