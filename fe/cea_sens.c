@@ -90,8 +90,9 @@ static int static_loads(fe_cea_study *s, fe_cea_run *out, const int *part_of, do
     return rc;
 }
 
-/* K_t du = dF for every static parameter: on the factor of K_sys, the defect K_t - K_sys
- * (fe_contact_tangent_defect) iterated to 1e-10; the pads' tangent and force changes from du. */
+/* K_t du = dF for every static parameter: on the factor of K_sys - sigma M, the defect
+ * K_t - K_sys + sigma M (fe_contact_tangent_defect) iterated to STATIC_TOL; the pads' tangent and
+ * force changes from du. */
 static int static_state(fe_cea_study *s, fe_cea_run *out, const int *part_of, const sq_progress *prog, sq_error *err)
 {
     const fe_dofmap *map = out->dofs;
@@ -335,9 +336,9 @@ static double complex joint_form(const fe_cea_run *out, int jn, int first, const
  * phi_i, X'_l = sum_i w_i w_i^2 c_l(w_i^2) phi_i (w = y with F_X, x with F_Y). The power series
  * sum_k s^k T^k g0 converges as (w_i / w_N+1)^2k, not at all for the basis' top modes; Lanczos
  * resolves the lowest modes outside the basis (the poles that matter) in its first steps. A side
- * stops when the shifted systems' residuals, sigma_i beta_m |c_m(sigma_i)| over the distance to
- * the nearest pole, weighted by |w_i| w_i^2, fall below LTOL of the solution's size: 8 to 20
- * steps on the benchmarks. */
+ * stops when the shifted systems' residuals, (sigma_i - sigma) beta_m |c_m(sigma_i)|, weighted by
+ * |w_i| w_i^2, fall below LTOL of the solutions' size (1e-3 left one disc-pad slope 0.094 % off):
+ * 10 to 22 steps on the benchmarks. */
 #define LM_MAX 30
 #define LTOL 1e-4
 #define NSIDE 2
@@ -465,7 +466,8 @@ static int lanczos_batch(const fe_cea_run *out, int ns, const double complex *co
             } else if (nrm <= 1e-12 * fabs(h[(st - 1) * LM_MAX + st - 1])) {
                 done = 1; /* the Krylov space is exhausted: exact */
             } else {
-                if ((done = lanczos_converged(st, h, nrm, nm, w2, out->sens_sigma, wt[sd], &res, err)) < 0) return err->status;
+                done = lanczos_converged(st, h, nrm, nm, w2, out->sens_sigma, wt[sd], &res, err);
+                if (done < 0) return err->status;
                 if (!done && st == LM_MAX) {
                     *worst = fmax(*worst, res);
                     done = 1;
@@ -584,7 +586,8 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
                 wt[NSIDE * v + c] = c ? qx : qy; /* F_X's shifted solutions weigh with y, F_Y's with x */
             }
         }
-        if ((rc = lanczos_batch(out, ns, wt, rhs, lv, hm, mws, msz, beta0, w2, mr, pc, &worst, err)) != SQ_OK) goto done;
+        rc = lanczos_batch(out, ns, wt, rhs, lv, hm, mws, msz, beta0, w2, mr, pc, &worst, err);
+        if (rc != SQ_OK) goto done;
         /* the vectors: X, Y of each mode, then per side and Ritz pair u_l, X_l, X'_l (full DOFs) */
         for (nvec = 2 * nb, sd = 0; sd < ns; sd++) nvec += 3 * msz[sd];
         if (nvec - 2 * nb > nvmax) {
