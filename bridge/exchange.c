@@ -134,19 +134,56 @@ static int rerr(sq_error *err, const char *path, int line, const char *fmt, cons
     return sq_error_set(err, SQ_ERR_INPUT, path, line, 0, NULL, NULL, NULL, fmt, arg);
 }
 
+/* The bounds of the values a bridge file may hold (bridge/README.md): those of the vehicle
+ * config's cases and of the corner's connections. */
+#define BR_MAX_SWA_DEG 900.0  /* cases[].steering_wheel_angle_deg */
+#define BR_MAX_LOAD 1e6       /* N, N m: cases[].measured_wheel_loads */
+#define BR_MAX_X0_MM 1e4      /* a point within 10 m of the origin */
+#define BR_MAX_U_MM 1e3       /* connections[].displacement_m: 1 m */
+#define BR_MAX_ROT 3.14159265358979 /* rad: a rotation vector's length is at most pi */
+#define BR_MAX_KROT 1.0       /* connections[].rotation_rad: the knuckle-frame rotation */
+
+static int br_point_check(const double *v, const char *name, const char *path, int ln, sq_error *err)
+{
+    static const char *const what[5] = {"position x0", "displacement u", "rotation r",
+                                        "knuckle-frame displacement ku", "knuckle-frame rotation kr"};
+    static const char *const unit[5] = {"mm", "mm", "rad", "mm", "rad"};
+    static const double lim[5] = {BR_MAX_X0_MM, BR_MAX_U_MM, BR_MAX_ROT, BR_MAX_U_MM, BR_MAX_KROT};
+    int g, k;
+    for (g = 0; g < 5; g++)
+        for (k = 0; k < 3; k++) {
+            double x = v[3 * g + k];
+            if (!isfinite(x))
+                return sq_error_set(err, SQ_ERR_INPUT, path, ln, 0, NULL, NULL, NULL,
+                                    "point %s: its %s is not a number", name, what[g]);
+            if (fabs(x) > lim[g])
+                return sq_error_set(err, SQ_ERR_INPUT, path, ln, 0, NULL, NULL, NULL,
+                                    "point %s: its %s %c = %g %s is beyond the +-%g %s a bridge holds",
+                                    name, what[g], "xyz"[k], x, unit[g], lim[g], unit[g]);
+        }
+    return SQ_OK;
+}
+
 int br_read(const char *path, br_case **out, int *nout, sq_error *err)
 {
     const char *why = NULL;
     FILE *f = sq_input_open(path, "r", &why);
-    char line[4096];
-    int ln = 0, have_format = 0, have_units = 0, rc = SQ_OK, n = 0, cap = 0;
+    char *line = NULL;
+    size_t lcap = 0, llen = 0, bad = 0;
+    int ln = 0, have_format = 0, have_units = 0, rc = SQ_OK, n = 0, cap = 0, got;
     br_case *cases = NULL, *cur = NULL;
     *out = NULL;
     *nout = 0;
     if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s", why);
-    while (fgets(line, sizeof line, f)) {
+    while ((got = sq_read_line(f, &line, &lcap, &llen, &bad)) == 1) {
         char key[32];
         ln++;
+        if (bad) {
+            rc = sq_error_set(err, SQ_ERR_INPUT, path, ln, (int)bad, NULL, NULL, NULL,
+                              "a control byte (0x%02x) in a text file", (unsigned char)line[bad - 1]);
+            break;
+        }
+        if (llen > 4096) { rc = rerr(err, path, ln, "%s", "a line longer than 4096 characters"); break; }
         if (line[0] == '#' || line[0] == '\n') continue;
         if (sscanf(line, "%31s", key) != 1) continue;
         if (!strcmp(key, "format")) {
@@ -168,7 +205,10 @@ int br_read(const char *path, br_case **out, int *nout, sq_error *err)
             continue;
         }
         if (!strcmp(key, "frame")) {
-            if (!strstr(line, "ISO8855-vehicle")) { rc = rerr(err, path, ln, "%s", "frame must be ISO8855-vehicle"); break; }
+            char v[64] = "", extra[2];
+            if (sscanf(line, "frame %63s %1s", v, extra) != 1 || strcmp(v, "ISO8855-vehicle")) {
+                rc = rerr(err, path, ln, "%s", "frame must be 'frame ISO8855-vehicle'"); break;
+            }
             continue;
         }
         if (!have_units) { rc = rerr(err, path, ln, "%s", "the units line must come before the data"); break; }
@@ -183,10 +223,29 @@ int br_read(const char *path, br_case **out, int *nout, sq_error *err)
             }
             cur = &cases[n++];
             memset(cur, 0, sizeof *cur);
-            if (sscanf(line, "case %63s %lf %15s", cur->name, &cur->steering_wheel_angle_deg, cur->loads_source) != 3 ||
-                (strcmp(cur->loads_source, "model") && strcmp(cur->loads_source, "measured"))) {
-                rc = rerr(err, path, ln, "%s", "case: expected name, steering-wheel angle (deg), model|measured");
-                break;
+            {
+                char extra[2];
+                int q;
+                if (sscanf(line, "case %63s %lf %15s %1s", cur->name, &cur->steering_wheel_angle_deg, cur->loads_source,
+                           extra) != 3 ||
+                    (strcmp(cur->loads_source, "model") && strcmp(cur->loads_source, "measured"))) {
+                    rc = rerr(err, path, ln, "%s", "case: expected name, steering-wheel angle (deg), model|measured");
+                    break;
+                }
+                if (!sq_name_ok(cur->name)) {
+                    rc = rerr(err, path, ln, "case name '%s': letters, digits, '_', '-', '.' and '+' only, "
+                              "not starting with '.' or '-' (it names the case's directory)", cur->name);
+                    break;
+                }
+                if (!(fabs(cur->steering_wheel_angle_deg) <= BR_MAX_SWA_DEG)) {
+                    rc = sq_error_set(err, SQ_ERR_INPUT, path, ln, 0, NULL, NULL, NULL,
+                                      "case %s: steering-wheel angle %g deg is not within +-%g deg", cur->name,
+                                      cur->steering_wheel_angle_deg, BR_MAX_SWA_DEG);
+                    break;
+                }
+                for (q = 0; q < n - 1; q++)
+                    if (!strcmp(cases[q].name, cur->name)) break;
+                if (q < n - 1) { rc = rerr(err, path, ln, "case %s is in the file twice (names are unique)", cur->name); break; }
             }
             continue;
         }
@@ -195,9 +254,19 @@ int br_read(const char *path, br_case **out, int *nout, sq_error *err)
             char side[16];
             double v[6];
             int s;
-            if (sscanf(line, "load %15s %lf %lf %lf %lf %lf %lf", side, v, v + 1, v + 2, v + 3, v + 4, v + 5) != 7 ||
+            char extra[2];
+            if (sscanf(line, "load %15s %lf %lf %lf %lf %lf %lf %1s", side, v, v + 1, v + 2, v + 3, v + 4, v + 5,
+                       extra) != 7 ||
                 (strcmp(side, "left") && strcmp(side, "right"))) {
                 rc = rerr(err, path, ln, "%s", "load: expected left|right and six numbers");
+                break;
+            }
+            for (s = 0; s < 6; s++)
+                if (!(fabs(v[s]) <= BR_MAX_LOAD)) break;
+            if (s < 6) {
+                rc = sq_error_set(err, SQ_ERR_INPUT, path, ln, 0, NULL, NULL, NULL,
+                                  "load %s: value %d (%g) is not a number within +-%g N or N m", side, s + 1, v[s],
+                                  BR_MAX_LOAD);
                 break;
             }
             s = strcmp(side, "right") == 0;
@@ -210,18 +279,22 @@ int br_read(const char *path, br_case **out, int *nout, sq_error *err)
             br_point *p;
             int k, known = 0;
             if (cur->np == BR_MAX_POINTS) { rc = rerr(err, path, ln, "%s", "too many points in one case"); break; }
-            if (sscanf(line, "point %15s %31s %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", side, name,
+            char extra[2];
+            if (sscanf(line, "point %15s %31s %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %1s", side, name,
                        v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6, v + 7, v + 8, v + 9, v + 10, v + 11, v + 12, v + 13,
-                       v + 14) != 17 || (strcmp(side, "left") && strcmp(side, "right"))) {
+                       v + 14, extra) != 17 || (strcmp(side, "left") && strcmp(side, "right"))) {
                 rc = rerr(err, path, ln, "%s", "point: expected left|right, name and 15 numbers");
                 break;
             }
             for (k = 0; k < MBD_NPOINTS; k++)
                 if (!strcmp(name, mbd_point_names[k])) known = 1;
             if (!known) { rc = rerr(err, path, ln, "point %s is not a connection point of squeal (see bridge/README.md)", name); break; }
-            for (k = 0; k < 15; k++)
-                if (!isfinite(v[k])) { rc = rerr(err, path, ln, "point %s has a non-finite value", name); break; }
-            if (rc != SQ_OK) break;
+            if ((rc = br_point_check(v, name, path, ln, err)) != SQ_OK) break;
+            if (br_find(cur, strcmp(side, "right") == 0, name)) {
+                rc = sq_error_set(err, SQ_ERR_INPUT, path, ln, 0, NULL, NULL, NULL,
+                                  "point %s (%s side) is twice in case %s", name, side, cur->name);
+                break;
+            }
             p = &cur->pts[cur->np++];
             snprintf(p->name, sizeof p->name, "%s", name);
             p->side = strcmp(side, "right") == 0;
@@ -241,7 +314,10 @@ int br_read(const char *path, br_case **out, int *nout, sq_error *err)
         rc = rerr(err, path, ln, "unknown line '%s'", key);
         break;
     }
+    if (got == SQ_ERR_NOMEM && rc == SQ_OK) rc = sq_error_set(err, SQ_ERR_NOMEM, path, ln, 0, NULL, NULL, NULL, NULL);
+    else if (rc == SQ_OK && ferror(f)) rc = sq_error_set(err, SQ_ERR_IO, path, ln, 0, NULL, NULL, NULL, "read error");
     fclose(f);
+    sq_free(line);
     if (rc == SQ_OK && cur) rc = rerr(err, path, ln, "%s", "the file ends inside a case (no 'end')");
     if (rc == SQ_OK && n == 0) rc = rerr(err, path, ln, "%s", "no case in the file");
     if (rc != SQ_OK) {

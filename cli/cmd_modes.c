@@ -135,9 +135,13 @@ int cmd_condense(const cli_opts *o)
     int rc, i;
     sq_error_clear(&err);
     memset(&c, 0, sizeof c);
+    if (!o->out) {
+        fprintf(stderr, "squeal condense: --out DIR is required (the condensed file is written there)\n");
+        return 1;
+    }
     if ((rc = fe_study_load(o->pos[0], o->sets, o->nsets, &s, &err)) != SQ_OK) return cli_fail(&err, rc);
-    if ((rc = sq_mkdir_p(o->out ? o->out : ".", &err)) != SQ_OK) goto done;
-    if ((rc = sq_path_join(path, sizeof path, o->out ? o->out : ".", s.condensed_file, &err)) != SQ_OK) goto done;
+    if ((rc = sq_mkdir_p(o->out, &err)) != SQ_OK) goto done;
+    if ((rc = sq_path_join(path, sizeof path, o->out, s.condensed_file, &err)) != SQ_OK) goto done;
     if ((rc = fe_study_condense(&s, o->pos[0], path, &c, &prog, &err)) != SQ_OK) goto done;
     if (o->json) {
         sq_json j;

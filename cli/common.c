@@ -17,6 +17,19 @@ static int usage_error(const cli_command *c, const char *what, const char *arg)
     return 1;
 }
 
+/* The positional arguments a command takes: the words of its usage before the first option. */
+static int usage_npos(const char *u)
+{
+    int n = 0;
+    while (*u) {
+        while (*u == ' ') u++;
+        if (!*u || *u == '[' || *u == '-') break;
+        n++;
+        while (*u && *u != ' ') u++;
+    }
+    return n;
+}
+
 int cli_parse(const cli_command *c, int argc, char **argv, cli_opts *o)
 {
     int i;
@@ -60,6 +73,8 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_opts *o)
         }
     }
     if (!o->help && o->npos == 0) return usage_error(c, "missing CONFIG", NULL);
+    if (!o->help && o->npos > usage_npos(c->usage))
+        return usage_error(c, "unexpected argument", o->pos[usage_npos(c->usage)]);
     return 0;
 }
 

@@ -38,10 +38,12 @@ static const cli_command commands[] = {
      "Example: squeal modes vehicle_configs/benchmarks/disc_modes.yaml",
      cmd_modes},
     {"condense", "Static condensation of a part's stiffness onto coupling reference nodes.",
-     "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--json] [--quiet]",
+     "CONFIG.yaml --out DIR [--set key.path=VALUE]... [--json] [--quiet]",
      "CONFIG as for `squeal modes`, plus condense.couplings (comma-separated CONSTRAINT NAMEs of\n"
      "kinematic couplings). Writes the 6n x 6n stiffness K_c = K_rr - K_ri K_ii^-1 K_ir in the\n"
-     "versioned text format squeal.condensed/1 (condense.file in --out DIR, default .).",
+     "versioned text format squeal.condensed/1 (condense.file in --out DIR). The result must be\n"
+     "a part's stiffness: symmetric, positive semi-definite, its motions without energy rigid-body\n"
+     "motions; a part without supports needs condense.free_free: true.",
      cmd_condense},
     {"mbd", "McPherson front axle on ODE: connection-point motion and wrenches per load case.",
      "CONFIG.yaml [--set key.path=VALUE]... [--case NAME] [--out DIR] [--json] [--quiet]",

@@ -131,3 +131,16 @@ int sq_read_line(FILE *f, char **buf, size_t *cap, size_t *len, size_t *bad_col)
     }
     return 1;
 }
+
+int sq_name_ok(const char *s)
+{
+    size_t i, n = strlen(s);
+    if (n == 0 || n > 63 || s[0] == '.' || s[0] == '-') return 0;
+    for (i = 0; i < n; i++) {
+        unsigned char ch = (unsigned char)s[i];
+        if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
+              ch == '-' || ch == '.' || ch == '+'))
+            return 0;
+    }
+    return 1;
+}

@@ -53,6 +53,18 @@ int sq_dense_solve(int n, int nrhs, double *A, double *B, sq_error *err)
     return SQ_OK;
 }
 
+int sq_dense_sym_eig(int n, double *A, double *w, int vectors, sq_error *err)
+{
+    lapack_int info;
+    if (n <= 0 || !A || !w)
+        return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "sq_dense_sym_eig: bad argument");
+    info = LAPACKE_dsyev(LAPACK_ROW_MAJOR, vectors ? 'V' : 'N', 'U', n, A, n, w);
+    if (info != 0)
+        return sq_error_set(err, info < 0 ? SQ_ERR_ARG : SQ_ERR_NUMERIC, NULL, 0, 0, "dsyev", NULL, NULL,
+                            "LAPACK dsyev failed with info = %d", (int)info);
+    return SQ_OK;
+}
+
 int sq_dense_sym_geneig(int n, double *K, double *M, double *w, sq_error *err)
 {
     lapack_int info;

@@ -134,6 +134,9 @@ FILE *sq_input_open(const char *path, const char *mode, const char **why);
  * 1 a line, 0 end of file, SQ_ERR_NOMEM. *bad_col is the 1-based column of its first control byte
  * (NUL or below 0x20 other than tab, CR, LF; or DEL), 0 for none: text input holds none. */
 int sq_read_line(FILE *f, char **buf, size_t *cap, size_t *len, size_t *bad_col);
+/* A name that can be a file-name component (a case's directory): 1..63 letters, digits, '_',
+ * '-', '.', '+', not starting with '.' or '-'. */
+int sq_name_ok(const char *s);
 /* rel against the directory of file (rel absolute: itself), as configs name their files. */
 int sq_path_beside(const char *file, const char *rel, char *out, size_t n, sq_error *err);
 
@@ -300,6 +303,9 @@ int sq_dense_eigvecs_lr(int n, double *A, double complex *lambda, double complex
                         sq_error *err);
 /* Symmetric-definite K v = w M v: ascending w[n], K overwritten by the M-orthonormal
  * eigenvectors (column j of the row-major matrix is vector j), M by its Cholesky factor. */
+/* Symmetric A (upper triangle read, row-major): eigenvalues ascending into w; vectors != 0: the
+ * orthonormal eigenvectors overwrite A, column j the j-th (LAPACK dsyev). */
+int sq_dense_sym_eig(int n, double *A, double *w, int vectors, sq_error *err);
 int sq_dense_sym_geneig(int n, double *K, double *M, double *w, sq_error *err);
 /* Solves A X = B for X (A n x n overwritten, B n x nrhs overwritten with X). */
 int sq_dense_solve(int n, int nrhs, double *A, double *B, sq_error *err);

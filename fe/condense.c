@@ -11,7 +11,7 @@
 #include <string.h>
 
 int fe_condense(const fe_mesh *m, const char *const *couplings, int ncoup,
-                const fe_bc_extra *extra, int nextra, br_condensed *out,
+                const fe_bc_extra *extra, int nextra, br_condensed *out, double *krr_diag,
                 const sq_progress *prog, sq_error *err)
 {
     fe_dofmap *map = NULL;
@@ -122,6 +122,8 @@ int fe_condense(const fe_mesh *m, const char *const *couplings, int ncoup,
     } else {
         memcpy(out->K, Krr, (size_t)nr * (size_t)nr * sizeof *Krr);
     }
+    if (krr_diag)
+        for (j = 0; j < nr; j++) krr_diag[j] = Krr[j * nr + j];
     for (j = 0; j < nr; j++) /* exact symmetry */
         for (k = j + 1; k < nr; k++) {
             double s = 0.5 * (out->K[j * nr + k] + out->K[k * nr + j]);

@@ -340,7 +340,7 @@ void fe_modes_free(fe_modes *md);
  * K_c = K_rr - K_ri K_ii^-1 K_ir (6 nr x 6 nr, row-major). The reference nodes are those of
  * the named kinematic couplings (so they carry rotations). */
 int fe_condense(const fe_mesh *m, const char *const *couplings, int ncoup,
-                const fe_bc_extra *extra, int nextra, br_condensed *out,
+                const fe_bc_extra *extra, int nextra, br_condensed *out, double *krr_diag,
                 const sq_progress *prog, sq_error *err);
 
 /* VTU (ParaView) of the mesh's solid elements with point fields (3 components per node). */

@@ -22,6 +22,7 @@ typedef struct fe_study {
     fe_bc_extra extra[FE_MAX_STUDY_BC];
     char *couplings;         /* comma separated */
     char *condensed_file;
+    int free_free;           /* condense.free_free: the part has no supports */
     int vtu, vtu_modes;
     fe_mesh *mesh;           /* read, in SI */
 } fe_study;

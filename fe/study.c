@@ -42,6 +42,9 @@ static const sq_key keys[] = {
      "boundary conditions added to the .inp's"},
     {"condense.couplings", SQ_T_STR, "", 0, 0, 0, S(couplings), 0, 0, 0, NULL, NULL, NULL,
      "comma-separated CONSTRAINT NAMEs of the kinematic couplings to condense onto"},
+    {"condense.free_free", SQ_T_BOOL, "", 0, 0, 0, S(free_free), 0, 0, 0, "false", NULL, NULL,
+     "the part has no supports (its six rigid-body motions cost no energy), as a knuckle "
+     "condensed onto its connection points; false: a condensation whose part moves freely is an error"},
     {"condense.file", SQ_T_STR, "", 0, 0, 0, S(condensed_file), 0, 0, 0, "condensed.txt", NULL,
      NULL, "output file name (in --out DIR)"},
     {"output.vtu", SQ_T_BOOL, "", 0, 0, 0, S(vtu), 0, 0, 0, "true", NULL, NULL,
@@ -120,6 +123,7 @@ int fe_study_condense(const fe_study *s, const char *config_path, const char *pa
     char names[64][80];
     const char *list[64];
     const char *p = s->couplings;
+    double *krr;
     int rc, n = 0;
     if (!p || !*p)
         return sq_error_set(err, SQ_ERR_INPUT, config_path, 0, 0, "condense.couplings", NULL,
@@ -136,6 +140,32 @@ int fe_study_condense(const fe_study *s, const char *config_path, const char *pa
         }
         p += strcspn(p, ",");
     }
-    if ((rc = fe_condense(s->mesh, list, n, s->extra, s->nbc, c, prog, err)) != SQ_OK) return rc;
+    if (!(krr = sq_malloc((size_t)(n > 0 ? 6 * n : 1) * sizeof *krr)))
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    if ((rc = fe_condense(s->mesh, list, n, s->extra, s->nbc, c, krr, prog, err)) != SQ_OK) { sq_free(krr); return rc; }
+    /* what was condensed is a part's stiffness: symmetric, semi-definite, rigid-body null space;
+     * free (six motions without energy) only when the config says so, and then with something
+     * left (a free part on one node has no stiffness at all) */
+    {
+        int nzero = 0;
+        rc = br_condensed_check(c, s->inp_path, krr, &nzero, err);
+        sq_free(krr);
+        if (rc != SQ_OK) return rc;
+        if (nzero == 6 && !s->free_free)
+            return sq_error_set(err, SQ_ERR_INPUT, config_path, 0, 0, "condense.free_free", "false",
+                                "true for a free part, or supports in `boundary` or the mesh",
+                                "the part has no supports: all six rigid-body motions of the "
+                                "condensed nodes cost no energy");
+        if (nzero == 6 && c->nref == 1)
+            return sq_error_set(err, SQ_ERR_INPUT, config_path, 0, 0, "condense.couplings", s->couplings,
+                                "two or more couplings for a free part",
+                                "a free part condensed onto one node has no stiffness left (every "
+                                "motion of one node is a rigid-body motion)");
+        if (nzero != 6 && s->free_free)
+            return sq_error_set(err, SQ_ERR_INPUT, config_path, 0, 0, "condense.free_free", "true",
+                                "false (the part is supported)",
+                                "the part is held: %d of its six rigid-body motions cost no energy",
+                                nzero);
+    }
     return br_condensed_write(path, c, s->inp_path, err);
 }

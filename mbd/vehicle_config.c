@@ -308,6 +308,14 @@ static int check(mbd_config *c, const sq_doc *doc, sq_error *err)
                        "<= the pad's radial width (outer - inner radius)", "the piston must bear on the backplate");
     }
     for (i = 0; i < c->n_cases; i++)
+        if (!sq_name_ok(c->cases[i].name)) {
+            char path[64];
+            snprintf(path, sizeof path, "cases.%d.name", i);
+            return sq_doc_error(doc, err, path, c->cases[i].name,
+                                "1-63 letters, digits, '_', '-', '.', '+', not starting with '.' or '-'",
+                                "it names the case's directory");
+        }
+    for (i = 0; i < c->n_cases; i++)
         for (j = 0; j < i; j++)
             if (strcmp(c->cases[i].name, c->cases[j].name) == 0) {
                 char path[64], what[64];

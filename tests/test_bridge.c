@@ -82,6 +82,21 @@ static const struct bad bad_files[] = {
     {HEAD "case c1 0 model\npoint left lca_outer" PT, "the file ends inside a case"},
     {HEAD "case c1 0 guessed\nend\n", "b.bridge:4: case: expected name"},
     {HEAD "case c1 0 model\nwrench left 1 2 3\nend\n", "b.bridge:5: unknown line 'wrench'"},
+    /* issue 17's reproducers: each read as a result before (exit 0) */
+    {HEAD "case c1 nan model\nend\n", "b.bridge:4: case c1: steering-wheel angle nan deg is not within +-900 deg"},
+    {HEAD "case c1 0 model\npoint left lca_outer 5 725 290 0 0 1 0 0 0 0 0 5000 0 0 0\nend\n",
+     "b.bridge:5: point lca_outer: its knuckle-frame displacement ku z = 5000 mm is beyond the +-1000 mm"},
+    {HEAD "case c1 0 model\npoint left lca_outer 5 725 290 0 0 1 0 0 0 0 0 1 0 nan 0\nend\n",
+     "b.bridge:5: point lca_outer: its knuckle-frame rotation kr is not a number"},
+    {HEAD "case c1 0 model\npoint left lca_outer" PT "point left lca_outer" PT "end\n",
+     "b.bridge:6: point lca_outer (left side) is twice in case c1"},
+    {HEAD "case c1 0 model\nend\ncase c1 10 model\nend\n", "b.bridge:6: case c1 is in the file twice"},
+    {HEAD "case ../c1 0 model\nend\n", "b.bridge:4: case name '../c1': letters, digits"},
+    {"format squeal.bridge/1\nunits mm rad N N*m\nframe not-ISO8855-vehicle\n", "b.bridge:3: frame must be 'frame ISO8855-vehicle'"},
+    {"format squeal.bridge/1\nunits mm rad N N*m\nframe ISO8855-vehicle rotated\n", "b.bridge:3: frame must be"},
+    {HEAD "case c1 0 model\nload left nan 0 0 0 0 0\nend\n", "b.bridge:5: load left: value 1 (nan) is not a number within +-1e+06"},
+    {HEAD "case c1 0 model\nload left 0 0 3000 0 0 0 7\nend\n", "b.bridge:5: load: expected left|right and six numbers"},
+    {HEAD "case c1 0 model\nlo\001ad left 0 0 0 0 0 0\nend\n", "b.bridge:5:3: a control byte (0x01) in a text file"},
 };
 
 Test(bridge, bad_files_are_rejected_with_the_line)
@@ -224,4 +239,100 @@ Test(bridge, points_the_fe_corner_and_the_case_do_not_share_are_named, .timeout 
     cr_expect(strstr(msg, "point strut_knuckle: of case rigid has no connection in the FE corner") != NULL, "%s", msg);
     s.nconn = 3;
     fe_cea_study_free(&s);
+}
+
+/* ---- the condensed-stiffness file: what it holds must be a part's stiffness (issue 17) ------- */
+static const char *condensed_text(char *buf, size_t nb, int nref, const char *const *names, const double *pos,
+                                  const double *K, const char *extra)
+{
+    int n = 6 * nref, i, j;
+    size_t o = 0;
+    o += (size_t)snprintf(buf + o, nb - o, "format squeal.condensed/1\n%snodes %d\n", extra ? extra : "", nref);
+    for (i = 0; i < nref; i++)
+        o += (size_t)snprintf(buf + o, nb - o, "node %s %.17g %.17g %.17g\n", names[i], pos[3 * i], pos[3 * i + 1],
+                              pos[3 * i + 2]);
+    o += (size_t)snprintf(buf + o, nb - o, "matrix %d\n", n);
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < n; j++) o += (size_t)snprintf(buf + o, nb - o, "%s%.17g", j ? " " : "", K[i * n + j]);
+        o += (size_t)snprintf(buf + o, nb - o, "\n");
+    }
+    snprintf(buf + o, nb - o, "end\n");
+    return buf;
+}
+
+static int condensed_read_bytes(const char *text, size_t len, char *msg, size_t nmsg, int *nzero)
+{
+    char dbuf[1024];
+    const char *path = th_write(th_tmpdir("condensed", dbuf), "k.condensed", "");
+    FILE *f = fopen(path, "wb");
+    br_condensed c;
+    sq_error e;
+    int rc;
+    cr_assert_not_null(f);
+    cr_assert_eq(fwrite(text, 1, len, f), len);
+    fclose(f);
+    sq_error_clear(&e);
+    rc = br_condensed_read(path, &c, &e);
+    msg[0] = 0;
+    if (rc != SQ_OK) sq_error_format(&e, msg, nmsg);
+    else {
+        rc = br_condensed_check(&c, path, NULL, nzero, &e);
+        br_condensed_free(&c);
+    }
+    return rc;
+}
+
+static int condensed_read_text(const char *text, char *msg, size_t nmsg, int *nzero)
+{
+    return condensed_read_bytes(text, strlen(text), msg, nmsg, nzero);
+}
+
+/* Two nodes joined by a spring on every DOF, K = [k -k; -k k]: a free part whose six motions
+ * without energy are u1 = u2, r1 = r2. Those are rigid-body motions only if the nodes coincide
+ * (the closed form: a rotation r about x moves a node at x by r x x); 1 m apart the matrix is
+ * a mechanism for its positions. */
+Test(bridge, condensed_files_that_are_not_a_part_stiffness_are_refused)
+{
+    static char text[16384];
+    const char *one[1] = {"tip"}, *two[2] = {"a", "b"}, *dup[2] = {"a", "a"};
+    double K1[36] = {0}, K2[144] = {0}, p1[3] = {0.1, 0.2, 0.3}, same[6] = {0.1, 0.2, 0.3, 0.1, 0.2, 0.3},
+           apart[6] = {0, 0, 0, 1, 0, 0};
+    char msg[1024];
+    int i, nzero = -1;
+    for (i = 0; i < 6; i++) K1[i * 6 + i] = i < 3 ? 1e8 : 1e5;
+    for (i = 0; i < 12; i++) {
+        double k = i % 6 < 3 ? 1e8 : 1e5;
+        K2[i * 12 + i] = k;
+        K2[i * 12 + (i + 6) % 12] = -k;
+    }
+    /* accepted: a held part (no motion without energy), a free one (six) */
+    cr_expect_eq(condensed_read_text(condensed_text(text, sizeof text, 1, one, p1, K1, NULL), msg, sizeof msg, &nzero), SQ_OK, "%s", msg);
+    cr_expect_eq(nzero, 0);
+    cr_expect_eq(condensed_read_text(condensed_text(text, sizeof text, 2, two, same, K2, NULL), msg, sizeof msg, &nzero), SQ_OK, "%s", msg);
+    cr_expect_eq(nzero, 6);
+    /* refused */
+    cr_expect_eq(condensed_read_text(condensed_text(text, sizeof text, 2, two, apart, K2, NULL), msg, sizeof msg, NULL), SQ_ERR_INPUT);
+    cr_expect(strstr(msg, "k.condensed: a motion without stiffness is not a rigid-body motion of the nodes") != NULL, "%s", msg);
+    for (i = 0; i < 36; i++) K1[i] = -K1[i];
+    cr_expect_eq(condensed_read_text(condensed_text(text, sizeof text, 1, one, p1, K1, NULL), msg, sizeof msg, NULL), SQ_ERR_INPUT);
+    cr_expect(strstr(msg, "k.condensed: tip ux, expected a diagonal >= 0: the stiffness is not positive semi-definite") != NULL, "%s", msg);
+    for (i = 0; i < 36; i++) K1[i] = -K1[i];
+    K1[1] = 2e8; K1[6] = 2e8; /* |k01| > sqrt(k00 k11): an indefinite 2 x 2 minor */
+    cr_expect_eq(condensed_read_text(condensed_text(text, sizeof text, 1, one, p1, K1, NULL), msg, sizeof msg, NULL), SQ_ERR_INPUT);
+    cr_expect(strstr(msg, "the stiffness is not positive semi-definite: its scaled eigenvalue -1") != NULL, "%s", msg);
+    K1[6] = 0;
+    cr_expect_eq(condensed_read_text(condensed_text(text, sizeof text, 1, one, p1, K1, NULL), msg, sizeof msg, NULL), SQ_ERR_INPUT);
+    cr_expect(strstr(msg, "K[tip ux][tip uy]: the stiffness is not symmetric: 2e+08 against 0") != NULL, "%s", msg);
+    K1[1] = 0;
+    cr_expect_eq(condensed_read_text(condensed_text(text, sizeof text, 2, dup, same, K2, NULL), msg, sizeof msg, NULL), SQ_ERR_INPUT);
+    cr_expect(strstr(msg, "k.condensed: a, expected unique node names: two nodes have this name") != NULL, "%s", msg);
+    cr_expect_eq(condensed_read_text("format squeal.condensed/1\nnodes 1\nnode tip nan 0 0\nmatrix 6\n", msg, sizeof msg, NULL), SQ_ERR_INPUT);
+    cr_expect(strstr(msg, "k.condensed:3: node: x y z must be finite numbers, m") != NULL, "%s", msg);
+    cr_expect_eq(condensed_read_text(condensed_text(text, sizeof text, 1, one, p1, K1, "nodes 3\n"), msg, sizeof msg, NULL), SQ_ERR_INPUT);
+    cr_expect(strstr(msg, "k.condensed:3: a second 'nodes' line") != NULL, "%s", msg);
+    cr_expect_eq(condensed_read_bytes("format squeal.condensed/1\nno\0des 1\n", sizeof "format squeal.condensed/1\nno\0des 1\n" - 1, msg, sizeof msg, NULL), SQ_ERR_INPUT);
+    cr_expect(strstr(msg, "k.condensed:2:3: a control byte (0x00) in a text file") != NULL, "%s", msg);
+    for (i = 0; i < 144; i++) K2[i] = 0;
+    cr_expect_eq(condensed_read_text(condensed_text(text, sizeof text, 2, two, same, K2, NULL), msg, sizeof msg, NULL), SQ_ERR_INPUT);
+    cr_expect(strstr(msg, "k.condensed: the stiffness matrix is zero") != NULL, "%s", msg);
 }

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "helpers.h"
 
@@ -240,9 +241,52 @@ Test(cli, condense_writes_the_versioned_file, .timeout = 120)
     cr_expect(strncmp(txt, "# condensed", 11) == 0 && strstr(txt, "format squeal.condensed/1\n") != NULL);
     cr_expect(strstr(txt, "node TIP 1 ") != NULL && strstr(txt, "matrix 6\n") != NULL);
     free(txt);
-    cr_expect_eq(th_run("condense vehicle_configs/benchmarks/link_condense.yaml --set condense.couplings=ROOT",
+    cr_expect_eq(th_run("condense vehicle_configs/benchmarks/link_condense.yaml --set condense.couplings=ROOT --out build/san/tmp/cond_root",
                         out, sizeof out, err, sizeof err), 1);
     cr_expect(strstr(err, "condense.couplings = ROOT, expected the CONSTRAINT NAME of a *COUPLING") != NULL, "%s", err);
+}
+
+/* Issue 17: a condensation without supports wrote a near-zero, indefinite 6 x 6 stiffness (its
+ * diagonal -2.6e-4 against 5e8 N/m held) and exit 0; without --out it wrote into the current
+ * directory; an extra argument was ignored. */
+Test(cli, condense_refuses_a_free_part_unless_told_and_needs_out, .timeout = 120)
+{
+    char dbuf[1024], args[4096], text[8192], cwd[2048], cpath[1200];
+    const char *dir = th_tmpdir("cond_free", dbuf);
+    cr_assert_not_null(getcwd(cwd, sizeof cwd));
+    /* the clamped link of link_condense.yaml without its clamp */
+    snprintf(text, sizeof text, "mesh:\n  inp: %s/data/meshes/link_c3d20.inp\ncondense:\n  couplings: TIP\n", cwd);
+    snprintf(cpath, sizeof cpath, "%s", th_write(dir, "free.yaml", text));
+    snprintf(args, sizeof args, "condense '%s' --quiet --out '%s/o'", cpath, dir);
+    cr_expect_eq(th_run(args, out, sizeof out, err, sizeof err), 1, "%s", err);
+    cr_expect(strstr(err, "condense.free_free = false, expected true for a free part, or supports in `boundary` "
+                          "or the mesh: the part has no supports") != NULL, "%s", err);
+    strcat(args, " --set condense.free_free=true");
+    cr_expect_eq(th_run(args, out, sizeof out, err, sizeof err), 1, "%s", err);
+    cr_expect(strstr(err, "a free part condensed onto one node has no stiffness left") != NULL, "%s", err);
+    cr_expect(!th_exists(strcat(strcpy(args, dir), "/o/condensed.txt")), "a file was written");
+    cr_expect_eq(th_run("condense vehicle_configs/benchmarks/link_condense.yaml --set condense.free_free=true --quiet "
+                        "--out build/san/tmp/cond_free_held", out, sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "condense.free_free = true, expected false (the part is supported): the part is held: "
+                          "0 of its six rigid-body motions cost no energy") != NULL, "%s", err);
+    cr_expect_eq(th_run("condense vehicle_configs/benchmarks/link_condense.yaml --quiet", out, sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "--out DIR is required") != NULL, "%s", err);
+    cr_expect_eq(th_run("condense vehicle_configs/benchmarks/link_condense.yaml extra.yaml --out x", out, sizeof out, err,
+                        sizeof err), 1);
+    cr_expect(strstr(err, "squeal condense: unexpected argument extra.yaml") != NULL, "%s", err);
+    cr_expect_eq(th_run("compare a.yaml b c d", out, sizeof out, err, sizeof err), 1);
+    cr_expect(strstr(err, "squeal compare: unexpected argument d") != NULL, "%s", err);
+}
+
+/* Issue 17: a directory as the config was "YAML syntax error: input error", exit 1; as the mesh,
+ * "no *NODE data", exit 1. Both are I/O errors (exit 3) that say what the path is. */
+Test(cli, a_directory_for_a_file_is_an_io_error)
+{
+    cr_expect_eq(th_run("minimal vehicle_configs", out, sizeof out, err, sizeof err), 3);
+    cr_expect(strstr(err, "squeal: error: vehicle_configs: cannot open: it is a directory") != NULL, "%s", err);
+    cr_expect_eq(th_run("modes vehicle_configs/benchmarks/disc_modes.yaml --set mesh.inp=.", out, sizeof out, err,
+                        sizeof err), 3);
+    cr_expect(strstr(err, "cannot open: it is a directory") != NULL, "%s", err);
 }
 
 Test(cli, mbd_and_kc_json_formats, .timeout = 120)

@@ -264,7 +264,7 @@ Test(fe_condense, cantilever_tip_stiffness_matches_beam_theory, .timeout = 120)
     char msg[1200];
     int i;
     sq_error_clear(&e);
-    cr_assert_eq(fe_condense(m, names, 1, &bc, 1, &c, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_condense(m, names, 1, &bc, 1, &c, NULL, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(c.nref, 1);
     for (i = 0; i < 6; i++) I6[7 * i] = 1;
     memcpy(F, c.K, sizeof F);
@@ -314,7 +314,7 @@ Test(fe_condense, free_part_is_positive_definite_once_rigid_motion_is_removed, .
     double complex lam[12];
     double K[144], lmax = 0;
     int i, nzero = 0, npos = 0;
-    cr_assert_eq(fe_condense(m, names, 2, NULL, 0, &c, NULL, NULL), SQ_OK);
+    cr_assert_eq(fe_condense(m, names, 2, NULL, 0, &c, NULL, NULL, NULL), SQ_OK);
     memcpy(K, c.K, sizeof K);
     cr_assert_eq(sq_dense_eigvals(12, K, lam, NULL), SQ_OK);
     for (i = 0; i < 12; i++) lmax = fmax(lmax, fabs(creal(lam[i])));

@@ -32,7 +32,7 @@ Test(knuckle, fe_reactions_match_the_mbd_wrenches, .timeout = 180)
     double Rk[9];
     sq_error_clear(&e);
     cr_assert_eq(fe_mesh_read_inp(KNUCKLE, &m, &e), SQ_OK, "%s (run make first: the mesh is built)", sq_error_format(&e, msg, sizeof msg));
-    cr_assert_eq(fe_condense(m, pts, 6, NULL, 0, &c, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_condense(m, pts, 6, NULL, 0, &c, NULL, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     snprintf(file, sizeof file, "%s/knuckle.condensed", th_tmpdir("knuckle", dbuf));
     cr_assert_eq(br_condensed_write(file, &c, KNUCKLE, NULL), SQ_OK);
     br_condensed_free(&c);

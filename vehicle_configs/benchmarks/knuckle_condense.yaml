@@ -7,4 +7,5 @@ mesh:
   inp: ../../data/meshes/knuckle.inp
 condense:
   couplings: wheel_centre, lca_outer, tierod_outer, strut_knuckle, caliper_mount_upper, caliper_mount_lower
+  free_free: true          # no supports: the MBD holds its wheel_centre node
   file: knuckle.condensed
