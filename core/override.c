@@ -40,6 +40,13 @@ static int check_path(const sq_schema *s, char **parts, int np, const char *path
                 i++;
                 continue;
             }
+            if (k->type == SQ_T_VEC && i + 2 == np) { /* one element of a list of numbers */
+                if (!is_index(parts[i + 1]))
+                    return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, path, NULL,
+                                        "a list index after the list key",
+                                        "%s is a list of numbers; give an entry number", cand);
+                return SQ_OK;
+            }
             if (i + 1 < np)
                 return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, path, NULL, NULL,
                                     "unknown key path: %s is a value, it has no sub-keys", cand);
@@ -161,6 +168,12 @@ int sq_doc_override(sq_doc *doc, const sq_schema *s, const char *assignment, sq_
                 }
                 cur = cur->kids[j];
                 continue;
+            }
+            if (!last && is_index(parts[i + 1])) { /* an entry of a list the document lacks */
+                sq_node_free(val);
+                return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, parts[i], NULL, NULL,
+                                    "the config has no list %s to index (set the whole list: %s=[...])",
+                                    parts[i], parts[i]);
             }
             {
                 char *key = sq_strdup(parts[i]);

@@ -123,6 +123,12 @@ static const struct bad bad_cases[] = {
     {"sec: {a_N: 1}\n", "sec.a_N=", "--set sec.a_N: (empty), expected a YAML value"},
     {"sec: {a_N: 1}\nitems: [{x_m: 1}]\n", "items.3.x_m=2", "--set items.3.x_m: 3: list index out of range"},
     {"sec: {a_N: 1}\n", "sec.a_N.z=2", "--set: sec.a_N.z: unknown key path: sec.a_N is a value, it has no sub-keys"},
+    /* an entry of a list of numbers (issue 17: refused although the README documents it) */
+    {"sec: {a_N: 1}\nvec_m: [0, 0.5]\n", "vec_m.1=5", "--set vec_m.1: vec_m[1] = 5, expected in [-1, 1]"},
+    {"sec: {a_N: 1}\nvec_m: [0, 0.5]\n", "vec_m.2=0.1", "--set vec_m.2: 2: list index out of range (the list at t.yaml:2 has 2 entries)"},
+    {"sec: {a_N: 1}\nvec_m: [0, 0.5]\n", "vec_m.x=0.1", "--set: vec_m.x, expected a list index after the list key"},
+    {"sec: {a_N: 1}\n", "vec_m.0=0.1", "--set vec_m.0: vec_m: the config has no list vec_m to index (set the whole list: vec_m=[...])"},
+    {"sec: {a_N: 1}\n", "vec_m.0.1=0.1", "--set: vec_m.0.1: unknown key path: vec_m is a value"},
 };
 
 Test(core, bad_input_messages_are_exact)
@@ -145,9 +151,10 @@ Test(core, override_sets_lists_new_keys_and_list_entries)
     rec r;
     char msg[1024];
     const char *sets[] = {"vec_m=[0.1, 0.2, 0.3]", "sec.count=7", "items.0.x_m=4",
-                          "name=via --set", "flag=true"};
-    cr_assert_eq(fill("sec: {a_N: 1}\nitems: [{x_m: 1}]\n", sets, 5, &r, msg), SQ_OK, "%s", msg);
+                          "name=via --set", "flag=true", "vec_m.1=-0.25"};
+    cr_assert_eq(fill("sec: {a_N: 1}\nitems: [{x_m: 1}]\n", sets, 6, &r, msg), SQ_OK, "%s", msg);
     cr_expect_eq(r.nv, 3);
+    cr_expect_eq(r.v[1], -0.25);
     cr_expect_eq(r.v[2], 0.3);
     cr_expect_eq(r.n, 7);
     cr_expect_eq(r.items[0].x, 4);
