@@ -5,6 +5,8 @@
 #                   sanitizers, run every test
 #   make check-deps the include rules alone (scripts/check-deps.sh)
 #   make bench      benchmarks (ratios against peers; not tests)
+#   make fuzz       the libFuzzer harnesses of the readers (clang), FUZZ_TIME seconds each
+#   make fuzz-smoke each harness FUZZ_RUNS executions on the seed corpus (part of make check)
 #   WERROR=1        treat warnings as errors (CI)
 
 CC      ?= cc
@@ -38,7 +40,7 @@ SAN_LIB := $(patsubst %.c,$(BUILD)/san/%.o,$(LIB_SRC))
 SAN_CLI := $(patsubst %.c,$(BUILD)/san/%.o,$(CLI_SRC))
 SAN_TST := $(patsubst %.c,$(BUILD)/san/%.o,$(TEST_SRC))
 
-.PHONY: all deps demo check check-deps test bench clean
+.PHONY: all deps demo check check-deps test bench clean fuzz fuzz-smoke
 
 all: $(BUILD)/squeal $(BUILD)/gmsh_post $(BUILD)/meshgen $(MESHES)
 
@@ -112,6 +114,65 @@ check-deps:
 check: deps
 	$(MAKE) check-deps
 	$(MAKE) test
+	$(MAKE) fuzz-smoke
+
+# ---- fuzzing (tests/fuzz/README.md): libFuzzer harnesses of every reader, clang only ---------
+FUZZ_CC   ?= clang
+FUZZERS   := config inp bridge condensed set
+FUZZ_RUNS ?= 10000
+FUZZ_TIME ?= 600
+CFLAGS_FUZZ := -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
+               -fno-sanitize-recover=undefined $(WARN)
+FUZZ_OBJ  := $(patsubst %.c,$(BUILD)/fuzz/obj/%.o,$(LIB_SRC))
+FUZZ_BIN  := $(patsubst %,$(BUILD)/fuzz/fuzz_%,$(FUZZERS))
+# the seed corpora: the repository's own files of each kind, and the checked-in tests/fuzz/corpus
+FUZZ_SEED_config    := $(wildcard vehicle_configs/*.yaml vehicle_configs/benchmarks/*.yaml)
+FUZZ_SEED_inp       := data/meshes/knuckle.inp data/meshes/corner_model.inp
+FUZZ_SEED_bridge    :=
+FUZZ_SEED_condensed :=
+FUZZ_SEED_set       :=
+FUZZ_ENV  := ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1
+
+$(BUILD)/fuzz/obj/%.o: %.c $(HDRS)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(CPPFLAGS) $(CFLAGS_FUZZ) -c $< -o $@
+
+$(BUILD)/fuzz/libsqueal.a: $(FUZZ_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fz.h $(BUILD)/fuzz/libsqueal.a
+	$(FUZZ_CC) $(CPPFLAGS) $(CFLAGS_FUZZ) -fsanitize=fuzzer $< $(BUILD)/fuzz/libsqueal.a -o $@ $(LDLIBS)
+
+$(BUILD)/fuzz/seed/%: FORCE
+	@rm -rf $@ && mkdir -p $@
+	@for f in $(FUZZ_SEED_$*) tests/fuzz/corpus/$*/*; do [ -f "$$f" ] && cp "$$f" $@/; done; true
+
+FORCE:
+
+# each harness a fixed number of executions from a fixed seed on the seed corpus (CI)
+fuzz-smoke: $(FUZZ_BIN) $(patsubst %,$(BUILD)/fuzz/seed/%,$(FUZZERS))
+	@for z in $(FUZZERS); do \
+	    rm -rf $(BUILD)/fuzz/smoke/$$z && mkdir -p $(BUILD)/fuzz/smoke/$$z; \
+	    echo "fuzz-smoke: $$z, $(FUZZ_RUNS) executions"; \
+	    $(FUZZ_ENV) $(BUILD)/fuzz/fuzz_$$z -runs=$(FUZZ_RUNS) -seed=1 -max_len=16384 \
+	        -dict=tests/fuzz/$$z.dict -artifact_prefix=$(BUILD)/fuzz/smoke/$$z/ \
+	        $(BUILD)/fuzz/smoke/$$z $(BUILD)/fuzz/seed/$$z > $(BUILD)/fuzz/smoke/$$z.log 2>&1 \
+	        || { tail -40 $(BUILD)/fuzz/smoke/$$z.log; exit 1; }; \
+	    grep -h "^Done" $(BUILD)/fuzz/smoke/$$z.log; \
+	done
+
+# longer runs: FUZZ_TIME seconds per harness, the corpus kept in build/fuzz/corpus/NAME
+fuzz: deps $(FUZZ_BIN) $(patsubst %,$(BUILD)/fuzz/seed/%,$(FUZZERS))
+	@for z in $(FUZZERS); do \
+	    mkdir -p $(BUILD)/fuzz/corpus/$$z $(BUILD)/fuzz/artifacts; \
+	    echo "fuzz: $$z for $(FUZZ_TIME) s"; \
+	    $(FUZZ_ENV) $(BUILD)/fuzz/fuzz_$$z -max_total_time=$(FUZZ_TIME) -max_len=16384 -print_final_stats=1 \
+	        -dict=tests/fuzz/$$z.dict -artifact_prefix=$(BUILD)/fuzz/artifacts/$$z- \
+	        $(BUILD)/fuzz/corpus/$$z $(BUILD)/fuzz/seed/$$z > $(BUILD)/fuzz/$$z.log 2>&1; rc=$$?; \
+	    grep -E "^(Done|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)" $(BUILD)/fuzz/$$z.log; \
+	    [ $$rc -eq 0 ] || { tail -40 $(BUILD)/fuzz/$$z.log; exit 1; }; \
+	done
 
 bench: deps $(BUILD)/squeal $(BUILD)/meshgen
 	sh bench/run.sh

@@ -140,15 +140,15 @@ static int rerr(sq_error *err, const char *path, int line, const char *fmt, cons
 #define BR_MAX_LOAD 1e6       /* N, N m: cases[].measured_wheel_loads */
 #define BR_MAX_X0_MM 1e4      /* a point within 10 m of the origin */
 #define BR_MAX_U_MM 1e3       /* connections[].displacement_m: 1 m */
-#define BR_MAX_ROT 3.14159265358979 /* rad: a rotation vector's length is at most pi */
-#define BR_MAX_KROT 1.0       /* connections[].rotation_rad: the knuckle-frame rotation */
+#define BR_MAX_ROT 3.14159265358979 /* rad: a rotation vector's length is at most pi (kr too: the
+                               * body's points turn with the steer against the knuckle) */
 
 static int br_point_check(const double *v, const char *name, const char *path, int ln, sq_error *err)
 {
     static const char *const what[5] = {"position x0", "displacement u", "rotation r",
                                         "knuckle-frame displacement ku", "knuckle-frame rotation kr"};
     static const char *const unit[5] = {"mm", "mm", "rad", "mm", "rad"};
-    static const double lim[5] = {BR_MAX_X0_MM, BR_MAX_U_MM, BR_MAX_ROT, BR_MAX_U_MM, BR_MAX_KROT};
+    static const double lim[5] = {BR_MAX_X0_MM, BR_MAX_U_MM, BR_MAX_ROT, BR_MAX_U_MM, BR_MAX_ROT};
     int g, k;
     for (g = 0; g < 5; g++)
         for (k = 0; k < 3; k++) {
