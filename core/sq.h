@@ -72,6 +72,7 @@ typedef struct sq_warnings {
     sq_warning w[SQ_MAX_WARNINGS];
 } sq_warnings;
 
+/* Adds a warning (a repeat of one already held, the same status, where and text, is dropped). */
 void sq_warn(sq_warnings *w, int status, const char *where, const char *what_fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
@@ -289,6 +290,22 @@ typedef struct sq_progress {
 } sq_progress;
 
 void sq_progress_report(const sq_progress *p, const char *stage, double fraction);
+
+/* A meter of a long loop: sq_meter_start reports "STAGE: TOTAL UNITS" (fraction 0), then
+ * sq_meter_step at most every SQ_METER_INTERVAL_S seconds "STAGE: DONE of TOTAL UNITS, RATE/s,
+ * about ETA left" with fraction DONE/TOTAL (total <= 0: unknown, and past an estimated total,
+ * the count and rate only, at fraction 0). */
+#define SQ_METER_INTERVAL_S 5.0
+typedef struct sq_meter {
+    const sq_progress *prog;
+    char stage[96], units[32];
+    long total;
+    double t0, tlast;
+    char text[256];
+} sq_meter;
+void sq_meter_start(sq_meter *m, const sq_progress *prog, const char *stage, long total, const char *units);
+void sq_meter_step(sq_meter *m, long done);
+double sq_seconds(void); /* a monotonic clock, s */
 
 /* ---------------------------------------------------------------------------------------------
  * Dense linear algebra (LAPACK behind one file). Matrices are row-major.

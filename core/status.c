@@ -97,19 +97,23 @@ char *sq_error_format(const sq_error *e, char *buf, size_t n)
 
 void sq_warn(sq_warnings *w, int status, const char *where, const char *what_fmt, ...)
 {
-    sq_warning *x;
+    sq_warning x;
     va_list ap;
+    int i;
     if (!w) return;
+    memset(&x, 0, sizeof x);
+    x.status = status;
+    copy_field(x.where, sizeof x.where, where);
+    va_start(ap, what_fmt);
+    vsnprintf(x.what, sizeof x.what, what_fmt, ap);
+    va_end(ap);
+    for (i = 0; i < w->n; i++) /* the same warning again (a step repeated) is said once */
+        if (w->w[i].status == x.status && !strcmp(w->w[i].where, x.where) && !strcmp(w->w[i].what, x.what)) return;
     if (w->n >= SQ_MAX_WARNINGS) {
         w->dropped++;
         return;
     }
-    x = &w->w[w->n++];
-    x->status = status;
-    copy_field(x->where, sizeof x->where, where);
-    va_start(ap, what_fmt);
-    vsnprintf(x->what, sizeof x->what, what_fmt, ap);
-    va_end(ap);
+    w->w[w->n++] = x;
 }
 
 void sq_warnings_add(sq_warnings *dst, const sq_warnings *src, const char *prefix)

@@ -215,7 +215,23 @@ static int static_once(fe_cea_study *s, fe_cea_run *out, const fe_contact_result
         int k;
         if ((rc = fe_contact_build(m, fe_mesh_surface(m, pd->pad_surface), fe_mesh_surface(m, pd->disc_surface), s->penalty,
                                    s->search, s->axis_point, s->axis_dir, &one, err)) != SQ_OK) goto done;
-        for (k = 0; k < one.np; k++) one.pairs[k].kt = s->tpenalty * one.area[k];
+        {
+            double paired = 0;
+            for (k = 0; k < one.np; k++) {
+                one.pairs[k].kt = s->tpenalty * one.area[k];
+                paired += one.area[k];
+            }
+            /* a pad face that does not all pair with the disc has a smaller nominal area: its
+             * unpaired part carries nothing and the pressure statistics change (issue 17: 1e-5 m
+             * paired 1.5e-3 of the pad's 4.0e-3 m^2 and tripled Sq, without a word) */
+            if (paired < FE_PAD_PAIRED_MIN * one.area_surface)
+                sq_warn(&out->warn, SQ_WARN_CHECK, pd->name,
+                        "only %.1f %% of the pad face %s (%.4g of %.4g m^2) lies within contact.search_m = %g m of "
+                        "the disc face %s: the rest carries no pressure and Sq is of the paired part (raise "
+                        "contact.search_m above the pad's largest gap to the disc)",
+                        100 * paired / one.area_surface, pd->pad_surface, paired, one.area_surface, s->search,
+                        pd->disc_surface);
+        }
         out->pad_first[i] = out->cs.np;
         out->pad_np[i] = one.np;
         rc = fe_contact_append(&out->cs, &one, err);

@@ -110,6 +110,8 @@ static const sq_key keys[] = {
     {"cea.mu", SQ_T_VEC, "-", 0, 2, 0, C(mu), C(n_mu), 1, 64, "[0.2, 0.3, 0.4, 0.5]", NULL, NULL, "friction coefficients"},
     {"cea.modes", SQ_T_INT, "-", 2, 2000, 0, C(modes.count), 0, 0, 0, "40", NULL, NULL, "real modes in the basis (upper bound)"},
     {"cea.f_max_hz", SQ_T_NUM, "Hz", 0, 1e6, 0, C(modes.f_max_hz), 0, 0, 0, "16000", NULL, NULL, "real modes up to"},
+    {"cea.max_memory_gb", SQ_T_NUM, "GB", 0, 1e6, 0, C(modes.max_memory_gb), 0, 0, 0, "0", NULL, NULL,
+     "the Lanczos vectors' budget: more is an error before they are allocated (0: half of this machine's memory)"},
     {"cea.arpack_max_restarts", SQ_T_INT, "-", 1, 100000, 0, C(modes.max_restarts), 0, 0, 0, "1000", NULL, NULL,
      "ARPACK's implicit restarts at most (fewer modes converged: a warning in the results)"},
     {"damping.rayleigh_alpha_per_s", SQ_T_NUM, "1/s", 0, 1e6, 0, C(cea.rayleigh_alpha), 0, 0, 0, "0", NULL, NULL, "C = alpha M + beta K"},
@@ -136,6 +138,8 @@ static const sq_key keys[] = {
     {"output.mode_shape_nodes", SQ_T_INT, "-", 0, 100000, 0, C(shape_nodes), 0, 0, 0, "1000", NULL, NULL,
      "nodes at which every complex mode's shape is kept for MAC (modes_shapes.bin; 0: none)"},
     {"map.enabled", SQ_T_BOOL, "", 0, 0, 0, C(map), 0, 0, 0, "false", NULL, NULL, "compute the stability map"},
+    {"map.max_points", SQ_T_INT, "-", 1, 2000000000, 0, C(map_max), 0, 0, 0, "100000", NULL, NULL,
+     "the map's budget: more points (mu x pressures x speeds, one complex eigenproblem each) is an error"},
     {"map.pressure_MPa", SQ_T_VEC, "MPa", 0, 100, 0, C(map_p), C(n_map_p), 1, 64, "[0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6]", NULL, NULL, "seed 002 Table 1: 4-16 bar step 2"},
     {"map.speed_kmh", SQ_T_VEC, "km/h", 0, 300, 0, C(map_v), C(n_map_v), 1, 256, "[0.04, 0.076, 0.112, 0.148, 0.184, 0.22, 0.256, 0.292, 0.328, 0.364, 0.4]", NULL, NULL, "seed 002 Table 1 range, coarser step"},
 };
@@ -199,6 +203,14 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
     for (i = 0; i < nsets; i++)
         if ((rc = sq_doc_override(doc, &fe_cea_schema, sets[i], err)) != SQ_OK) goto done;
     if ((rc = sq_schema_fill(&fe_cea_schema, sq_doc_root(doc), "", s, err)) != SQ_OK) goto done;
+    if (s->map && (double)s->n_mu * s->n_map_p * s->n_map_v > s->map_max) { /* before the mesh is read */
+        char v[64], what[320];
+        snprintf(v, sizeof v, "%.0f", (double)s->n_mu * s->n_map_p * s->n_map_v);
+        snprintf(what, sizeof what, "the map has %d mu x %d pressures x %d speeds = %s points, one complex "
+                 "eigenproblem each; raise map.max_points to run it", s->n_mu, s->n_map_p, s->n_map_v, v);
+        rc = sq_doc_error(doc, err, "map.speed_kmh", v, "at most map.max_points points", what);
+        goto done;
+    }
     if ((rc = fe_study_resolve(&s->base, path, doc, err)) != SQ_OK) goto done;
     if ((rc = apply_materials(s, doc, err)) != SQ_OK) goto done;
     if (s->npads == 0) { /* the one-pad form */
@@ -653,7 +665,11 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         double complex *den = s->sensitivities ? sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof *den) : NULL;
         int next_id = 1;
         sens_keep kept[64];
+        sq_meter meter;
+        char stage[96];
         memset(kept, 0, sizeof kept);
+        snprintf(stage, sizeof stage, "complex eigenvalues (%d states each)", 2 * out->modes.n);
+        sq_meter_start(&meter, prog, stage, s->n_mu, "mu values");
         if (!q || !qprev || (s->sensitivities && (!ql || !den)))
             rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         if (rc == SQ_OK && s->track_modes) rc = fe_cea_track_points(s, out, err);
@@ -683,8 +699,9 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
                 q = qprev;
                 qprev = t;
             }
-            sq_progress_report(prog, "complex eigenvalues", (double)(i + 1) / s->n_mu);
+            sq_meter_step(&meter, i + 1);
         }
+        if (rc == SQ_OK) sq_progress_report(prog, "complex eigenvalues", 1.0);
         if (rc == SQ_OK && s->sensitivities) rc = sensitivities(s, out, kept, &copt, prog, err);
         for (i = 0; i < 64; i++) {
             sq_free(kept[i].q);
@@ -753,6 +770,8 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
         fe_cea_mode *cm = sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof *cm);
         int a, b, c, k, ncm, cap = 1024;
+        sq_meter meter;
+        long done_pts = 0;
         out->map = sq_malloc((size_t)cap * sizeof *out->map);
         if (!act || !cm || !out->map) {
             sq_free(act);
@@ -760,11 +779,13 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
             goto done;
         }
+        sq_meter_start(&meter, prog, "stability map", (long)s->n_mu * s->n_map_p * s->n_map_v, "points");
         for (a = 0; a < s->n_mu && rc == SQ_OK; a++)
             for (b = 0; b < s->n_map_p && rc == SQ_OK; b++)
                 for (c = 0; c < s->n_map_v && rc == SQ_OK; c++) {
                     int na = operating_pairs(s, out, s->map_p[b], s->map_v[c], act);
                     fe_cea_opts o = copt;
+                    sq_meter_step(&meter, done_pts++);
                     o.omega = s->map_v[c] / 3.6 / s->rolling_radius;
                     rc = fe_cea_solve(&out->modes, map, act, na, mu_at(s, out, s->mu[a], s->map_v[c]), &o, cm, &ncm, err);
                     for (k = 0; rc == SQ_OK && k < ncm; k++) {

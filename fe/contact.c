@@ -50,6 +50,7 @@ int fe_contact_build(const fe_mesh *m, int slave_surf, int master_surf, double p
         goto done;
     }
     node_areas(m, ss, an);
+    for (k = 0; k < ss->nn; k++) cs->area_surface += an[ss->nodes[k]];
     for (k = 0; k < ss->nn; k++) {
         fe_int s = ss->nodes[k], bestf, bestfn[8];
         double bestd, bestN[8], *x = m->x + 3 * s;

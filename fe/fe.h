@@ -307,12 +307,14 @@ int fe_static_solve(const fe_mesh *m, const fe_dofmap *map, const double *f_ext,
                     fe_static_result *res, const sq_progress *prog, sq_error *err);
 void fe_static_result_free(fe_static_result *r);
 
+#define FE_MODES_DENSE_MAX 4000 /* DOFs: a full spectrum asked of a model this small is dense */
 typedef struct fe_modes_opts {
     int count;            /* number of modes wanted (upper bound) */
     double f_min_hz, f_max_hz; /* keep modes in [f_min, f_max]; f_max <= 0: no limit */
     double shift_hz;      /* sigma = -(2 pi shift)^2 when < 0 given as negative Hz; 0: automatic */
     double tol;           /* ARPACK tolerance (0: machine precision) */
     int max_restarts;     /* ARPACK's implicit restarts at most (0: 1000) */
+    double max_memory_gb; /* the Lanczos arrays' budget (0: half of this machine's memory) */
 } fe_modes_opts;
 
 void fe_modes_opts_defaults(fe_modes_opts *o);
@@ -481,6 +483,7 @@ typedef struct fe_contact_set {
     fe_contact_pair *pairs;  /* [np] one per slave node that projects on the master surface */
     double *g0;              /* [np] initial gap along n, m (< 0: overclosed) */
     double *area;            /* [np] tributary area of the slave node, m^2 */
+    double area_surface;     /* the whole slave surface's area, m^2 (paired or not) */
     double mu;               /* sliding friction of the static step (0: frictionless): every closed
                               * point carries mu N t, the disc dragging the pad along t */
     const fe_contact_law *law; /* normal law (NULL or n = 0: the linear penalty kn) */

@@ -79,6 +79,8 @@ typedef struct fe_cea_conn { /* a connection point held at a displacement (the b
  * the outer one): model "tie" keeps it bonded; "contact" drops the tie and puts unilateral
  * penalty contact with Coulomb friction between its two surfaces. */
 #define FE_MAX_JOINTS 4
+/* a pad face pairs with the disc over at least this fraction of its area, or the run warns */
+#define FE_PAD_PAIRED_MIN 0.999
 typedef struct fe_cea_joint {
     const char *name;        /* the key under joints. */
     int model;               /* 0 tie, 1 contact */
@@ -167,6 +169,7 @@ typedef struct fe_cea_study {
     /* stability map: pressures and speeds (the mu list is cea.mu) */
     double map_p[64], map_v[256];
     int n_map_p, n_map_v, map;
+    int map_max;             /* map.max_points: the budget */
     int vtu_modes;           /* unstable complex modes per mu written to VTU (0: none) */
     int shape_nodes;         /* nodes at which every complex mode's shape is kept (0: none) */
     int track_modes;         /* mode identities along mu and the shapes (cea.track_modes) */

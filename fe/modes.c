@@ -5,8 +5,10 @@
 
 #include <arpack/arpack.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 void fe_modes_opts_defaults(fe_modes_opts *o)
 {
@@ -16,6 +18,14 @@ void fe_modes_opts_defaults(fe_modes_opts *o)
     o->shift_hz = 1.0;
     o->tol = 0;
     o->max_restarts = 0;
+    o->max_memory_gb = 0;
+}
+
+/* Half of the machine's memory, bytes (8 GiB when it cannot be read). */
+static double half_memory(void)
+{
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+    return pages > 0 && size > 0 ? 0.5 * (double)pages * (double)size : 8.0 * 1073741824.0;
 }
 
 void fe_modes_free(fe_modes *md)
@@ -108,22 +118,44 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
     a_int nev, ncv, ido = 0, info = 0, iparam[11] = {0}, ipntr[14] = {0}, lworkl, *select = NULL;
     double *resid = NULL, *v = NULL, *workd = NULL, *workl = NULL, *d = NULL, *z = NULL, *tmp = NULL;
     int rc = SQ_OK, iter = 0, i, k;
+    sq_meter meter;
     memset(out, 0, sizeof *out);
     if (factor) *factor = NULL;
     if (!sys->M) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no mass matrix");
     if (n < 2) return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, NULL, NULL, NULL,
                                    "the model has %lld free DOFs", (long long)n);
-    if (n <= 64) { /* ARPACK needs nev < n; small models: every mode, exactly */
-        rc = dense_modes(sys, o, out, err);
-        out->requested = out->converged = out->n;
-        return rc;
-    }
     nev = o->count;
     if (nev > n - 1) nev = (a_int)(n - 1);
     ncv = 2 * nev + 20;
+    /* ARPACK needs nev < n; where its basis would span the model (small models, or modes asked
+     * of most of a model's DOFs: 2000 of 2664 ran > 200 s in Lanczos restarts), every mode
+     * exactly by LAPACK on the dense matrices, some seconds at FE_MODES_DENSE_MAX DOFs */
+    if (n <= 64 || (ncv >= n && n <= FE_MODES_DENSE_MAX)) {
+        char msg[128];
+        snprintf(msg, sizeof msg, "real modes: all of %lld DOFs, dense (LAPACK dsygv)", (long long)n);
+        sq_progress_report(prog, msg, 0.0);
+        rc = dense_modes(sys, o, out, err);
+        out->requested = out->converged = out->n;
+        if (rc == SQ_OK) sq_progress_report(prog, "modes", 1.0);
+        return rc;
+    }
     if (ncv > n) ncv = (a_int)n;
     if (ncv <= nev) ncv = nev + 1;
     lworkl = ncv * (ncv + 8);
+    { /* the Lanczos arrays against the budget, before they are asked for */
+        double bytes = 8.0 * ((double)n * ((double)ncv + (double)nev + 6) + (double)lworkl);
+        double budget = o->max_memory_gb > 0 ? o->max_memory_gb * 1073741824.0 : half_memory();
+        char msg[200];
+        if (bytes > budget)
+            return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "modes", NULL, NULL,
+                                "%d modes of %lld DOFs need %d Lanczos vectors, %.3g GB, above the budget of "
+                                "%.3g GB (half of this machine's memory, or the config's max_memory_gb): ask for "
+                                "fewer modes (a band: f_max_hz) or raise the budget",
+                                (int)nev, (long long)n, (int)ncv, bytes / 1e9, budget / 1e9);
+        snprintf(msg, sizeof msg, "real modes: %d of %lld DOFs, %d Lanczos vectors (%.0f MB)", (int)nev, (long long)n,
+                 (int)ncv, bytes / 1e6);
+        sq_progress_report(prog, msg, 0.0);
+    }
     resid = sq_malloc((size_t)n * sizeof *resid);
     v = sq_malloc((size_t)n * (size_t)ncv * sizeof *v);
     workd = sq_malloc(3 * (size_t)n * sizeof *workd);
@@ -153,6 +185,9 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
     iparam[0] = 1;    /* exact shifts */
     iparam[2] = o->max_restarts > 0 ? o->max_restarts : 1000; /* maximum Arnoldi restarts */
     iparam[6] = 3;    /* shift-invert: OP = (K - sigma M)^-1 M, B = M */
+    /* shift-invert converges in one to three restarts of ncv - nev solves after the first ncv:
+     * the estimate the meter's time left counts on */
+    sq_meter_start(&meter, prog, "Lanczos iterations (ARPACK)", (long)ncv + 2L * (long)(ncv - nev), "solves (estimate)");
     for (;;) {
         dsaupd_c(&ido, "G", (a_int)n, "LM", nev, o->tol, resid, ncv, v, (a_int)n, iparam, ipntr,
                  workd, workl, lworkl, &info);
@@ -161,7 +196,7 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
             if (ido == -1) fe_csc_symv(sys->M, x, y);
             else memcpy(y, workd + ipntr[2] - 1, (size_t)n * sizeof *y);
             if ((rc = fe_chol_solve(F, y, 1, err)) != SQ_OK) goto done;
-            if ((++iter & 31) == 0) sq_progress_report(prog, "Lanczos iterations (ARPACK)", 0.5);
+            sq_meter_step(&meter, ++iter);
         } else if (ido == 2) {
             fe_csc_symv(sys->M, workd + ipntr[0] - 1, workd + ipntr[1] - 1);
         } else {

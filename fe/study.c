@@ -36,6 +36,8 @@ static const sq_key keys[] = {
      "drop modes above (0: no limit)"},
     {"modes.shift_hz", SQ_T_NUM, "Hz", 1e-6, 1e6, 0, S(modes.shift_hz), 0, 0, 0, "1", NULL, NULL,
      "shift sigma = -(2 pi shift)^2 of the Lanczos iteration (handles free-free models)"},
+    {"modes.max_memory_gb", SQ_T_NUM, "GB", 0, 1e6, 0, S(modes.max_memory_gb), 0, 0, 0, "0", NULL, NULL,
+     "the Lanczos vectors' budget: more is an error before they are allocated (0: half of this machine's memory)"},
     {"modes.arpack_max_restarts", SQ_T_INT, "-", 1, 100000, 0, S(modes.max_restarts), 0, 0, 0, "1000", NULL, NULL,
      "ARPACK's implicit restarts at most (fewer modes converged: a warning)"},
     {"boundary", SQ_T_LIST, "", 0, 0, 0, S(bcs), S(nbc), 0, 1000, NULL, NULL, &fe_study_bc_schema,

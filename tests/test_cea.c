@@ -464,6 +464,58 @@ Test(fe_cea, disc_pad_gyroscopic_term_is_conservative, .timeout = 120)
     cr_expect(strstr(msg, "sets.disc_elements = NOPE, expected an *ELSET of the mesh") != NULL, "%s", msg);
 }
 
+/* Issue 17: a map of 64 mu x 64 pressures x 256 speeds (1,048,576 complex eigenproblems, each
+ * key within its range) ran > 10 min without a word. More points than map.max_points is an error
+ * at load, before the mesh is read. */
+Test(fe_cea, a_stability_map_beyond_its_budget_is_refused_at_load)
+{
+    const char *sets[] = {"map.enabled=true", "map.max_points=1000", "cea.mu=[0.3, 0.4, 0.5, 0.6, 0.7]",
+                          "map.speed_kmh=[0.04, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1, 2, 3, 4, 5, 6, 7, "
+                          "8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]"};
+    fe_cea_study s;
+    sq_error e;
+    char msg[1024];
+    sq_error_clear(&e);
+    cr_expect_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", sets, 4, &s, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "map.speed_kmh = 1050, expected at most map.max_points points: the map has 5 mu x 7 "
+                          "pressures x 30 speeds = 1050 points") != NULL, "%s", msg);
+}
+
+/* Issue 17: contact.search_m = 1e-18 m (inside its range) paired 1.507e-3 of the pad's 4.006e-3
+ * m^2 and gave Sq 1.088 MPa instead of 0.357 MPa without a word. The static step now says how much
+ * of the face paired; the default search pairs all of it and says nothing. */
+Test(fe_cea, a_pad_face_that_pairs_in_part_is_a_warning, .timeout = 120)
+{
+    const char *tiny[] = {"contact.search_m=1e-18", "cea.sensitivities=false"};
+    const char *dflt[] = {"cea.sensitivities=false"};
+    int v, i;
+    for (v = 0; v < 2; v++) {
+        fe_cea_study s;
+        fe_cea_run r;
+        sq_error e;
+        char msg[1024];
+        int found = 0;
+        sq_error_clear(&e);
+        cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", v ? dflt : tiny, v ? 1 : 2, &s, &e),
+                     SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        memset(&r, 0, sizeof r);
+        cr_assert_eq(fe_cea_study_static(&s, &r, NULL, 0, NULL, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        for (i = 0; i < r.warn.n; i++)
+            if (strstr(r.warn.w[i].what, "of the pad face SPAD (0.001507 of 0.004006 m^2) lies within contact.search_m = 1e-18 m"))
+                found++;
+        if (v == 0) {
+            cr_expect_eq(found, 1, "the warning, once (%d warnings)", r.warn.n);
+            cr_expect(fabs(r.pad_stats[0].nominal_area - 1.507e-3) < 1e-6, "paired area %g", r.pad_stats[0].nominal_area);
+        } else {
+            cr_expect_eq(r.warn.n, 0, "%s", r.warn.n ? r.warn.w[0].what : "");
+            cr_expect(fabs(r.pad_stats[0].nominal_area - 4.006e-3) < 1e-6, "paired area %g", r.pad_stats[0].nominal_area);
+        }
+        fe_cea_run_free(&r);
+        fe_cea_study_free(&s);
+    }
+}
+
 #include <lapacke.h>
 #include "meshgen.h"
 

@@ -173,6 +173,50 @@ Test(fe_beam, free_free_has_six_rigid_modes_and_euler_bending, .timeout = 120)
     fe_mesh_free(&m);
 }
 
+/* Issue 17: cea.modes = 2000 of a 2664-DOF model ran > 200 s in ARPACK's restarts. Where the
+ * Lanczos basis would span the model, every mode comes from LAPACK on the dense matrices: its
+ * modes equal ARPACK's shift-invert ones of a partial solve (1e-9 relative: both converge to
+ * machine precision; the six rigid ones both below 1e-5 of the first elastic), residuals < 1e-9;
+ * and a basis beyond the memory budget is an error before it is allocated. */
+Test(fe_modes, a_spectrum_asked_of_most_dofs_is_dense_and_matches_lanczos, .timeout = 120)
+{
+    char dbuf[1024], msg[1200];
+    mg_spec s = {"C3D8", {8, 2, 2}, 0, 1.0, 0.1, 0.1, 2.1e11, 0.3, 7850, 0};
+    fe_mesh *m = read_spec(th_tmpdir("dense", dbuf), &s, NULL);
+    fe_modes part = modes_of(m, NULL, 30), all = modes_of(m, NULL, 200);
+    fe_dofmap *map = NULL;
+    fe_system sys;
+    fe_modes md;
+    fe_modes_opts o;
+    sq_error e;
+    int i;
+    cr_assert_eq(all.nfree, 243, "a model of %lld DOFs", (long long)all.nfree); /* 9 x 3 x 3 nodes */
+    cr_expect_eq(all.n, 200);
+    cr_assert(part.n >= 30);
+    for (i = 0; i < 6; i++) /* rigid: zero to round-off, sqrt(eps |K| / |M|) / 2 pi ~ 1e-3 Hz here */
+        cr_expect(all.freq_hz[i] < 1e-5 * part.freq_hz[6] && part.freq_hz[i] < 1e-5 * part.freq_hz[6],
+                  "rigid mode %d: dense %g Hz, Lanczos %g Hz", i + 1, all.freq_hz[i], part.freq_hz[i]);
+    for (i = 6; i < 30; i++)
+        cr_expect(fabs(all.freq_hz[i] - part.freq_hz[i]) <= 1e-9 * part.freq_hz[i],
+                  "mode %d: dense %.12g Hz, Lanczos %.12g Hz", i + 1, all.freq_hz[i], part.freq_hz[i]);
+    for (i = 6; i < all.n; i++) cr_expect(all.residual[i] < 1e-9, "mode %d residual %g", i + 1, all.residual[i]);
+    fe_modes_free(&part);
+    fe_modes_free(&all);
+    /* the budget: 30 modes of 243 DOFs need 80 vectors, 0.16 MB */
+    sq_error_clear(&e);
+    cr_assert_eq(fe_dofmap_build(m, NULL, 0, &map, &e), SQ_OK);
+    cr_assert_eq(fe_assemble(m, map, 1, NULL, &sys, NULL, &e), SQ_OK);
+    fe_modes_opts_defaults(&o);
+    o.count = 30;
+    o.max_memory_gb = 1e-4;
+    cr_expect_eq(fe_modes_solve(&sys, &o, &md, NULL, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "30 modes of 243 DOFs need 80 Lanczos vectors, 0.000") != NULL, "%s", msg);
+    fe_system_free(&sys);
+    fe_dofmap_free(&map);
+    fe_mesh_free(&m);
+}
+
 /* ---- CalculiX on the same .inp ------------------------------------------------------------ */
 
 /* Runs ccx on mesh.inp in dir with *FREQUENCY n and the given boundary lines; fills f[]. */
