@@ -68,6 +68,9 @@ $(BUILD)/meshgen: bench/meshgen_main.c tests/meshgen.c tests/meshgen.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS_REL) bench/meshgen_main.c tests/meshgen.c -o $@ -lm
 
+$(BUILD)/bench_yaml: bench/yaml_main.c $(filter $(BUILD)/rel/core/%,$(REL_OBJ))
+	$(CC) $(CPPFLAGS) $(CFLAGS_REL) $^ -o $@ $(LDLIBS)
+
 # meshes from Gmsh recipes (.geo), made at build time
 $(BUILD)/meshes/%_mesh.inp: data/meshes/%.geo data/meshes/knuckle_body.geo
 	@mkdir -p $(dir $@)

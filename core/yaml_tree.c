@@ -39,7 +39,7 @@ void sq_node_free(sq_node *n)
     sq_free(n->keys);
     sq_free(n->key_line);
     sq_free(n->key_col);
-    sq_free(n->text);
+    if (n->text != (char *)(n + 1)) sq_free(n->text); /* a scalar's text lives in its node */
     sq_free(n);
 }
 
@@ -280,11 +280,11 @@ static int attach(frame *st, int depth, sq_node *n, const char *file, sq_error *
                 return SQ_ERR_INPUT;
             }
         }
-        top->key = n->text;
+        top->key = sq_strdup(n->text);
         top->kline = n->line;
         top->kcol = n->col;
-        n->text = NULL;
         sq_node_free(n);
+        if (!top->key) return sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
         return SQ_OK;
     }
     if (sq_node_add(top->node, top->key, top->kline, top->kcol, n) != SQ_OK) {
@@ -333,13 +333,19 @@ static int build(yaml_parser_t *p, const char *file, sq_node **root, sq_error *e
                            "YAML aliases (*name) are not supported; write the value out");
             break;
         case YAML_SCALAR_EVENT: {
-            sq_node *n = node_new(SQ_NODE_SCALAR, file, line, col);
-            if (n) n->text = sq_malloc(ev.data.scalar.length + 1);
-            if (!n || !n->text) {
-                sq_node_free(n);
+            /* one allocation: the node and its text after it (a million-item list is a
+             * million scalars; the allocator was most of its time) */
+            sq_node *n = sq_malloc(sizeof *n + ev.data.scalar.length + 1);
+            if (!n) {
                 rc = sq_error_set(err, SQ_ERR_NOMEM, file, 0, 0, NULL, NULL, NULL, NULL);
                 break;
             }
+            memset(n, 0, sizeof *n);
+            n->kind = SQ_NODE_SCALAR;
+            n->file = file;
+            n->line = line;
+            n->col = col;
+            n->text = (char *)(n + 1);
             memcpy(n->text, ev.data.scalar.value, ev.data.scalar.length);
             n->text[ev.data.scalar.length] = '\0';
             if (strlen(n->text) != ev.data.scalar.length) {

@@ -174,7 +174,8 @@ int fe_inp_kw_coupling_kind(reader *r, const kw *k, int distributing)
             break;
         }
         n = fe_inp_split(r->line, tok, 4);
-        if (n < 1 || (rc = fe_inp_parse_label(r, tok[0], &a, "first DOF")) != SQ_OK) return rc ? rc : fe_inp_rd_err(r, "empty");
+        if (n < 1) return fe_inp_rd_err(r, "*%s: a data line without DOFs", k->name);
+        if ((rc = fe_inp_parse_label(r, tok[0], &a, "first DOF")) != SQ_OK) return rc;
         b = a;
         if (n > 1 && (rc = fe_inp_parse_label(r, tok[1], &b, "last DOF")) != SQ_OK) return rc;
         if (a < 1 || b > 6 || b < a) return fe_inp_rd_err(r, "*%s: DOFs %lld..%lld outside 1..6", k->name, (long long)a, (long long)b);
@@ -319,8 +320,8 @@ int fe_inp_kw_spring(reader *r, const kw *k)
             if ((rc = fe_inp_next_line(r)) <= 0 || r->line[0] == '*') return fe_inp_rd_err(r, "*SPRING: missing the stiffness line");
             n = fe_inp_split(r->line, tok, 4);
         }
-        if (n != 1 || (rc = fe_inp_parse_num(r, tok[0], &p->k, "spring stiffness")) != SQ_OK)
-            return rc ? rc : fe_inp_rd_err(r, "*SPRING: expected the stiffness");
+        if (n != 1) return fe_inp_rd_err(r, "*SPRING: expected the stiffness");
+        if ((rc = fe_inp_parse_num(r, tok[0], &p->k, "spring stiffness")) != SQ_OK) return rc;
         if (!(p->k >= 0)) return fe_inp_rd_err(r, "*SPRING: stiffness %g, expected >= 0", p->k);
         p->have_k = 1;
     }

@@ -441,6 +441,10 @@ static const struct bad_deck decks[] = {
     {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n" MAT "*INCLUDE, INPUT=missing.inp\n", "deck.inp:18: cannot open included file", 0, 0},
     {HEAD "9, 1, 2, 3, 4\n", "deck.inp:10: *NODE data: expected label, x, y[, z]; got 5 values", 0, 0},
     {HEAD "*ELEMENT, TYPE=C3D8, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8\n" MAT, "E: this part is not held", 0, 1},
+    /* fuzz_inp's findings (issue 17): an empty data line returned the line reader's 1 as the
+     * reader's status, a warning with no error, and the deck was taken as read */
+    {"*COUPLING,CONSTRAINT NAME=p,REF NODE=9,SURFACE=O\n*DISTRIBUTING\n,\n", "deck.inp:3: *DISTRIBUTING: a data line without DOFs", 0, 0},
+    {HEAD "*ELEMENT, TYPE=SPRING2, ELSET=S\n1, 1, 2\n*SPRING, ELSET=S\n1, 2\n3, 4\n", "deck.inp:14: *SPRING: expected the stiffness", 0, 0},
 };
 
 Test(fe_input, broken_decks_give_one_clear_error)
