@@ -10,6 +10,7 @@
 #include "fe/fe_study.h"
 #include "helpers.h"
 #include "mbd_helpers.h"
+#include "pipeline/pl.h"
 
 static br_case rigid_case(void)
 {
@@ -335,4 +336,84 @@ Test(bridge, condensed_files_that_are_not_a_part_stiffness_are_refused)
     for (i = 0; i < 144; i++) K2[i] = 0;
     cr_expect_eq(condensed_read_text(condensed_text(text, sizeof text, 2, two, same, K2, NULL), msg, sizeof msg, NULL), SQ_ERR_INPUT);
     cr_expect(strstr(msg, "k.condensed: the stiffness matrix is zero") != NULL, "%s", msg);
+}
+
+/* ---- every reader under allocation failure (issue 17) ------------------------------------ */
+typedef int (*reader_fn)(const char *path, const char *const *sets, int nsets);
+
+static int rd_bridge(const char *path, const char *const *sets, int nsets)
+{
+    br_case *cs = NULL;
+    int n = 0, rc;
+    (void)sets, (void)nsets;
+    rc = br_read(path, &cs, &n, NULL);
+    sq_free(cs);
+    return rc;
+}
+
+static int rd_condensed(const char *path, const char *const *sets, int nsets)
+{
+    br_condensed c;
+    int rc;
+    (void)sets, (void)nsets;
+    rc = br_condensed_read(path, &c, NULL);
+    if (rc == SQ_OK) br_condensed_free(&c);
+    return rc;
+}
+
+static int rd_vehicle(const char *path, const char *const *sets, int nsets)
+{
+    mbd_config c;
+    pl_config p;
+    int rc = mbd_config_load(path, sets, nsets, &c, NULL);
+    if (rc != SQ_OK) return rc;
+    mbd_config_free(&c);
+    rc = pl_config_load(path, NULL, 0, &p, NULL);
+    if (rc == SQ_OK) pl_config_free(&p);
+    return rc;
+}
+
+static int rd_corner(const char *path, const char *const *sets, int nsets)
+{
+    fe_cea_study s;
+    int rc = fe_cea_study_load(path, sets, nsets, &s, NULL);
+    if (rc == SQ_OK) fe_cea_study_free(&s);
+    return rc;
+}
+
+/* Each allocation of each reader made to fail in turn (core/alloc.c's fault hook; every later
+ * one fails too): the reader reports SQ_ERR_NOMEM, never another status or a crash, and frees
+ * what it holds (LeakSanitizer fails the test otherwise), until the first count it survives. */
+Test(readers, every_allocation_failure_is_an_error_without_a_leak, .timeout = 300)
+{
+    static const char *const veh_sets[] = {"cases.1.steering_wheel_angle_deg=-90", "vehicle.mass_kg=1400"};
+    static const char *const cea_sets[] = {"cea.mu=[0.3, 0.5]"};
+    const struct {
+        const char *path;
+        reader_fn fn;
+        const char *const *sets;
+        int nsets;
+    } rd[] = {
+        {"tests/fuzz/corpus/bridge/right_480_measured.bridge", rd_bridge, NULL, 0},
+        {"tests/fuzz/corpus/condensed/two_free.condensed", rd_condensed, NULL, 0},
+        {"vehicle_configs/compact_ehps.yaml", rd_vehicle, veh_sets, 2},
+        {"vehicle_configs/benchmarks/disc_pad.yaml", rd_corner, cea_sets, 1},
+    };
+    size_t r;
+    for (r = 0; r < sizeof rd / sizeof rd[0]; r++) {
+        long k, nalloc;
+        int ok = 0;
+        for (k = 0; k < 100000 && !ok; k++) {
+            int rc;
+            sq_alloc_fail_after(k);
+            rc = rd[r].fn(rd[r].path, rd[r].sets, rd[r].nsets);
+            sq_alloc_fail_after(-1);
+            if (rc == SQ_OK) ok = 1;
+            else cr_assert_eq(rc, SQ_ERR_NOMEM, "%s: allocation %ld failed: status %d", rd[r].path, k, rc);
+        }
+        nalloc = k;
+        cr_expect(ok, "%s: never read", rd[r].path);
+        cr_expect(nalloc >= 2, "%s: no allocation failed before it was read", rd[r].path);
+        cr_log_info("%s: read after %ld failure points", rd[r].path, nalloc - 1);
+    }
 }
