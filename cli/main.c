@@ -164,6 +164,12 @@ int main(int argc, char **argv)
                 cli_command_help(&commands[i]);
                 return 0;
             }
+            if (o.out) { /* before any work: a run of minutes must not end in "cannot write" */
+                sq_error err;
+                int rc;
+                sq_error_clear(&err);
+                if ((rc = sq_out_dir_check(o.out, &err)) != SQ_OK) return cli_fail(&err, rc);
+            }
             return commands[i].run(&o);
         }
     fprintf(stderr, "squeal: unknown command '%s'\n\n", argv[1]);

@@ -76,6 +76,38 @@ int sq_mkdir_p(const char *dir, sq_error *err)
     return SQ_OK;
 }
 
+int sq_out_dir_check(const char *dir, sq_error *err)
+{
+    char p[4096];
+    size_t n = strlen(dir);
+    struct stat st;
+    if (n == 0 || n >= sizeof p)
+        return sq_error_set(err, SQ_ERR_ARG, dir, 0, 0, NULL, NULL, NULL, "output directory name is empty or too long");
+    memcpy(p, dir, n + 1);
+    for (;;) { /* the directory, or the nearest ancestor that exists */
+        if (stat(p, &st) == 0) {
+            if (!S_ISDIR(st.st_mode))
+                return sq_error_set(err, SQ_ERR_IO, p, 0, 0, NULL, NULL, NULL,
+                                    "cannot write %s: %s is not a directory", dir, p);
+            if (access(p, W_OK | X_OK) != 0)
+                return sq_error_set(err, SQ_ERR_IO, p, 0, 0, NULL, NULL, NULL, "cannot write %s: %s",
+                                    dir, strerror(errno));
+            return SQ_OK;
+        }
+        if (errno != ENOENT && errno != ENOTDIR) /* ENOTDIR: a file on the way, named below */
+            return sq_error_set(err, SQ_ERR_IO, p, 0, 0, NULL, NULL, NULL, "cannot write %s: %s", dir, strerror(errno));
+        while (n > 0 && p[n - 1] == '/') p[--n] = '\0';
+        while (n > 0 && p[n - 1] != '/') n--;
+        while (n > 1 && p[n - 1] == '/') n--;
+        if (n == 0) {
+            p[0] = '.';
+            p[1] = '\0';
+        } else {
+            p[n] = '\0';
+        }
+    }
+}
+
 int sq_pathf(char *out, size_t n, sq_error *err, const char *fmt, ...)
 {
     va_list ap;

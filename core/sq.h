@@ -119,6 +119,9 @@ void sq_buf_printf(sq_buf *b, const char *fmt, ...)
  * half-written file. */
 int sq_file_write_atomic(const char *path, const char *data, size_t n, sq_error *err);
 int sq_mkdir_p(const char *dir, sq_error *err);
+/* Whether dir can be written (made, if it does not exist) without making it: the directory or
+ * its nearest existing ancestor is a directory this process may write in; SQ_ERR_IO otherwise. */
+int sq_out_dir_check(const char *dir, sq_error *err);
 /* dir + "/" + name into out[n]; SQ_ERR_ARG if it does not fit. */
 int sq_path_join(char *out, size_t n, const char *dir, const char *name, sq_error *err);
 /* snprintf into a path buffer; a path that does not fit is an error (never a truncated name). */

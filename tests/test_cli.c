@@ -289,6 +289,26 @@ Test(cli, a_directory_for_a_file_is_an_io_error)
     cr_expect(strstr(err, "cannot open: it is a directory") != NULL, "%s", err);
 }
 
+/* Issue 17: `squeal cea` computed everything before finding that --out could not be written.
+ * An --out under a file (or a file itself) is now an I/O error before any work: no progress
+ * line, exit 3. */
+Test(cli, an_unwritable_out_is_an_error_before_any_work)
+{
+    char dbuf[1024], args[2048];
+    const char *dir = th_tmpdir("outfile", dbuf);
+    const char *file = th_write(dir, "plain.txt", "not a directory\n");
+    char fpath[1200];
+    snprintf(fpath, sizeof fpath, "%s", file);
+    snprintf(args, sizeof args, "cea vehicle_configs/benchmarks/disc_pad.yaml --out '%s/sub/dir'", fpath);
+    cr_expect_eq(th_run(args, out, sizeof out, err, sizeof err), 3);
+    cr_expect(strstr(err, "plain.txt: cannot write") != NULL && strstr(err, "plain.txt is not a directory") != NULL,
+              "%s", err);
+    cr_expect(strstr(err, "contact") == NULL, "work started: %s", err);
+    snprintf(args, sizeof args, "minimal vehicle_configs/drum_shoe_2dof.yaml --out '%s'", fpath);
+    cr_expect_eq(th_run(args, out, sizeof out, err, sizeof err), 3);
+    cr_expect(strstr(err, "is not a directory") != NULL, "%s", err);
+}
+
 Test(cli, mbd_and_kc_json_formats, .timeout = 120)
 {
     char dbuf[1024], args[2048], path[1300];
