@@ -61,15 +61,21 @@ int pl_ods_read(const char *path, const pl_shapes *sh, const pl_frame *fr, pl_od
 {
     const char *why = NULL;
     FILE *f = sq_input_open(path, "r", &why);
-    char line[4096];
-    int ln = 0, at[C_N], have_header = 0, rc = SQ_OK, cap = 0, i;
+    char *line = NULL;
+    size_t lcap = 0, llen = 0, bad = 0;
+    int ln = 0, at[C_N], have_header = 0, rc = SQ_OK, cap = 0, i, got;
     memset(o, 0, sizeof *o);
     for (i = 0; i < C_N; i++) at[i] = -1;
     if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "cannot open: %s", why);
-    while (fgets(line, sizeof line, f)) {
+    while ((got = sq_read_line(f, &line, &lcap, &llen, &bad)) == 1) {
         char *cell[16], *p = line, *s;
         int nc = 0, c, colpos[16];
         ln++;
+        if (bad) {
+            rc = sq_error_set(err, SQ_ERR_INPUT, path, ln, (int)bad, NULL, NULL, NULL,
+                              "a control byte (0x%02x) in a text file", (unsigned char)line[bad - 1]);
+            goto out;
+        }
         s = trim(line);
         if (!*s || *s == '#') continue;
         for (p = s; nc < 16;) { /* split at commas, remembering each cell's column */
@@ -155,10 +161,13 @@ int pl_ods_read(const char *path, const pl_shapes *sh, const pl_frame *fr, pl_od
             o->n++;
         }
     }
-    if (!have_header) rc = cell_error(err, path, ln, 0, "no header line", NULL);
+    if (got == SQ_ERR_NOMEM) rc = sq_error_set(err, SQ_ERR_NOMEM, path, ln, 0, NULL, NULL, NULL, NULL);
+    else if (ferror(f)) rc = sq_error_set(err, SQ_ERR_IO, path, ln, 0, NULL, NULL, NULL, "read error");
+    else if (!have_header) rc = cell_error(err, path, ln, 0, "no header line", NULL);
     else if (o->n == 0) rc = cell_error(err, path, ln, 0, "no measured direction", NULL);
 out:
     fclose(f);
+    sq_free(line);
     if (rc != SQ_OK) pl_ods_free(o);
     return rc;
 }

@@ -502,5 +502,11 @@ Test(pipeline, a_measured_shape_picks_its_mode_among_the_runs, .timeout = 120)
     cr_expect_eq(pl_ods_read(path, &sh, NULL, &o, &e), SQ_ERR_INPUT);
     sq_error_format(&e, msg, sizeof msg);
     cr_expect(strstr(msg, "bad.csv:3:7") && strstr(msg, "direction"), "%s", msg);
+    th_write(dir, "ctl.csv", "x_m,y_m,z_m,direction,re,im\n0,0,0,x,1\b,0\n"); /* a backspace: not text */
+    snprintf(path, sizeof path, "%s/ctl.csv", dir);
+    sq_error_clear(&e);
+    cr_expect_eq(pl_ods_read(path, &sh, NULL, &o, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "ctl.csv:2:10: a control byte (0x08) in a text file") != NULL, "%s", msg);
     pl_shapes_free(&sh);
 }
