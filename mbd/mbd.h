@@ -211,6 +211,11 @@ typedef struct mbd_axle_result {
 
 /* Names the point or part when the hardpoints cannot make a working axle. */
 int mbd_check_hardpoints(const mbd_config *cfg, sq_error *err);
+/* Runs fn (which calls ODE) with ODE's fatal errors (dError, dDebug: ODE exits or aborts when
+ * their handler returns) turned into SQ_ERR_NUMERIC with ODE's message: the call is left by
+ * longjmp, so what fn allocated is lost (a failing case, not a leak worth keeping the run for).
+ * The axle and the bushing rig go through it. */
+int mbd_ode_call(int (*fn)(void *ctx, sq_error *err), void *ctx, sq_error *err);
 int mbd_axle_new(const mbd_config *cfg, mbd_axle **a, sq_error *err);
 /* Equilibrium for one input, starting from the axle's last state (continuation). */
 int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, sq_error *err);

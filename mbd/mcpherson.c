@@ -7,6 +7,8 @@
 #include "mbd.h"
 
 #include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -42,10 +44,22 @@ static const int owner[MBD_NPOINTS] = {B_LCA, B_LCA, B_LCA, B_KNU, B_KNU, B_KNU,
                                        B_TIE, B_TIE, B_KNU, B_KNU, B_KNU};
 
 static int ode_started = 0;
+static jmp_buf *ode_jmp;      /* the guarded call in progress (mbd_ode_call), or NULL */
+static char ode_text[256];    /* ODE's last fatal message */
 
 static void ode_message(int num, const char *msg, va_list ap)
 {
     (void)num; (void)msg; (void)ap; /* ODE's messages are not ours to print */
+}
+
+/* ODE's error and internal-error handlers: ODE exits (dError) or aborts (dDebug) when they
+ * return, so a guarded call is left by longjmp with the message kept for its error record. */
+static void ode_fatal(int num, const char *msg, va_list ap)
+{
+    char text[200];
+    vsnprintf(text, sizeof text, msg, ap);
+    snprintf(ode_text, sizeof ode_text, "ODE error %d: %s", num, text);
+    if (ode_jmp) longjmp(*ode_jmp, 1);
 }
 
 /* ODE is initialised once, with its message handlers silenced (libraries never print). */
@@ -53,10 +67,27 @@ static void ode_start(void)
 {
     if (ode_started) return;
     dInitODE2(0);
-    dSetErrorHandler(ode_message);
-    dSetDebugHandler(ode_message);
+    dSetErrorHandler(ode_fatal);
+    dSetDebugHandler(ode_fatal);
     dSetMessageHandler(ode_message);
     ode_started = 1;
+}
+
+int mbd_ode_call(int (*fn)(void *ctx, sq_error *err), void *ctx, sq_error *err)
+{
+    jmp_buf jb, *prev = ode_jmp;
+    int rc;
+    ode_start();
+    if (setjmp(jb)) {
+        ode_jmp = prev;
+        return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "the multibody solver (ODE)", NULL, NULL,
+                            "%s (the suspension model could not be stepped; check the config's hard points, "
+                            "masses and joint values)", ode_text);
+    }
+    ode_jmp = &jb;
+    rc = fn(ctx, err);
+    ode_jmp = prev;
+    return rc;
 }
 
 
@@ -250,7 +281,7 @@ static dBodyID make_body(dWorldID w, const double *pos)
     return b;
 }
 
-int mbd_axle_new(const mbd_config *cfg, mbd_axle **out, sq_error *err)
+static int axle_new(const mbd_config *cfg, mbd_axle **out, sq_error *err)
 {
     const mbd_susp *s = &cfg->susp;
     mbd_axle *a;
@@ -329,7 +360,7 @@ int mbd_axle_new(const mbd_config *cfg, mbd_axle **out, sq_error *err)
 
 /* Quasi-static equilibrium for one input: rack travel ramped in, loads applied, damped stepping
  * until the residual on every body is below tolerance. */
-int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, sq_error *err)
+static int axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, sq_error *err)
 {
     const mbd_susp *s = &a->cfg->susp;
     double rack = -s->rack_mm_per_rev * 1e-3 * in->steering_wheel_angle_deg / 360.0;
@@ -429,8 +460,8 @@ int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, 
 
 /* One body held to the ground by one bushing at the origin, loaded by (F, M): the bushing rig.
  * Returns the equilibrium displacement and rotation (same bushing code as the axle). */
-int mbd_rig_bushing(const mbd_bushing *bu, const double *F, const double *M, double *u,
-                    double *th, sq_error *err)
+static int rig_bushing(const mbd_bushing *bu, const double *F, const double *M, double *u,
+                       double *th, sq_error *err)
 {
     corner c;
     dWorldID w;
@@ -465,4 +496,34 @@ int mbd_rig_bushing(const mbd_bushing *bu, const double *F, const double *M, dou
     if (step >= 2000000)
         return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "bushing rig", NULL, NULL, "no equilibrium");
     return SQ_OK;
+}
+
+/* ---- the public entries, each an ODE-guarded call ------------------------------------------ */
+typedef struct { const mbd_config *cfg; mbd_axle **out; } new_args;
+static int new_call(void *c, sq_error *err) { new_args *a = c; return axle_new(a->cfg, a->out, err); }
+
+int mbd_axle_new(const mbd_config *cfg, mbd_axle **out, sq_error *err)
+{
+    new_args a = {cfg, out};
+    *out = NULL;
+    return mbd_ode_call(new_call, &a, err);
+}
+
+typedef struct { mbd_axle *a; const mbd_axle_input *in; mbd_axle_result *res; } solve_args;
+static int solve_call(void *c, sq_error *err) { solve_args *a = c; return axle_solve(a->a, a->in, a->res, err); }
+
+int mbd_axle_solve(mbd_axle *a, const mbd_axle_input *in, mbd_axle_result *res, sq_error *err)
+{
+    solve_args s = {a, in, res};
+    return mbd_ode_call(solve_call, &s, err);
+}
+
+typedef struct { const mbd_bushing *bu; const double *F, *M; double *u, *th; } rig_args;
+static int rig_call(void *c, sq_error *err) { rig_args *a = c; return rig_bushing(a->bu, a->F, a->M, a->u, a->th, err); }
+
+int mbd_rig_bushing(const mbd_bushing *bu, const double *F, const double *M, double *u,
+                    double *th, sq_error *err)
+{
+    rig_args r = {bu, F, M, u, th};
+    return mbd_ode_call(rig_call, &r, err);
 }

@@ -1,6 +1,7 @@
 /* test_axle.c: the McPherson axle on ODE -- a bushing rig against F/k, the wheel rate against
  * spring rate x motion ratio^2, a rigid steer against the geometric kingpin rotation, step-size
  * and damping independence, seed 001 Table 4 K&C and Table 2's strut rotation, bad hardpoints. */
+#include <ode/ode.h> /* before complex.h (core/sq.h): ODE names a parameter I */
 #include <criterion/criterion.h>
 #include <math.h>
 #include <stdio.h>
@@ -273,4 +274,41 @@ Test(axle, missing_hardpoint_is_a_config_error)
     cr_expect(strstr(msg, "missing required key") != NULL, "%s", msg);
     sq_schema_free(&mbd_vehicle_schema, &c);
     sq_doc_free(&d);
+}
+
+/* ---- ODE's fatal errors (issue 17) -------------------------------------------------------- */
+
+static int ode_errs(void *ctx, sq_error *err)
+{
+    (void)err;
+    if (*(int *)ctx) dDebug(3, "internal %s", "check");
+    dError(7, "test %d", 42); /* ODE exits when its handler returns */
+    return SQ_OK;
+}
+
+/* ODE's error handler was silenced and ODE then called exit(1): a numerical failure deep in the
+ * MBD read as "bad input", with no message. A guarded call now returns SQ_ERR_NUMERIC with ODE's
+ * text (dError's and dDebug's, which aborted), and the next call works. */
+Test(axle, an_ode_fatal_error_is_a_numerical_failure_with_its_message)
+{
+    const double F[3] = {1000, 0, 0}, M[3] = {0, 0, 0};
+    mbd_bushing bu;
+    double u[3], th[3];
+    char msg[1024];
+    sq_error e;
+    int which;
+    for (which = 0; which < 2; which++) {
+        sq_error_clear(&e);
+        cr_expect_eq(mbd_ode_call(ode_errs, &which, &e), SQ_ERR_NUMERIC);
+        sq_error_format(&e, msg, sizeof msg);
+        cr_expect(strstr(msg, which ? "ODE error 3: internal check" : "ODE error 7: test 42") != NULL, "%s", msg);
+    }
+    memset(&bu, 0, sizeof bu); /* the single-bushing rig of the first test */
+    bu.k[0] = bu.k[1] = bu.k[2] = 1e6;
+    bu.kr[0] = bu.kr[1] = bu.kr[2] = 1e3;
+    bu.c = 200;
+    bu.nk = bu.nkr = 3;
+    sq_error_clear(&e);
+    cr_assert_eq(mbd_rig_bushing(&bu, F, M, u, th, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_expect(fabs(u[0] - 1e-3) < 1e-6, "the rig after the failures: %g m", u[0]);
 }
