@@ -9,6 +9,8 @@
 #include <spawn.h>
 #include <stdio.h>
 #include <string.h>
+#include <poll.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -28,7 +30,6 @@ static void put_text(sq_buf *b, const char *s, int enhanced)
 }
 
 static void put_quoted(sq_buf *b, const char *s) { put_text(b, s, 1); }
-static void put_path(sq_buf *b, const char *s) { put_text(b, s, 0); }
 
 /* a point gnuplot can draw */
 static int drawable(const rp_panel *p, const rp_series *r, size_t k)
@@ -45,7 +46,7 @@ static int has_points(const rp_panel *p, const rp_series *r)
     return 0;
 }
 
-static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, const rp_categories *cats, int np, int w, int h)
+static void script(sq_buf *b, const rp_panel *pp, const rp_categories *cats, int np, int w, int h)
 {
     int i, s;
     size_t k;
@@ -62,9 +63,8 @@ static void script(sq_buf *b, const char *png_tmp, const rp_panel *pp, const rp_
                 }
             sq_buf_puts(b, "EOD\n");
         }
-    sq_buf_printf(b, "set terminal pngcairo size %d,%d enhanced font 'Sans,10'\nset output ", w, h);
-    put_path(b, png_tmp);
-    sq_buf_puts(b, "\nset grid\nset key inside right top box opaque\nset lmargin 12\nset rmargin 4\n");
+    sq_buf_printf(b, "set terminal pngcairo size %d,%d enhanced font 'Sans,10'\nset output\n", w, h); /* stdout */
+    sq_buf_puts(b, "set grid\nset key inside right top box opaque\nset lmargin 12\nset rmargin 4\n");
     if (np > 1) sq_buf_printf(b, "set multiplot layout %d,1\n", np);
     for (i = 0; i < np; i++) {
         const rp_panel *p = &pp[i];
@@ -128,79 +128,126 @@ int rp_plot(const char *png_path, const rp_panel *panels, int n_panels, int widt
     return rp_plot_categories(png_path, panels, NULL, n_panels, width, height, err);
 }
 
-/* Runs gnuplot on the script in b (which writes png_tmp), then renames png_tmp to png_path. */
-static int run_script(const char *png_path, const char *png_tmp, const char *gp, const char *log, sq_buf *b,
-                      sq_error *err)
+/* Runs gnuplot on the script in b, fed through its stdin; the picture comes back on its stdout
+ * and is written to png_path atomically. No file of gnuplot's own (script, log, picture) is made
+ * beside the output, so a run killed while plotting leaves none (issue 17: SIGKILL left
+ * NAME.png.tmp.PID.{gp,log,png}). stdin is a socket so that a gnuplot gone early gives EPIPE
+ * (MSG_NOSIGNAL), not SIGPIPE. */
+static int run_script(const char *png_path, sq_buf *b, sq_error *err)
 {
-    pid_t pid;
-    int rc = SQ_OK, status = 0;
-    char *argv[3];
+    pid_t pid = -1;
+    int rc = SQ_OK, status = 0, in[2] = {-1, -1}, out[2] = {-1, -1}, er[2] = {-1, -1}, k;
+    char *argv[2];
+    size_t sent = 0;
+    sq_buf png, log;
     posix_spawn_file_actions_t fa;
-    if ((rc = sq_file_write_atomic(gp, b->failed ? NULL : b->data, b->len, err)) != SQ_OK) return rc;
+    if (b->failed) return sq_error_set(err, SQ_ERR_NOMEM, png_path, 0, 0, NULL, NULL, NULL, NULL);
+    sq_buf_init(&png);
+    sq_buf_init(&log);
+    if (socketpair(AF_UNIX, SOCK_STREAM, 0, in) != 0 || pipe(out) != 0 || pipe(er) != 0) {
+        rc = sq_error_set(err, SQ_ERR_IO, png_path, 0, 0, "gnuplot", NULL, NULL, "cannot make pipes: %s", strerror(errno));
+        goto done;
+    }
     argv[0] = "gnuplot";
-    argv[1] = (char *)gp;
-    argv[2] = NULL;
+    argv[1] = NULL;
     posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (posix_spawnp(&pid, "gnuplot", &fa, NULL, argv, environ) != 0) {
+    posix_spawn_file_actions_adddup2(&fa, in[1], 0);
+    posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+    posix_spawn_file_actions_adddup2(&fa, er[1], 2);
+    posix_spawn_file_actions_addclose(&fa, in[0]);
+    posix_spawn_file_actions_addclose(&fa, in[1]);
+    posix_spawn_file_actions_addclose(&fa, out[0]);
+    posix_spawn_file_actions_addclose(&fa, out[1]);
+    posix_spawn_file_actions_addclose(&fa, er[0]);
+    posix_spawn_file_actions_addclose(&fa, er[1]);
+    k = posix_spawnp(&pid, "gnuplot", &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    close(in[1]), close(out[1]), close(er[1]);
+    in[1] = out[1] = er[1] = -1;
+    if (k != 0) {
+        pid = -1;
         rc = sq_error_set(err, SQ_ERR_EXTERNAL, png_path, 0, 0, "gnuplot", NULL, NULL,
-                          "cannot start gnuplot (install gnuplot-nox): %s", strerror(errno));
-    } else if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        char msg[200] = "";
-        FILE *f = fopen(log, "r");
-        if (f) {
-            size_t n = fread(msg, 1, sizeof msg - 1, f);
-            msg[n] = '\0';
-            fclose(f);
+                          "cannot start gnuplot (install gnuplot-nox): %s", strerror(k));
+        goto done;
+    }
+    fcntl(in[0], F_SETFL, O_NONBLOCK);
+    while (out[0] >= 0 || er[0] >= 0) { /* the script in, the picture and the messages out */
+        struct pollfd pf[3];
+        int np = 0, q;
+        if (in[0] >= 0) pf[np].fd = in[0], pf[np].events = POLLOUT, pf[np++].revents = 0;
+        if (out[0] >= 0) pf[np].fd = out[0], pf[np].events = POLLIN, pf[np++].revents = 0;
+        if (er[0] >= 0) pf[np].fd = er[0], pf[np].events = POLLIN, pf[np++].revents = 0;
+        if (poll(pf, (nfds_t)np, -1) < 0) {
+            if (errno == EINTR) continue;
+            rc = sq_error_set(err, SQ_ERR_IO, png_path, 0, 0, "gnuplot", NULL, NULL, "poll: %s", strerror(errno));
+            break;
         }
-        rc = sq_error_set(err, SQ_ERR_EXTERNAL, png_path, 0, 0, "gnuplot", NULL, NULL,
-                          "gnuplot failed: %s", msg[0] ? msg : "(no message)");
-    } else if (access(png_tmp, F_OK) != 0) {
+        for (q = 0; q < np; q++) {
+            if (!pf[q].revents) continue;
+            if (pf[q].fd == in[0]) {
+                ssize_t w = send(in[0], b->data + sent, b->len - sent, MSG_NOSIGNAL);
+                if (w > 0) sent += (size_t)w;
+                if ((w < 0 && errno != EAGAIN && errno != EINTR) || sent == b->len) { /* done, or gnuplot left */
+                    close(in[0]);
+                    in[0] = -1;
+                }
+            } else {
+                char chunk[65536];
+                ssize_t r = read(pf[q].fd, chunk, sizeof chunk);
+                if (r > 0) {
+                    if (pf[q].fd == out[0]) sq_buf_append(&png, chunk, (size_t)r);
+                    else if (log.len < 4096) sq_buf_append(&log, chunk, (size_t)r);
+                } else if (r == 0 || (errno != EINTR && errno != EAGAIN)) {
+                    if (pf[q].fd == out[0]) close(out[0]), out[0] = -1;
+                    else close(er[0]), er[0] = -1;
+                }
+            }
+        }
+    }
+    if (in[0] >= 0) close(in[0]), in[0] = -1;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    if (rc != SQ_OK) goto done;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        char msg[200];
+        snprintf(msg, sizeof msg, "%.*s", (int)(log.len < 199 ? log.len : 199), log.data ? log.data : "");
+        rc = sq_error_set(err, SQ_ERR_EXTERNAL, png_path, 0, 0, "gnuplot", NULL, NULL, "gnuplot failed: %s",
+                          msg[0] ? msg : "(no message)");
+    } else if (png.failed || log.failed) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, png_path, 0, 0, NULL, NULL, NULL, NULL);
+    } else if (png.len < 8 || memcmp(png.data, "\x89PNG", 4) != 0) {
         rc = sq_error_set(err, SQ_ERR_EXTERNAL, png_path, 0, 0, "gnuplot", NULL, NULL,
                           "gnuplot exited normally but wrote no image");
-    } else if (rename(png_tmp, png_path) != 0) {
-        rc = sq_error_set(err, SQ_ERR_IO, png_path, 0, 0, NULL, NULL, NULL, "rename failed: %s",
-                          strerror(errno));
+    } else {
+        rc = sq_file_write_atomic(png_path, png.data, png.len, err);
     }
-    posix_spawn_file_actions_destroy(&fa);
-    remove(gp);
-    remove(log);
-    remove(png_tmp);
+done:
+    for (k = 0; k < 2; k++) {
+        if (in[k] >= 0) close(in[k]);
+        if (out[k] >= 0) close(out[k]);
+        if (er[k] >= 0) close(er[k]);
+    }
+    sq_buf_free(&png);
+    sq_buf_free(&log);
     return rc;
-}
-
-/* the temporary names beside png_path */
-static int temp_names(const char *png_path, char *png_tmp, char *gp, char *log, size_t n, sq_error *err)
-{
-    if ((size_t)snprintf(png_tmp, n, "%s.tmp.%ld.png", png_path, (long)getpid()) >= n ||
-        (size_t)snprintf(gp, n, "%s.tmp.%ld.gp", png_path, (long)getpid()) >= n ||
-        (size_t)snprintf(log, n, "%s.tmp.%ld.log", png_path, (long)getpid()) >= n)
-        return sq_error_set(err, SQ_ERR_ARG, png_path, 0, 0, NULL, NULL, NULL, "path too long");
-    return SQ_OK;
 }
 
 int rp_plot_categories(const char *png_path, const rp_panel *panels, const rp_categories *cats, int n_panels,
                        int width, int height, sq_error *err)
 {
-    char png_tmp[4200], gp[4200], log[4200];
     sq_buf b;
     int rc;
-    if ((rc = temp_names(png_path, png_tmp, gp, log, sizeof png_tmp, err)) != SQ_OK) return rc;
     sq_buf_init(&b);
-    script(&b, png_tmp, panels, cats, n_panels, width, height);
-    rc = run_script(png_path, png_tmp, gp, log, &b, err);
+    script(&b, panels, cats, n_panels, width, height);
+    rc = run_script(png_path, &b, err);
     sq_buf_free(&b);
     return rc;
 }
 
 int rp_patch_plot(const char *png_path, const rp_patches *maps, int n_maps, int width, int height, sq_error *err)
 {
-    char png_tmp[4200], gp[4200], log[4200];
     sq_buf b;
     int i, rc;
     size_t q;
-    if ((rc = temp_names(png_path, png_tmp, gp, log, sizeof png_tmp, err)) != SQ_OK) return rc;
     sq_buf_init(&b);
     for (i = 0; i < n_maps; i++) { /* each patch a (K+1) x (K+1) grid, bilinear in its corners */
         enum { K = 4 };
@@ -228,8 +275,7 @@ int rp_patch_plot(const char *png_path, const rp_patches *maps, int n_maps, int 
         }
         sq_buf_puts(&b, "EOD\n");
     }
-    sq_buf_printf(&b, "set terminal pngcairo size %d,%d enhanced font 'Sans,10'\nset output ", width, height);
-    put_path(&b, png_tmp);
+    sq_buf_printf(&b, "set terminal pngcairo size %d,%d enhanced font 'Sans,10'\nset output\n", width, height); /* stdout */
     sq_buf_puts(&b, "\nset view equal xy\nset view map\nunset key\nset grid front\nset pm3d at b corners2color mean\n"
                     "set lmargin 12\nset rmargin 12\n");
     if (n_maps > 1) sq_buf_printf(&b, "set multiplot layout %d,1\n", n_maps);
@@ -263,7 +309,7 @@ int rp_patch_plot(const char *png_path, const rp_patches *maps, int n_maps, int 
     }
     if (n_maps > 1) sq_buf_puts(&b, "unset multiplot\n");
     sq_buf_puts(&b, "unset output\n");
-    rc = run_script(png_path, png_tmp, gp, log, &b, err);
+    rc = run_script(png_path, &b, err);
     sq_buf_free(&b);
     return rc;
 }

@@ -4,6 +4,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <dirent.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "helpers.h"
@@ -307,6 +312,55 @@ Test(cli, an_unwritable_out_is_an_error_before_any_work)
     snprintf(args, sizeof args, "minimal vehicle_configs/drum_shoe_2dof.yaml --out '%s'", fpath);
     cr_expect_eq(th_run(args, out, sizeof out, err, sizeof err), 3);
     cr_expect(strstr(err, "is not a directory") != NULL, "%s", err);
+}
+
+/* Issue 17: SIGKILL while plotting left NAME.png.tmp.PID.{gp,log,png} beside the outputs. The
+ * script now goes to gnuplot's stdin and the picture comes back on its stdout: killed while a
+ * (stand-in) gnuplot runs, the run leaves no file of gnuplot's in --out. */
+Test(cli, a_run_killed_while_plotting_leaves_no_temporary_files, .timeout = 120)
+{
+    char dbuf[1024], fake[1300], marker[1300], outdir[1300], path[4096];
+    const char *dir = th_tmpdir("killplot", dbuf);
+    const char *bin = getenv("SQUEAL_BIN") ? getenv("SQUEAL_BIN") : "build/squeal";
+    pid_t pid;
+    int waited = 0, status;
+    DIR *d;
+    struct dirent *de;
+    snprintf(marker, sizeof marker, "%s/gnuplot_started", dir);
+    snprintf(outdir, sizeof outdir, "%s/out", dir);
+    snprintf(fake, sizeof fake, "%s/bin", dir);
+    mkdir(fake, 0777);
+    snprintf(path, sizeof path, "#!/bin/sh\ntouch '%s'\nexec sleep 60\n", marker);
+    snprintf(fake + strlen(fake), sizeof fake - strlen(fake), "/gnuplot");
+    cr_assert_not_null(th_write(dbuf, "bin/gnuplot", path));
+    cr_assert_eq(chmod(fake, 0755), 0);
+    fake[strlen(fake) - strlen("/gnuplot")] = '\0';
+    pid = fork();
+    cr_assert(pid >= 0);
+    if (pid == 0) { /* the run, in its own process group with the stand-in first on PATH */
+        char p2[8192];
+        setpgid(0, 0);
+        snprintf(p2, sizeof p2, "%s:%s", fake, getenv("PATH") ? getenv("PATH") : "/usr/bin:/bin");
+        setenv("PATH", p2, 1);
+        if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(126);
+        execl(bin, bin, "minimal", "vehicle_configs/drum_shoe_2dof.yaml", "--out", outdir, "--quiet", (char *)NULL);
+        _exit(127);
+    }
+    setpgid(pid, pid);
+    while (!th_exists(marker) && waited < 1000) { /* up to 100 s for the first plot */
+        const struct timespec tenth = {0, 100000000};
+        nanosleep(&tenth, NULL);
+        waited++;
+    }
+    cr_expect(th_exists(marker), "the stand-in gnuplot never started");
+    kill(-pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    d = opendir(outdir);
+    cr_assert_not_null(d, "the run made no output directory");
+    while ((de = readdir(d)))
+        cr_expect(strstr(de->d_name, ".tmp") == NULL && strstr(de->d_name, ".gp") == NULL &&
+                  strstr(de->d_name, ".log") == NULL, "left behind: %s", de->d_name);
+    closedir(d);
 }
 
 Test(cli, mbd_and_kc_json_formats, .timeout = 120)
