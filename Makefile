@@ -116,8 +116,8 @@ check-deps:
 
 check: deps
 	$(MAKE) check-deps
-	$(MAKE) test
-	$(MAKE) fuzz-smoke
+	$(MAKE) -j$(NPROC) test
+	$(MAKE) -j$(NPROC) fuzz-smoke
 
 # ---- fuzzing (tests/fuzz/README.md): libFuzzer harnesses of every reader, clang only ---------
 FUZZ_CC   ?= clang

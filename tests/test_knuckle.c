@@ -155,3 +155,42 @@ Test(knuckle, the_condensed_knuckle_is_the_corners_knuckle, .timeout = 120)
     fe_mesh_free(&a);
     fe_mesh_free(&b);
 }
+
+/* Issue 17: a condensed knuckle whose nodes are not the suspension's points is refused, naming
+ * the node (the two-node free part of test_bridge's condensed checks, one node misnamed). */
+Test(knuckle, a_condensed_knuckle_with_a_foreign_node_is_refused, .timeout = 120)
+{
+    char dbuf[1024], file[1200], set[1400], msg[1024];
+    br_condensed c;
+    mbd_config cfg;
+    mbd_state st;
+    mbd_axle_input in;
+    mbd_axle_result r;
+    sq_error e;
+    int i, k;
+    cr_assert_eq(br_condensed_alloc(&c, 2), SQ_OK);
+    snprintf(c.names[0], sizeof c.names[0], "wheel_centre");
+    snprintf(c.names[1], sizeof c.names[1], "knuckle_boss");
+    for (i = 0; i < 12; i++) {
+        double kk = i % 6 < 3 ? 1e8 : 1e5;
+        c.K[i * 12 + i] = kk;
+        c.K[i * 12 + (i + 6) % 12] = -kk;
+    }
+    snprintf(file, sizeof file, "%s/foreign.condensed", th_tmpdir("knuckle_foreign", dbuf));
+    cr_assert_eq(br_condensed_write(file, &c, NULL, NULL), SQ_OK);
+    br_condensed_free(&c);
+    snprintf(set, sizeof set, "suspension.flexible.knuckle.condensed_file=%s", file);
+    {
+        const char *sets[1] = {set};
+        cfg = th_vehicle_load(sets, 1);
+    }
+    k = mbd_case_find(&cfg, "straight");
+    cr_assert_eq(mbd_vehicle_steady(&cfg, &cfg.cases[k], &st, NULL), SQ_OK);
+    mbd_axle_input_of(&st, 0, &in);
+    sq_error_clear(&e);
+    cr_expect_eq(mbd_axle_equilibrium(&cfg, &in, &r, &e), SQ_ERR_INPUT);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "foreign.condensed: knuckle_boss, expected a connection-point name: node of the condensed "
+                          "knuckle is not a suspension point") != NULL, "%s", msg);
+    mbd_config_free(&cfg);
+}
