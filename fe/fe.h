@@ -348,7 +348,8 @@ int fe_condense(const fe_mesh *m, const char *const *couplings, int ncoup,
 /* VTU (ParaView) of the mesh's solid elements with point fields (3 components per node). */
 typedef struct fe_vtu_field {
     const char *name;
-    const double *u_full; /* [nfull] from fe_expand; translations taken per node */
+    const double *u_full; /* [nfull] from fe_expand; translations taken per node (a vector) */
+    const double *scalar; /* or [nn] one value per node, written to full precision (u_full NULL) */
 } fe_vtu_field;
 
 int fe_vtu_write(const char *path, const fe_mesh *m, const fe_dofmap *map,

@@ -46,6 +46,13 @@ int fe_vtu_write(const char *path, const fe_mesh *m, const fe_dofmap *map,
         if (vtk_type(m->etype[e])) sq_buf_printf(&b, "%d\n", vtk_type(m->etype[e]));
     sq_buf_puts(&b, "</DataArray></Cells>\n<PointData>\n");
     for (f = 0; f < nfields; f++) {
+        if (fields[f].scalar) { /* one component: a quantity to colour by */
+            sq_buf_printf(&b, "<DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"1\" format=\"ascii\">\n",
+                          fields[f].name);
+            for (i = 0; i < m->nn; i++) sq_buf_printf(&b, "%.17g\n", fields[f].scalar[i]);
+            sq_buf_puts(&b, "</DataArray>\n");
+            continue;
+        }
         sq_buf_printf(&b, "<DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"3\" format=\"ascii\">\n", fields[f].name);
         for (i = 0; i < m->nn; i++)
             sq_buf_printf(&b, "%.9g %.9g %.9g\n", fields[f].u_full[6 * i], fields[f].u_full[6 * i + 1],

@@ -234,19 +234,31 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
         sq_free(buf);
         if (rc != SQ_OK) return rc;
     }
-    { /* VTU: the contact pressure (as p n on the pad nodes) and the unstable complex modes */
+    { /* VTU: the contact pressure on the pad nodes as a scalar (CPRESS, Abaqus's name, to colour
+       * by; 0 off the pads) and as the traction p n beside it; the unstable complex modes */
         const fe_mesh *m = s->base.mesh;
-        double *pf = sq_calloc((size_t)r->dofs->nfull, sizeof *pf);
-        fe_vtu_field fl[1 + 2 * 16];
+        double *pf = sq_calloc((size_t)r->dofs->nfull, sizeof *pf), *cp = sq_calloc((size_t)m->nn, sizeof *cp);
+        fe_vtu_field fl[2 + 2 * 16];
         char names[2 * 16][64];
         int q, nf = 1;
-        if (!pf) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-        for (q = 0; q < r->cs.np; q++)
+        if (!pf || !cp) {
+            sq_free(pf);
+            sq_free(cp);
+            return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        }
+        memset(fl, 0, sizeof fl);
+        for (q = 0; q < r->cs.np; q++) {
+            cp[r->cs.pairs[q].slave] = r->contact.pressure[q];
             for (k = 0; k < 3; k++) pf[6 * r->cs.pairs[q].slave + k] = r->contact.pressure[q] * r->cs.pairs[q].n[k];
-        fl[0].name = "contact_pressure_Pa";
-        fl[0].u_full = pf;
+        }
+        fl[0].name = "CPRESS";
+        fl[0].scalar = cp;
+        fl[1].name = "contact_traction_Pa";
+        fl[1].u_full = pf;
         rc = sq_path_join(path, sizeof path, dir, "cea_pressure.vtu", err);
-        if (rc == SQ_OK) rc = fe_vtu_write(path, m, r->dofs, fl, 1, err);
+        if (rc == SQ_OK) rc = fe_vtu_write(path, m, r->dofs, fl, 2, err);
+        sq_free(cp);
+        memset(fl, 0, sizeof fl); /* the modes' fields are vectors */
         for (i = 0; rc == SQ_OK && i < r->nmu; i++) {
             char fname[64];
             if (!r->shape[i] || r->nshape[i] == 0) continue;

@@ -510,3 +510,73 @@ Test(pipeline, a_measured_shape_picks_its_mode_among_the_runs, .timeout = 120)
     cr_expect(strstr(msg, "ctl.csv:2:10: a control byte (0x08) in a text file") != NULL, "%s", msg);
     pl_shapes_free(&sh);
 }
+
+/* Issue 18 (item 2, first part): the pressure VTU held the pressure only as a 3-component
+ * traction, so ParaView coloured by its x component (zero on the corner). Now CPRESS, one value
+ * per node, equals the contact solution's pressure at every pad node to 1e-12 (written with 17
+ * digits), is 0 off the pads, and pad_pressure.csv (10 digits) agrees to 1e-9. */
+Test(pipeline, the_pressure_vtu_has_cpress_equal_to_the_pad_pressures, .timeout = 120)
+{
+    const char *sets[] = {"cea.mu=[0.4]", "cea.sensitivities=false", "cea.track_modes=false"};
+    char dir[1024], path[1200], msg[1024];
+    fe_cea_study s;
+    fe_cea_run r;
+    sq_error e;
+    char *vtu, *p, *csv, *line;
+    double *cp, worst = 0, pmax = 0;
+    int q, rows = 0;
+    fe_int i, nn;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", sets, 3, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&s, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    th_tmpdir("pipeline_cpress", dir);
+    cr_assert_eq(pl_cea_outputs(dir, &s, &r, "{}", &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    snprintf(path, sizeof path, "%s/cea_pressure.vtu", dir);
+    vtu = th_read(path);
+    cr_assert_not_null(vtu);
+    cr_assert_not_null(strstr(vtu, "Name=\"contact_traction_Pa\" NumberOfComponents=\"3\""));
+    p = strstr(vtu, "Name=\"CPRESS\" NumberOfComponents=\"1\"");
+    cr_assert_not_null(p, "no scalar CPRESS");
+    p = strchr(p, '>') + 1;
+    nn = s.base.mesh->nn;
+    cp = malloc((size_t)nn * sizeof *cp);
+    cr_assert_not_null(cp);
+    for (i = 0; i < nn; i++) cp[i] = strtod(p, &p);
+    for (q = 0; q < r.cs.np; q++) {
+        double want = r.contact.pressure[q], got = cp[r.cs.pairs[q].slave];
+        pmax = fmax(pmax, fabs(want));
+        worst = fmax(worst, fabs(got - want));
+        cp[r.cs.pairs[q].slave] = 0; /* seen */
+    }
+    cr_expect(pmax > 1e5, "the pads are pressed (%g Pa)", pmax);
+    cr_expect(worst <= 1e-12 * pmax, "CPRESS off by %g Pa of %g", worst, pmax);
+    for (i = 0; i < nn; i++) cr_expect(cp[i] == 0, "node %lld off the pads: CPRESS %g", (long long)i, cp[i]);
+    snprintf(path, sizeof path, "%s/pad_pressure.csv", dir);
+    csv = th_read(path);
+    cr_assert_not_null(csv);
+    for (line = strtok(csv, "\n"), line = strtok(NULL, "\n"); line; line = strtok(NULL, "\n"), rows++) {
+        /* pad,node,x_m,y_m,z_m,area_m2,pressure_Pa,closed */
+        char *f = line;
+        long label;
+        double pres;
+        int col;
+        fe_int at;
+        f = strchr(f, ',') + 1;
+        label = strtol(f, &f, 10);
+        for (col = 0; col < 5; col++) f = strchr(f, ',') + 1;
+        pres = strtod(f, NULL);
+        at = fe_mesh_node(s.base.mesh, label);
+        cr_assert(at >= 0, "csv node %ld", label);
+        for (q = 0; q < r.cs.np && r.cs.pairs[q].slave != at; q++) {}
+        cr_assert(q < r.cs.np, "csv node %ld is not a pad node", label);
+        cr_expect(fabs(pres - r.contact.pressure[q]) <= 1e-9 * pmax, "node %ld: csv %.10g, solution %.17g", label, pres,
+                  r.contact.pressure[q]);
+    }
+    cr_expect_eq(rows, r.cs.np);
+    free(csv);
+    free(cp);
+    free(vtu);
+    fe_cea_run_free(&r);
+    fe_cea_study_free(&s);
+}
