@@ -238,8 +238,9 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
        * by; 0 off the pads) and as the traction p n beside it; the unstable complex modes */
         const fe_mesh *m = s->base.mesh;
         double *pf = sq_calloc((size_t)r->dofs->nfull, sizeof *pf), *cp = sq_calloc((size_t)m->nn, sizeof *cp);
-        fe_vtu_field fl[2 + 2 * 16];
-        char names[2 * 16][64];
+        fe_vtu_field fl[4 * 16];
+        char names[4 * 16][64];
+        double *mag = NULL, *ph = NULL;
         int q, nf = 1;
         if (!pf || !cp) {
             sq_free(pf);
@@ -258,24 +259,54 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
         rc = sq_path_join(path, sizeof path, dir, "cea_pressure.vtu", err);
         if (rc == SQ_OK) rc = fe_vtu_write(path, m, r->dofs, fl, 2, err);
         sq_free(cp);
-        memset(fl, 0, sizeof fl); /* the modes' fields are vectors */
+        memset(fl, 0, sizeof fl);
+        /* each unstable mode: real and imaginary parts (vectors), the magnitude of the motion
+         * |phi| = sqrt(sum_k |phi_k|^2) per node (a scalar) and each component's phase, deg */
+        mag = sq_malloc(16 * (size_t)m->nn * sizeof *mag);
+        ph = sq_calloc(16 * (size_t)r->dofs->nfull, sizeof *ph);
+        if (!mag || !ph) rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         for (i = 0; rc == SQ_OK && i < r->nmu; i++) {
             char fname[64];
             if (!r->shape[i] || r->nshape[i] == 0) continue;
             nf = 0;
-            for (q = 0; q < r->nshape[i]; q++) {
-                snprintf(names[2 * q], sizeof names[0], "mode_%.0fHz_%+.0f_per_s_re", r->shape_freq[i][q], r->shape_real[i][q]);
-                snprintf(names[2 * q + 1], sizeof names[0], "mode_%.0fHz_%+.0f_per_s_im", r->shape_freq[i][q], r->shape_real[i][q]);
-                fl[nf].name = names[2 * q];
-                fl[nf++].u_full = r->shape[i] + (size_t)q * 2 * r->dofs->nfull;
-                fl[nf].name = names[2 * q + 1];
-                fl[nf++].u_full = r->shape[i] + (size_t)q * 2 * r->dofs->nfull + r->dofs->nfull;
+            for (q = 0; q < r->nshape[i] && q < 16; q++) {
+                const double *re = r->shape[i] + (size_t)q * 2 * r->dofs->nfull, *im = re + r->dofs->nfull;
+                double *mq = mag + (size_t)q * (size_t)m->nn, *pq = ph + (size_t)q * (size_t)r->dofs->nfull;
+                fe_int nd;
+                for (nd = 0; nd < m->nn; nd++) {
+                    double s2 = 0;
+                    for (k = 0; k < 3; k++) {
+                        size_t d = 6 * (size_t)nd + (size_t)k;
+                        s2 += re[d] * re[d] + im[d] * im[d];
+                        pq[d] = re[d] == 0 && im[d] == 0 ? 0 : atan2(im[d], re[d]) * (180 / SQ_PI);
+                    }
+                    mq[nd] = sqrt(s2);
+                }
+                snprintf(names[4 * q], sizeof names[0], "mode_%.0fHz_%+.0f_per_s_re", r->shape_freq[i][q], r->shape_real[i][q]);
+                snprintf(names[4 * q + 1], sizeof names[0], "mode_%.0fHz_%+.0f_per_s_im", r->shape_freq[i][q], r->shape_real[i][q]);
+                snprintf(names[4 * q + 2], sizeof names[0], "mode_%.0fHz_%+.0f_per_s_mag", r->shape_freq[i][q], r->shape_real[i][q]);
+                snprintf(names[4 * q + 3], sizeof names[0], "mode_%.0fHz_%+.0f_per_s_phase_deg", r->shape_freq[i][q],
+                         r->shape_real[i][q]);
+                fl[nf].name = names[4 * q];
+                fl[nf].scalar = NULL;
+                fl[nf++].u_full = re;
+                fl[nf].name = names[4 * q + 1];
+                fl[nf].scalar = NULL;
+                fl[nf++].u_full = im;
+                fl[nf].name = names[4 * q + 2];
+                fl[nf].u_full = NULL;
+                fl[nf++].scalar = mq;
+                fl[nf].name = names[4 * q + 3];
+                fl[nf].scalar = NULL;
+                fl[nf++].u_full = pq;
             }
             snprintf(fname, sizeof fname, "cea_modes_mu%.3f.vtu", s->mu[i]);
             rc = sq_path_join(path, sizeof path, dir, fname, err);
             if (rc == SQ_OK) rc = fe_vtu_write(path, m, r->dofs, fl, nf, err);
         }
         sq_free(pf);
+        sq_free(mag);
+        sq_free(ph);
         if (rc != SQ_OK) return rc;
     }
     if (r->nmap > 0) { /* stability map: unstable modes over mu, pressure, speed (seed 002 Fig. 8) */

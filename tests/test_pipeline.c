@@ -577,6 +577,56 @@ Test(pipeline, the_pressure_vtu_has_cpress_equal_to_the_pad_pressures, .timeout 
     free(csv);
     free(cp);
     free(vtu);
+    /* the first unstable mode's magnitude and phase beside its real and imaginary parts (issue 18
+     * item 2): |phi| = sqrt(sum re^2 + im^2) and atan2(im, re) per component, to the 9 digits the
+     * vectors are written with */
+    cr_assert(r.nshape[0] > 0, "no unstable mode at mu 0.4 to write");
+    snprintf(path, sizeof path, "%s/cea_modes_mu0.400.vtu", dir);
+    vtu = th_read(path);
+    cr_assert_not_null(vtu);
+    {
+        const char *suffix[4] = {"_re\"", "_im\"", "_mag\"", "_phase_deg\""};
+        const int ncomp[4] = {3, 3, 1, 3};
+        double *a[4];
+        int f, checked = 0;
+        for (f = 0; f < 4; f++) {
+            char *at = vtu;
+            a[f] = malloc(3 * (size_t)nn * sizeof **a);
+            cr_assert_not_null(a[f]);
+            while ((at = strstr(at, "Name=\"mode_")) && strncmp(strchr(at + 6, '"') - strlen(suffix[f]) + 1, suffix[f],
+                                                                  strlen(suffix[f])))
+                at++;
+            cr_assert_not_null(at, "no field *%s", suffix[f]);
+            at = strchr(at, '>') + 1;
+            for (i = 0; i < ncomp[f] * nn; i++) a[f][i] = strtod(at, &at);
+        }
+        double top = 0;
+        for (i = 0; i < nn; i++) top = fmax(top, a[2][i]);
+        cr_assert(top > 0, "the mode does not move");
+        for (i = 0; i < nn; i++) {
+            double s2 = 0, big = 0;
+            int d;
+            for (d = 0; d < 3; d++) {
+                double re = a[0][3 * i + d], im = a[1][3 * i + d];
+                s2 += re * re + im * im;
+                big = fmax(big, hypot(re, im));
+            }
+            if (big < 1e-3 * top) continue; /* nodes at rest: their phase is noise */
+            cr_expect(fabs(a[2][i] - sqrt(s2)) <= 1e-8 * sqrt(s2), "node %lld: mag %.12g, from re and im %.12g", (long long)i,
+                      a[2][i], sqrt(s2));
+            for (d = 0; d < 3; d++) {
+                double re = a[0][3 * i + d], im = a[1][3 * i + d], want = atan2(im, re) * 180 / SQ_PI, diff;
+                if (hypot(re, im) < 1e-6 * big) continue;
+                diff = fabs(a[3][3 * i + d] - want);
+                if (diff > 180) diff = 360 - diff;
+                cr_expect(diff < 1e-4, "node %lld dof %d: phase %.9g, from re and im %.9g", (long long)i, d, a[3][3 * i + d], want);
+            }
+            checked++;
+        }
+        cr_expect(checked > 10, "nodes checked: %d", checked);
+        for (f = 0; f < 4; f++) free(a[f]);
+    }
+    free(vtu);
     fe_cea_run_free(&r);
     fe_cea_study_free(&s);
 }
