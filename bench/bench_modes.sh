@@ -10,7 +10,7 @@ trap 'rm -rf "$dir"' EXIT
 build/meshgen C3D10 annulus 7 96 3 0.07 0.14 0.012 1.15e11 0.26 7200 > "$dir/mesh.inp"
 cat > "$dir/study.yaml" <<YAML
 mesh: {inp: mesh.inp}
-modes: {count: $modes}
+modes: {count: $modes, count_check: false}   # the extraction alone, as CalculiX does it (the count: README)
 output: {vtu: false}
 boundary:
   - {nset: NINNER, dofs: [1, 3]}

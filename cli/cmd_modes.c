@@ -79,6 +79,10 @@ int cmd_modes(const cli_opts *o)
     if (rc < 0) goto done;
     if (rc == SQ_WARN_NOT_CONVERGED && !o->quiet)
         fprintf(stderr, "squeal: warning: only %d of %d modes converged\n", md.n, s.modes.count);
+    if (md.count_hz > 0 && md.count_inertia != md.count_found)
+        fprintf(stderr, "squeal: warning: the Sturm count of K - w^2 M finds %ld modes below %.1f Hz, the solver %ld: "
+                        "%s\n", md.count_inertia, md.count_hz, md.count_found,
+                md.count_inertia > md.count_found ? "modes are missing" : "a mode is held twice");
     if (s.modes.f_max_hz > 0 && md.n == s.modes.count && !o->quiet)
         fprintf(stderr, "squeal: warning: all %d modes lie below f_max_hz = %g; more may exist "
                         "(raise modes.count)\n", md.n, s.modes.f_max_hz);
@@ -92,6 +96,13 @@ int cmd_modes(const cli_opts *o)
     sq_json_int(&j, "dof", (long)map->nfree);
     sq_json_num(&j, "mass_kg", sys.mass_total);
     sq_json_str(&j, "residual_definition", "||K phi - w^2 M phi|| / ||K phi||");
+    if (md.count_hz > 0) { /* the proof that no mode below count_hz is missing or doubled */
+        sq_json_object_begin(&j, "sturm_count");
+        sq_json_num(&j, "below_hz", md.count_hz);
+        sq_json_int(&j, "inertia", md.count_inertia);
+        sq_json_int(&j, "found", md.count_found);
+        sq_json_object_end(&j);
+    }
     sq_json_array_begin(&j, "modes");
     for (i = 0; i < md.n; i++) {
         sq_json_object_begin(&j, NULL);

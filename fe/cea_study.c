@@ -112,6 +112,8 @@ static const sq_key keys[] = {
     {"cea.f_max_hz", SQ_T_NUM, "Hz", 0, 1e6, 0, C(modes.f_max_hz), 0, 0, 0, "16000", NULL, NULL, "real modes up to"},
     {"cea.max_memory_gb", SQ_T_NUM, "GB", 0, 1e6, 0, C(modes.max_memory_gb), 0, 0, 0, "0", NULL, NULL,
      "the Lanczos vectors' budget: more is an error before they are allocated (0: half of this machine's memory)"},
+    {"cea.count_check", SQ_T_BOOL, "", 0, 0, 0, C(modes.count_check), 0, 0, 0, "false", NULL, NULL,
+     "prove the real basis complete by a Sturm count (an extra LDL' factorisation of the pressed corner)"},
     {"cea.arpack_max_restarts", SQ_T_INT, "-", 1, 100000, 0, C(modes.max_restarts), 0, 0, 0, "1000", NULL, NULL,
      "ARPACK's implicit restarts at most (fewer modes converged: a warning in the results)"},
     {"damping.rayleigh_alpha_per_s", SQ_T_NUM, "1/s", 0, 1e6, 0, C(cea.rayleigh_alpha), 0, 0, 0, "0", NULL, NULL, "C = alpha M + beta K"},
@@ -646,6 +648,13 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
                 "ARPACK converged %d of the %d modes asked within cea.arpack_max_restarts = %d: the basis "
                 "may miss modes (raise cea.arpack_max_restarts or lower cea.modes)",
                 out->modes.converged, out->modes.requested, s->modes.max_restarts);
+    if (out->modes.count_hz > 0 && out->modes.count_inertia != out->modes.count_found)
+        sq_warn(&out->warn, SQ_WARN_CHECK, "real modes",
+                "the Sturm count of K - w^2 M finds %ld modes below %.1f Hz, the basis holds %ld: %s", out->modes.count_inertia,
+                out->modes.count_hz, out->modes.count_found,
+                out->modes.count_inertia > out->modes.count_found ? "modes are missing (raise cea.arpack_max_restarts, "
+                                                                     "or cea.modes if a repeated mode is cut at the top)"
+                                                                   : "a mode is held twice");
     rc = SQ_OK; /* the modes that converged stand; the warning says what is missing */
     copt = s->cea; /* the study's damping plus this run's gyroscopic matrix */
     copt.gyro = NULL;

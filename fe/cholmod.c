@@ -113,3 +113,46 @@ void fe_chol_free(fe_chol **F)
     sq_free(*F);
     *F = NULL;
 }
+
+int fe_chol_inertia(const fe_csc *A, const fe_csc *B, double sigma, fe_int *nneg, sq_error *err)
+{
+    cholmod_common c;
+    cholmod_sparse sa, sb, *C = NULL;
+    cholmod_factor *L = NULL;
+    double alpha[2] = {1, 0}, beta[2] = {-sigma, 0};
+    int rc = SQ_OK;
+    *nneg = -1;
+    cholmod_l_start(&c);
+    c.print = 0;
+    c.error_handler = NULL;
+    c.supernodal = CHOLMOD_SIMPLICIAL; /* LDL' (the supernodal factor is LL' only) */
+    c.final_ll = 0;
+    wrap(A, &sa);
+    wrap(B, &sb);
+    if (!(C = cholmod_l_add(&sa, &sb, alpha, beta, 1, 1, &c)) || !(L = cholmod_l_analyze(C, &c))) {
+        rc = sq_error_set(err, c.status == CHOLMOD_OUT_OF_MEMORY ? SQ_ERR_NOMEM : SQ_ERR_NUMERIC, NULL, 0, 0,
+                          "CHOLMOD", NULL, NULL, "the Sturm count's LDL' could not start (status %d)", c.status);
+        goto done;
+    }
+    cholmod_l_factorize(C, L, &c);
+    if (c.status != CHOLMOD_OK || L->is_ll || L->minor < L->n) {
+        rc = sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "CHOLMOD", NULL, NULL,
+                          "the Sturm count's LDL' failed (status %d, a zero pivot at %lld: the shift is an "
+                          "eigenvalue)", c.status, (long long)L->minor);
+        goto done;
+    }
+    { /* D is each column's first entry of the simplicial LDL' */
+        const SuiteSparse_long *Lp = L->p;
+        const double *Lx = L->x;
+        size_t j;
+        fe_int neg = 0;
+        for (j = 0; j < L->n; j++)
+            if (Lx[Lp[j]] < 0) neg++;
+        *nneg = neg;
+    }
+done:
+    if (L) cholmod_l_free_factor(&L, &c);
+    if (C) cholmod_l_free_sparse(&C, &c);
+    cholmod_l_finish(&c);
+    return rc;
+}

@@ -294,6 +294,9 @@ int fe_chol_factor(const fe_csc *A, const fe_csc *B, double sigma, fe_chol **F, 
 /* X = A^-1 B for nrhs columns (column-major n x nrhs), in place. */
 int fe_chol_solve(fe_chol *F, double *x, int nrhs, sq_error *err);
 void fe_chol_free(fe_chol **F);
+/* Sylvester's inertia: the number of eigenvalues of A x = lambda B x below sigma, as the negative
+ * pivots of the LDL' of A - sigma B (CHOLMOD simplicial, no pivoting), into *nneg. */
+int fe_chol_inertia(const fe_csc *A, const fe_csc *B, double sigma, fe_int *nneg, sq_error *err);
 
 /* ---------------------------------------------------------------------------------------------
  * Statics, modes, condensation.
@@ -315,6 +318,7 @@ typedef struct fe_modes_opts {
     double tol;           /* ARPACK tolerance (0: machine precision) */
     int max_restarts;     /* ARPACK's implicit restarts at most (0: 1000) */
     double max_memory_gb; /* the Lanczos arrays' budget (0: half of this machine's memory) */
+    int count_check;      /* prove the band complete by a Sturm count (fe_chol_inertia) */
 } fe_modes_opts;
 
 void fe_modes_opts_defaults(fe_modes_opts *o);
@@ -327,6 +331,10 @@ typedef struct fe_modes {
     double *phi;          /* [n * nfree] mass-normalised shapes on the free DOFs, column-major */
     double *residual;     /* [n] ||K phi - w^2 M phi|| / ||K phi|| */
     int requested, converged; /* ARPACK: modes asked, modes converged (fewer: SQ_WARN_NOT_CONVERGED) */
+    /* the Sturm count (count_check): eigenvalues below count_hz by the inertia of K - w^2 M, and
+     * the solver's modes below it; count_hz 0: not counted */
+    double count_hz;
+    long count_inertia, count_found;
 } fe_modes;
 
 int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,

@@ -260,6 +260,22 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
         out->converged = nconv;
         sq_free(order);
         if (nconv < nev) rc = SQ_WARN_NOT_CONVERGED;
+        if (o->count_check && nconv > 0) {
+            /* every mode below a frequency found once: the band's top where the basis reaches past
+             * it, else just above the highest mode (a doublet's partner cut off counts there) */
+            double top = 0, wc;
+            fe_int neg;
+            long below = 0;
+            for (i = 0; i < nconv; i++) top = fmax(top, d[i]);
+            wc = o->f_max_hz > 0 && top > pow(2 * SQ_PI * o->f_max_hz, 2) ? pow(2 * SQ_PI * o->f_max_hz, 2)
+                                                                          : top * (1 + 1e-6);
+            for (i = 0; i < nconv; i++) below += d[i] < wc;
+            sq_progress_report(prog, "Sturm count (CHOLMOD LDL')", 0.0);
+            if ((k = fe_chol_inertia(sys->K, sys->M, wc, &neg, err)) != SQ_OK) { rc = k; goto done; }
+            out->count_hz = sqrt(wc) / (2 * SQ_PI);
+            out->count_inertia = (long)neg;
+            out->count_found = below;
+        }
     }
     sq_progress_report(prog, "modes", 1.0);
 done:

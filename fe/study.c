@@ -38,6 +38,8 @@ static const sq_key keys[] = {
      "shift sigma = -(2 pi shift)^2 of the Lanczos iteration (handles free-free models)"},
     {"modes.max_memory_gb", SQ_T_NUM, "GB", 0, 1e6, 0, S(modes.max_memory_gb), 0, 0, 0, "0", NULL, NULL,
      "the Lanczos vectors' budget: more is an error before they are allocated (0: half of this machine's memory)"},
+    {"modes.count_check", SQ_T_BOOL, "", 0, 0, 0, S(modes.count_check), 0, 0, 0, "true", NULL, NULL,
+     "prove the modes complete: the inertia of K - w^2 M (Sylvester, a Sturm count) against the modes found below w"},
     {"modes.arpack_max_restarts", SQ_T_INT, "-", 1, 100000, 0, S(modes.max_restarts), 0, 0, 0, "1000", NULL, NULL,
      "ARPACK's implicit restarts at most (fewer modes converged: a warning)"},
     {"boundary", SQ_T_LIST, "", 0, 0, 0, S(bcs), S(nbc), 0, 1000, NULL, NULL, &fe_study_bc_schema,

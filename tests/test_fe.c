@@ -217,6 +217,78 @@ Test(fe_modes, a_spectrum_asked_of_most_dofs_is_dense_and_matches_lanczos, .time
     fe_mesh_free(&m);
 }
 
+/* Modes of m (fixed set or free-free), count and f_max, with the Sturm count (issue 16). */
+static fe_modes counted_modes(const fe_mesh *m, const char *fixed, int count, double f_max)
+{
+    fe_bc_extra bc = {fixed, -1, 1, 3, 0};
+    fe_dofmap *map = NULL;
+    fe_system sys;
+    fe_modes md;
+    fe_modes_opts o;
+    sq_error e;
+    char msg[1200];
+    sq_error_clear(&e);
+    cr_assert_eq(fe_dofmap_build(m, &bc, fixed ? 1 : 0, &map, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_assemble(m, map, 1, NULL, &sys, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    fe_modes_opts_defaults(&o);
+    o.count = count;
+    o.f_max_hz = f_max;
+    o.count_check = 1;
+    cr_assert_eq(fe_modes_solve(&sys, &o, &md, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    fe_system_free(&sys);
+    fe_dofmap_free(&map);
+    return md;
+}
+
+/* Issue 16: every mode of a band found exactly once, proved by Sylvester's inertia of K - w^2 M
+ * (the negative pivots of its LDL'), on models with exactly repeated eigenvalues: the symmetric
+ * disc's doublets (1548.67 Hz twice, ...) and a free-free cube's multiplets. Where the mode count
+ * cuts a doublet at the top (30 modes: the 30th is half of the 11541.74 Hz pair) the count says
+ * one is missing; a band that the basis reaches past (f_max) is complete; no mode is held twice
+ * (the shapes are M-orthonormal: a repeat would give an off-diagonal of 1). */
+Test(fe_modes, the_sturm_count_proves_a_band_complete_with_repeated_modes, .timeout = 120)
+{
+    char dbuf[1024], msg[1200];
+    fe_mesh *disc = NULL, *cube;
+    fe_modes md;
+    mg_spec s = {"C3D8", {4, 4, 4}, 0, 0.1, 0.1, 0.1, 2.1e11, 0.3, 7850, 0};
+    sq_error e;
+    int i;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp("data/meshes/disc_c3d8i_coarse.inp", &disc, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    md = counted_modes(disc, "NINNER", 30, 0);
+    cr_expect_eq(md.n, 30);
+    cr_expect(fabs(md.freq_hz[28] - md.freq_hz[29]) > 1 && md.count_inertia == 31 && md.count_found == 30,
+              "a doublet cut at the top: %ld counted, %ld found below %.2f Hz", md.count_inertia, md.count_found, md.count_hz);
+    fe_modes_free(&md);
+    md = counted_modes(disc, "NINNER", 31, 0);
+    cr_expect(md.count_inertia == 31 && md.count_found == 31, "%ld counted, %ld found", md.count_inertia, md.count_found);
+    fe_modes_free(&md);
+    md = counted_modes(disc, "NINNER", 40, 10000);
+    cr_expect(md.n == 23 && md.count_inertia == 23 && md.count_found == 23 && fabs(md.count_hz - 10000) < 1e-6,
+              "the band to 10 kHz: %d modes, %ld counted, %ld found below %.2f Hz", md.n, md.count_inertia, md.count_found,
+              md.count_hz);
+    fe_modes_free(&md);
+    fe_mesh_free(&disc);
+    cube = read_spec(th_tmpdir("cube", dbuf), &s, NULL);
+    md = counted_modes(cube, NULL, 40, 0); /* 40 cuts a triplet at 43.07 kHz: two partners missing */
+    cr_expect(md.count_inertia == 42 && md.count_found == 40, "the cube: %ld counted, %ld found below %.1f Hz",
+              md.count_inertia, md.count_found, md.count_hz);
+    fe_modes_free(&md);
+    md = counted_modes(cube, NULL, 42, 0);
+    cr_expect(md.count_inertia == 42 && md.count_found == 42, "the cube: %ld counted, %ld found below %.1f Hz",
+              md.count_inertia, md.count_found, md.count_hz);
+    {
+        int triplets = 0;
+        for (i = 7; i + 1 < md.n; i++) triplets += fabs(md.freq_hz[i] - md.freq_hz[i - 1]) < 1e-6 * md.freq_hz[i] &&
+                                                  fabs(md.freq_hz[i + 1] - md.freq_hz[i]) < 1e-6 * md.freq_hz[i];
+        cr_expect(triplets > 0, "the cube has repeated elastic modes");
+    }
+    fe_modes_free(&md);
+    fe_mesh_free(&cube);
+}
+
 /* ---- CalculiX on the same .inp ------------------------------------------------------------ */
 
 /* Runs ccx on mesh.inp in dir with *FREQUENCY n and the given boundary lines; fills f[]. */
