@@ -14,22 +14,32 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
+static char fz_dir[512], fz_path[1024];
+
+/* At exit: the input file and its directory go (a crash keeps them, with the artifact). */
+static inline void fz_cleanup(void)
+{
+    if (fz_path[0]) remove(fz_path);
+    if (fz_dir[0]) rmdir(fz_dir);
+}
+
 /* The input as the file dir/name, dir a fresh directory of this process under $TMPDIR (or
- * /tmp); its path (static), or NULL when it cannot be written (the run then stops: a harness
- * that silently tests nothing would report "no finding"). */
+ * /tmp); its path (static). A file that cannot be written stops the run: a harness that
+ * silently tests nothing would report "no finding". */
 static inline const char *fz_file(const uint8_t *data, size_t size, const char *name)
 {
-    static char dir[512], path[1024];
+    char *dir = fz_dir, *path = fz_path;
     FILE *f;
     if (!dir[0]) {
         const char *t = getenv("TMPDIR");
-        snprintf(dir, sizeof dir, "%s/squeal_fuzz.%ld", t && *t ? t : "/tmp", (long)getpid());
+        snprintf(dir, sizeof fz_dir, "%s/squeal_fuzz.%ld", t && *t ? t : "/tmp", (long)getpid());
         if (sq_mkdir_p(dir, NULL) != SQ_OK) {
             fprintf(stderr, "fuzz: cannot make %s\n", dir);
             abort();
         }
+        atexit(fz_cleanup);
     }
-    snprintf(path, sizeof path, "%s/%s", dir, name);
+    snprintf(path, sizeof fz_path, "%s/%s", dir, name);
     f = fopen(path, "wb");
     if (!f || fwrite(data, 1, size, f) != size || fclose(f) != 0) {
         fprintf(stderr, "fuzz: cannot write %s\n", path);
