@@ -85,7 +85,7 @@ Test(axle, rack_housing_compliance_adds_compliance_steer, .timeout = 120)
  * compliance, so virtual work gives the wheel-centre rate from the spring alone:
  *   k_w = k_s MR^2 + F_s dMR/dz,   MR = -dL_spring/dz_wheel (same geometry, finite differences),
  * the second term being the preload's geometric stiffness. */
-Test(axle, wheel_rate_is_spring_rate_times_motion_ratio_squared, .timeout = 120)
+Test(axle, wheel_rate_is_spring_rate_times_motion_ratio_squared, .timeout = 400) /* 68 s alone under the sanitizers */
 {
     const char *sets[] = {RIGID_BUSHINGS,
                           "suspension.solver.time_step_s=2e-5", "suspension.solver.max_steps=20000000"};
