@@ -30,8 +30,9 @@ static fe_mesh *read_spec(const char *dir, const mg_spec *s, const char *extra)
     return m;
 }
 
-/* Modes of mesh m with node set fixed (or free-free when NULL). */
-static fe_modes modes_of(const fe_mesh *m, const char *fixed, int count)
+/* Modes of mesh m with node set fixed (or free-free when NULL): count of them, below f_max (0: no
+ * bound), with the Sturm count when count_check (issue 16). */
+static fe_modes counted_modes(const fe_mesh *m, const char *fixed, int count, double f_max, int count_check)
 {
     fe_bc_extra bc = {fixed, -1, 1, 3, 0};
     fe_dofmap *map = NULL;
@@ -40,17 +41,22 @@ static fe_modes modes_of(const fe_mesh *m, const char *fixed, int count)
     fe_modes_opts o;
     sq_error e;
     char msg[1200];
-    int rc;
     sq_error_clear(&e);
     cr_assert_eq(fe_dofmap_build(m, &bc, fixed ? 1 : 0, &map, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(fe_assemble(m, map, 1, NULL, &sys, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     fe_modes_opts_defaults(&o);
     o.count = count;
-    rc = fe_modes_solve(&sys, &o, &md, NULL, &e);
-    cr_assert_eq(rc, SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    o.f_max_hz = f_max;
+    o.count_check = count_check;
+    cr_assert_eq(fe_modes_solve(&sys, &o, &md, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     fe_system_free(&sys);
     fe_dofmap_free(&map);
     return md;
+}
+
+static fe_modes modes_of(const fe_mesh *m, const char *fixed, int count)
+{
+    return counted_modes(m, fixed, count, 0, 0);
 }
 
 /* ---- patch tests ------------------------------------------------------------------------ */
@@ -217,29 +223,6 @@ Test(fe_modes, a_spectrum_asked_of_most_dofs_is_dense_and_matches_lanczos, .time
     fe_mesh_free(&m);
 }
 
-/* Modes of m (fixed set or free-free), count and f_max, with the Sturm count (issue 16). */
-static fe_modes counted_modes(const fe_mesh *m, const char *fixed, int count, double f_max)
-{
-    fe_bc_extra bc = {fixed, -1, 1, 3, 0};
-    fe_dofmap *map = NULL;
-    fe_system sys;
-    fe_modes md;
-    fe_modes_opts o;
-    sq_error e;
-    char msg[1200];
-    sq_error_clear(&e);
-    cr_assert_eq(fe_dofmap_build(m, &bc, fixed ? 1 : 0, &map, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
-    cr_assert_eq(fe_assemble(m, map, 1, NULL, &sys, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
-    fe_modes_opts_defaults(&o);
-    o.count = count;
-    o.f_max_hz = f_max;
-    o.count_check = 1;
-    cr_assert_eq(fe_modes_solve(&sys, &o, &md, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
-    fe_system_free(&sys);
-    fe_dofmap_free(&map);
-    return md;
-}
-
 /* Issue 16: every mode of a band found exactly once, proved by Sylvester's inertia of K - w^2 M
  * (the negative pivots of its LDL'), on models with exactly repeated eigenvalues: the symmetric
  * disc's doublets (1548.67 Hz twice, ...) and a free-free cube's multiplets. Where the mode count
@@ -257,26 +240,26 @@ Test(fe_modes, the_sturm_count_proves_a_band_complete_with_repeated_modes, .time
     sq_error_clear(&e);
     cr_assert_eq(fe_mesh_read_inp("data/meshes/disc_c3d8i_coarse.inp", &disc, &e), SQ_OK, "%s",
                  sq_error_format(&e, msg, sizeof msg));
-    md = counted_modes(disc, "NINNER", 30, 0);
+    md = counted_modes(disc, "NINNER", 30, 0, 1);
     cr_expect_eq(md.n, 30);
     cr_expect(fabs(md.freq_hz[28] - md.freq_hz[29]) > 1 && md.count_inertia == 31 && md.count_found == 30,
               "a doublet cut at the top: %ld counted, %ld found below %.2f Hz", md.count_inertia, md.count_found, md.count_hz);
     fe_modes_free(&md);
-    md = counted_modes(disc, "NINNER", 31, 0);
+    md = counted_modes(disc, "NINNER", 31, 0, 1);
     cr_expect(md.count_inertia == 31 && md.count_found == 31, "%ld counted, %ld found", md.count_inertia, md.count_found);
     fe_modes_free(&md);
-    md = counted_modes(disc, "NINNER", 40, 10000);
+    md = counted_modes(disc, "NINNER", 40, 10000, 1);
     cr_expect(md.n == 23 && md.count_inertia == 23 && md.count_found == 23 && fabs(md.count_hz - 10000) < 1e-6,
               "the band to 10 kHz: %d modes, %ld counted, %ld found below %.2f Hz", md.n, md.count_inertia, md.count_found,
               md.count_hz);
     fe_modes_free(&md);
     fe_mesh_free(&disc);
     cube = read_spec(th_tmpdir("cube", dbuf), &s, NULL);
-    md = counted_modes(cube, NULL, 40, 0); /* 40 cuts a triplet at 43.07 kHz: two partners missing */
+    md = counted_modes(cube, NULL, 40, 0, 1); /* 40 cuts a triplet at 43.07 kHz: two partners missing */
     cr_expect(md.count_inertia == 42 && md.count_found == 40, "the cube: %ld counted, %ld found below %.1f Hz",
               md.count_inertia, md.count_found, md.count_hz);
     fe_modes_free(&md);
-    md = counted_modes(cube, NULL, 42, 0);
+    md = counted_modes(cube, NULL, 42, 0, 1);
     cr_expect(md.count_inertia == 42 && md.count_found == 42, "the cube: %ld counted, %ld found below %.1f Hz",
               md.count_inertia, md.count_found, md.count_hz);
     {
