@@ -18,17 +18,34 @@
 static const char *const pts[6] = {"wheel_centre", "lca_outer", "tierod_outer", "strut_knuckle",
                                    "caliper_mount_upper", "caliper_mount_lower"};
 
+/* The vehicle config with the condensed knuckle of file, and the axle input of its case name at
+ * steering-wheel angle swa (deg). */
+static mbd_config knuckle_vehicle(const char *file, const char *name, double swa, mbd_axle_input *in)
+{
+    char set[1400];
+    const char *sets[1] = {set};
+    mbd_config cfg;
+    mbd_state st;
+    int k;
+    snprintf(set, sizeof set, "suspension.flexible.knuckle.condensed_file=%s", file);
+    cfg = th_vehicle_load(sets, 1);
+    k = mbd_case_find(&cfg, name);
+    cr_assert(k >= 0, "no case %s", name);
+    cr_assert_eq(mbd_vehicle_steady(&cfg, &cfg.cases[k], &st, NULL), SQ_OK);
+    mbd_axle_input_of(&st, swa, in);
+    return cfg;
+}
+
 Test(knuckle, fe_reactions_match_the_mbd_wrenches, .timeout = 180)
 {
-    char dbuf[1024], file[1200], set[1400], msg[1024];
+    char dbuf[1024], file[1200], msg[1024];
     fe_mesh *m = NULL;
     br_condensed c;
     mbd_config cfg;
-    mbd_state st;
     mbd_axle_input in;
     mbd_axle_result r;
     sq_error e;
-    int k, i, mp[6];
+    int i, mp[6];
     double Rk[9];
     sq_error_clear(&e);
     cr_assert_eq(fe_mesh_read_inp(KNUCKLE, &m, &e), SQ_OK, "%s (run make first: the mesh is built)", sq_error_format(&e, msg, sizeof msg));
@@ -37,14 +54,7 @@ Test(knuckle, fe_reactions_match_the_mbd_wrenches, .timeout = 180)
     cr_assert_eq(br_condensed_write(file, &c, KNUCKLE, NULL), SQ_OK);
     br_condensed_free(&c);
     /* the MBD with this knuckle: the seed's 480 deg case */
-    snprintf(set, sizeof set, "suspension.flexible.knuckle.condensed_file=%s", file);
-    {
-        const char *sets[1] = {set};
-        cfg = th_vehicle_load(sets, 1);
-    }
-    k = mbd_case_find(&cfg, "right_480_measured");
-    cr_assert_eq(mbd_vehicle_steady(&cfg, &cfg.cases[k], &st, NULL), SQ_OK);
-    mbd_axle_input_of(&st, -480, &in);
+    cfg = knuckle_vehicle(file, "right_480_measured", -480, &in);
     cr_assert_eq(mbd_axle_equilibrium(&cfg, &in, &r, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     sq_rotvec_to_matrix(r.side[0].knuckle_rot, Rk);
     for (i = 0; i < 6; i++) {
@@ -160,14 +170,13 @@ Test(knuckle, the_condensed_knuckle_is_the_corners_knuckle, .timeout = 120)
  * the node (the two-node free part of test_bridge's condensed checks, one node misnamed). */
 Test(knuckle, a_condensed_knuckle_with_a_foreign_node_is_refused, .timeout = 120)
 {
-    char dbuf[1024], file[1200], set[1400], msg[1024];
+    char dbuf[1024], file[1200], msg[1024];
     br_condensed c;
     mbd_config cfg;
-    mbd_state st;
     mbd_axle_input in;
     mbd_axle_result r;
     sq_error e;
-    int i, k;
+    int i;
     cr_assert_eq(br_condensed_alloc(&c, 2), SQ_OK);
     snprintf(c.names[0], sizeof c.names[0], "wheel_centre");
     snprintf(c.names[1], sizeof c.names[1], "knuckle_boss");
@@ -179,14 +188,7 @@ Test(knuckle, a_condensed_knuckle_with_a_foreign_node_is_refused, .timeout = 120
     snprintf(file, sizeof file, "%s/foreign.condensed", th_tmpdir("knuckle_foreign", dbuf));
     cr_assert_eq(br_condensed_write(file, &c, NULL, NULL), SQ_OK);
     br_condensed_free(&c);
-    snprintf(set, sizeof set, "suspension.flexible.knuckle.condensed_file=%s", file);
-    {
-        const char *sets[1] = {set};
-        cfg = th_vehicle_load(sets, 1);
-    }
-    k = mbd_case_find(&cfg, "straight");
-    cr_assert_eq(mbd_vehicle_steady(&cfg, &cfg.cases[k], &st, NULL), SQ_OK);
-    mbd_axle_input_of(&st, 0, &in);
+    cfg = knuckle_vehicle(file, "straight", 0, &in);
     sq_error_clear(&e);
     cr_expect_eq(mbd_axle_equilibrium(&cfg, &in, &r, &e), SQ_ERR_INPUT);
     sq_error_format(&e, msg, sizeof msg);
