@@ -213,8 +213,7 @@ int br_condensed_read(const char *path, br_condensed *c, sq_error *err)
         char key[32];
         ln++;
         if (bad) {
-            rc = sq_error_set(err, SQ_ERR_INPUT, path, ln, (int)bad, NULL, NULL, NULL,
-                              "a control byte (0x%02x) in a text file", (unsigned char)line[bad - 1]);
+            rc = sq_control_byte_error(err, path, ln, line, bad);
             break;
         }
         if (line[0] == '#' || line[0] == '\n' || (line[0] == '\r' && line[1] == '\n')) continue;

@@ -179,8 +179,7 @@ int br_read(const char *path, br_case **out, int *nout, sq_error *err)
         char key[32];
         ln++;
         if (bad) {
-            rc = sq_error_set(err, SQ_ERR_INPUT, path, ln, (int)bad, NULL, NULL, NULL,
-                              "a control byte (0x%02x) in a text file", (unsigned char)line[bad - 1]);
+            rc = sq_control_byte_error(err, path, ln, line, bad);
             break;
         }
         if (llen > 4096) { rc = rerr(err, path, ln, "%s", "a line longer than 4096 characters"); break; }

@@ -94,7 +94,7 @@ int sq_out_dir_check(const char *dir, sq_error *err)
                                     dir, strerror(errno));
             return SQ_OK;
         }
-        if (errno != ENOENT && errno != ENOTDIR) /* ENOTDIR: a file on the way, named below */
+        if ((errno != ENOENT && errno != ENOTDIR) || !strcmp(p, ".")) /* ENOTDIR: a file on the way, named below */
             return sq_error_set(err, SQ_ERR_IO, p, 0, 0, NULL, NULL, NULL, "cannot write %s: %s", dir, strerror(errno));
         while (n > 0 && p[n - 1] == '/') p[--n] = '\0';
         while (n > 0 && p[n - 1] != '/') n--;
@@ -125,6 +125,12 @@ int sq_path_beside(const char *file, const char *rel, char *out, size_t n, sq_er
     const char *slash = strrchr(file, '/');
     if (rel[0] == '/' || !slash) return sq_pathf(out, n, err, "%s", rel);
     return sq_pathf(out, n, err, "%.*s/%s", (int)(slash - file), file, rel);
+}
+
+int sq_control_byte_error(sq_error *err, const char *path, int line, const char *text, size_t col)
+{
+    return sq_error_set(err, SQ_ERR_INPUT, path, line, (int)col, NULL, NULL, NULL, "a control byte (0x%02x) in a text file",
+                        (unsigned char)text[col - 1]);
 }
 
 FILE *sq_input_open(const char *path, const char *mode, const char **why)

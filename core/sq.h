@@ -138,6 +138,9 @@ FILE *sq_input_open(const char *path, const char *mode, const char **why);
  * 1 a line, 0 end of file, SQ_ERR_NOMEM. *bad_col is the 1-based column of its first control byte
  * (NUL or below 0x20 other than tab, CR, LF; or DEL), 0 for none: text input holds none. */
 int sq_read_line(FILE *f, char **buf, size_t *cap, size_t *len, size_t *bad_col);
+/* SQ_ERR_INPUT "a control byte (0xNN) in a text file" at path:line:col (col: sq_read_line's
+ * bad_col of text). */
+int sq_control_byte_error(sq_error *err, const char *path, int line, const char *text, size_t col);
 /* A name that can be a file-name component (a case's directory): 1..63 letters, digits, '_',
  * '-', '.', '+', not starting with '.' or '-'. */
 int sq_name_ok(const char *s);

@@ -72,8 +72,7 @@ int pl_ods_read(const char *path, const pl_shapes *sh, const pl_frame *fr, pl_od
         int nc = 0, c, colpos[16];
         ln++;
         if (bad) {
-            rc = sq_error_set(err, SQ_ERR_INPUT, path, ln, (int)bad, NULL, NULL, NULL,
-                              "a control byte (0x%02x) in a text file", (unsigned char)line[bad - 1]);
+            rc = sq_control_byte_error(err, path, ln, line, bad);
             goto out;
         }
         s = trim(line);
