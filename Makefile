@@ -105,8 +105,10 @@ demo: deps $(BUILD)/squeal $(BUILD)/gmsh_post $(MESHES)
 	@echo "Report: $(DEMO_OUT)/report.html (tables report_cases.csv, report_unstable.csv; all results report.json; per case cases/NAME/)"
 	@echo "Compare two cases: $(BUILD)/squeal compare $(DEMO_OUT) straight right_480_measured"
 
+# two test jobs, one BLAS thread each: with two jobs of two OpenBLAS threads on two cores the
+# threads spin in sched_yield (perf on a coarse-corner run beside another job: 30 % of its time)
 test: $(BUILD)/san/squeal $(BUILD)/san/squeal_tests $(BUILD)/san/gmsh_post $(BUILD)/meshgen $(MESHES)
-	SQUEAL_BIN=$(BUILD)/san/squeal SQUEAL_TMP=$(BUILD)/san/tmp \
+	SQUEAL_BIN=$(BUILD)/san/squeal SQUEAL_TMP=$(BUILD)/san/tmp OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
 	$(BUILD)/san/squeal_tests --jobs 2
