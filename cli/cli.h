@@ -6,6 +6,7 @@
 
 #define CLI_MAX_SETS 128
 #define CLI_MAX_POS 8
+#define CLI_MAX_VARY 8
 
 typedef struct cli_opts {
     const char *pos[CLI_MAX_POS]; /* positional arguments: CONFIG first */
@@ -21,6 +22,11 @@ typedef struct cli_opts {
     int quiet;        /* --quiet: no progress */
     int jobs;         /* --jobs N: cases run by N worker processes (squeal run) */
     int worker;       /* --worker (internal): a worker of --jobs, no report */
+    const char *vary[CLI_MAX_VARY]; /* --vary KEY=V1,V2,... (squeal study) */
+    int nvary;
+    int sample;       /* --sample N: a Latin hypercube of N points (squeal study; 0: the grid) */
+    unsigned long seed; /* --seed S of the sample (default 1) */
+    int seed_given;
 } cli_opts;
 
 typedef struct cli_command {
@@ -57,6 +63,7 @@ int cmd_cea(const cli_opts *o);
 int cmd_run(const cli_opts *o);
 int cmd_corner(const cli_opts *o);
 int cmd_compare(const cli_opts *o);
+int cmd_study(const cli_opts *o);
 int cmd_mac(const cli_opts *o);
 
 #endif

@@ -1,7 +1,7 @@
-/* cmd_run.c: `squeal run`, `squeal compare` and `squeal corner` -- the pipeline's commands. The
- * pipeline is pipeline/ (pl.h); this file parses, schedules the cases (in this process, or by
- * --jobs worker processes of this program on the same run directory), prints progress and
- * warnings, and says where the report is. */
+/* cmd_run.c: `squeal run`, `squeal study`, `squeal compare` and `squeal corner` -- the pipeline's
+ * commands. The pipeline is pipeline/ (pl.h); this file parses, schedules the cases (in this
+ * process, or by --jobs worker processes of this program on the same run directory) and a
+ * study's points, prints progress and warnings, and says where the report is. */
 #define _XOPEN_SOURCE 700
 #include "cli.h"
 #include "../pipeline/pl.h"
@@ -90,8 +90,8 @@ static void print_case_warnings(const pl_run *r)
     sq_free(c);
 }
 
-static int open_run(const cli_opts *o, const char *out, const char *const *only, int nonly, pl_run *r, char *post,
-                    const sq_progress *prog, sq_error *err)
+static int open_run(const cli_opts *o, const char *out, const char *const *only, int nonly, const char *mesh_cache,
+                    pl_run *r, char *post, const sq_progress *prog, sq_error *err)
 {
     pl_open_opts po;
     int rc;
@@ -104,6 +104,7 @@ static int open_run(const cli_opts *o, const char *out, const char *const *only,
     po.nonly = nonly;
     po.case_name = o->case_name;
     po.prepare = 1;
+    po.mesh_cache = mesh_cache;
     if ((rc = cli_tools(&po.tools, post, 4096, err)) != SQ_OK) return rc;
     return pl_open(r, &po, prog, err);
 }
@@ -190,7 +191,7 @@ int cmd_run(const cli_opts *o)
     const char *out = o->out ? o->out : "squeal_run";
     sq_error_clear(&err);
     if (!r) return cli_fail(&err, sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL));
-    rc = open_run(o, out, NULL, 0, r, post, &prog, &err);
+    rc = open_run(o, out, NULL, 0, NULL, r, post, &prog, &err);
     if (rc == SQ_OK && (o->jobs <= 1 || o->worker)) rc = run_here(o, r, o->resume, &prog, &err);
     if (rc == SQ_OK && o->jobs > 1 && !o->worker) {
         const char *pending[MBD_MAX_CASES];
@@ -222,6 +223,160 @@ int cmd_run(const cli_opts *o)
     }
     pl_close(r);
     sq_free(r);
+    return rc == SQ_OK ? 0 : cli_fail(&err, rc);
+}
+
+/* Whether the cases of run r in dir are all finished. */
+static int all_done(const pl_run *r, const char *dir)
+{
+    int i;
+    for (i = 0; i < r->ncases; i++) {
+        char cd[4400];
+        sq_error e;
+        sq_error_clear(&e);
+        if (sq_pathf(cd, sizeof cd, &e, "%s/cases/%s", dir, r->names[i]) != SQ_OK || !pl_case_done(cd)) return 0;
+    }
+    return 1;
+}
+
+/* Progress of a study's point: "squeal: study: pNNN: STAGE". */
+typedef struct study_ctx {
+    const cli_opts *o;
+    const char *point;
+} study_ctx;
+
+static void study_progress(void *ctx, const char *stage, double fraction)
+{
+    const study_ctx *c = ctx;
+    char msg[600];
+    if (c->o->quiet) return;
+    if (!strncmp(stage, "case ", 5) || !strncmp(stage, "corner mesh", 11) || !strncmp(stage, "condensing", 10)) {
+        fprintf(stderr, "squeal: study: %s: %s%s\n", c->point, stage, fraction < 1 ? " ..." : "");
+    } else {
+        snprintf(msg, sizeof msg, "%s: %s", c->point, stage);
+        cli_progress((void *)c->o, msg, fraction);
+    }
+}
+
+/* One point of a study: a run of the config with the point's assignments in dir (its cases, in
+ * this process or by --jobs workers, and its report); names[] and *n receive its cases (the
+ * first point's; a later point that selects others is an error). knuckle: the condensed knuckle's
+ * --set assignments of the first point, for the others (NULL texts: none yet). */
+static int study_point(const cli_opts *o, const pl_study *st, int p, const char *out, char names[][64], int *n,
+                       int reuse_knuckle, char knuckle[2][4300], int *nknuckle, sq_error *err)
+{
+    const char *sets[CLI_MAX_SETS + PL_STUDY_MAX_KEYS + 4];
+    char buf[PL_STUDY_MAX_KEYS][PL_STUDY_SET_LEN], pname[16], dir[4200], cache[4200], post[4096], shown[4400];
+    cli_opts po = *o;
+    pl_run *r = sq_calloc(1, sizeof *r);
+    study_ctx ctx = {o, pname};
+    sq_progress prog = {study_progress, &ctx};
+    int i, ns = 0, rc, kept;
+    if (!r) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    pl_study_point_name(p, pname, sizeof pname);
+    for (i = 0; i < o->nsets; i++) sets[ns++] = o->sets[i];
+    for (i = 0; i < *nknuckle; i++) sets[ns++] = knuckle[i];
+    if ((rc = pl_study_point_sets(st, p, buf, sets + ns, err)) != SQ_OK) goto done;
+    ns += st->nkeys;
+    if (ns > CLI_MAX_SETS) {
+        rc = sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "--set", NULL, NULL, "more than %d --set and --vary options", CLI_MAX_SETS);
+        goto done;
+    }
+    memcpy((void *)po.sets, sets, (size_t)ns * sizeof *sets);
+    po.nsets = ns;
+    if ((rc = sq_pathf(dir, sizeof dir, err, "%s/points/%s", out, pname)) != SQ_OK ||
+        (rc = sq_pathf(cache, sizeof cache, err, "%s/meshes", out)) != SQ_OK)
+        goto done;
+    if (!o->quiet) {
+        fprintf(stderr, "squeal: study: point %s (%d of %d):", pname, p + 1, st->npoints);
+        for (i = 0; i < st->nkeys; i++) fprintf(stderr, " %s", buf[i]);
+        fprintf(stderr, "\n");
+    }
+    if ((rc = open_run(&po, dir, NULL, 0, cache, r, post, &prog, err)) != SQ_OK) goto done;
+    if (p == 0 || *n == 0) {
+        *n = r->ncases;
+        for (i = 0; i < r->ncases; i++) snprintf(names[i], 64, "%s", r->names[i]);
+    } else {
+        for (i = 0; i < r->ncases && i < *n && !strcmp(names[i], r->names[i]); i++) ;
+        if (i != r->ncases || i != *n) {
+            rc = sq_error_set(err, SQ_ERR_INPUT, "--vary", 0, 0, pname, NULL, NULL,
+                              "the point selects other load cases than the first (%d, not %d): a study's points "
+                              "share their cases (vary a case's keys, not the list)", r->ncases, *n);
+            goto done;
+        }
+    }
+    if (reuse_knuckle && *nknuckle == 0 && r->condensed[0]) { /* the next points take this knuckle */
+        char abs[4096];
+        if (realpath(r->condensed, abs)) {
+            snprintf(knuckle[0], 4300, "suspension.flexible.knuckle.condensed_file=%s", abs);
+            snprintf(knuckle[1], 4300, "pipeline.knuckle_condense=\"\"");
+            *nknuckle = 2;
+        }
+    }
+    kept = o->resume && all_done(r, dir);
+    if (kept) {
+        char rep[4300];
+        snprintf(rep, sizeof rep, "%s/report.json", dir);
+        if (!o->quiet) fprintf(stderr, "squeal: study: point %s: done before, kept\n", pname);
+        if (access(rep, R_OK) == 0) goto done;
+    } else if (po.jobs > 1) {
+        const char *pending[MBD_MAX_CASES];
+        int nt = 0;
+        for (i = 0; i < r->ncases; i++) {
+            char cd[4300];
+            snprintf(cd, sizeof cd, "%s/cases/%s", dir, r->names[i]);
+            if (!(o->resume && pl_case_done(cd))) pending[nt++] = r->names[i];
+        }
+        if ((rc = spawn_workers(&po, r, pending, nt, err)) != SQ_OK) goto done;
+        print_case_warnings(r);
+    } else if ((rc = run_here(&po, r, o->resume, &prog, err)) != SQ_OK) {
+        goto done;
+    }
+    rc = pl_report(dir, o->pos[0], r->names, r->ncases, &r->pc, err);
+    if (rc == SQ_OK && !o->quiet)
+        fprintf(stderr, "squeal: study: point %s: report %s/report.html\n", pname, cli_shown(o, dir, shown, sizeof shown));
+done:
+    pl_close(r);
+    sq_free(r);
+    return rc;
+}
+
+int cmd_study(const cli_opts *o)
+{
+    pl_study st;
+    sq_error err;
+    char names[MBD_MAX_CASES][64], knuckle[2][4300], path[4300];
+    const char *nm[MBD_MAX_CASES];
+    const char *out = o->out ? o->out : "squeal_study";
+    int rc, p, n = 0, nknuckle = 0, k, reuse = 1;
+    sq_error_clear(&err);
+    rc = pl_study_make(&st, o->vary, o->nvary, o->sample, o->seed_given ? o->seed : 1, &err);
+    if (rc == SQ_OK) rc = pl_study_check(&st, o->pos[0], o->sets, o->nsets, &err);
+    for (k = 0; rc == SQ_OK && k < st.nkeys; k++) /* a varied knuckle is condensed per point */
+        if (!strncmp(st.key[k].key, "pipeline.knuckle_condense", 25) || !strncmp(st.key[k].key, "suspension.flexible.knuckle", 27))
+            reuse = 0;
+    if (rc == SQ_OK) rc = sq_mkdir_p(out, &err);
+    if (rc == SQ_OK) rc = pl_study_begin(&st, out, o->resume, &err);
+    if (rc == SQ_OK && !o->quiet)
+        fprintf(stderr, "squeal: study: %d point%s (%s) of %d key%s\n", st.npoints, st.npoints == 1 ? "" : "s",
+                st.sample ? "a Latin hypercube" : "the full grid", st.nkeys, st.nkeys == 1 ? "" : "s");
+    for (p = 0; rc == SQ_OK && p < st.npoints; p++)
+        rc = study_point(o, &st, p, out, names, &n, reuse, knuckle, &nknuckle, &err);
+    for (k = 0; k < n; k++) nm[k] = names[k];
+    if (rc == SQ_OK) {
+        if (!o->quiet) fprintf(stderr, "squeal: study: table ...\n");
+        rc = pl_study_table(&st, out, o->pos[0], nm, n, &err);
+    }
+    if (rc == SQ_OK) {
+        if (o->json) {
+            snprintf(path, sizeof path, "%s/study.json", out);
+            cli_cat(path);
+        } else {
+            printf("squeal study: %d point%s x %d case%s; table: %s/study.csv (study.json, study_*.png)\n", st.npoints,
+                   st.npoints == 1 ? "" : "s", n, n == 1 ? "" : "s", out);
+        }
+    }
+    pl_study_free(&st);
     return rc == SQ_OK ? 0 : cli_fail(&err, rc);
 }
 
@@ -313,7 +468,7 @@ int cmd_compare(const cli_opts *o)
             sq_progress prog = {run_progress, (void *)o};
             char post[4096];
             if (!r) return cli_fail(&err, sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL));
-            rc = open_run(o, out, o->pos + 1, 2, r, post, &prog, &err);
+            rc = open_run(o, out, o->pos + 1, 2, NULL, r, post, &prog, &err);
             if (rc == SQ_OK) rc = run_here(o, r, 1, &prog, &err);
             pl_close(r);
             sq_free(r);

@@ -52,6 +52,26 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_opts *o)
             long n = v ? strtol(v, &end, 10) : 0;
             if (!v || *end || n < 1 || n > 64) return usage_error(c, "--jobs needs a count 1..64", v);
             o->jobs = (int)n;
+        } else if (!strcmp(a, "--vary") || !strncmp(a, "--vary=", 7) || !strcmp(a, "--sample") ||
+                   !strncmp(a, "--sample=", 9) || !strcmp(a, "--seed") || !strncmp(a, "--seed=", 7)) {
+            int k = a[2] == 'v' ? 6 : a[3] == 'a' ? 8 : 6; /* the option's length */
+            const char *v = a[k] == '=' ? a + k + 1 : (i + 1 < argc ? argv[++i] : NULL);
+            char *end;
+            if (strcmp(c->name, "study")) return usage_error(c, "only squeal study takes", a);
+            if (a[2] == 'v') {
+                if (!v || !*v) return usage_error(c, "--vary needs KEY=V1,V2,... or KEY=LO..HI", NULL);
+                if (o->nvary == CLI_MAX_VARY) return usage_error(c, "too many --vary options", NULL);
+                o->vary[o->nvary++] = v;
+            } else if (a[3] == 'a') {
+                long n = v ? strtol(v, &end, 10) : 0;
+                if (!v || *end || n < 1 || n > 10000) return usage_error(c, "--sample needs a count 1..10000", v);
+                o->sample = (int)n;
+            } else {
+                unsigned long n = v ? strtoul(v, &end, 10) : 0;
+                if (!v || !*v || *end || *v == '-') return usage_error(c, "--seed needs a whole number", v);
+                o->seed = n;
+                o->seed_given = 1;
+            }
         } else if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
             const char *v = a[5] == '=' ? a + 6 : (i + 1 < argc ? argv[++i] : NULL);
             if (!v) return usage_error(c, "--set needs key.path=VALUE", NULL);

@@ -95,10 +95,36 @@ static const cli_command commands[] = {
      "  --json                print report.json on stdout\n\n"
      "Example: squeal run vehicle_configs/compact_ehps.yaml --out build/run",
      cmd_run, "squeal_run", 0},
+    {"study", "A parameter study: the pipeline at every point of a grid or a Latin hypercube of config keys.",
+     "CONFIG.yaml --vary KEY=V1,V2,... [--vary ...] [--sample N [--seed S]] [--set key.path=VALUE]... "
+     "[--case NAME] [--out DIR] [--resume] [--jobs N] [--json] [--quiet]",
+     "Each point is a squeal run of CONFIG with the point's values as --set assignments, in\n"
+     "DIR/points/pNNN/ (its cases, report). Any key --set takes can vary: the vehicle's\n"
+     "(brake.front.piston_diameter_mm), the pipeline's (pipeline.corner_level) or the corner study's\n"
+     "(corner.joints.ears.friction_coefficient). Every value is checked against its schema before\n"
+     "the first point runs. Corners of the same dimensions are meshed once (DIR/meshes/), the knuckle\n"
+     "condensed once.\n\n"
+     "  --vary KEY=V1,V2,...  a key's values (commas inside [...], {...} or quotes belong to a value);\n"
+     "                        the points are the full grid of every key's values, the first key slowest\n"
+     "  --vary KEY=LO..HI     a range, sampled (--sample)\n"
+     "  --sample N            a Latin hypercube of N points instead of the grid: each range in N strata,\n"
+     "                        each stratum once (a random place in it); a listed key's values each\n"
+     "                        about N/L times, in a random order\n"
+     "  --seed S              the sample's seed (default 1): the same seed, the same points\n"
+     "  --out DIR             the study (default squeal_study): study.csv (a row per point, case and\n"
+     "                        pad), study.json, study_KEY.png (Sq, contact ratio and the strongest\n"
+     "                        growth against each key), study_points.csv, points/pNNN/\n"
+     "  --resume              keep the points' finished cases (the same --vary, --sample and --seed)\n"
+     "  --jobs N              each point's cases by N worker processes\n"
+     "  --json                print study.json on stdout\n\n"
+     "Example: squeal study vehicle_configs/compact_ehps.yaml --case right_480_measured \\\n"
+     "           --vary corner.joints.ears.friction_coefficient=0.15,0.3,0.45 \\\n"
+     "           --vary brake.front.piston_diameter_mm=51,54,57 --out build/study",
+     cmd_study, "squeal_study", 0},
     {"corner", "The brake-corner FE model of a vehicle config's brake.front dimensions (Gmsh).",
      "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--quiet]",
      "Meshes the corner recipe (pipeline.corner_geo, default data/meshes/corner.geo) with Gmsh at\n"
-     "pipeline.corner_level (coarse, medium, fine) with the disc, pad, lining, backplate and piston\n"
+     "pipeline.corner_level (coarse, medium, fine, draft) with the disc, pad, lining, backplate and piston\n"
      "dimensions of brake.front, as squeal run does before its cases: solid or vented disc with hat,\n"
      "pads, piston, floating caliper, bracket, hub and the knuckle, joined by corner_model.inp.\n\n"
      "  --out DIR   corner.inp (the model: mesh, joint reference nodes, materials and joints),\n"

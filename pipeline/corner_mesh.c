@@ -16,7 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-static const char *const level_name[3] = {"coarse", "medium", "fine"};
+static const char *const level_name[4] = {"coarse", "medium", "fine", "draft"};
 
 /* Runs argv[0] (PATH search) with stdout and stderr into log; the exit status or -1. */
 static int run_logged(char *const *argv, const char *log)
@@ -35,22 +35,59 @@ static int run_logged(char *const *argv, const char *log)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-int pl_corner_mesh(const char *config, const mbd_config *cfg, const pl_config *pc, const pl_tools *tools,
-                   const char *dir, const sq_progress *prog, char *inp, size_t ninp, sq_error *err)
+/* The recipe's dimensions from brake.front (m, deg). */
+typedef struct corner_num {
+    const char *name;
+    double value;
+} corner_num;
+
+static void corner_nums(const mbd_vehicle *v, corner_num *num)
 {
-    const mbd_vehicle *v = &cfg->veh;
-    char geo[4096], model[4300], post[4200], ref[4200], raw[4200], mesh[4200], log[4200], params[4200];
-    char tmp[4300], val[12][32], lev[8], text[4600];
-    char *argv[56];
-    int rc, a = 0, k, st;
-    FILE *f;
-    const struct { const char *name; double value; } num[12] = {
+    const corner_num n[12] = {
         {"r_out", 0.5e-3 * v->front_disc_diameter_mm},       {"r_in", 0.5e-3 * v->front_ring_inner_diameter_mm},
         {"t_disc", 1e-3 * v->front_disc_thickness_mm},       {"pad_r_in", 1e-3 * v->front_pad_inner_radius_mm},
         {"pad_r_out", 1e-3 * v->front_pad_outer_radius_mm},  {"pad_half_deg", 0.5 * v->front_pad_arc_deg},
         {"t_lining", 1e-3 * v->front_lining_thickness_mm},   {"t_back", 1e-3 * v->front_backplate_thickness_mm},
         {"r_piston", 0.5e-3 * v->front_piston_diameter_mm},  {"vented", v->front_disc_vented},
         {"n_vanes", v->front_vanes},                         {"t_vent", 1e-3 * v->front_vent_width_mm}};
+    memcpy(num, n, sizeof n);
+}
+
+/* What names a corner mesh: the recipe, the level and the dimensions, a line (into text[n]). */
+static void corner_text(const char *geo, const pl_config *pc, const corner_num *num, char *text, size_t n)
+{
+    int a, k = snprintf(text, n, "squeal corner mesh: %s level %s", geo, level_name[pc->corner_level]);
+    for (a = 0; a < 12; a++) /* geo < 4096 characters: 12 numbers fit in the rest */
+        k += snprintf(text + k, n - (size_t)k, " %s=%.9g", num[a].name, num[a].value);
+    snprintf(text + k, n - (size_t)k, "\n");
+}
+
+int pl_corner_mesh_shared(const char *config, const mbd_config *cfg, const pl_config *pc, const pl_tools *tools,
+                          const char *base, const sq_progress *prog, char *inp, size_t ninp, sq_error *err)
+{
+    char geo[4096], text[4600], dir[4200];
+    corner_num num[12];
+    unsigned long long h = 14695981039346656037ULL; /* FNV-1a */
+    const char *p;
+    int rc;
+    if ((rc = sq_path_beside(config, pc->corner_geo, geo, sizeof geo, err)) != SQ_OK) return rc;
+    corner_nums(&cfg->veh, num);
+    corner_text(geo, pc, num, text, sizeof text);
+    for (p = text; *p; p++) h = (h ^ (unsigned char)*p) * 1099511628211ULL;
+    if ((rc = sq_pathf(dir, sizeof dir, err, "%s/corner-%016llx", base, h)) != SQ_OK) return rc;
+    return pl_corner_mesh(config, cfg, pc, tools, dir, prog, inp, ninp, err);
+}
+
+int pl_corner_mesh(const char *config, const mbd_config *cfg, const pl_config *pc, const pl_tools *tools,
+                   const char *dir, const sq_progress *prog, char *inp, size_t ninp, sq_error *err)
+{
+    char geo[4096], model[4300], post[4200], ref[4200], raw[4200], mesh[4200], log[4200], params[4200];
+    char tmp[4300], val[12][32], lev[8], text[4600];
+    char *argv[56];
+    int rc, a = 0, k, st;
+    FILE *f;
+    corner_num num[12];
+    corner_nums(&cfg->veh, num);
     /* the recipe, its joints beside it, gmsh_post beside this program */
     if ((rc = sq_path_beside(config, pc->corner_geo, geo, sizeof geo, err)) != SQ_OK) return rc;
     if (access(geo, R_OK) != 0)
@@ -73,10 +110,7 @@ int pl_corner_mesh(const char *config, const mbd_config *cfg, const pl_config *p
         (rc = sq_pathf(params, sizeof params, err, "%s/corner.params", tmp)) != SQ_OK ||
         (rc = sq_pathf(inp, ninp, err, "%s/corner.inp", tmp)) != SQ_OK) return rc;
     /* the same recipe and dimensions as last time: keep the mesh */
-    k = snprintf(text, sizeof text, "squeal corner mesh: %s level %s", geo, level_name[pc->corner_level]);
-    for (a = 0; a < 12; a++) /* geo < 4096 characters: 12 numbers fit in the rest */
-        k += snprintf(text + k, sizeof text - (size_t)k, " %s=%.9g", num[a].name, num[a].value);
-    snprintf(text + k, sizeof text - (size_t)k, "\n");
+    corner_text(geo, pc, num, text, sizeof text);
     if ((f = fopen(params, "r")) != NULL) {
         char old[sizeof text];
         size_t n = fread(old, 1, sizeof old - 1, f);

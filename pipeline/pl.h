@@ -35,7 +35,7 @@ typedef struct pl_config {
     double squeal_band_hz[2]; /* the measured squeal band the report compares with */
     int n_band;
     int corner_mesh;          /* 0 generate (Gmsh from brake.front), 1 the corner config's mesh.inp */
-    int corner_level;         /* 0 coarse, 1 medium, 2 fine (generated corner) */
+    int corner_level;         /* 0 coarse, 1 medium, 2 fine, 3 draft (generated corner) */
     char *corner_geo;         /* the corner recipe (Gmsh .geo) */
     int attribution;          /* each input of a case alone on its reference's state */
     char *reference_case;     /* the straight case the others are set against ("": automatic) */
@@ -57,6 +57,10 @@ typedef struct pl_tools {
  * inp. An unchanged mesh (dir/corner.params) is kept. */
 int pl_corner_mesh(const char *config, const mbd_config *cfg, const pl_config *pc, const pl_tools *tools,
                    const char *dir, const sq_progress *prog, char *inp, size_t ninp, sq_error *err);
+/* The same in a directory of meshes shared by runs (a study's points): in base/corner-H, H a hash
+ * of the recipe, level and dimensions, so each distinct corner is meshed once. */
+int pl_corner_mesh_shared(const char *config, const mbd_config *cfg, const pl_config *pc, const pl_tools *tools,
+                          const char *base, const sq_progress *prog, char *inp, size_t ninp, sq_error *err);
 
 /* ---- one case's result ---------------------------------------------------------------------- */
 typedef struct pl_pad {
@@ -203,6 +207,8 @@ typedef struct pl_open_opts {
     int nonly;
     const char *case_name;
     int prepare;                   /* 1: condense the knuckle and mesh the corner (else the sets name them) */
+    const char *mesh_cache;        /* the generated corner in mesh_cache/corner-H (pl_corner_mesh_shared);
+                                    * NULL: in out/corner */
     pl_tools tools;
 } pl_open_opts;
 
@@ -301,5 +307,58 @@ int pl_report(const char *dir, const char *config, const char *const *names, int
  * a, b, b - a). Nothing is computed. */
 int pl_compare(const char *case_a, const char *case_b, const char *label_a, const char *label_b, const char *out,
                sq_error *err);
+
+/* ---- parameter studies (squeal study) ------------------------------------------------------ */
+/* A study varies config keys (any a --set takes: the vehicle's, pipeline.*, corner.*): the full
+ * grid of their listed values, or a Latin hypercube of --sample points (a range LO..HI in N
+ * strata, each once at a random place in it; a listed key's values each about N/L times, in a
+ * random order; reproducible from the seed). Point p is a run of the pipeline with the point's
+ * values as --set assignments, in DIR/points/pNNN (pl_study_point_name). */
+#define PL_STUDY_FORMAT "squeal.study/1"
+#define PL_STUDY_MAX_KEYS 8
+#define PL_STUDY_MAX_POINTS 10000
+#define PL_STUDY_SET_LEN 512
+
+typedef struct pl_study_key {
+    char key[128];
+    int nv;                         /* listed values */
+    char **v;
+    int range;                      /* LO..HI (sampled) */
+    double lo, hi;
+    int numeric;                    /* every listed value a number (plots against the value; else by level) */
+} pl_study_key;
+
+typedef struct pl_study {
+    int nkeys;
+    pl_study_key key[PL_STUDY_MAX_KEYS];
+    int sample;                     /* 0: the full grid, the first key slowest */
+    unsigned long seed;
+    int npoints;
+    char **val;                     /* [npoints * nkeys]: the points' values as --set takes them */
+} pl_study;
+
+/* The points of vary[] ("KEY=V1,V2,..." -- commas inside brackets, braces or quotes belong to the
+ * value -- or "KEY=LO..HI" with a sample); s is freed by pl_study_free whatever this returns. */
+int pl_study_make(pl_study *s, const char *const *vary, int nvary, int sample, unsigned long seed, sq_error *err);
+void pl_study_free(pl_study *s);
+const char *pl_study_value(const pl_study *s, int p, int k);
+int pl_study_point_name(int p, char *name, size_t n);
+/* Point p's assignments "KEY=VALUE" into sets[0 .. nkeys-1] (texts in buf). */
+int pl_study_point_sets(const pl_study *s, int p, char (*buf)[PL_STUDY_SET_LEN], const char **sets, sq_error *err);
+/* Every point's value against its config's schema (the vehicle's, pipeline.*, the corner study's;
+ * sets: the study's fixed --set list), before any point runs; a key both varied and set is an
+ * error. */
+int pl_study_check(const pl_study *s, const char *config, const char *const *sets, int nsets, sq_error *err);
+/* dir/study_points.csv (point, each key's value); with resume, an existing list must be the same
+ * (else SQ_ERR_INPUT: another study). */
+int pl_study_begin(const pl_study *s, const char *dir, int resume, sq_error *err);
+/* dir/study.csv (a row per point, case and pad: the values, Sq, mean pressure, contact ratio,
+ * normal force, unstable (mode, mu) pairs, the strongest growth, its frequency and mu, the case's
+ * warnings), dir/study.json (squeal.study/1) and a plot per varied key (pl_study_plot_name), from
+ * the points' case files (the named cases of each). */
+/* "study_KEY.png" of varied key k (characters other than letters, digits, '.', '_', '-' as '_'). */
+void pl_study_plot_name(const pl_study *s, int k, char *name, size_t n);
+int pl_study_table(const pl_study *s, const char *dir, const char *config, const char *const *names, int ncases,
+                   sq_error *err);
 
 #endif

@@ -109,11 +109,17 @@ int pl_open(pl_run *r, const pl_open_opts *o, const sq_progress *prog, sq_error 
         int given = 0;
         char cdir[4200];
         for (i = 0; i < r->ncorner; i++) given |= !strncmp(r->corner_sets[i], "mesh.inp=", 9);
-        if (!given) {
+        if (!given && o->mesh_cache && *o->mesh_cache) {
+            if ((rc = pl_corner_mesh_shared(o->config, &r->cfg, &r->pc, &o->tools, o->mesh_cache, prog, r->corner_mesh,
+                                            sizeof r->corner_mesh, err)) != SQ_OK)
+                return rc;
+        } else if (!given) {
             if ((rc = sq_pathf(cdir, sizeof cdir, err, "%s/corner", r->out)) != SQ_OK) return rc;
             if ((rc = pl_corner_mesh(o->config, &r->cfg, &r->pc, &o->tools, cdir, prog, r->corner_mesh,
                                      sizeof r->corner_mesh, err)) != SQ_OK)
                 return rc;
+        }
+        if (!given) {
             if ((rc = sq_pathf(r->corner_mesh_set, sizeof r->corner_mesh_set, err, "mesh.inp=%s", r->corner_mesh)) != SQ_OK)
                 return rc;
             r->corner_sets[r->ncorner++] = r->corner_mesh_set; /* corner_sets has room for one more */

@@ -98,8 +98,14 @@ static void script(sq_buf *b, const rp_panel *pp, const rp_categories *cats, int
             sq_buf_puts(b, "\n");
         }
         {
-            int drawn = 0;
-            for (s = 0; s < p->n_series; s++) drawn += has_points(p, &p->series[s]);
+            int drawn = 0, scatter = p->n_series > 0;
+            for (s = 0; s < p->n_series; s++) {
+                drawn += has_points(p, &p->series[s]);
+                scatter &= p->series[s].style && !strncmp(p->series[s].style, "points", 6);
+            }
+            /* points alone (a scatter): a margin on x, so the first and last are not on the frame */
+            sq_buf_puts(b, scatter && !(cats && cats[i].labels) ? "set offsets graph 0.05, graph 0.05, 0, 0\n"
+                                                                 : "set offsets 0, 0, 0, 0\n");
             if (!drawn) { /* nothing to draw: an empty frame that says so */
                 sq_buf_puts(b, "set label 1 'no data' at graph 0.5, 0.5 center\nplot [0:1] [0:1] NaN notitle\n"
                                "unset label 1\n");

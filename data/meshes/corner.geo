@@ -9,7 +9,7 @@ SetFactory("OpenCASCADE");
 // every F_* group as an element-face *SURFACE.
 // Dimensions (DefineConstant: gmsh -setnumber NAME VALUE) default to the compact_ehps brake.
 DefineConstant[
-  level = {1, Name "mesh level: 0 coarse, 1 medium, 2 fine"},
+  level = {1, Name "mesh level: 0 coarse, 1 medium, 2 fine, 3 draft (a study's trial, not for results)"},
   r_out = {0.140, Name "disc outer radius, m"},
   r_in = {0.078, Name "friction ring inner radius, m"},
   t_disc = {0.022, Name "disc thickness, m"},
@@ -28,13 +28,13 @@ zc = 0.290;                     // wheel axis height
 y_in = 0.730;                   // the disc's inboard rubbing face
 y_out = y_in + t_disc;          // outboard rubbing face
 r_pc = 0.5 * (pad_r_in + pad_r_out);   // piston centre radius (the pads' mid radius)
-h[] = {0.016, 0.010, 0.0065};   // tetrahedron size per level
-nc[] = {10, 18, 22};            // ring elements per quarter turn
-nr[] = {3, 6, 7};               // ring elements across
-na[] = {2, 3, 4};               // ring elements through the thickness
-npc[] = {6, 12, 15};            // pad elements along the arc
-npr[] = {3, 6, 7};              // pad elements across
-npl[] = {2, 2, 3};              // lining elements through its thickness
+h[] = {0.016, 0.010, 0.0065, 0.024}; // tetrahedron size per level (coarse, medium, fine, draft)
+nc[] = {10, 18, 22, 6};              // ring elements per quarter turn
+nr[] = {3, 6, 7, 2};                 // ring elements across
+na[] = {2, 3, 4, 1};                 // ring elements through the thickness
+npc[] = {6, 12, 15, 4};              // pad elements along the arc
+npr[] = {3, 6, 7, 2};                // pad elements across
+npl[] = {2, 2, 3, 1};                // lining elements through its thickness
 e = 0.0005;                     // bounding-box slack for picking faces
 
 // Pick: the faces of volumes pv[] inside the box bb[] (xmin, ymin, zmin, xmax, ymax, zmax) -> sel[]
