@@ -219,6 +219,10 @@ Test(fe_cea, disc_pad_bad_inputs_name_the_key)
         {"energy.element_sets=EDISC, ELINNG", "energy.element_sets = ELINNG, expected an *ELSET of the mesh"},
         {"cea.arpack_max_restarts=0", "cea.arpack_max_restarts = 0, expected"},
         {"output.mode_shape_nodes=-1", "output.mode_shape_nodes = -1, expected"},
+        /* a loss factor of a material the deck lacks, and one out of range */
+        {"damping.loss_factors=[{material: GREY_IRON, eta: 0.003}, {material: GRAY_IRON, eta: 0.003}]",
+         "damping.loss_factors[1].material = GRAY_IRON, expected a *MATERIAL of the mesh"},
+        {"damping.loss_factors=[{material: LINING, eta: -0.1}]", "damping.loss_factors[0].eta = -0.1, expected"},
     };
     size_t i;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
