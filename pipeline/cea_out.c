@@ -242,7 +242,7 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
     { /* VTU: the contact pressure on the pad nodes as a scalar (CPRESS, Abaqus's name, to colour
        * by; 0 off the pads) and as the traction p n beside it; the unstable complex modes */
         const fe_mesh *m = s->base.mesh;
-        double *pf = sq_calloc((size_t)r->dofs->nfull, sizeof *pf), *cp = sq_calloc((size_t)m->nn, sizeof *cp);
+        double *pf = sq_calloc((size_t)r->dofs->nfull, sizeof *pf), *cp = sq_calloc(3 * (size_t)m->nn, sizeof *cp);
         fe_vtu_field fl[4 * 16];
         char names[4 * 16][64];
         double *mag = NULL, *ph = NULL;
@@ -255,14 +255,22 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
         memset(fl, 0, sizeof fl);
         for (q = 0; q < r->cs.np; q++) {
             cp[r->cs.pairs[q].slave] = r->contact.pressure[q];
+            cp[m->nn + r->cs.pairs[q].slave] = r->cs.area[q];
             for (k = 0; k < 3; k++) pf[6 * r->cs.pairs[q].slave + k] = r->contact.pressure[q] * r->cs.pairs[q].n[k];
         }
+        for (i = 0; i < s->npads; i++) /* which pad (1, 2, ...) a node is on, 0 off the pads */
+            for (q = r->pad_first[i]; q < r->pad_first[i] + r->pad_np[i]; q++) cp[2 * (size_t)m->nn + r->cs.pairs[q].slave] = i + 1;
+        /* a pad's mean pressure and Sq from these: sum A CPRESS / sum A over its nodes (the case's) */
         fl[0].name = "CPRESS";
         fl[0].scalar = cp;
         fl[1].name = "contact_traction_Pa";
         fl[1].u_full = pf;
+        fl[2].name = "contact_area_m2";
+        fl[2].scalar = cp + m->nn;
+        fl[3].name = "pad";
+        fl[3].scalar = cp + 2 * (size_t)m->nn;
         rc = sq_path_join(path, sizeof path, dir, "cea_pressure.vtu", err);
-        if (rc == SQ_OK) rc = fe_vtu_write(path, m, r->dofs, fl, 2, err);
+        if (rc == SQ_OK) rc = fe_vtu_write(path, m, r->dofs, fl, 4, err);
         sq_free(cp);
         memset(fl, 0, sizeof fl);
         /* each unstable mode: real and imaginary parts (vectors), the magnitude of the motion

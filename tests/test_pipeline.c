@@ -532,7 +532,9 @@ Test(pipeline, a_measured_shape_picks_its_mode_among_the_runs, .timeout = 120)
 /* Issue 18 (item 2, first part): the pressure VTU held the pressure only as a 3-component
  * traction, so ParaView coloured by its x component (zero on the corner). Now CPRESS, one value
  * per node, equals the contact solution's pressure at every pad node to 1e-12 (written with 17
- * digits), is 0 off the pads, and pad_pressure.csv (10 digits) agrees to 1e-9. */
+ * digits), is 0 off the pads, and pad_pressure.csv (10 digits) agrees to 1e-9; the file's own
+ * contact_area_m2 and pad fields give each pad's mean pressure (the area-weighted mean of CPRESS)
+ * and Sq of the contact solution's statistics, to 1e-12 and 1e-10. */
 Test(pipeline, the_pressure_vtu_has_cpress_equal_to_the_pad_pressures, .timeout = 120)
 {
     const char *sets[] = {"cea.mu=[0.4]", "cea.sensitivities=false", "cea.track_modes=false"};
@@ -561,6 +563,43 @@ Test(pipeline, the_pressure_vtu_has_cpress_equal_to_the_pad_pressures, .timeout 
     cp = malloc((size_t)nn * sizeof *cp);
     cr_assert_not_null(cp);
     for (i = 0; i < nn; i++) cp[i] = strtod(p, &p);
+    { /* each pad's mean pressure and Sq from the file alone: sum A CPRESS / sum A over the nodes of
+       * its "pad" index, with "contact_area_m2"; against the contact solution's (fe_contact_stats) */
+        double *area = malloc((size_t)nn * sizeof *area), *pad = malloc((size_t)nn * sizeof *pad);
+        const char *fa = strstr(vtu, "Name=\"contact_area_m2\" NumberOfComponents=\"1\""),
+                   *fp = strstr(vtu, "Name=\"pad\" NumberOfComponents=\"1\"");
+        char *at;
+        int k;
+        cr_assert(area && pad && fa && fp, "no contact_area_m2 or pad field");
+        at = strchr(fa, '>') + 1;
+        for (i = 0; i < nn; i++) area[i] = strtod(at, &at);
+        at = strchr(fp, '>') + 1;
+        for (i = 0; i < nn; i++) pad[i] = strtod(at, &at);
+        cr_assert_eq(s.npads, 1);
+        for (k = 0; k < s.npads; k++) {
+            double A = 0, F = 0, s2 = 0, mean;
+            int nodes = 0;
+            for (i = 0; i < nn; i++)
+                if (pad[i] == k + 1) {
+                    A += area[i];
+                    F += area[i] * cp[i];
+                    nodes++;
+                }
+            mean = F / A;
+            for (i = 0; i < nn; i++)
+                if (pad[i] == k + 1) s2 += area[i] * (cp[i] - mean) * (cp[i] - mean);
+            cr_expect_eq(nodes, r.pad_np[k]);
+            cr_expect(fabs(A - r.pad_stats[k].nominal_area) <= 1e-12 * A, "pad area %.17g against %.17g", A,
+                      r.pad_stats[k].nominal_area);
+            cr_expect(fabs(mean - r.pad_stats[k].mean_pressure) <= 1e-12 * mean, "mean pressure %.17g against %.17g", mean,
+                      r.pad_stats[k].mean_pressure);
+            cr_expect(fabs(sqrt(s2 / A) - r.pad_stats[k].sq) <= 1e-10 * r.pad_stats[k].sq, "Sq %.17g against %.17g",
+                      sqrt(s2 / A), r.pad_stats[k].sq);
+        }
+        for (i = 0; i < nn; i++) cr_expect(pad[i] != 0 || area[i] == 0, "node %lld off the pads has an area", (long long)i);
+        free(area);
+        free(pad);
+    }
     for (q = 0; q < r.cs.np; q++) {
         double want = r.contact.pressure[q], got = cp[r.cs.pairs[q].slave];
         pmax = fmax(pmax, fabs(want));
