@@ -109,29 +109,40 @@ static int open_run(const cli_opts *o, const char *out, const char *const *only,
     return pl_open(r, &po, prog, err);
 }
 
-/* --jobs: every unfinished case by a worker process (this program with --worker --case NAME on
- * the same directory), at most `jobs` at a time, one BLAS thread each; the workers take the
- * knuckle this process condensed. */
-static int spawn_workers(const cli_opts *o, const pl_run *c, const char *const *names, int n, sq_error *err)
+/* A case for a worker process: this program with --worker --case NAME on the run directory out,
+ * with the --set list that makes the run the parent's (pl_run_sets). */
+typedef struct work_item {
+    const char *out, *name, *label;   /* label: what progress calls it ("right_480", "p003 right_480") */
+    const char *const *sets;
+    int nsets;
+} work_item;
+
+/* --jobs: the items by worker processes, at most `jobs` at a time, one BLAS thread each. */
+static int spawn_items(const cli_opts *o, const work_item *it, int n, sq_error *err)
 {
     extern char **environ;
-    char exe[4096], bufs[2][4300], *argv[CLI_MAX_SETS + 24], **envp;
-    const char *sets[CLI_MAX_SETS + 4];
-    int i, k, ns = 0, nenv = 0, running = 0, next = 0, failed = -1, done = 0;
-    pid_t pid[MBD_MAX_CASES];
+    char exe[4096], *argv[2 * CLI_MAX_SETS + 40], **envp;
+    int i, k, nenv = 0, running = 0, next = 0, failed = -1, done = 0;
+    pid_t *pid;
     ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (len <= 0) return sq_error_set(err, SQ_ERR_IO, "/proc/self/exe", 0, 0, NULL, NULL, NULL, "cannot find this program");
     exe[len] = 0;
-    for (i = 0; i < o->nsets; i++) sets[ns++] = o->sets[i];
-    if (pl_run_sets(c, sets, &ns, CLI_MAX_SETS + 4, bufs, err) != SQ_OK) return err->status;
+    for (i = 0; i < n; i++)
+        if (it[i].nsets > CLI_MAX_SETS + 16)
+            return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "--set", NULL, NULL, "too many --set options for a worker");
     while (environ[nenv]) nenv++;
-    if (!(envp = sq_malloc((size_t)(nenv + 3) * sizeof *envp))) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    envp = sq_malloc((size_t)(nenv + 3) * sizeof *envp);
+    pid = sq_calloc((size_t)(n ? n : 1), sizeof *pid);
+    if (!envp || !pid) {
+        sq_free(envp);
+        sq_free(pid);
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
     for (i = 0, k = 0; i < nenv; i++)
         if (strncmp(environ[i], "OPENBLAS_NUM_THREADS=", 21) && strncmp(environ[i], "OMP_NUM_THREADS=", 16)) envp[k++] = environ[i];
     envp[k++] = "OPENBLAS_NUM_THREADS=1";
     envp[k++] = "OMP_NUM_THREADS=1";
     envp[k] = NULL;
-    for (i = 0; i < n; i++) pid[i] = 0;
     while (done < n) {
         while (failed < 0 && running < o->jobs && next < n) {
             int a = 0;
@@ -141,19 +152,19 @@ static int spawn_workers(const cli_opts *o, const pl_run *c, const char *const *
             argv[a++] = "--worker";
             argv[a++] = "--quiet";
             argv[a++] = "--case";
-            argv[a++] = (char *)names[next];
+            argv[a++] = (char *)it[next].name;
             argv[a++] = "--out";
-            argv[a++] = (char *)c->out;
-            for (k = 0; k < ns; k++) {
+            argv[a++] = (char *)it[next].out;
+            for (k = 0; k < it[next].nsets; k++) {
                 argv[a++] = "--set";
-                argv[a++] = (char *)sets[k];
+                argv[a++] = (char *)it[next].sets[k];
             }
             argv[a] = NULL;
             if (posix_spawn(&pid[next], exe, NULL, NULL, argv, envp) != 0) {
                 failed = next;
                 break;
             }
-            if (!o->quiet) fprintf(stderr, "squeal: run: case %s (%d of %d): started\n", names[next], next + 1, n);
+            if (!o->quiet) fprintf(stderr, "squeal: run: case %s (%d of %d): started\n", it[next].label, next + 1, n);
             running++;
             next++;
         }
@@ -169,16 +180,31 @@ static int spawn_workers(const cli_opts *o, const pl_run *c, const char *const *
             if (i < next && (!WIFEXITED(st) || WEXITSTATUS(st) != 0)) {
                 if (failed < 0) failed = i;
             } else if (i < next && !o->quiet) {
-                fprintf(stderr, "squeal: run: case %s (%d of %d): done\n", names[i], i + 1, n);
+                fprintf(stderr, "squeal: run: case %s (%d of %d): done\n", it[i].label, i + 1, n);
             }
         }
         if (failed >= 0 && running == 0) break;
     }
     sq_free(envp);
+    sq_free(pid);
     if (failed >= 0)
-        return sq_error_set(err, SQ_ERR_NUMERIC, c->out, 0, 0, names[failed], NULL, NULL,
+        return sq_error_set(err, SQ_ERR_NUMERIC, it[failed].out, 0, 0, it[failed].name, NULL, NULL,
                             "the worker of this case failed (its error is above); --resume carries on");
     return SQ_OK;
+}
+
+/* --jobs: every unfinished case of run c by a worker process on its directory; the workers take
+ * the knuckle this process condensed and the corner it meshed. */
+static int spawn_workers(const cli_opts *o, const pl_run *c, const char *const *names, int n, sq_error *err)
+{
+    char bufs[2][4300];
+    const char *sets[CLI_MAX_SETS + 4];
+    work_item it[MBD_MAX_CASES];
+    int i, ns = 0;
+    for (i = 0; i < o->nsets; i++) sets[ns++] = o->sets[i];
+    if (pl_run_sets(c, sets, &ns, CLI_MAX_SETS + 4, bufs, err) != SQ_OK) return err->status;
+    for (i = 0; i < n && i < MBD_MAX_CASES; i++) it[i] = (work_item){c->out, names[i], names[i], sets, ns};
+    return spawn_items(o, it, n < MBD_MAX_CASES ? n : MBD_MAX_CASES, err);
 }
 
 int cmd_run(const cli_opts *o)
@@ -226,19 +252,6 @@ int cmd_run(const cli_opts *o)
     return rc == SQ_OK ? 0 : cli_fail(&err, rc);
 }
 
-/* Whether the cases of run r in dir are all finished. */
-static int all_done(const pl_run *r, const char *dir)
-{
-    int i;
-    for (i = 0; i < r->ncases; i++) {
-        char cd[4400];
-        sq_error e;
-        sq_error_clear(&e);
-        if (sq_pathf(cd, sizeof cd, &e, "%s/cases/%s", dir, r->names[i]) != SQ_OK || !pl_case_done(cd)) return 0;
-    }
-    return 1;
-}
-
 /* Progress of a study's point: "squeal: study: pNNN: STAGE". */
 typedef struct study_ctx {
     const cli_opts *o;
@@ -258,86 +271,192 @@ static void study_progress(void *ctx, const char *stage, double fraction)
     }
 }
 
-/* One point of a study: a run of the config with the point's assignments in dir (its cases, in
- * this process or by --jobs workers, and its report); names[] and *n receive its cases (the
- * first point's; a later point that selects others is an error). knuckle: the condensed knuckle's
- * --set assignments of the first point, for the others (NULL texts: none yet). */
-static int study_point(const cli_opts *o, const pl_study *st, int p, const char *out, char names[][64], int *n,
-                       int reuse_knuckle, char knuckle[2][4300], int *nknuckle, sq_error *err)
+/* What a study carries from point to point: the cases (the first point's; a later point that
+ * selects others is an error) and the knuckle the first point condensed, for the others. */
+typedef struct study_state {
+    const cli_opts *o;
+    const pl_study *st;
+    const char *out;
+    char names[MBD_MAX_CASES][64];
+    int ncases;
+    int reuse_knuckle;             /* no varied key changes the knuckle */
+    char knuckle[2][4300];
+    int nknuckle;
+} study_state;
+
+/* A point: its directory, name and --set list (the study's, the knuckle's, the point's values,
+ * and once opened what a worker needs, pl_run_sets). */
+typedef struct study_pt {
+    char name[16], dir[4200];
+    const char *sets[CLI_MAX_SETS + PL_STUDY_MAX_KEYS + 8];
+    int ns;
+    char vbuf[PL_STUDY_MAX_KEYS][PL_STUDY_SET_LEN];
+    char rbuf[2][4300];
+} study_pt;
+
+/* Opens point p into r (its corner meshed in the study's shared directory, the knuckle condensed
+ * by the first point only) and fills pt; progress through prog. */
+static int open_point(study_state *ss, int p, study_pt *pt, pl_run *r, const sq_progress *prog, sq_error *err)
 {
-    const char *sets[CLI_MAX_SETS + PL_STUDY_MAX_KEYS + 4];
-    char buf[PL_STUDY_MAX_KEYS][PL_STUDY_SET_LEN], pname[16], dir[4200], cache[4200], post[4096], shown[4400];
+    const cli_opts *o = ss->o;
     cli_opts po = *o;
-    pl_run *r = sq_calloc(1, sizeof *r);
-    study_ctx ctx = {o, pname};
-    sq_progress prog = {study_progress, &ctx};
-    int i, ns = 0, rc, kept;
-    if (!r) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-    pl_study_point_name(p, pname, sizeof pname);
-    for (i = 0; i < o->nsets; i++) sets[ns++] = o->sets[i];
-    for (i = 0; i < *nknuckle; i++) sets[ns++] = knuckle[i];
-    if ((rc = pl_study_point_sets(st, p, buf, sets + ns, err)) != SQ_OK) goto done;
-    ns += st->nkeys;
-    if (ns > CLI_MAX_SETS) {
-        rc = sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "--set", NULL, NULL, "more than %d --set and --vary options", CLI_MAX_SETS);
-        goto done;
-    }
-    memcpy((void *)po.sets, sets, (size_t)ns * sizeof *sets);
-    po.nsets = ns;
-    if ((rc = sq_pathf(dir, sizeof dir, err, "%s/points/%s", out, pname)) != SQ_OK ||
-        (rc = sq_pathf(cache, sizeof cache, err, "%s/meshes", out)) != SQ_OK)
-        goto done;
+    char cache[4200], post[4096];
+    int i, rc;
+    pl_study_point_name(p, pt->name, sizeof pt->name);
+    pt->ns = 0;
+    for (i = 0; i < o->nsets; i++) pt->sets[pt->ns++] = o->sets[i];
+    for (i = 0; i < ss->nknuckle; i++) pt->sets[pt->ns++] = ss->knuckle[i];
+    if ((rc = pl_study_point_sets(ss->st, p, pt->vbuf, pt->sets + pt->ns, err)) != SQ_OK) return rc;
+    pt->ns += ss->st->nkeys;
+    if (pt->ns > CLI_MAX_SETS)
+        return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "--set", NULL, NULL, "more than %d --set and --vary options", CLI_MAX_SETS);
+    memcpy((void *)po.sets, pt->sets, (size_t)pt->ns * sizeof *pt->sets);
+    po.nsets = pt->ns;
+    if ((rc = sq_pathf(pt->dir, sizeof pt->dir, err, "%s/points/%s", ss->out, pt->name)) != SQ_OK ||
+        (rc = sq_pathf(cache, sizeof cache, err, "%s/meshes", ss->out)) != SQ_OK)
+        return rc;
     if (!o->quiet) {
-        fprintf(stderr, "squeal: study: point %s (%d of %d):", pname, p + 1, st->npoints);
-        for (i = 0; i < st->nkeys; i++) fprintf(stderr, " %s", buf[i]);
+        fprintf(stderr, "squeal: study: point %s (%d of %d):", pt->name, p + 1, ss->st->npoints);
+        for (i = 0; i < ss->st->nkeys; i++) fprintf(stderr, " %s", pt->vbuf[i]);
         fprintf(stderr, "\n");
     }
-    if ((rc = open_run(&po, dir, NULL, 0, cache, r, post, &prog, err)) != SQ_OK) goto done;
-    if (p == 0 || *n == 0) {
-        *n = r->ncases;
-        for (i = 0; i < r->ncases; i++) snprintf(names[i], 64, "%s", r->names[i]);
+    if ((rc = open_run(&po, pt->dir, NULL, 0, cache, r, post, prog, err)) != SQ_OK) return rc;
+    if (ss->ncases == 0) {
+        ss->ncases = r->ncases;
+        for (i = 0; i < r->ncases; i++) snprintf(ss->names[i], 64, "%s", r->names[i]);
     } else {
-        for (i = 0; i < r->ncases && i < *n && !strcmp(names[i], r->names[i]); i++) ;
-        if (i != r->ncases || i != *n) {
-            rc = sq_error_set(err, SQ_ERR_INPUT, "--vary", 0, 0, pname, NULL, NULL,
-                              "the point selects other load cases than the first (%d, not %d): a study's points "
-                              "share their cases (vary a case's keys, not the list)", r->ncases, *n);
-            goto done;
-        }
+        for (i = 0; i < r->ncases && i < ss->ncases && !strcmp(ss->names[i], r->names[i]); i++) ;
+        if (i != r->ncases || i != ss->ncases)
+            return sq_error_set(err, SQ_ERR_INPUT, "--vary", 0, 0, pt->name, NULL, NULL,
+                                "the point selects other load cases than the first (%d, not %d): a study's points "
+                                "share their cases (vary a case's keys, not the list)", r->ncases, ss->ncases);
     }
-    if (reuse_knuckle && *nknuckle == 0 && r->condensed[0]) { /* the next points take this knuckle */
+    if (ss->reuse_knuckle && ss->nknuckle == 0 && r->condensed[0]) { /* the next points take this knuckle */
         char abs[4096];
         if (realpath(r->condensed, abs)) {
-            snprintf(knuckle[0], 4300, "suspension.flexible.knuckle.condensed_file=%s", abs);
-            snprintf(knuckle[1], 4300, "pipeline.knuckle_condense=\"\"");
-            *nknuckle = 2;
+            snprintf(ss->knuckle[0], 4300, "suspension.flexible.knuckle.condensed_file=%s", abs);
+            snprintf(ss->knuckle[1], 4300, "pipeline.knuckle_condense=\"\"");
+            ss->nknuckle = 2;
         }
     }
-    kept = o->resume && all_done(r, dir);
-    if (kept) {
-        char rep[4300];
-        snprintf(rep, sizeof rep, "%s/report.json", dir);
-        if (!o->quiet) fprintf(stderr, "squeal: study: point %s: done before, kept\n", pname);
-        if (access(rep, R_OK) == 0) goto done;
-    } else if (po.jobs > 1) {
-        const char *pending[MBD_MAX_CASES];
-        int nt = 0;
-        for (i = 0; i < r->ncases; i++) {
-            char cd[4300];
-            snprintf(cd, sizeof cd, "%s/cases/%s", dir, r->names[i]);
-            if (!(o->resume && pl_case_done(cd))) pending[nt++] = r->names[i];
-        }
-        if ((rc = spawn_workers(&po, r, pending, nt, err)) != SQ_OK) goto done;
-        print_case_warnings(r);
-    } else if ((rc = run_here(&po, r, o->resume, &prog, err)) != SQ_OK) {
-        goto done;
+    return pl_run_sets(r, pt->sets, &pt->ns, (int)(sizeof pt->sets / sizeof pt->sets[0]), pt->rbuf, err);
+}
+
+/* Whether point pt's cases are all finished (with --resume) and it has its report. */
+static int point_kept(const study_state *ss, const study_pt *pt, int *cases_done)
+{
+    char rep[4300];
+    int i;
+    *cases_done = ss->o->resume;
+    for (i = 0; i < ss->ncases && *cases_done; i++) {
+        char cd[4300];
+        snprintf(cd, sizeof cd, "%s/cases/%s", pt->dir, ss->names[i]);
+        *cases_done = pl_case_done(cd);
     }
-    rc = pl_report(dir, o->pos[0], r->names, r->ncases, &r->pc, err);
-    if (rc == SQ_OK && !o->quiet)
-        fprintf(stderr, "squeal: study: point %s: report %s/report.html\n", pname, cli_shown(o, dir, shown, sizeof shown));
-done:
-    pl_close(r);
+    snprintf(rep, sizeof rep, "%s/report.json", pt->dir);
+    return *cases_done && access(rep, R_OK) == 0;
+}
+
+/* A point's report from its case files (the point's pipeline keys), and where it is. */
+static int point_report(const study_state *ss, const study_pt *pt, sq_error *err)
+{
+    const char *pipe[CLI_MAX_SETS + PL_STUDY_MAX_KEYS + 8], *nm[MBD_MAX_CASES];
+    char shown[4400];
+    pl_config pc;
+    int i, np = 0, rc;
+    for (i = 0; i < pt->ns; i++)
+        if (!strncmp(pt->sets[i], "pipeline.", 9)) pipe[np++] = pt->sets[i];
+    for (i = 0; i < ss->ncases; i++) nm[i] = ss->names[i];
+    if ((rc = pl_config_load(ss->o->pos[0], pipe, np, &pc, err)) != SQ_OK) return rc;
+    rc = pl_report(pt->dir, ss->o->pos[0], nm, ss->ncases, &pc, err);
+    pl_config_free(&pc);
+    if (rc == SQ_OK && !ss->o->quiet)
+        fprintf(stderr, "squeal: study: point %s: report %s/report.html\n", pt->name, cli_shown(ss->o, pt->dir, shown, sizeof shown));
+    return rc;
+}
+
+/* The points one after another in this process: each opened, its cases run, its report. */
+static int study_here(study_state *ss, sq_error *err)
+{
+    study_pt *pt = sq_malloc(sizeof *pt);
+    pl_run *r = sq_calloc(1, sizeof *r); /* pl_close: zeroed or opened */
+    study_ctx ctx = {ss->o, NULL};
+    sq_progress prog = {study_progress, &ctx};
+    int p, rc = SQ_OK, done;
+    if (!pt || !r) {
+        sq_free(pt);
+        sq_free(r);
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    for (p = 0; rc == SQ_OK && p < ss->st->npoints; p++) {
+        cli_opts po = *ss->o;
+        ctx.point = pt->name;
+        rc = open_point(ss, p, pt, r, &prog, err);
+        if (rc == SQ_OK && point_kept(ss, pt, &done)) {
+            if (!ss->o->quiet) fprintf(stderr, "squeal: study: point %s: done before, kept\n", pt->name);
+        } else if (rc == SQ_OK) { /* its cases to run, or only its report to write */
+            if (done && !ss->o->quiet) fprintf(stderr, "squeal: study: point %s: done before, kept\n", pt->name);
+            memcpy((void *)po.sets, pt->sets, (size_t)pt->ns * sizeof *pt->sets);
+            po.nsets = pt->ns;
+            if (!done) rc = run_here(&po, r, ss->o->resume, &prog, err);
+            if (rc == SQ_OK) rc = point_report(ss, pt, err);
+        }
+        pl_close(r);
+    }
+    sq_free(pt);
     sq_free(r);
+    return rc;
+}
+
+/* --jobs: every point opened in turn (its corner meshed, the knuckle condensed once), then every
+ * unfinished (point, case) by the workers at once, then the points' reports. */
+static int study_workers(study_state *ss, sq_error *err)
+{
+    const int np = ss->st->npoints;
+    study_pt *pt = sq_calloc((size_t)np, sizeof *pt);
+    pl_run *r = sq_calloc(1, sizeof *r); /* pl_close: zeroed or opened */
+    work_item *it = sq_calloc((size_t)np * MBD_MAX_CASES, sizeof *it);
+    char (*label)[96] = sq_calloc((size_t)np * MBD_MAX_CASES, sizeof *label);
+    unsigned char *kept = sq_calloc((size_t)np, 1);
+    study_ctx ctx = {ss->o, NULL};
+    sq_progress prog = {study_progress, &ctx};
+    int p, i, rc = SQ_OK, n = 0, done;
+    if (!pt || !r || !it || !label || !kept) rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    for (p = 0; rc == SQ_OK && p < np; p++) {
+        ctx.point = pt[p].name;
+        rc = open_point(ss, p, &pt[p], r, &prog, err);
+        if (rc == SQ_OK) kept[p] = (unsigned char)point_kept(ss, &pt[p], &done);
+        if (rc == SQ_OK && done && !ss->o->quiet) fprintf(stderr, "squeal: study: point %s: done before, kept\n", pt[p].name);
+        for (i = 0; rc == SQ_OK && !kept[p] && i < ss->ncases; i++) {
+            char cd[4300];
+            snprintf(cd, sizeof cd, "%s/cases/%s", pt[p].dir, ss->names[i]);
+            if (ss->o->resume && pl_case_done(cd)) continue;
+            snprintf(label[n], sizeof label[n], "%s %s", pt[p].name, ss->names[i]);
+            it[n] = (work_item){pt[p].dir, ss->names[i], label[n], pt[p].sets, pt[p].ns};
+            n++;
+        }
+        if (r) pl_close(r);
+    }
+    if (rc == SQ_OK) rc = spawn_items(ss->o, it, n, err);
+    for (p = 0; rc == SQ_OK && p < np; p++) {
+        pl_case *c = sq_malloc(sizeof *c);
+        for (i = 0; c && i < ss->ncases; i++) { /* what the workers found */
+            char cd[4300], pre[128];
+            sq_error e;
+            sq_error_clear(&e);
+            snprintf(cd, sizeof cd, "%s/cases/%s", pt[p].dir, ss->names[i]);
+            if (kept[p] || pl_case_read(cd, c, &e) != SQ_OK) continue;
+            snprintf(pre, sizeof pre, "%s case %s: ", pt[p].name, ss->names[i]);
+            cli_warnings(&c->warn, pre);
+        }
+        sq_free(c);
+        if (!kept[p]) rc = point_report(ss, &pt[p], err);
+    }
+    sq_free(pt);
+    sq_free(r);
+    sq_free(it);
+    sq_free(label);
+    sq_free(kept);
     return rc;
 }
 
@@ -345,27 +464,33 @@ int cmd_study(const cli_opts *o)
 {
     pl_study st;
     sq_error err;
-    char names[MBD_MAX_CASES][64], knuckle[2][4300], path[4300];
+    study_state *ss = sq_calloc(1, sizeof *ss);
+    char path[4300];
     const char *nm[MBD_MAX_CASES];
     const char *out = o->out ? o->out : "squeal_study";
-    int rc, p, n = 0, nknuckle = 0, k, reuse = 1;
+    int rc, k;
     sq_error_clear(&err);
+    memset(&st, 0, sizeof st);
+    if (!ss) return cli_fail(&err, sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL));
     rc = pl_study_make(&st, o->vary, o->nvary, o->sample, o->seed_given ? o->seed : 1, &err);
     if (rc == SQ_OK) rc = pl_study_check(&st, o->pos[0], o->sets, o->nsets, &err);
+    ss->o = o;
+    ss->st = &st;
+    ss->out = out;
+    ss->reuse_knuckle = 1;
     for (k = 0; rc == SQ_OK && k < st.nkeys; k++) /* a varied knuckle is condensed per point */
         if (!strncmp(st.key[k].key, "pipeline.knuckle_condense", 25) || !strncmp(st.key[k].key, "suspension.flexible.knuckle", 27))
-            reuse = 0;
+            ss->reuse_knuckle = 0;
     if (rc == SQ_OK) rc = sq_mkdir_p(out, &err);
     if (rc == SQ_OK) rc = pl_study_begin(&st, out, o->resume, &err);
     if (rc == SQ_OK && !o->quiet)
         fprintf(stderr, "squeal: study: %d point%s (%s) of %d key%s\n", st.npoints, st.npoints == 1 ? "" : "s",
                 st.sample ? "a Latin hypercube" : "the full grid", st.nkeys, st.nkeys == 1 ? "" : "s");
-    for (p = 0; rc == SQ_OK && p < st.npoints; p++)
-        rc = study_point(o, &st, p, out, names, &n, reuse, knuckle, &nknuckle, &err);
-    for (k = 0; k < n; k++) nm[k] = names[k];
+    if (rc == SQ_OK) rc = o->jobs > 1 ? study_workers(ss, &err) : study_here(ss, &err);
+    for (k = 0; k < ss->ncases; k++) nm[k] = ss->names[k];
     if (rc == SQ_OK) {
         if (!o->quiet) fprintf(stderr, "squeal: study: table ...\n");
-        rc = pl_study_table(&st, out, o->pos[0], nm, n, &err);
+        rc = pl_study_table(&st, out, o->pos[0], nm, ss->ncases, &err);
     }
     if (rc == SQ_OK) {
         if (o->json) {
@@ -373,10 +498,11 @@ int cmd_study(const cli_opts *o)
             cli_cat(path);
         } else {
             printf("squeal study: %d point%s x %d case%s; table: %s/study.csv (study.json, study_*.png)\n", st.npoints,
-                   st.npoints == 1 ? "" : "s", n, n == 1 ? "" : "s", out);
+                   st.npoints == 1 ? "" : "s", ss->ncases, ss->ncases == 1 ? "" : "s", out);
         }
     }
     pl_study_free(&st);
+    sq_free(ss);
     return rc == SQ_OK ? 0 : cli_fail(&err, rc);
 }
 

@@ -166,6 +166,63 @@ int pl_pad_maps(const char *path, const fe_cea_study *s, const fe_cea_run *r, co
     return rc;
 }
 
+/* open_in_paraview.py: the run's VTU files in ParaView, coloured sensibly -- the pressure by
+ * CPRESS on the pads, each mode file warped by its first mode's real part and coloured by the
+ * motion's magnitude (the names of the mode fields are read from the file). */
+static int paraview_script(const char *dir, const fe_cea_study *s, const fe_cea_run *r, sq_error *err)
+{
+    sq_buf b;
+    char path[4096];
+    int i, rc;
+    sq_buf_init(&b);
+    sq_buf_puts(&b,
+        "# open_in_paraview.py: this squeal run's results in ParaView (written by squeal).\n"
+        "#   paraview --script=open_in_paraview.py      or      pvpython open_in_paraview.py\n"
+        "# cea_pressure.vtu coloured by the contact pressure CPRESS (Pa; contact_area_m2 and pad beside\n"
+        "# it); each cea_modes_mu*.vtu, the unstable complex modes at one mu, warped by its first mode's\n"
+        "# real part and coloured by that mode's magnitude (|phi| per node). Other modes: pick their\n"
+        "# *_re array in the Warp By Vector filter and their *_mag array to colour by.\n"
+        "import os\n"
+        "from paraview.simple import (ColorBy, GetActiveViewOrCreate, Hide, Render, ResetCamera, Show,\n"
+        "                             WarpByVector, XMLUnstructuredGridReader)\n\n"
+        "HERE = os.path.dirname(os.path.abspath(__file__))\n"
+        "PRESSURE = 'cea_pressure.vtu'\n"
+        "MODES = [");
+    for (i = 0; i < r->nmu; i++)
+        if (r->shape[i] && r->nshape[i] > 0) sq_buf_printf(&b, "'cea_modes_mu%.3f.vtu', ", s->mu[i]);
+    sq_buf_puts(&b,
+        "]\n\n"
+        "view = GetActiveViewOrCreate('RenderView')\n"
+        "pressure = XMLUnstructuredGridReader(registrationName=PRESSURE, FileName=[os.path.join(HERE, PRESSURE)])\n"
+        "shown = Show(pressure, view)\n"
+        "ColorBy(shown, ('POINTS', 'CPRESS'))\n"
+        "shown.RescaleTransferFunctionToDataRange(True, False)\n"
+        "shown.SetScalarBarVisibility(view, True)\n"
+        "for name in MODES:\n"
+        "    src = XMLUnstructuredGridReader(registrationName=name, FileName=[os.path.join(HERE, name)])\n"
+        "    arrays = list(src.PointData.keys())\n"
+        "    re = [a for a in arrays if a.endswith('_re')]\n"
+        "    if not re:\n"
+        "        continue\n"
+        "    warp = WarpByVector(registrationName=name + ' ' + re[0][:-3], Input=src)\n"
+        "    warp.Vectors = ['POINTS', re[0]]\n"
+        "    warp.ScaleFactor = 0.01  # each mode's largest motion is 1: 10 mm on the model (an amplitude to see)\n"
+        "    shown = Show(warp, view)\n"
+        "    ColorBy(shown, ('POINTS', re[0][:-3] + '_mag'))\n"
+        "    shown.RescaleTransferFunctionToDataRange(True, False)\n"
+        "    Hide(warp, view)  # one at a time: the eye icon in the pipeline browser\n"
+        "ResetCamera(view)\n"
+        "Render(view)\n");
+    if (b.failed) {
+        sq_buf_free(&b);
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    rc = sq_path_join(path, sizeof path, dir, "open_in_paraview.py", err);
+    if (rc == SQ_OK) rc = sq_file_write_atomic(path, b.data, b.len, err);
+    sq_buf_free(&b);
+    return rc;
+}
+
 int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, const char *json, sq_error *err)
 {
     char path[4096];
@@ -322,6 +379,7 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
         sq_free(ph);
         if (rc != SQ_OK) return rc;
     }
+    if ((rc = paraview_script(dir, s, r, err)) != SQ_OK) return rc;
     if (r->nmap > 0) { /* stability map: unstable modes over mu, pressure, speed (seed 002 Fig. 8) */
         double *buf = sq_malloc(5 * (size_t)r->nmap * sizeof *buf);
         rp_series m1, m2, m3;

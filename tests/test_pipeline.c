@@ -684,6 +684,58 @@ Test(pipeline, the_pressure_vtu_has_cpress_equal_to_the_pad_pressures, .timeout 
         for (f = 0; f < 4; f++) free(a[f]);
     }
     free(vtu);
+    /* open_in_paraview.py run by python3 against a stand-in of paraview.simple (ParaView itself,
+     * 437 MB, is not installed here): it opens every VTU the run wrote, and every array it colours
+     * by or warps with is one the file holds (the stand-in reads the files' PointData names) */
+    {
+        static const char stub[] =
+            "import os, re\n"
+            "LOG = open(os.environ['PV_LOG'], 'w')\n"
+            "class _Data:\n"
+            "    def __init__(self, names): self._n = names\n"
+            "    def keys(self): return list(self._n)\n"
+            "class _Reader:\n"
+            "    def __init__(self, path):\n"
+            "        text = open(path).read()\n"
+            "        pd = text[text.index('<PointData'):text.index('</PointData>')]\n"
+            "        self.arrays = re.findall(r'Name=\"([^\"]+)\"', pd)\n"
+            "        self.PointData = _Data(self.arrays)\n"
+            "        LOG.write('open %s\\n' % os.path.basename(path))\n"
+            "class _Warp:\n"
+            "    def __init__(self, src): self.arrays = src.arrays; self.Vectors = None; self.ScaleFactor = 1\n"
+            "class _Shown:\n"
+            "    def __init__(self, src): self.src = src\n"
+            "    def RescaleTransferFunctionToDataRange(self, *a): pass\n"
+            "    def SetScalarBarVisibility(self, *a): pass\n"
+            "def XMLUnstructuredGridReader(registrationName=None, FileName=None): return _Reader(FileName[0])\n"
+            "def WarpByVector(registrationName=None, Input=None): return _Warp(Input)\n"
+            "def GetActiveViewOrCreate(kind): return kind\n"
+            "def Show(src, view):\n"
+            "    if isinstance(src, _Warp):\n"
+            "        assert src.Vectors[1] in src.arrays, src.Vectors\n"
+            "        LOG.write('warp %s\\n' % src.Vectors[1])\n"
+            "    return _Shown(src)\n"
+            "def ColorBy(shown, what):\n"
+            "    assert what[0] == 'POINTS' and what[1] in shown.src.arrays, what\n"
+            "    LOG.write('colour %s\\n' % what[1])\n"
+            "def Hide(src, view): pass\n"
+            "def ResetCamera(view): pass\n"
+            "def Render(view): LOG.write('render\\n')\n";
+        char stubdir[1200], cmd[4096], *log;
+        snprintf(stubdir, sizeof stubdir, "%s/stub/paraview", dir);
+        snprintf(cmd, sizeof cmd, "mkdir -p %s && : > %s/__init__.py", stubdir, stubdir);
+        cr_assert_eq(system(cmd), 0);
+        th_write(stubdir, "simple.py", stub);
+        snprintf(cmd, sizeof cmd, "cd %s && PV_LOG=$PWD/pv.log PYTHONPATH=$PWD/stub python3 open_in_paraview.py", dir);
+        cr_assert_eq(system(cmd), 0, "open_in_paraview.py failed against the stand-in");
+        snprintf(path, sizeof path, "%s/pv.log", dir);
+        log = th_read(path);
+        cr_assert_not_null(log);
+        cr_expect(strstr(log, "open cea_pressure.vtu\ncolour CPRESS\n") != NULL, "%s", log);
+        cr_expect(strstr(log, "open cea_modes_mu0.400.vtu\nwarp mode_") != NULL, "%s", log);
+        cr_expect(strstr(log, "_re\ncolour mode_") && strstr(log, "_mag\n") && strstr(log, "render\n"), "%s", log);
+        free(log);
+    }
     fe_cea_run_free(&r);
     fe_cea_study_free(&s);
 }

@@ -1,9 +1,9 @@
 /* test_study.c: squeal study -- the points of a grid and of a Latin hypercube (pl_study_make:
  * the grid's order, each stratum of a range once, each listed value about N/L times, the same
  * seed the same points); a 3 x 3 study on the draft corner killed during its third point and
- * resumed gives the nine points, a table whose every number is its point's case file, and the
- * points on the grid's diagonal (every value of each key once) equal separate squeal runs with
- * those values set; bad --vary input is refused before any point runs. */
+ * resumed (by two worker processes) gives the nine points, a table whose every number is its
+ * point's case file, and the points on the grid's diagonal (every value of each key once) equal
+ * separate squeal runs with those values set; bad --vary input is refused before any point runs. */
 #define _POSIX_C_SOURCE 200809L
 #include <criterion/criterion.h>
 #include <math.h>
@@ -176,8 +176,8 @@ Test(study, a_killed_study_resumes_to_the_grid_and_its_points_are_separate_runs,
     rc = th_run(cmd, out, sizeof out, err, sizeof err);
     cr_expect_eq(rc, 1, "%s", err);
     cr_expect(strstr(err, "holds another study"), "%s", err);
-    /* resumed: the three points kept, the six others run */
-    snprintf(cmd, sizeof cmd, "study " LOUD " " VARY " --resume --out %s", d);
+    /* resumed by two worker processes: the three points kept, the six others run */
+    snprintf(cmd, sizeof cmd, "study " LOUD " " VARY " --resume --jobs 2 --out %s", d);
     rc = th_run(cmd, out, sizeof out, err, sizeof err);
     cr_assert_eq(rc, 0, "resumed study failed: %s", err);
     cr_expect(strstr(err, "point p001: done before, kept") && strstr(err, "point p002: done before, kept"), "%s", err);
