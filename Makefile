@@ -23,6 +23,10 @@ CFLAGS_SAN := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined \
 LDLIBS  := -lyaml -llapacke -llapack -lblas -lsundials_arkode -lsundials_nvecserial \
            -lfftw3 -lcholmod -larpack -lode -lm
 
+# Open MPI (cli/mpi.c alone includes mpi.h): expanded when a recipe runs, after `deps` installed it
+MPI_CFLAGS = $(shell pkg-config --cflags ompi-c)
+MPI_LIBS   = $(shell pkg-config --libs ompi-c) -lpthread
+
 LIB_SRC := $(wildcard core/*.c) $(wildcard lumped/*.c) $(wildcard report/*.c) \
            $(wildcard mbd/*.c) $(wildcard fe/*.c) $(wildcard bridge/*.c) $(wildcard pipeline/*.c)
 CLI_SRC := $(wildcard cli/*.c)
@@ -49,17 +53,17 @@ deps:
 
 $(BUILD)/rel/%.o: %.c $(HDRS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(CFLAGS_REL) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(if $(filter cli/mpi.c,$<),$(MPI_CFLAGS)) $(CFLAGS_REL) -c $< -o $@
 
 $(BUILD)/san/%.o: %.c $(HDRS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(CFLAGS_SAN) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(if $(filter cli/mpi.c,$<),$(MPI_CFLAGS)) $(CFLAGS_SAN) -c $< -o $@
 
 $(BUILD)/squeal: $(REL_OBJ)
-	$(CC) $(CFLAGS_REL) $^ -o $@ $(LDLIBS)
+	$(CC) $(CFLAGS_REL) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
 
 $(BUILD)/san/squeal: $(SAN_LIB) $(SAN_CLI)
-	$(CC) $(CFLAGS_SAN) $^ -o $@ $(LDLIBS)
+	$(CC) $(CFLAGS_SAN) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
 
 $(BUILD)/san/squeal_tests: $(SAN_LIB) $(SAN_TST)
 	$(CC) $(CFLAGS_SAN) $^ -o $@ $(LDLIBS) -lcriterion

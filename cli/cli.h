@@ -52,6 +52,28 @@ const char *cli_shown(const cli_opts *o, const char *path, char *buf, size_t n);
 /* A result file on stdout (--json). */
 void cli_cat(const char *path);
 void cli_command_help(const cli_command *cmd);
+/* A case for a worker (a process of this program, or an MPI rank): run directory out, the case,
+ * what progress calls it, the --set list that makes the run the parent's (pl_run_sets), and an
+ * estimate of its size (the largest first). */
+typedef struct work_item {
+    const char *out, *name, *label;
+    const char *const *sets;
+    int nsets;
+    double cost;
+} work_item;
+
+/* MPI (cli/mpi.c): launched by mpirun or srun, MPI is initialised (1), else nothing happens (0). */
+int cli_mpi_start(int *argc, char ***argv);
+int cli_mpi_rank(void); /* 0 without MPI */
+int cli_mpi_size(void); /* 1 without MPI */
+/* MPI_Finalize under MPI; returns status. */
+int cli_mpi_end(int status);
+/* The items over the ranks: rank 0's it[n] (n < 0: rank 0 failed before them; the other ranks'
+ * it and n are ignored) to every rank; each rank runs the next one when free, until none is left;
+ * returns on every rank once all have finished. A failing item aborts the job. */
+int cli_mpi_items(const cli_opts *o, const work_item *it, int n, int (*run)(const cli_opts *, const work_item *, sq_error *),
+                  sq_error *err);
+
 int cmd_minimal(const cli_opts *o);
 int cmd_vehicle(const cli_opts *o);
 int cmd_modes(const cli_opts *o);

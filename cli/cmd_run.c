@@ -109,14 +109,6 @@ static int open_run(const cli_opts *o, const char *out, const char *const *only,
     return pl_open(r, &po, prog, err);
 }
 
-/* A case for a worker process: this program with --worker --case NAME on the run directory out,
- * with the --set list that makes the run the parent's (pl_run_sets). */
-typedef struct work_item {
-    const char *out, *name, *label;   /* label: what progress calls it ("right_480", "p003 right_480") */
-    const char *const *sets;
-    int nsets;
-} work_item;
-
 /* --jobs: the items by worker processes, at most `jobs` at a time, one BLAS thread each. */
 static int spawn_items(const cli_opts *o, const work_item *it, int n, sq_error *err)
 {
@@ -193,28 +185,135 @@ static int spawn_items(const cli_opts *o, const work_item *it, int n, sq_error *
     return SQ_OK;
 }
 
-/* --jobs: every unfinished case of run c by a worker process on its directory; the workers take
- * the knuckle this process condensed and the corner it meshed. */
+/* The largest first (a stable order among equals): the run ends sooner on N workers. */
+static void sort_items(work_item *it, int n)
+{
+    int i, j;
+    for (i = 1; i < n; i++) {
+        work_item w = it[i];
+        for (j = i; j > 0 && it[j - 1].cost < w.cost; j--) it[j] = it[j - 1];
+        it[j] = w;
+    }
+}
+
+/* The run's cases as items for workers: the sets that make a worker's run this one (the knuckle
+ * this process condensed, the corner it meshed) into sets[] with their texts in bufs. */
+static int case_items(const cli_opts *o, const pl_run *c, const char *const *names, int n, work_item *it,
+                      const char **sets, char bufs[2][4300], sq_error *err)
+{
+    int i, ns = 0, rc;
+    for (i = 0; i < o->nsets; i++) sets[ns++] = o->sets[i];
+    if ((rc = pl_run_sets(c, sets, &ns, CLI_MAX_SETS + 4, bufs, err)) != SQ_OK) return rc;
+    for (i = 0; i < n && i < MBD_MAX_CASES; i++) it[i] = (work_item){c->out, names[i], names[i], sets, ns, 0};
+    return SQ_OK;
+}
+
+/* --jobs: every unfinished case of run c by a worker process on its directory. */
 static int spawn_workers(const cli_opts *o, const pl_run *c, const char *const *names, int n, sq_error *err)
 {
     char bufs[2][4300];
     const char *sets[CLI_MAX_SETS + 4];
     work_item it[MBD_MAX_CASES];
-    int i, ns = 0;
-    for (i = 0; i < o->nsets; i++) sets[ns++] = o->sets[i];
-    if (pl_run_sets(c, sets, &ns, CLI_MAX_SETS + 4, bufs, err) != SQ_OK) return err->status;
-    for (i = 0; i < n && i < MBD_MAX_CASES; i++) it[i] = (work_item){c->out, names[i], names[i], sets, ns};
-    return spawn_items(o, it, n < MBD_MAX_CASES ? n : MBD_MAX_CASES, err);
+    int rc = case_items(o, c, names, n, it, sets, bufs, err);
+    return rc == SQ_OK ? spawn_items(o, it, n < MBD_MAX_CASES ? n : MBD_MAX_CASES, err) : rc;
+}
+
+/* An item in this process (an MPI rank's): its case on its run directory, as a --jobs worker
+ * runs it (no report; warnings into the case file). */
+static int run_item(const cli_opts *o, const work_item *w, sq_error *err)
+{
+    cli_opts po = *o;
+    pl_run *r;
+    char post[4096];
+    int rc;
+    if (w->nsets > CLI_MAX_SETS)
+        return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "--set", NULL, NULL, "more than %d --set options for a case", CLI_MAX_SETS);
+    if (!(r = sq_calloc(1, sizeof *r))) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    memcpy((void *)po.sets, w->sets, (size_t)w->nsets * sizeof *w->sets);
+    po.nsets = w->nsets;
+    po.case_name = w->name;
+    po.worker = 1;
+    po.quiet = 1;
+    po.nvary = 0;
+    rc = open_run(&po, w->out, NULL, 0, NULL, r, post, NULL, err);
+    if (rc == SQ_OK) rc = run_here(&po, r, 0, NULL, err);
+    pl_close(r);
+    sq_free(r);
+    return rc;
+}
+
+/* An MPI rank other than 0: rank 0 prepares the run or the points; this rank runs cases. */
+static int other_rank(const cli_opts *o)
+{
+    sq_error e;
+    int rc;
+    sq_error_clear(&e);
+    rc = cli_mpi_items(o, NULL, 0, run_item, &e);
+    return rc == SQ_OK ? 0 : cli_fail(&e, rc);
+}
+
+/* squeal run over the ranks of an MPI job: rank 0 prepares and lists the cases, every rank runs
+ * them, rank 0 reports. */
+static int run_ranks(const cli_opts *o)
+{
+    const char *out = o->out ? o->out : "squeal_run";
+    sq_error err;
+    pl_run *r;
+    sq_progress prog = {run_progress, (void *)o};
+    char post[4096], bufs[2][4300];
+    const char *sets[CLI_MAX_SETS + 4], *pending[MBD_MAX_CASES];
+    work_item it[MBD_MAX_CASES];
+    int rc, rc2, i, nt = 0;
+    sq_error_clear(&err);
+    if (!(r = sq_calloc(1, sizeof *r))) {
+        cli_mpi_items(o, NULL, -1, run_item, &err);
+        return cli_fail(&err, sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL));
+    }
+    rc = open_run(o, out, NULL, 0, NULL, r, post, &prog, &err);
+    for (i = 0; rc == SQ_OK && i < r->ncases; i++) {
+        char dir[4096];
+        if ((rc = sq_pathf(dir, sizeof dir, &err, "%s/cases/%s", out, r->names[i])) != SQ_OK) break;
+        if (o->resume && pl_case_done(dir)) {
+            if (!o->quiet) fprintf(stderr, "squeal: run: case %s: done before, kept\n", r->names[i]);
+            continue;
+        }
+        pending[nt++] = r->names[i];
+    }
+    if (rc == SQ_OK) rc = case_items(o, r, pending, nt, it, sets, bufs, &err);
+    if (rc == SQ_OK && !o->quiet)
+        fprintf(stderr, "squeal: run: %d case%s over %d MPI ranks\n", nt, nt == 1 ? "" : "s", cli_mpi_size());
+    rc2 = cli_mpi_items(o, it, rc == SQ_OK ? nt : -1, run_item, &err);
+    if (rc == SQ_OK) rc = rc2;
+    if (rc == SQ_OK) {
+        print_case_warnings(r);
+        if (!o->quiet) fprintf(stderr, "squeal: run: report ...\n");
+        rc = pl_report(out, o->pos[0], r->names, r->ncases, &r->pc, &err);
+    }
+    if (rc == SQ_OK) {
+        if (o->json) {
+            char path[4200];
+            snprintf(path, sizeof path, "%s/report.json", out);
+            cli_cat(path);
+        } else {
+            printf("squeal run: %d case%s (%d MPI ranks); report: %s/report.html\n", r->ncases, r->ncases == 1 ? "" : "s",
+                   cli_mpi_size(), out);
+        }
+    }
+    pl_close(r);
+    sq_free(r);
+    return rc == SQ_OK ? 0 : cli_fail(&err, rc);
 }
 
 int cmd_run(const cli_opts *o)
 {
-    pl_run *r = sq_calloc(1, sizeof *r);
+    pl_run *r;
     sq_error err;
     sq_progress prog = {run_progress, (void *)o};
     char post[4096];
     int rc;
     const char *out = o->out ? o->out : "squeal_run";
+    if (cli_mpi_size() > 1 && !o->worker) return cli_mpi_rank() > 0 ? other_rank(o) : run_ranks(o);
+    r = sq_calloc(1, sizeof *r);
     sq_error_clear(&err);
     if (!r) return cli_fail(&err, sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL));
     rc = open_run(o, out, NULL, 0, NULL, r, post, &prog, &err);
@@ -280,6 +379,7 @@ typedef struct study_state {
     char names[MBD_MAX_CASES][64];
     int ncases;
     int reuse_knuckle;             /* no varied key changes the knuckle */
+    int dispatched;                /* under MPI: the ranks were given the cases (or told there are none) */
     char knuckle[2][4300];
     int nknuckle;
 } study_state;
@@ -292,6 +392,7 @@ typedef struct study_pt {
     int ns;
     char vbuf[PL_STUDY_MAX_KEYS][PL_STUDY_SET_LEN];
     char rbuf[2][4300];
+    double cost;                   /* the corner's nodes x the modes asked (the largest first) */
 } study_pt;
 
 /* Opens point p into r (its corner meshed in the study's shared directory, the knuckle condensed
@@ -339,6 +440,7 @@ static int open_point(study_state *ss, int p, study_pt *pt, pl_run *r, const sq_
             ss->nknuckle = 2;
         }
     }
+    pt->cost = (double)r->corner.base.mesh->nn * (double)r->corner.modes.count;
     return pl_run_sets(r, pt->sets, &pt->ns, (int)(sizeof pt->sets / sizeof pt->sets[0]), pt->rbuf, err);
 }
 
@@ -432,12 +534,19 @@ static int study_workers(study_state *ss, sq_error *err)
             snprintf(cd, sizeof cd, "%s/cases/%s", pt[p].dir, ss->names[i]);
             if (ss->o->resume && pl_case_done(cd)) continue;
             snprintf(label[n], sizeof label[n], "%s %s", pt[p].name, ss->names[i]);
-            it[n] = (work_item){pt[p].dir, ss->names[i], label[n], pt[p].sets, pt[p].ns};
+            it[n] = (work_item){pt[p].dir, ss->names[i], label[n], pt[p].sets, pt[p].ns, pt[p].cost};
             n++;
         }
         if (r) pl_close(r);
     }
-    if (rc == SQ_OK) rc = spawn_items(ss->o, it, n, err);
+    if (rc == SQ_OK) sort_items(it, n);
+    if (cli_mpi_size() > 1) { /* over the ranks (-1: this rank failed; the others stop) */
+        int r2 = cli_mpi_items(ss->o, it, rc == SQ_OK ? n : -1, run_item, err);
+        ss->dispatched = 1;
+        if (rc == SQ_OK) rc = r2;
+    } else if (rc == SQ_OK) {
+        rc = spawn_items(ss->o, it, n, err);
+    }
     for (p = 0; rc == SQ_OK && p < np; p++) {
         pl_case *c = sq_malloc(sizeof *c);
         for (i = 0; c && i < ss->ncases; i++) { /* what the workers found */
@@ -469,6 +578,10 @@ int cmd_study(const cli_opts *o)
     const char *nm[MBD_MAX_CASES];
     const char *out = o->out ? o->out : "squeal_study";
     int rc, k;
+    if (cli_mpi_rank() > 0) {
+        sq_free(ss);
+        return other_rank(o);
+    }
     sq_error_clear(&err);
     memset(&st, 0, sizeof st);
     if (!ss) return cli_fail(&err, sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL));
@@ -486,7 +599,8 @@ int cmd_study(const cli_opts *o)
     if (rc == SQ_OK && !o->quiet)
         fprintf(stderr, "squeal: study: %d point%s (%s) of %d key%s\n", st.npoints, st.npoints == 1 ? "" : "s",
                 st.sample ? "a Latin hypercube" : "the full grid", st.nkeys, st.nkeys == 1 ? "" : "s");
-    if (rc == SQ_OK) rc = o->jobs > 1 ? study_workers(ss, &err) : study_here(ss, &err);
+    if (rc == SQ_OK) rc = o->jobs > 1 || cli_mpi_size() > 1 ? study_workers(ss, &err) : study_here(ss, &err);
+    if (cli_mpi_size() > 1 && !ss->dispatched) cli_mpi_items(o, NULL, -1, run_item, &err); /* the others stop */
     for (k = 0; k < ss->ncases; k++) nm[k] = ss->names[k];
     if (rc == SQ_OK) {
         if (!o->quiet) fprintf(stderr, "squeal: study: table ...\n");

@@ -93,7 +93,9 @@ static const cli_command commands[] = {
      "                        report.json, plots, cases/NAME/ (bridge.txt, case.json, cea.json, maps, VTU)\n"
      "  --resume              keep the cases DIR already has (an interrupted run carries on)\n"
      "  --json                print report.json on stdout\n\n"
-     "Example: squeal run vehicle_configs/compact_ehps.yaml --out build/run",
+     "Under mpirun (or srun) the cases spread over the ranks; rank 0 prepares and reports.\n\n"
+     "Example: squeal run vehicle_configs/compact_ehps.yaml --out build/run\n"
+     "         mpirun -n 4 build/squeal run vehicle_configs/compact_ehps.yaml --out build/run",
      cmd_run, "squeal_run", 0},
     {"study", "A parameter study: the pipeline at every point of a grid or a Latin hypercube of config keys.",
      "CONFIG.yaml --vary KEY=V1,V2,... [--vary ...] [--sample N [--seed S]] [--set key.path=VALUE]... "
@@ -205,9 +207,20 @@ static int run_command(const cli_command *cmd, cli_opts *o)
     return 0;
 }
 
+/* Under an MPI launcher every rank runs this; run and study spread their cases over the ranks,
+ * any other command runs on rank 0 alone. */
+static int dispatch(int argc, char **argv);
+
 int main(int argc, char **argv)
 {
+    cli_mpi_start(&argc, &argv);
+    return cli_mpi_end(dispatch(argc, argv));
+}
+
+static int dispatch(int argc, char **argv)
+{
     size_t i;
+    if (cli_mpi_rank() > 0 && !(argc >= 2 && (!strcmp(argv[1], "run") || !strcmp(argv[1], "study")))) return 0;
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
         !strcmp(argv[1], "help")) {
         help(argc < 2 ? stderr : stdout);
