@@ -185,6 +185,24 @@ static int spawn_items(const cli_opts *o, const work_item *it, int n, sq_error *
     return SQ_OK;
 }
 
+/* The cases of run r still to run (with --resume, those without a complete case.json) into
+ * pending[*n]; the kept ones said. */
+static int pending_cases(const cli_opts *o, const pl_run *r, const char **pending, int *n, sq_error *err)
+{
+    int i, rc;
+    *n = 0;
+    for (i = 0; i < r->ncases; i++) {
+        char dir[4096];
+        if ((rc = sq_pathf(dir, sizeof dir, err, "%s/cases/%s", r->out, r->names[i])) != SQ_OK) return rc;
+        if (o->resume && pl_case_done(dir)) {
+            if (!o->quiet) fprintf(stderr, "squeal: run: case %s: done before, kept\n", r->names[i]);
+            continue;
+        }
+        pending[(*n)++] = r->names[i];
+    }
+    return SQ_OK;
+}
+
 /* The largest first (a stable order among equals): the run ends sooner on N workers. */
 static void sort_items(work_item *it, int n)
 {
@@ -263,22 +281,14 @@ static int run_ranks(const cli_opts *o)
     char post[4096], bufs[2][4300];
     const char *sets[CLI_MAX_SETS + 4], *pending[MBD_MAX_CASES];
     work_item it[MBD_MAX_CASES];
-    int rc, rc2, i, nt = 0;
+    int rc, rc2, nt = 0;
     sq_error_clear(&err);
     if (!(r = sq_calloc(1, sizeof *r))) {
         cli_mpi_items(o, NULL, -1, run_item, &err);
         return cli_fail(&err, sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL));
     }
     rc = open_run(o, out, NULL, 0, NULL, r, post, &prog, &err);
-    for (i = 0; rc == SQ_OK && i < r->ncases; i++) {
-        char dir[4096];
-        if ((rc = sq_pathf(dir, sizeof dir, &err, "%s/cases/%s", out, r->names[i])) != SQ_OK) break;
-        if (o->resume && pl_case_done(dir)) {
-            if (!o->quiet) fprintf(stderr, "squeal: run: case %s: done before, kept\n", r->names[i]);
-            continue;
-        }
-        pending[nt++] = r->names[i];
-    }
+    if (rc == SQ_OK) rc = pending_cases(o, r, pending, &nt, &err);
     if (rc == SQ_OK) rc = case_items(o, r, pending, nt, it, sets, bufs, &err);
     if (rc == SQ_OK && !o->quiet)
         fprintf(stderr, "squeal: run: %d case%s over %d MPI ranks\n", nt, nt == 1 ? "" : "s", cli_mpi_size());
@@ -320,16 +330,8 @@ int cmd_run(const cli_opts *o)
     if (rc == SQ_OK && (o->jobs <= 1 || o->worker)) rc = run_here(o, r, o->resume, &prog, &err);
     if (rc == SQ_OK && o->jobs > 1 && !o->worker) {
         const char *pending[MBD_MAX_CASES];
-        int i, nt = 0;
-        for (i = 0; i < r->ncases; i++) {
-            char dir[4096];
-            if ((rc = sq_pathf(dir, sizeof dir, &err, "%s/cases/%s", out, r->names[i])) != SQ_OK) break;
-            if (o->resume && pl_case_done(dir)) {
-                if (!o->quiet) fprintf(stderr, "squeal: run: case %s: done before, kept\n", r->names[i]);
-                continue;
-            }
-            pending[nt++] = r->names[i];
-        }
+        int nt = 0;
+        rc = pending_cases(o, r, pending, &nt, &err);
         if (rc == SQ_OK) rc = spawn_workers(o, r, pending, nt, &err);
         if (rc == SQ_OK) print_case_warnings(r);
     }

@@ -88,32 +88,24 @@ Test(study, grid_and_latin_hypercube_points)
 
 Test(study, bad_vary_input_is_refused_before_any_point_runs)
 {
+    /* each: the command's arguments, then what its error must say (two parts) */
+    static const char *const bad[][3] = {
+        {"study " BASE " --vary " KEY_A "=54,abc", "--vary " KEY_A, "abc"},
+        {"study " BASE " --vary " KEY_B "=0.1,9", "--vary " KEY_B, "expected in [0, 2]"},
+        {"study " BASE " --vary " KEY_A "=54,57 --set " KEY_A "=60", "also given by --set", KEY_A},
+        {"study " BASE " --vary " KEY_A "=50..60", "--sample", "50..60"},
+        {"run " BASE " --vary " KEY_A "=54,57", "only squeal study takes", "--vary"},
+    };
     char d[1024], cmd[4096], p[1200];
-    int rc;
+    size_t i;
     cr_assert(th_tmpdir("study_bad", d));
-    snprintf(cmd, sizeof cmd, "study " BASE " --vary " KEY_A "=54,abc --out %s", d);
-    rc = th_run(cmd, out, sizeof out, err, sizeof err);
-    cr_expect_eq(rc, 1, "%s", err);
-    cr_expect(strstr(err, "--vary " KEY_A) && strstr(err, "abc"), "%s", err);
     snprintf(p, sizeof p, "%s/points", d);
-    cr_expect(!th_exists(p), "a point ran before the values were checked");
-    snprintf(cmd, sizeof cmd, "study " BASE " --vary " KEY_B "=0.1,9 --out %s", d);
-    rc = th_run(cmd, out, sizeof out, err, sizeof err);
-    cr_expect_eq(rc, 1, "%s", err);
-    cr_expect(strstr(err, "--vary " KEY_B) && strstr(err, "9"), "%s", err);
-    snprintf(cmd, sizeof cmd, "study " BASE " --vary " KEY_A "=54,57 --set " KEY_A "=60 --out %s", d);
-    rc = th_run(cmd, out, sizeof out, err, sizeof err);
-    cr_expect_eq(rc, 1, "%s", err);
-    cr_expect(strstr(err, "also given by --set"), "%s", err);
-    snprintf(cmd, sizeof cmd, "study " BASE " --vary " KEY_A "=50..60 --out %s", d);
-    rc = th_run(cmd, out, sizeof out, err, sizeof err);
-    cr_expect_eq(rc, 1, "%s", err);
-    cr_expect(strstr(err, "--sample"), "%s", err);
-    snprintf(cmd, sizeof cmd, "run " BASE " --vary " KEY_A "=54,57 --out %s", d);
-    rc = th_run(cmd, out, sizeof out, err, sizeof err);
-    cr_expect_eq(rc, 1, "%s", err);
-    cr_expect(strstr(err, "only squeal study takes"), "%s", err);
-    cr_expect(!th_exists(p), "a point ran");
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        snprintf(cmd, sizeof cmd, "%s --out %s", bad[i][0], d);
+        cr_expect_eq(th_run(cmd, out, sizeof out, err, sizeof err), 1, "case %zu: %s", i, err);
+        cr_expect(strstr(err, bad[i][1]) && strstr(err, bad[i][2]), "case %zu: %s", i, err);
+        cr_expect(!th_exists(p), "case %zu: a point ran before the values were checked", i);
+    }
 }
 
 /* The numbers of one study.csv row (after the point, the keys, the case, the angle and the pad):
@@ -220,15 +212,28 @@ Test(study, a_killed_study_resumes_to_the_grid_and_its_points_are_separate_runs,
     }
     fclose(f);
     cr_expect_eq(rows, 18, "9 points x 2 pads: %d rows", rows);
-    /* the diagonal (every value of each key once) as separate runs: the same case files; the
-     * piston moves the clamp force (the table's pressures differ between its rows) */
+    /* the diagonal (every value of each key once) as separate runs, side by side (two cores): the
+     * same case files; the piston moves the clamp force (the table's pressures differ) */
+    {
+        int k2 = 0;
+        for (i = 0; i < 3; i++)
+            k2 += snprintf(cmd + k2, sizeof cmd - (size_t)k2,
+                           "%s run " BASE " --set " KEY_A "=%s --set " KEY_B "=%s --out %s/separate_%d > %s/separate_%d.log 2>&1 & ",
+                           bin, val_a[i], val_b[i], d, i, d, i);
+        snprintf(cmd + k2, sizeof cmd - (size_t)k2, "wait");
+        cr_assert_eq(system(cmd), 0);
+    }
     for (i = 0; i < 3; i++) {
         char rd[1200], cd[1400];
         int q;
         snprintf(rd, sizeof rd, "%s/separate_%d", d, i);
-        snprintf(cmd, sizeof cmd, "run " BASE " --set " KEY_A "=%s --set " KEY_B "=%s --out %s", val_a[i], val_b[i], rd);
-        rc = th_run(cmd, out, sizeof out, err, sizeof err);
-        cr_assert_eq(rc, 0, "separate run %d failed: %s", i, err);
+        snprintf(cd, sizeof cd, "%s/cases/right_480/case.json", rd);
+        if (!th_exists(cd)) {
+            char *log;
+            snprintf(cd, sizeof cd, "%s.log", rd);
+            log = th_read(cd);
+            cr_assert(0, "separate run %d failed: %s", i, log ? log : "(no log)");
+        }
         snprintf(cd, sizeof cd, "%s/cases/right_480", rd);
         cr_assert_eq(pl_case_read(cd, &sep, &e), SQ_OK, "%s", e.what);
         snprintf(cd, sizeof cd, "%s/points/p%03d/cases/right_480", d, 4 * i + 1);
