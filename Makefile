@@ -72,6 +72,9 @@ $(BUILD)/meshgen: bench/meshgen_main.c tests/meshgen.c tests/meshgen.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS_REL) bench/meshgen_main.c tests/meshgen.c -o $@ -lm
 
+$(BUILD)/bench_ritz: bench/ritz_main.c $(filter-out $(BUILD)/rel/cli/%,$(REL_OBJ))
+	$(CC) $(CPPFLAGS) $(CFLAGS_REL) $^ -o $@ $(LDLIBS)
+
 $(BUILD)/bench_yaml: bench/yaml_main.c $(filter $(BUILD)/rel/core/%,$(REL_OBJ))
 	$(CC) $(CPPFLAGS) $(CFLAGS_REL) $^ -o $@ $(LDLIBS)
 

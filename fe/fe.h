@@ -339,6 +339,7 @@ typedef struct fe_modes {
      * the solver's modes below it; count_hz 0: not counted */
     double count_hz;
     long count_inertia, count_found;
+    int ritz_steps;       /* fe_modes_ritz: the subspace-iteration steps taken (0: Lanczos) */
 } fe_modes;
 
 int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
@@ -349,6 +350,13 @@ int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
 int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *out, struct fe_chol **factor,
                         double *sigma, const sq_progress *prog, sq_error *err);
 void fe_modes_free(fe_modes *md);
+/* The modes of sys from an earlier solution prev of a nearby model on the same DOFs (fe/modes_ritz.c:
+ * Rayleigh-Ritz on prev's modes and one block inverse-iteration step from them): *accepted 1 when
+ * every mode's residual is at most tol and the Sturm count at the band's top equals the modes
+ * found (out then stands for fe_modes_solve's, its count_* filled); 0 otherwise (out holds the
+ * Ritz pairs for the record; solve afresh). The factor of K - sigma M as fe_modes_solve_keep. */
+int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *prev, double tol, fe_modes *out,
+                  int *accepted, struct fe_chol **factor, double *sigma, const sq_progress *prog, sq_error *err);
 
 /* Static (Guyan) condensation of the stiffness onto the 6 DOFs of each reference node:
  * K_c = K_rr - K_ri K_ii^-1 K_ir (6 nr x 6 nr, row-major). The reference nodes are those of

@@ -9,6 +9,7 @@
 
 #include "fe/fe.h"
 #include "fe/fe_impl.h"
+#include "fe/fe_study.h"
 #include "helpers.h"
 #include "meshgen.h"
 
@@ -743,4 +744,57 @@ Test(fe_gyro, rigid_translations_couple_through_twice_the_mass)
         fe_dofmap_free(&map);
         fe_mesh_free(&m);
     }
+}
+
+/* Issue 15 item 2 (fast sweeps), the modal part: the modes of a nearby model by subspace iteration
+ * from an earlier solution's modes (fe_modes_ritz: Rayleigh-Ritz on [X, (K - sigma M)^-1 M X]
+ * with guard vectors). The disc-pad benchmark pressed with a 30 % stiffer pad interface (the
+ * change a steered case makes to the contact) from the modes of the benchmark as it is: every
+ * mode of the fresh Lanczos solution is found, frequencies to 1e-9 relative, every residual at
+ * most 1e-4 (the stiff interface's DOFs keep the residual above the eigenvalue error: 2.6e-5
+ * against 5e-12 measured), the Sturm count equal to the modes found. From only the lower half of
+ * the modes the span cannot hold the upper half in the steps allowed: refused. */
+Test(fe_modes, a_nearby_models_modes_by_subspace_iteration_or_refused, .timeout = 300)
+{
+    const char *a[] = {"cea.mu=[0.3]", "cea.sensitivities=false", "cea.track_modes=false", "output.vtu_modes=0"};
+    const char *b[] = {"cea.mu=[0.3]", "cea.sensitivities=false", "cea.track_modes=false", "output.vtu_modes=0",
+                       "contact.penalty_Pa_per_m=1.3e13"};
+    static fe_cea_study sa, sb;
+    static fe_cea_run ra, rb;
+    fe_modes rz, half;
+    sq_error e;
+    char msg[512];
+    int acc, i;
+    double worst_f = 0, worst_r = 0;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", a, 4, &sa, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&sa, &ra, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", b, 5, &sb, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_run(&sb, &rb, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_modes_ritz(&rb.contact.sys, &sb.modes, &ra.modes, 1e-4, &rz, &acc, NULL, NULL, NULL, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_expect_eq(rz.n, rb.modes.n, "subspace iteration %d modes, Lanczos %d", rz.n, rb.modes.n);
+    for (i = 0; i < rz.n && i < rb.modes.n; i++) {
+        worst_f = fmax(worst_f, fabs(rz.freq_hz[i] - rb.modes.freq_hz[i]) / rb.modes.freq_hz[i]);
+        worst_r = fmax(worst_r, rz.residual[i]);
+    }
+    cr_expect(acc, "not accepted: worst residual %g, count %ld of %ld", worst_r, rz.count_inertia, rz.count_found);
+    cr_expect(worst_f <= 1e-9, "frequencies off by %g", worst_f);
+    cr_expect(worst_r <= 1e-4, "residual %g", worst_r);
+    cr_expect(rz.count_inertia == rz.count_found && rz.count_found == rz.n, "Sturm count %ld, found %ld of %d",
+              rz.count_inertia, rz.count_found, rz.n);
+    cr_log_info("subspace iteration from the nearby model: %d modes in %d steps, worst frequency %.3g relative, "
+                "worst residual %.3g", rz.n, rz.ritz_steps, worst_f, worst_r);
+    fe_modes_free(&rz);
+    half = ra.modes; /* the earlier solution's lower half only */
+    half.n = ra.modes.n / 2;
+    cr_assert_eq(fe_modes_ritz(&rb.contact.sys, &sb.modes, &half, 1e-4, &rz, &acc, NULL, NULL, NULL, &e), SQ_OK);
+    cr_expect(!acc, "accepted %d modes from %d earlier ones (worst residual %g)", rz.n, half.n, rz.n ? rz.residual[rz.n - 1] : 0);
+    fe_modes_free(&rz);
+    fe_cea_run_free(&ra);
+    fe_cea_run_free(&rb);
+    fe_cea_study_free(&sa);
+    fe_cea_study_free(&sb);
 }
