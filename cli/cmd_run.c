@@ -120,8 +120,10 @@ static int spawn_items(const cli_opts *o, const work_item *it, int n, sq_error *
     if (len <= 0) return sq_error_set(err, SQ_ERR_IO, "/proc/self/exe", 0, 0, NULL, NULL, NULL, "cannot find this program");
     exe[len] = 0;
     for (i = 0; i < n; i++)
-        if (it[i].nsets > CLI_MAX_SETS + 16)
-            return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "--set", NULL, NULL, "too many --set options for a worker");
+        if (it[i].nsets > CLI_MAX_SETS) /* what a worker's command line takes */
+            return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "--set", NULL, NULL,
+                                "more than %d --set options for a worker (the run's, a study point's and the corner's)",
+                                CLI_MAX_SETS);
     while (environ[nenv]) nenv++;
     envp = sq_malloc((size_t)(nenv + 3) * sizeof *envp);
     pid = sq_calloc((size_t)(n ? n : 1), sizeof *pid);

@@ -95,6 +95,9 @@ Test(study, bad_vary_input_is_refused_before_any_point_runs)
         {"study " BASE " --vary " KEY_A "=54,57 --set " KEY_A "=60", "also given by --set", KEY_A},
         {"study " BASE " --vary " KEY_A "=50..60", "--sample", "50..60"},
         {"run " BASE " --vary " KEY_A "=54,57", "only squeal study takes", "--vary"},
+        {"study " BASE " --vary " KEY_A "=50..57 --sample 0", "--sample needs a count 1..10000", "0"},
+        {"study " BASE " --vary " KEY_A "=50..57 --sample 10 --seed -3", "--seed needs a whole number", "-3"},
+        {"study " BASE, "a study varies at least one key", "--vary"},
     };
     char d[1024], cmd[4096], p[1200];
     size_t i;
