@@ -37,8 +37,16 @@ static int load_run(const char *mesh, const char *modes, const char *pressure, f
     return 0;
 }
 
+static void stamp(void *ctx, const char *stage, double fraction)
+{
+    if (fraction == 0 || fraction >= 1) fprintf(stderr, "%8.2f s  %s%s\n", sq_seconds() - *(double *)ctx, stage,
+                                                 fraction >= 1 ? " (done)" : "");
+}
+
 int main(int argc, char **argv)
 {
+    static double start;
+    sq_progress pg = {stamp, &start};
     static fe_cea_study sa, sb;
     static fe_cea_run ra, rb;
     fe_modes lz, rz;
@@ -46,6 +54,7 @@ int main(int argc, char **argv)
     const char *modes = argc > 2 ? argv[2] : "170", *pressure = argc > 3 ? argv[3] : "1.5";
     double tol = argc > 4 ? atof(argv[4]) : 1e-4, t0, tl, tr, wf = 0, wr = 0;
     int acc, i;
+    start = sq_seconds();
     if (argc < 2) {
         fprintf(stderr, "usage: bench_ritz MESH.inp [MODES [P_MPa [TOL]]]\n");
         return 1;
@@ -53,10 +62,10 @@ int main(int argc, char **argv)
     if (load_run(argv[1], modes, "1.0", &sa, &ra) || load_run(argv[1], modes, pressure, &sb, &rb)) return 1;
     sq_error_clear(&e);
     t0 = sq_seconds();
-    if (fe_modes_solve(&rb.contact.sys, &sb.modes, &lz, NULL, &e) < 0) return 1;
+    if (fe_modes_solve(&rb.contact.sys, &sb.modes, &lz, &pg, &e) < 0) return 1;
     tl = sq_seconds() - t0;
     t0 = sq_seconds();
-    if (fe_modes_ritz(&rb.contact.sys, &sb.modes, &ra.modes, tol, &rz, &acc, NULL, NULL, NULL, &e) != SQ_OK) return 1;
+    if (fe_modes_ritz(&rb.contact.sys, &sb.modes, &ra.modes, tol, &rz, &acc, NULL, NULL, &pg, &e) != SQ_OK) return 1;
     tr = sq_seconds() - t0;
     for (i = 0; i < rz.n && i < lz.n; i++) {
         wf = fmax(wf, fabs(rz.freq_hz[i] - lz.freq_hz[i]) / lz.freq_hz[i]);

@@ -5,6 +5,7 @@
 #include "../core/sq.h"
 
 #define CLI_MAX_SETS 128
+#define CLI_MAX_CASES 64
 #define CLI_MAX_POS 8
 #define CLI_MAX_VARY 8
 
@@ -15,7 +16,9 @@ typedef struct cli_opts {
     int nsets;
     const char *out;  /* where the command writes: --out DIR, or its stage (cli/main.c), or NULL */
     const char *out_shown; /* the directory the user named, when out is its stage (NULL: out) */
-    const char *case_name; /* --case NAME or NULL */
+    const char *case_name; /* --case NAME or NULL (the first of several) */
+    const char *cases[CLI_MAX_CASES]; /* every --case (squeal run, study: these cases) */
+    int ncases;
     int json;         /* --json */
     int resume;       /* --resume */
     int help;         /* --help */
@@ -60,6 +63,7 @@ typedef struct work_item {
     const char *const *sets;
     int nsets;
     double cost;
+    int wave;                      /* 0: a sweep's basis case (pipeline.reuse), before every wave-1 item */
 } work_item;
 
 /* MPI (cli/mpi.c): launched by mpirun or srun, MPI is initialised (1), else nothing happens (0). */
@@ -70,9 +74,10 @@ int cli_mpi_size(void); /* 1 without MPI */
 int cli_mpi_end(int status);
 /* The items over the ranks: rank 0's it[n] (n < 0: rank 0 failed before them; the other ranks'
  * it and n are ignored) to every rank; each rank runs the next one when free, until none is left;
- * returns on every rank once all have finished. A failing item aborts the job. */
+ * returns on every rank once all have finished, *got the list's length (0 or less: the last list,
+ * the ranks stop). A failing item aborts the job. */
 int cli_mpi_items(const cli_opts *o, const work_item *it, int n, int (*run)(const cli_opts *, const work_item *, sq_error *),
-                  sq_error *err);
+                  int *got, sq_error *err);
 
 int cmd_minimal(const cli_opts *o);
 int cmd_vehicle(const cli_opts *o);

@@ -57,9 +57,11 @@ static int run_here(const cli_opts *o, pl_run *r, int resume, const sq_progress 
 {
     int i, rc = SQ_OK;
     pl_case *c = sq_malloc(sizeof *c);
+    int b = pl_basis_index(r), j;
     if (!c) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-    for (i = 0; i < r->ncases; i++) {
+    for (j = 0; j < r->ncases; j++) { /* the sweep's basis case first: the others start from it */
         char dir[4096], pre[96];
+        i = b < 0 ? j : j == 0 ? b : j <= b ? j - 1 : j;
         if ((rc = sq_pathf(dir, sizeof dir, err, "%s/cases/%s", r->out, r->names[i])) != SQ_OK) break;
         if (resume && pl_case_done(dir)) {
             if (!o->quiet) fprintf(stderr, "squeal: run: case %s (%d of %d): done before, kept\n", r->names[i], i + 1, r->ncases);
@@ -70,7 +72,7 @@ static int run_here(const cli_opts *o, pl_run *r, int resume, const sq_progress 
         if (!o->worker) cli_warnings(&c->warn, pre); /* a worker's reach its parent by the case file */
     }
     sq_free(c);
-    return i == r->ncases ? SQ_OK : rc;
+    return j == r->ncases ? SQ_OK : rc;
 }
 
 /* The warnings of the run's cases, from their files (what workers found, too). */
@@ -103,6 +105,10 @@ static int open_run(const cli_opts *o, const char *out, const char *const *only,
     po.only = only;
     po.nonly = nonly;
     po.case_name = o->case_name;
+    if (!only && o->ncases > 1) { /* several --case */
+        po.only = o->cases;
+        po.nonly = o->ncases;
+    }
     po.prepare = 1;
     po.mesh_cache = mesh_cache;
     if ((rc = cli_tools(&po.tools, post, 4096, err)) != SQ_OK) return rc;
@@ -205,13 +211,15 @@ static int pending_cases(const cli_opts *o, const pl_run *r, const char **pendin
     return SQ_OK;
 }
 
-/* The largest first (a stable order among equals): the run ends sooner on N workers. */
+/* Wave by wave, the largest first in a wave (a stable order among equals): the run ends sooner
+ * on N workers. */
 static void sort_items(work_item *it, int n)
 {
     int i, j;
     for (i = 1; i < n; i++) {
         work_item w = it[i];
-        for (j = i; j > 0 && it[j - 1].cost < w.cost; j--) it[j] = it[j - 1];
+        for (j = i; j > 0 && (it[j - 1].wave > w.wave || (it[j - 1].wave == w.wave && it[j - 1].cost < w.cost)); j--)
+            it[j] = it[j - 1];
         it[j] = w;
     }
 }
@@ -224,8 +232,27 @@ static int case_items(const cli_opts *o, const pl_run *c, const char *const *nam
     int i, ns = 0, rc;
     for (i = 0; i < o->nsets; i++) sets[ns++] = o->sets[i];
     if ((rc = pl_run_sets(c, sets, &ns, CLI_MAX_SETS + 4, bufs, err)) != SQ_OK) return rc;
-    for (i = 0; i < n && i < MBD_MAX_CASES; i++) it[i] = (work_item){c->out, names[i], names[i], sets, ns, 0};
+    for (i = 0; i < n && i < MBD_MAX_CASES; i++)
+        it[i] = (work_item){c->out, names[i], names[i], sets, ns, 0, strcmp(names[i], c->basis) ? 1 : 0};
     return SQ_OK;
+}
+
+static int run_item(const cli_opts *o, const work_item *w, sq_error *err);
+
+/* The items wave by wave (a sweep's basis cases first: the others start from their run's), over
+ * the MPI ranks or by --jobs workers; n < 0: this process failed before them (the ranks stop). */
+static int run_waves(const cli_opts *o, work_item *it, int n, sq_error *err)
+{
+    int w, rc = SQ_OK, got, mpi = cli_mpi_size() > 1;
+    if (n > 0) sort_items(it, n);
+    for (w = 0; w < 2 && rc == SQ_OK && n > 0; w++) {
+        int a, b;
+        for (a = 0; a < n && it[a].wave < w; a++) ;
+        for (b = a; b < n && it[b].wave == w; b++) ;
+        if (b > a) rc = mpi ? cli_mpi_items(o, it + a, b - a, run_item, &got, err) : spawn_items(o, it + a, b - a, err);
+    }
+    if (mpi) cli_mpi_items(o, NULL, n < 0 || rc != SQ_OK ? -1 : 0, run_item, &got, err); /* the ranks stop */
+    return rc;
 }
 
 /* --jobs: every unfinished case of run c by a worker process on its directory. */
@@ -235,7 +262,7 @@ static int spawn_workers(const cli_opts *o, const pl_run *c, const char *const *
     const char *sets[CLI_MAX_SETS + 4];
     work_item it[MBD_MAX_CASES];
     int rc = case_items(o, c, names, n, it, sets, bufs, err);
-    return rc == SQ_OK ? spawn_items(o, it, n < MBD_MAX_CASES ? n : MBD_MAX_CASES, err) : rc;
+    return rc == SQ_OK ? run_waves(o, it, n < MBD_MAX_CASES ? n : MBD_MAX_CASES, err) : rc;
 }
 
 /* An item in this process (an MPI rank's): its case on its run directory, as a --jobs worker
@@ -252,6 +279,7 @@ static int run_item(const cli_opts *o, const work_item *w, sq_error *err)
     memcpy((void *)po.sets, w->sets, (size_t)w->nsets * sizeof *w->sets);
     po.nsets = w->nsets;
     po.case_name = w->name;
+    po.ncases = 0;
     po.worker = 1;
     po.quiet = 1;
     po.nvary = 0;
@@ -266,9 +294,11 @@ static int run_item(const cli_opts *o, const work_item *w, sq_error *err)
 static int other_rank(const cli_opts *o)
 {
     sq_error e;
-    int rc;
+    int rc, got;
     sq_error_clear(&e);
-    rc = cli_mpi_items(o, NULL, 0, run_item, &e);
+    do /* list by list (a sweep's waves) until the empty one */
+        rc = cli_mpi_items(o, NULL, 0, run_item, &got, &e);
+    while (rc == SQ_OK && got > 0);
     return rc == SQ_OK ? 0 : cli_fail(&e, rc);
 }
 
@@ -286,7 +316,7 @@ static int run_ranks(const cli_opts *o)
     int rc, rc2, nt = 0;
     sq_error_clear(&err);
     if (!(r = sq_calloc(1, sizeof *r))) {
-        cli_mpi_items(o, NULL, -1, run_item, &err);
+        run_waves(o, NULL, -1, &err);
         return cli_fail(&err, sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL));
     }
     rc = open_run(o, out, NULL, 0, NULL, r, post, &prog, &err);
@@ -294,7 +324,7 @@ static int run_ranks(const cli_opts *o)
     if (rc == SQ_OK) rc = case_items(o, r, pending, nt, it, sets, bufs, &err);
     if (rc == SQ_OK && !o->quiet)
         fprintf(stderr, "squeal: run: %d case%s over %d MPI ranks\n", nt, nt == 1 ? "" : "s", cli_mpi_size());
-    rc2 = cli_mpi_items(o, it, rc == SQ_OK ? nt : -1, run_item, &err);
+    rc2 = run_waves(o, it, rc == SQ_OK ? nt : -1, &err);
     if (rc == SQ_OK) rc = rc2;
     if (rc == SQ_OK) {
         print_case_warnings(r);
@@ -538,18 +568,18 @@ static int study_workers(study_state *ss, sq_error *err)
             snprintf(cd, sizeof cd, "%s/cases/%s", pt[p].dir, ss->names[i]);
             if (ss->o->resume && pl_case_done(cd)) continue;
             snprintf(label[n], sizeof label[n], "%s %s", pt[p].name, ss->names[i]);
-            it[n] = (work_item){pt[p].dir, ss->names[i], label[n], pt[p].sets, pt[p].ns, pt[p].cost};
+            it[n] = (work_item){pt[p].dir, ss->names[i], label[n], pt[p].sets, pt[p].ns, pt[p].cost,
+                                strcmp(ss->names[i], r->basis) ? 1 : 0};
             n++;
         }
         if (r) pl_close(r);
     }
-    if (rc == SQ_OK) sort_items(it, n);
     if (cli_mpi_size() > 1) { /* over the ranks (-1: this rank failed; the others stop) */
-        int r2 = cli_mpi_items(ss->o, it, rc == SQ_OK ? n : -1, run_item, err);
+        int r2 = run_waves(ss->o, it, rc == SQ_OK ? n : -1, err);
         ss->dispatched = 1;
         if (rc == SQ_OK) rc = r2;
     } else if (rc == SQ_OK) {
-        rc = spawn_items(ss->o, it, n, err);
+        rc = run_waves(ss->o, it, n, err);
     }
     for (p = 0; rc == SQ_OK && p < np; p++) {
         pl_case *c = sq_malloc(sizeof *c);
@@ -604,7 +634,7 @@ int cmd_study(const cli_opts *o)
         fprintf(stderr, "squeal: study: %d point%s (%s) of %d key%s\n", st.npoints, st.npoints == 1 ? "" : "s",
                 st.sample ? "a Latin hypercube" : "the full grid", st.nkeys, st.nkeys == 1 ? "" : "s");
     if (rc == SQ_OK) rc = o->jobs > 1 || cli_mpi_size() > 1 ? study_workers(ss, &err) : study_here(ss, &err);
-    if (cli_mpi_size() > 1 && !ss->dispatched) cli_mpi_items(o, NULL, -1, run_item, &err); /* the others stop */
+    if (cli_mpi_size() > 1 && !ss->dispatched) run_waves(o, NULL, -1, &err); /* the others stop */
     for (k = 0; k < ss->ncases; k++) nm[k] = ss->names[k];
     if (rc == SQ_OK) {
         if (!o->quiet) fprintf(stderr, "squeal: study: table ...\n");

@@ -84,7 +84,11 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_opts *o)
         } else if (!strcmp(a, "--case") || !strncmp(a, "--case=", 7)) {
             const char *v = a[6] == '=' ? a + 7 : (i + 1 < argc ? argv[++i] : NULL);
             if (!v || !*v) return usage_error(c, "--case needs a load-case name", NULL);
-            o->case_name = v;
+            if (o->ncases == CLI_MAX_CASES) return usage_error(c, "too many --case options", NULL);
+            if (o->ncases == 1 && strcmp(c->name, "run") && strcmp(c->name, "study"))
+                return usage_error(c, "takes one --case (squeal run takes several)", v);
+            o->cases[o->ncases++] = v;
+            o->case_name = o->cases[0];
         } else if (a[0] == '-' && a[1] != '\0') {
             return usage_error(c, "unknown option", a);
         } else {

@@ -79,7 +79,7 @@ static const cli_command commands[] = {
      "Example: squeal cea vehicle_configs/benchmarks/disc_pad.yaml",
      cmd_cea, NULL, 1},
     {"run", "The whole pipeline per load case: vehicle -> MBD -> bridge -> FE corner (Sq, CEA) -> report.",
-     "CONFIG.yaml [--set key.path=VALUE]... [--case NAME] [--out DIR] [--resume] [--json] [--quiet]",
+     "CONFIG.yaml [--set key.path=VALUE]... [--case NAME]... [--out DIR] [--resume] [--jobs N] [--json] [--quiet]",
      "CONFIG is a vehicle config (vehicle_configs/compact_ehps.yaml) whose pipeline.* keys name the FE\n"
      "corner study and the knuckle condensation. The knuckle is condensed and given to the MBD (one\n"
      "knuckle in both models); then for every load case: the vehicle's steady state, the McPherson\n"
@@ -88,11 +88,16 @@ static const cli_command commands[] = {
      "ends with DIR/cases/NAME/case.json, written atomically; the report is built from those files.\n\n"
      "  --set corner.KEY=V    override a key of the corner study (e.g. corner.mesh.inp=...)\n"
      "  --set KEY=V           override a key of the vehicle config\n"
-     "  --case NAME           only this case\n"
+     "  --case NAME           only this case (repeat it for several)\n"
      "  --out DIR             the run directory (default squeal_run): report.html, report_*.csv,\n"
-     "                        report.json, plots, cases/NAME/ (bridge.txt, case.json, cea.json, maps, VTU)\n"
+     "                        report.json, plots, cases/NAME/ (bridge.txt, case.json, cea.json, maps, VTU,\n"
+     "                        timing.csv: each stage's seconds)\n"
      "  --resume              keep the cases DIR already has (an interrupted run carries on)\n"
      "  --json                print report.json on stdout\n\n"
+     "A sweep's cases start from its basis case (pipeline.reuse, default true): the reference case\n"
+     "(else the first straight one) runs first and writes DIR/basis.bin; every other case starts its\n"
+     "static step from that contact state and takes its real modes by subspace iteration from those\n"
+     "modes (accepted when every residual is at most corner.cea.ritz_tol, else Lanczos afresh).\n\n"
      "Under mpirun (or srun) the cases spread over the ranks; rank 0 prepares and reports.\n\n"
      "Example: squeal run vehicle_configs/compact_ehps.yaml --out build/run\n"
      "         mpirun -n 4 build/squeal run vehicle_configs/compact_ehps.yaml --out build/run",

@@ -198,7 +198,7 @@ static void *serve(void *arg)
 }
 
 int cli_mpi_items(const cli_opts *o, const work_item *it, int n, int (*run)(const cli_opts *, const work_item *, sq_error *),
-                  sq_error *err)
+                  int *got, sq_error *err)
 {
     char *blob = NULL;
     long len = 0;
@@ -213,6 +213,7 @@ int cli_mpi_items(const cli_opts *o, const work_item *it, int n, int (*run)(cons
         len = count < 0 ? -1 : (long)plen;
     }
     MPI_Bcast(&len, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+    *got = -1;
     if (len < 0) { /* rank 0 failed before the cases, and says why; the others have nothing to do */
         sq_free(blob);
         if (mpi_rank == 0 && n >= 0) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
@@ -221,6 +222,7 @@ int cli_mpi_items(const cli_opts *o, const work_item *it, int n, int (*run)(cons
     if (mpi_rank != 0 && !(blob = sq_malloc((size_t)len))) MPI_Abort(MPI_COMM_WORLD, 3);
     MPI_Bcast(blob, (int)len, MPI_CHAR, 0, MPI_COMM_WORLD);
     if (!(mine = unpack(blob, (size_t)len, &count, &sets))) MPI_Abort(MPI_COMM_WORLD, 3);
+    *got = count;
     d.next = 0;
     d.n = count;
     pthread_mutex_init(&d.mu, NULL);

@@ -265,6 +265,44 @@ void fe_csc_symv(const fe_csc *a, const double *x, double *y)
         }
 }
 
+int fe_csc_symm(const fe_csc *a, int nc, const double *X, double *Y, sq_error *err)
+{
+    const fe_int n = a->n;
+    enum { CH = 64 }; /* columns a pass: a row of the chunk stays in cache */
+    double *xr = sq_malloc((size_t)(n ? n : 1) * CH * sizeof *xr), *yr = sq_malloc((size_t)(n ? n : 1) * CH * sizeof *yr);
+    int c0, c, w;
+    fe_int j, k, q;
+    if (!xr || !yr) {
+        sq_free(xr);
+        sq_free(yr);
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    for (c0 = 0; c0 < nc; c0 += CH) { /* row-major copies: the inner loops run along a row */
+        w = nc - c0 < CH ? nc - c0 : CH;
+        for (c = 0; c < w; c++)
+            for (q = 0; q < n; q++) xr[(size_t)q * w + c] = X[(size_t)(c0 + c) * n + q];
+        memset(yr, 0, (size_t)n * (size_t)w * sizeof *yr);
+        for (j = 0; j < n; j++) {
+            const double *xj = xr + (size_t)j * w;
+            double *yj = yr + (size_t)j * w;
+            for (k = a->p[j]; k < a->p[j + 1]; k++) {
+                const fe_int i = a->i[k];
+                const double v = a->x[k];
+                double *yi = yr + (size_t)i * w;
+                const double *xi = xr + (size_t)i * w;
+                for (c = 0; c < w; c++) yi[c] += v * xj[c];
+                if (i != j)
+                    for (c = 0; c < w; c++) yj[c] += v * xi[c];
+            }
+        }
+        for (c = 0; c < w; c++)
+            for (q = 0; q < n; q++) Y[(size_t)(c0 + c) * n + q] = yr[(size_t)q * w + c];
+    }
+    sq_free(xr);
+    sq_free(yr);
+    return SQ_OK;
+}
+
 int fe_part_bilinear(const fe_mesh *m, const int *part_of, int np, int nvec, const double complex *const *vec,
                      int npair, const int *px, const int *py, const int *kind, double complex *kb, double complex *mb,
                      sq_error *err)

@@ -151,7 +151,8 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
                             cur->nconn, s->nconn);
     sq_progress_report(prog, "attribution", 0.0);
     fe_cea_inputs_set(s, ref);
-    rc = fe_cea_study_static(s, &r0, full ? &full->contact : NULL, 0, &reuse, NULL, err);
+    /* from a sweep's basis (the reference case's own state, when it is the basis), else the case's */
+    rc = fe_cea_study_static(s, &r0, s->start ? s->start : full ? &full->contact : NULL, 0, &reuse, NULL, err);
     if (rc != SQ_OK) {
         fe_contact_reuse_free(&reuse);
         fe_cea_inputs_set(s, cur);

@@ -280,14 +280,36 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     const fe_dofmap *map;
     fe_cea_opts copt;
     int rc, i;
-    if ((rc = fe_cea_study_static(s, out, NULL, 1, NULL, prog, err)) != SQ_OK) return rc;
+    double t0 = sq_seconds();
+    if ((rc = fe_cea_study_static(s, out, s->start, 1, NULL, prog, err)) != SQ_OK) return rc;
+    out->contact_started = s->start != NULL;
+    out->seconds[0] = sq_seconds() - t0;
+    t0 = sq_seconds();
     map = out->dofs;
-    sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
-    /* the factor of K - sigma M is the sensitivities' too (their basis' change and static state) */
-    rc = s->sensitivities ? fe_modes_solve_keep(&out->contact.sys, &s->modes, &out->modes, &out->sens_F,
-                                                &out->sens_sigma, prog, err)
-                          : fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
-    if (rc < 0) goto done;
+    rc = SQ_WARN_NOT_CONVERGED; /* not yet solved */
+    if (s->start_modes && s->start_modes->n > 0 && s->start_modes->nfree == map->nfree && s->ritz_tol > 0) {
+        int accepted = 0;
+        /* the factor of K - sigma M is the sensitivities' too (their basis' change and static state) */
+        if ((rc = fe_modes_ritz(&out->contact.sys, &s->modes, s->start_modes, s->ritz_tol, &out->modes, &accepted,
+                                s->sensitivities ? &out->sens_F : NULL, &out->sens_sigma, prog, err)) != SQ_OK)
+            goto done;
+        out->ritz_residual = 0;
+        for (i = 0; i < out->modes.n; i++) out->ritz_residual = fmax(out->ritz_residual, out->modes.residual[i]);
+        out->ritz_steps = out->modes.ritz_steps;
+        out->modes_method = accepted ? 1 : 2;
+        if (!accepted) { /* solve afresh */
+            fe_modes_free(&out->modes);
+            if (out->sens_F) fe_chol_free(&out->sens_F);
+            rc = SQ_WARN_NOT_CONVERGED;
+        }
+    }
+    if (out->modes_method != 1) {
+        sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
+        rc = s->sensitivities ? fe_modes_solve_keep(&out->contact.sys, &s->modes, &out->modes, &out->sens_F,
+                                                    &out->sens_sigma, prog, err)
+                              : fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
+        if (rc < 0) goto done;
+    }
     if (rc == SQ_WARN_NOT_CONVERGED)
         sq_warn(&out->warn, rc, "real modes",
                 "ARPACK converged %d of the %d modes asked within cea.arpack_max_restarts = %d: the basis "
@@ -301,6 +323,8 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
                                                                      "or cea.modes if a repeated mode is cut at the top)"
                                                                    : "a mode is held twice");
     rc = SQ_OK; /* the modes that converged stand; the warning says what is missing */
+    out->seconds[1] = sq_seconds() - t0;
+    t0 = sq_seconds();
     copt = s->cea; /* the study's damping plus this run's gyroscopic matrix */
     copt.gyro = NULL;
     copt.omega = s->speed_kmh / 3.6 / s->rolling_radius;
@@ -361,6 +385,8 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             sq_meter_step(&meter, i + 1);
         }
         if (rc == SQ_OK) sq_progress_report(prog, "complex eigenvalues", 1.0);
+        out->seconds[2] = sq_seconds() - t0;
+        t0 = sq_seconds();
         if (rc == SQ_OK && s->sensitivities) rc = sensitivities(s, out, kept, &copt, prog, err);
         for (i = 0; i < 64; i++) {
             sq_free(kept[i].q);
@@ -470,6 +496,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         sq_progress_report(prog, "stability map", 1.0);
     }
     run_checks(s, out);
+    out->seconds[3] = sq_seconds() - t0;
     rc = SQ_OK;
 done:
     if (rc != SQ_OK) fe_cea_run_free(out);

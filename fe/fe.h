@@ -204,6 +204,9 @@ typedef struct fe_csc {
 void fe_csc_free(fe_csc **a);
 /* y = A x for a symmetric upper-stored A. */
 void fe_csc_symv(const fe_csc *a, const double *x, double *y);
+/* Y = A X for nc columns (column-major, n rows each): the matrix streamed once per 64 columns,
+ * where nc symv calls stream it nc times. */
+int fe_csc_symm(const fe_csc *a, int nc, const double *X, double *Y, sq_error *err);
 
 /* Reduced stiffness K and mass M on the free DOFs, and the load vector f = T^T (f_ext - K g).
  * M may be NULL (static run); a modal run needs every solid to have a density (else an error
@@ -340,6 +343,8 @@ typedef struct fe_modes {
     double count_hz;
     long count_inertia, count_found;
     int ritz_steps;       /* fe_modes_ritz: the subspace-iteration steps taken (0: Lanczos) */
+    int nguard;           /* vectors above the band kept after the n modes (phi, omega2, freq_hz
+                           * [n .. n + nguard)): a nearby model's subspace iteration starts from them too */
 } fe_modes;
 
 int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,

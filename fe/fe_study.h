@@ -185,6 +185,13 @@ typedef struct fe_cea_study {
     char *energy_sets;       /* element sets for the modes' energy shares, comma-separated ("": none) */
     int sensitivities;       /* the unstable modes' eigenvalue sensitivities (cea.sensitivities) */
     int sens_modes;          /* for this many fastest-growing modes (cea.sensitivity_modes) */
+    /* a nearby solution to start from (a sweep's basis case; NULL: none, every step from scratch):
+     * the static step from its contact state (start), the real modes by subspace iteration from
+     * its modes (start_modes, fe_modes_ritz) accepted when every mode's residual is at most
+     * ritz_tol (cea.ritz_tol), else by Lanczos afresh. The caller owns both. */
+    const fe_contact_result *start;
+    const fe_modes *start_modes;
+    double ritz_tol;
 } fe_cea_study;
 
 /* One unstable complex mode's energies (energy.element_sets; fe/cea_energy.c). */
@@ -277,6 +284,14 @@ typedef struct fe_cea_run {
     double *sens_dkn;        /* [nsparam * cs.np] the pads' tangent change by the static state, N/m per unit (NULL: none) */
     double *sens_dN0;        /* [nsparam * cs.np] their normal force's, N per unit */
 
+    /* how the real modes were found: 0 Lanczos (no start_modes), 1 subspace iteration from
+     * start_modes (accepted), 2 Lanczos after the subspace iteration was refused */
+    int modes_method;
+    double ritz_residual;    /* methods 1, 2: the worst relative residual of the subspace iteration's modes */
+    int ritz_steps;          /* its steps */
+    int contact_started;     /* the static step started from study.start */
+    double seconds[4];       /* wall clock: static step, real modes, complex modes (with energies),
+                              * sensitivities and complex shapes */
     struct fe_chol *sens_F;  /* the factor of contact.sys.K - sens_sigma M the sensitivities solve with
                               * (the real modes' own, kept; or one of K, sigma 0) */
     double sens_sigma;

@@ -255,6 +255,17 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
             m++;
         }
         out->n = m;
+        for (i = 0; i < nconv; i++) { /* the converged modes above the band, after the band's: the
+                                       * guards of a nearby model's subspace iteration (fe_modes_ritz) */
+            double lam = d[order[i]], f = lam > 0 ? sqrt(lam) / (2 * SQ_PI) : 0;
+            if (!(o->f_max_hz > 0 && f > o->f_max_hz)) continue;
+            out->omega2[m] = lam;
+            out->freq_hz[m] = f;
+            out->residual[m] = 0; /* not computed */
+            memcpy(out->phi + (size_t)m * (size_t)n, z + (size_t)order[i] * (size_t)n, (size_t)n * sizeof *out->phi);
+            m++;
+        }
+        out->nguard = m - out->n;
         out->nfree = n;
         out->requested = (int)nev;
         out->converged = nconv;

@@ -22,13 +22,14 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
                   int *accepted, fe_chol **factor, double *sigma_out, const sq_progress *prog, sq_error *err)
 {
     const fe_int n = sys->K->n;
-    const int m0 = prev ? prev->n : 0, bmax = m0 + (m0 / 2 > 8 ? m0 / 2 : 8), kmax = 2 * bmax;
-    double sigma = -pow(2 * SQ_PI * (o->shift_hz > 0 ? o->shift_hz : 1.0), 2), *V = NULL, *MV = NULL, *G = NULL, *w = NULL;
-    double *T = NULL, *W = NULL, *Kr = NULL, *th = NULL, *Y = NULL, *X = NULL, *kx = NULL, *mx = NULL, worst = 0;
+    const int m0 = prev ? prev->n : 0, b0 = prev ? prev->n + prev->nguard : 0;
+    const int bmax = b0 > m0 + m0 / 4 + 8 ? b0 : m0 + m0 / 4 + 8, kmax = 2 * bmax;
+    double sigma = -pow(2 * SQ_PI * (o->shift_hz > 0 ? o->shift_hz : 1.0), 2), *A = NULL, *B = NULL, *C = NULL;
+    double *D = NULL, *G = NULL, *w = NULL, *T = NULL, *Kr = NULL, *th = NULL, *Y = NULL, *sc = NULL, worst = 0;
     fe_chol *F = NULL;
-    int rc = SQ_OK, i, j, r = 0, m = 0, iter, b = m0, k;
+    int rc = SQ_OK, i, j, r = 0, m = 0, g = 0, iter, b = b0, k, nkeep;
     fe_int q;
-    char msg[160];
+    char msg[200];
     memset(out, 0, sizeof *out);
     *accepted = 0;
     if (factor) *factor = NULL;
@@ -37,61 +38,63 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
         return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "modes", NULL, NULL,
                             "the earlier modes (%d of %lld DOFs) are not of this model (%lld DOFs)", m0,
                             (long long)(prev ? prev->nfree : 0), (long long)n);
-    snprintf(msg, sizeof msg, "real modes: subspace iteration from %d earlier modes", m0);
+    nkeep = o->count + bmax;
+    snprintf(msg, sizeof msg, "real modes: subspace iteration from %d earlier modes and %d above the band", m0, b0 - m0);
     sq_progress_report(prog, msg, 0.0);
-    V = sq_malloc((size_t)n * (size_t)kmax * sizeof *V);
-    MV = sq_malloc((size_t)n * (size_t)kmax * sizeof *MV);
-    W = sq_malloc((size_t)n * (size_t)kmax * sizeof *W);
-    X = sq_malloc((size_t)n * (size_t)kmax * sizeof *X); /* K W first, then the Ritz vectors */
+    /* four n x kmax blocks, reused: V and M V; W = V T and M W; K W; the Ritz vectors X, K X, M X */
+    A = sq_malloc((size_t)n * (size_t)kmax * sizeof *A);
+    B = sq_malloc((size_t)n * (size_t)kmax * sizeof *B);
+    C = sq_malloc((size_t)n * (size_t)kmax * sizeof *C);
+    D = sq_malloc((size_t)n * (size_t)kmax * sizeof *D);
     G = sq_malloc((size_t)kmax * (size_t)kmax * sizeof *G);
     T = sq_malloc((size_t)kmax * (size_t)kmax * sizeof *T);
     Kr = sq_malloc((size_t)kmax * (size_t)kmax * sizeof *Kr);
     Y = sq_malloc((size_t)kmax * (size_t)kmax * sizeof *Y);
     w = sq_malloc((size_t)kmax * sizeof *w);
     th = sq_malloc((size_t)kmax * sizeof *th);
-    kx = sq_malloc((size_t)n * sizeof *kx);
-    mx = sq_malloc((size_t)n * sizeof *mx);
-    out->freq_hz = sq_malloc((size_t)kmax * sizeof *out->freq_hz);
-    out->omega2 = sq_malloc((size_t)kmax * sizeof *out->omega2);
-    out->residual = sq_malloc((size_t)kmax * sizeof *out->residual);
-    out->phi = sq_malloc((size_t)n * (size_t)(o->count < kmax ? o->count : kmax) * sizeof *out->phi);
-    if (!V || !MV || !W || !X || !G || !T || !Kr || !Y || !w || !th || !kx || !mx || !out->freq_hz || !out->omega2 ||
+    sc = sq_malloc((size_t)kmax * sizeof *sc);
+    out->freq_hz = sq_malloc((size_t)nkeep * sizeof *out->freq_hz);
+    out->omega2 = sq_malloc((size_t)nkeep * sizeof *out->omega2);
+    out->residual = sq_malloc((size_t)nkeep * sizeof *out->residual);
+    out->phi = sq_malloc((size_t)n * (size_t)(kmax < nkeep ? kmax : nkeep) * sizeof *out->phi);
+    if (!A || !B || !C || !D || !G || !T || !Kr || !Y || !w || !th || !sc || !out->freq_hz || !out->omega2 ||
         !out->residual || !out->phi) {
         rc = nomem(err);
         goto done;
     }
+    sq_progress_report(prog, "real modes: factorisation of K - sigma M (CHOLMOD)", 0.0);
     if ((rc = fe_chol_factor(sys->K, sys->M, sigma, &F, NULL, err)) != SQ_OK) goto done;
-    memcpy(V, prev->phi, (size_t)n * (size_t)m0 * sizeof *V);
+    memcpy(A, prev->phi, (size_t)n * (size_t)b0 * sizeof *A);
     for (iter = 1; iter <= FE_RITZ_MAX_STEPS; iter++) { /* until every mode's residual passes */
         double wmax = 0;
         k = 2 * b;
-        /* V = [X, (K - sigma M)^-1 M X], X the b lowest vectors so far (the earlier modes first) */
-        for (j = 0; j < b; j++) fe_csc_symv(sys->M, V + (size_t)j * (size_t)n, V + (size_t)(b + j) * (size_t)n);
-        if ((rc = fe_chol_solve(F, V + (size_t)b * (size_t)n, b, err)) != SQ_OK) goto done;
-        for (j = 0; j < k; j++) { /* each column of unit M-norm: the step's are 1 / (w^2 - sigma) long */
-            double *v = V + (size_t)j * (size_t)n, *mv = MV + (size_t)j * (size_t)n, nm = 0;
-            fe_csc_symv(sys->M, v, mv);
-            for (q = 0; q < n; q++) nm += v[q] * mv[q];
-            nm = nm > 0 ? 1 / sqrt(nm) : 0;
-            for (q = 0; q < n; q++) {
-                v[q] *= nm;
-                mv[q] *= nm;
-            }
-        }
-        /* M-orthonormal W = V Q D^-1/2 of V^T M V = Q D Q^T, without the directions below 1e-12 of
-         * the largest (what a step added nothing new to) */
-        sq_gemm(1, k, k, (int)n, 1.0, V, (int)n, MV, (int)n, 0.0, G, k);
+        snprintf(msg, sizeof msg, "real modes: subspace step %d: %d-column solve", iter, b);
+        sq_progress_report(prog, msg, 0.0);
+        /* V = [X, (K - sigma M)^-1 M X] in A, M V in B; X the b lowest vectors so far */
+        if ((rc = fe_csc_symm(sys->M, b, A, B, err)) != SQ_OK) goto done;
+        memcpy(A + (size_t)b * (size_t)n, B, (size_t)n * (size_t)b * sizeof *A);
+        if ((rc = fe_chol_solve(F, A + (size_t)b * (size_t)n, b, err)) != SQ_OK) goto done;
+        if ((rc = fe_csc_symm(sys->M, b, A + (size_t)b * (size_t)n, B + (size_t)b * (size_t)n, err)) != SQ_OK) goto done;
+        /* M-orthonormal W = V S Q D^-1/2 of (S V^T M V S) = Q D Q^T, S the columns' M-norms' inverse
+         * (a step's are 1 / (w^2 - sigma) long), without the directions below 1e-12 of the largest
+         * (what a step added nothing new to) */
+        sq_progress_report(prog, "real modes: Rayleigh-Ritz", 0.0);
+        sq_gemm(1, k, k, (int)n, 1.0, A, (int)n, B, (int)n, 0.0, G, k);
+        for (j = 0; j < k; j++) sc[j] = G[(size_t)j * (size_t)k + (size_t)j] > 0 ? 1 / sqrt(G[(size_t)j * (size_t)k + (size_t)j]) : 0;
+        for (j = 0; j < k; j++)
+            for (i = 0; i < k; i++) G[(size_t)j * (size_t)k + (size_t)i] *= sc[i] * sc[j];
         if ((rc = sq_dense_sym_eig(k, G, w, 1, err)) != SQ_OK) goto done;
         for (j = 0; j < k; j++) wmax = fmax(wmax, w[j]);
         for (j = 0, r = 0; j < k; j++) {
             if (!(w[j] > 1e-12 * wmax)) continue;
-            for (i = 0; i < k; i++) T[(size_t)r * (size_t)k + (size_t)i] = G[(size_t)i * (size_t)k + (size_t)j] / sqrt(w[j]);
+            for (i = 0; i < k; i++)
+                T[(size_t)r * (size_t)k + (size_t)i] = sc[i] * G[(size_t)i * (size_t)k + (size_t)j] / sqrt(w[j]);
             r++;
         }
-        /* the projected K W^T K W, its eigenpairs, the Ritz vectors X = W Y */
-        sq_gemm(0, (int)n, r, k, 1.0, V, (int)n, T, k, 0.0, W, (int)n);
-        for (j = 0; j < r; j++) fe_csc_symv(sys->K, W + (size_t)j * (size_t)n, X + (size_t)j * (size_t)n);
-        sq_gemm(1, r, r, (int)n, 1.0, W, (int)n, X, (int)n, 0.0, Kr, r);
+        sq_gemm(0, (int)n, r, k, 1.0, A, (int)n, T, k, 0.0, C, (int)n); /* W */
+        sq_gemm(0, (int)n, r, k, 1.0, B, (int)n, T, k, 0.0, D, (int)n); /* M W */
+        if ((rc = fe_csc_symm(sys->K, r, C, A, err)) != SQ_OK) goto done; /* K W */
+        sq_gemm(1, r, r, (int)n, 1.0, C, (int)n, A, (int)n, 0.0, Kr, r);
         for (i = 0; i < r; i++) /* symmetric to round-off: its mean */
             for (j = i + 1; j < r; j++)
                 Kr[(size_t)i * (size_t)r + (size_t)j] = Kr[(size_t)j * (size_t)r + (size_t)i] =
@@ -99,39 +102,55 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
         if ((rc = sq_dense_sym_eig(r, Kr, th, 1, err)) != SQ_OK) goto done;
         for (j = 0; j < r; j++) /* column-major: vector j */
             for (i = 0; i < r; i++) Y[(size_t)j * (size_t)r + (size_t)i] = Kr[(size_t)i * (size_t)r + (size_t)j];
-        sq_gemm(0, (int)n, r, r, 1.0, W, (int)n, Y, r, 0.0, X, (int)n);
-        /* the band's modes, ascending, at most count, with their residuals */
-        for (j = 0, m = 0, worst = 0; j < r && m < o->count; j++) {
-            const double lam = th[j], f = lam > 0 ? sqrt(lam) / (2 * SQ_PI) : 0, *x = X + (size_t)j * (size_t)n;
+        sq_gemm(0, (int)n, r, r, 1.0, C, (int)n, Y, r, 0.0, B, (int)n); /* X */
+        sq_gemm(0, (int)n, r, r, 1.0, A, (int)n, Y, r, 0.0, C, (int)n); /* K X */
+        sq_gemm(0, (int)n, r, r, 1.0, D, (int)n, Y, r, 0.0, A, (int)n); /* M X */
+        /* the band's modes, ascending, at most count, with their residuals; then the vectors above
+         * the band (guards) up to bmax in all */
+        for (j = 0, m = 0, g = 0, worst = 0; j < r; j++) {
+            const double lam = th[j], f = lam > 0 ? sqrt(lam) / (2 * SQ_PI) : 0;
+            const double *kx = C + (size_t)j * (size_t)n, *mx = A + (size_t)j * (size_t)n;
             double nr = 0, nk = 0;
-            if (f < o->f_min_hz || (o->f_max_hz > 0 && f > o->f_max_hz)) continue;
-            fe_csc_symv(sys->K, x, kx);
-            fe_csc_symv(sys->M, x, mx);
+            int above = (o->f_max_hz > 0 && f > o->f_max_hz) || m == o->count, slot;
+            if (f < o->f_min_hz) continue;
+            if (above && m + g >= bmax) break;
             for (q = 0; q < n; q++) {
                 nr += (kx[q] - lam * mx[q]) * (kx[q] - lam * mx[q]);
                 nk += kx[q] * kx[q];
             }
-            out->omega2[m] = lam;
-            out->freq_hz[m] = f;
-            out->residual[m] = nk > 0 ? sqrt(nr / nk) : sqrt(nr);
-            worst = fmax(worst, out->residual[m]);
-            memcpy(out->phi + (size_t)m * (size_t)n, x, (size_t)n * sizeof *x);
-            m++;
+            slot = m + g;
+            if (!above && g > 0) break; /* a mode of the band above a guard: not expected (ascending) */
+            out->omega2[slot] = lam;
+            out->freq_hz[slot] = f;
+            out->residual[slot] = nk > 0 ? sqrt(nr / nk) : sqrt(nr);
+            if (slot < kmax && slot < nkeep)
+                memcpy(out->phi + (size_t)slot * (size_t)n, B + (size_t)j * (size_t)n, (size_t)n * sizeof *out->phi);
+            if (above) {
+                g++;
+            } else {
+                worst = fmax(worst, out->residual[slot]);
+                m++;
+            }
         }
         out->ritz_steps = iter;
+        snprintf(msg, sizeof msg, "real modes: subspace step %d: %d modes, worst residual %.3g (accept at %.3g)", iter, m,
+                 worst, tol);
+        sq_progress_report(prog, msg, 0.0);
         if (worst <= tol) break;
         b = r < bmax ? r : bmax; /* the next step from the lowest Ritz vectors, with guards above */
-        memcpy(V, X, (size_t)n * (size_t)b * sizeof *V);
+        memcpy(A, B, (size_t)n * (size_t)b * sizeof *A);
     }
     out->n = m;
+    out->nguard = g;
     out->nfree = n;
     out->requested = o->count;
     out->converged = m;
-    if (m > 0 && worst <= tol) { /* the span holds every mode of the band: Sylvester's count */
+    *accepted = m > 0 && worst <= tol;
+    if (*accepted && o->count_check) { /* the span holds every mode of the band: Sylvester's count */
         double wc = out->omega2[m - 1] * (1 + 1e-6);
         fe_int neg;
         long below = 0;
-        if (o->f_max_hz > 0 && m < o->count && r > m) wc = pow(2 * SQ_PI * o->f_max_hz, 2); /* the band's top */
+        if (o->f_max_hz > 0 && g > 0) wc = pow(2 * SQ_PI * o->f_max_hz, 2); /* the band's top */
         for (j = 0; j < m; j++) below += out->omega2[j] < wc;
         sq_progress_report(prog, "Sturm count (CHOLMOD LDL')", 0.0);
         if ((rc = fe_chol_inertia(sys->K, sys->M, wc, &neg, err)) != SQ_OK) goto done;
@@ -148,18 +167,17 @@ done:
         F = NULL;
     }
     fe_chol_free(&F);
-    sq_free(V);
-    sq_free(MV);
-    sq_free(W);
-    sq_free(X);
+    sq_free(A);
+    sq_free(B);
+    sq_free(C);
+    sq_free(D);
     sq_free(G);
     sq_free(T);
     sq_free(Kr);
     sq_free(Y);
     sq_free(w);
     sq_free(th);
-    sq_free(kx);
-    sq_free(mx);
+    sq_free(sc);
     if (rc != SQ_OK) fe_modes_free(out);
     return rc;
 }

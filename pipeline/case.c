@@ -389,9 +389,64 @@ static void case_fill(const pl_run *c, const br_case *bc, const mbd_case *mc, co
     sq_warnings_add(&out->warn, &r->warn, "FE corner: ");
 }
 
+const char *const pl_stage_names[PL_NSTAGES] = {"vehicle and MBD", "static contact", "real modes", "complex modes",
+                                                 "sensitivities and shapes", "attribution", "files"};
+
+/* The sweep's basis for case k (pipeline.reuse): NULL for the basis case itself, for a run
+ * without one, or where the run directory has none yet; a basis.bin that cannot be used is a
+ * warning (the case solves from scratch). */
+static pl_basis *basis_for(const pl_run *c, int k, sq_warnings *warn, sq_error *err)
+{
+    char path[4200];
+    pl_basis *b;
+    sq_error e;
+    FILE *f;
+    if (!c->basis[0] || !strcmp(c->names[k], c->basis)) return NULL;
+    snprintf(path, sizeof path, "%s/basis.bin", c->out);
+    if (!(f = fopen(path, "rb"))) return NULL;
+    fclose(f);
+    if (!(b = sq_calloc(1, sizeof *b))) {
+        nomem(err);
+        return NULL;
+    }
+    sq_error_clear(&e);
+    if (pl_basis_read(path, 6 * (int64_t)c->corner.base.mesh->nn, b, &e) != SQ_OK) {
+        char msg[1024];
+        sq_warn(warn, SQ_WARN_CHECK, "sweep basis", "%s: solved from scratch", sq_error_format(&e, msg, sizeof msg));
+        sq_free(b);
+        return NULL;
+    }
+    return b;
+}
+
+/* The stages' seconds as cases/NAME/timing.csv. */
+static int timing_csv(const char *dir, const pl_case *c, sq_error *err)
+{
+    char path[4200];
+    sq_buf b;
+    int i, rc;
+    if ((rc = sq_pathf(path, sizeof path, err, "%s/timing.csv", dir)) != SQ_OK) return rc;
+    sq_buf_init(&b);
+    sq_buf_printf(&b, "stage,seconds\n");
+    for (i = 0; i < PL_NSTAGES; i++) sq_buf_printf(&b, "%s,%.3f\n", pl_stage_names[i], c->seconds[i]);
+    sq_buf_printf(&b, "started from,%s\nreal modes,%s\n", c->started_from[0] ? c->started_from : "(scratch)", c->modes_method);
+    rc = !b.failed ? sq_file_write_atomic(path, b.data, b.len, err) : nomem(err);
+    sq_buf_free(&b);
+    return rc;
+}
+
+const char *pl_case_method(int method)
+{
+    return method == 1 ? "subspace iteration from the basis" : method == 2 ? "Lanczos (the basis' subspace iteration refused)"
+                                                                           : "Lanczos";
+}
+
 int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_error *err)
 {
     char dir[4096], path[4096];
+    pl_basis *bs = NULL;
+    double t0 = sq_seconds(), seconds[PL_NSTAGES] = {0};
+    sq_warnings bwarn;
     mbd_state st;
     mbd_axle_result ar;
     br_case *bc = NULL, *rd = NULL;
@@ -436,12 +491,35 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
     if ((rc = br_write(path, bc, 1, err)) != SQ_OK) goto done;
     if ((rc = br_read(path, &rd, &nrd, err)) != SQ_OK) goto done;
     if ((rc = br_apply_to_corner(&rd[0], c->pc.side, mc ? path : c->bridge_in, &c->corner, err)) != SQ_OK) goto done;
-    stage(prog, c, k, "FE corner");
+    memset(&bwarn, 0, sizeof bwarn); /* the basis' warning, if any, for the case */
+    bs = basis_for(c, k, &bwarn, err);
+    if (!bs && err && err->status == SQ_ERR_NOMEM) { rc = SQ_ERR_NOMEM; goto done; }
+    if (bs) {
+        c->corner.start = &bs->contact;
+        c->corner.start_modes = &bs->modes;
+    }
+    seconds[0] = sq_seconds() - t0;
+    stage(prog, c, k, bs ? "FE corner (from the basis case)" : "FE corner");
     if ((rc = fe_cea_study_run(&c->corner, &r, prog, err)) != SQ_OK) goto done;
     if ((rc = br_knuckle_deflection(c->corner.base.mesh, r.contact.u, defl, err)) != SQ_OK) goto done;
     if (c->pc.attribution && reference_of(c, name) >= 0) stage(prog, c, k, "attribution against the reference");
+    t0 = sq_seconds();
     if ((rc = attribute(c, dir, &rd[0], &r, ca, prog, err)) != SQ_OK) goto done;
+    seconds[5] = sq_seconds() - t0;
+    t0 = sq_seconds();
+    c->corner.start = NULL;
+    c->corner.start_modes = NULL;
     case_fill(c, &rd[0], mc, &st, &ar, &r, defl, ca, out);
+    sq_warnings_add(&out->warn, &bwarn, "");
+    if (bs) snprintf(out->started_from, sizeof out->started_from, "%s", bs->name);
+    snprintf(out->modes_method, sizeof out->modes_method, "%s", pl_case_method(r.modes_method));
+    out->ritz_residual = r.ritz_residual;
+    out->ritz_steps = r.ritz_steps;
+    out->contact_iterations = r.contact.iterations;
+    if (c->basis[0] && !strcmp(name, c->basis)) { /* the sweep's basis, before the case file says it is done */
+        if ((rc = sq_pathf(path, sizeof path, err, "%s/basis.bin", c->out)) != SQ_OK) goto done;
+        if ((rc = pl_basis_write(path, name, &r, err)) != SQ_OK) goto done;
+    }
     if (mc) { /* the corner mesh is made with its own dimensions: its piston against the vehicle's */
         double d = 1e-3 * c->cfg.veh.front_piston_diameter_mm;
         double want = c->corner.pressure_MPa * 1e6 * SQ_PI * d * d / 4;
@@ -454,9 +532,17 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
     pl_case_json(out, &cj);
     if (!sq_json_text(&j) || !sq_json_text(&cj)) { rc = nomem(err); goto done; }
     if ((rc = pl_cea_outputs(dir, &c->corner, &r, sq_json_text(&j), err)) != SQ_OK) goto done;
+    seconds[6] = sq_seconds() - t0;
+    memcpy(out->seconds, seconds, sizeof seconds);
+    memcpy(out->seconds + 1, r.seconds, sizeof r.seconds);
+    if ((rc = timing_csv(dir, out, err)) != SQ_OK) goto done;
     if ((rc = sq_pathf(path, sizeof path, err, "%s/case.json", dir)) != SQ_OK) goto done;
     rc = sq_file_write_atomic(path, sq_json_text(&cj), strlen(sq_json_text(&cj)), err);
 done:
+    c->corner.start = NULL;
+    c->corner.start_modes = NULL;
+    if (bs) pl_basis_free(bs);
+    sq_free(bs);
     out->attr_full = NULL; /* freed below */
     out->corner = NULL;
     sq_json_free(&j);

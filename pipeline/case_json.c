@@ -153,6 +153,15 @@ void pl_case_json(const pl_case *c, sq_json *j)
     sq_json_num(j, "clamp_force_N", c->clamp_force);
     sq_json_int(j, "real_modes", c->real_modes);
     sq_json_num(j, "real_modes_max_hz", c->real_modes_max_hz);
+    sq_json_object_begin(j, "solution"); /* how the corner was solved (pipeline.reuse) */
+    sq_json_str(j, "started_from", c->started_from);
+    sq_json_str(j, "real_modes_method", c->modes_method);
+    if (c->ritz_steps > 0) {
+        sq_json_int(j, "subspace_steps", c->ritz_steps);
+        sq_json_num(j, "subspace_worst_residual", c->ritz_residual);
+    }
+    sq_json_int(j, "contact_iterations", c->contact_iterations);
+    sq_json_object_end(j);
     pl_pads_json(j, c->pad, c->npads);
     pl_joints_json(j, c->joint, c->njoints);
     sq_json_object_begin(j, "knuckle_deflection_rad");
@@ -307,6 +316,13 @@ int pl_case_read(const char *casedir, pl_case *c, sq_error *err)
     c->clamp_force = num(root, "clamp_force_N", NAN);
     c->real_modes = (int)num(root, "real_modes", 0);
     c->real_modes_max_hz = num(root, "real_modes_max_hz", NAN);
+    if ((a = sq_node_get(root, "solution")) != NULL) {
+        text(a, "started_from", c->started_from, sizeof c->started_from, "");
+        text(a, "real_modes_method", c->modes_method, sizeof c->modes_method, "");
+        c->ritz_steps = (int)num(a, "subspace_steps", 0);
+        c->ritz_residual = num(a, "subspace_worst_residual", 0);
+        c->contact_iterations = (int)num(a, "contact_iterations", 0);
+    }
     a = sq_node_get(root, "pads");
     c->npads = seq_len(a, PL_MAX_PADS);
     for (p = 0; p < c->npads; p++) {

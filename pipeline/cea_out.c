@@ -44,6 +44,12 @@ void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
     }
     sq_json_int(j, "contact_iterations", r->contact.iterations);
     sq_json_int(j, "contact_factorisations", r->contact.factorisations);
+    sq_json_bool(j, "contact_started_from_basis", r->contact_started);
+    sq_json_str(j, "real_modes_method", pl_case_method(r->modes_method));
+    if (r->ritz_steps > 0) {
+        sq_json_int(j, "subspace_steps", r->ritz_steps);
+        sq_json_num(j, "subspace_worst_residual", r->ritz_residual);
+    }
     sq_json_str(j, "contact_law", s->law_curve ? "curve" : "linear");
     if (r->nsparam > 0) { /* what the modes' "sensitivities" are with respect to, and what they leave out */
         pl_sparam sp[PL_MAX_SPARAM];

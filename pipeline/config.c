@@ -30,6 +30,10 @@ static const sq_key keys[] = {
      NULL, NULL, "each input of a case alone on the reference case's state (attribution.csv)"},
     {"pipeline.reference_case", SQ_T_STR, "", 0, 0, 0, P(reference_case), 0, 0, 0, NULL,
      NULL, NULL, "the case the others are compared with (absent: the first straight case of the same loads)"},
+    {"pipeline.reuse", SQ_T_BOOL, "", 0, 0, 0, P(reuse), 0, 0, 0, "true", NULL, NULL,
+     "the cases of a run start from its basis case's solution (the reference case, else the first straight one): the "
+     "static step from its contact state, the real modes by subspace iteration from its modes (accepted by "
+     "corner.cea.ritz_tol, else Lanczos); results agree with solving each case alone within the solvers' tolerances"},
     {"pipeline.squeal_band_hz", SQ_T_VEC, "Hz", 0, 1e6, 0, P(squeal_band_hz),
      P(n_band), 2, 2, "[3189, 3389]", NULL, NULL,
      "measured squeal band (seed 001: 3289 Hz +- 100 Hz)"},

@@ -19,6 +19,11 @@
 
 #define PL_CASE_FORMAT "squeal.case/1"
 #define PL_MAX_PADS 4
+/* a case's stages timed (timing.csv): the vehicle model and MBD, the static contact, the real
+ * modes, the complex modes (with energies), the sensitivities and complex shapes, the
+ * attribution, the files */
+#define PL_NSTAGES 7
+extern const char *const pl_stage_names[PL_NSTAGES];
 #define PL_MAX_MU 16
 #define PL_MAX_UNSTABLE 64
 #define PL_MAX_PARTS 40
@@ -39,6 +44,7 @@ typedef struct pl_config {
     char *corner_geo;         /* the corner recipe (Gmsh .geo) */
     int attribution;          /* each input of a case alone on its reference's state */
     char *reference_case;     /* the straight case the others are set against ("": automatic) */
+    int reuse;                /* every case starts from the basis case's solution (basis.c) */
 } pl_config;
 
 extern const sq_schema pl_schema; /* keys "pipeline.*" of the vehicle config */
@@ -124,6 +130,15 @@ typedef struct pl_case {
     int have_wheel;
     char wheel_coupling[32];
     double wheel_F[3], wheel_M[3];
+    /* how the FE corner was solved: the basis case it started from ("": from scratch), the real
+     * modes' method (pl_case_method), the subspace iteration's worst residual and steps, the
+     * contact iterations; the stages' wall-clock seconds (timing.csv, not the case file: a
+     * case's numbers are the same whichever process runs it) */
+    char started_from[64];
+    char modes_method[48];
+    double ritz_residual;
+    int ritz_steps, contact_iterations;
+    double seconds[PL_NSTAGES];
     /* the FE corner's results */
     int dof, real_modes;
     double clamp_force, real_modes_max_hz;
@@ -196,6 +211,8 @@ typedef struct pl_run {
     int ncases;                    /* the selected cases, in the configuration's order */
     const char *names[MBD_MAX_CASES];
     int idx[MBD_MAX_CASES];
+    char basis[64];                /* the sweep's basis case (pipeline.reuse; of the configured
+                                    * cases, whether selected or not; "": none) */
 } pl_run;
 
 typedef struct pl_open_opts {
@@ -225,6 +242,12 @@ int pl_run_sets(const pl_run *r, const char **sets, int *n, int max, char bufs[2
  * corner, attribution, the case's outputs in out/cases/NAME/ and last its case.json (atomic);
  * c receives the result. */
 int pl_case_run(pl_run *r, int k, pl_case *c, const sq_progress *prog, sq_error *err);
+/* The index of the sweep's basis case among the selected cases (-1: not selected, or none). With
+ * pipeline.reuse it runs first: it writes out/basis.bin, every other case starts from it (a case
+ * whose run directory has no basis.bin solves from scratch). */
+int pl_basis_index(const pl_run *r);
+/* The real modes' method of a case (fe_cea_run.modes_method) in words. */
+const char *pl_case_method(int method);
 
 /* ---- outputs -------------------------------------------------------------------------------- */
 /* The outputs of one CEA run into dir (cea.json with the json text given, tables, pressure

@@ -4,6 +4,7 @@
 #include "pl.h"
 
 #include <math.h>
+#include <stdint.h>
 
 /* A growing mode, as the CEA flags it (fe_cea_mode.unstable): Re(lambda) > 1e-9 |lambda|, so a
  * neutral mode's round-off (1e-13 1/s) is not growth. */
@@ -36,5 +37,17 @@ void pl_sparams_json(sq_json *j, const pl_sparam *sp, int n);
  * (modes_shapes.bin): report_modes.csv in dir, and into h the seed's squeal criterion for case
  * sc -- its modes unstable that are stable (or absent) in the reference ref. */
 int pl_report_modes(const char *dir, const pl_case *rows, int n, int ref, int sc, sq_buf *h, sq_error *err);
+
+/* A sweep's basis (basis.c, pipeline.reuse): the basis case's static state and real modes. */
+typedef struct pl_basis {
+    char name[64];                 /* the case it is of */
+    fe_contact_result contact;     /* u [nfull], active [np], np: a static step's start */
+    fe_modes modes;                /* its modes and the guards above the band */
+} pl_basis;
+/* basis.bin at path of case name's run r; the same read back (nfull: the corner's 6 x nodes,
+ * else an error naming the file). */
+int pl_basis_write(const char *path, const char *name, const fe_cea_run *r, sq_error *err);
+int pl_basis_read(const char *path, int64_t nfull, pl_basis *b, sq_error *err);
+void pl_basis_free(pl_basis *b);
 
 #endif

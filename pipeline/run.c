@@ -56,7 +56,29 @@ static int select_cases(pl_run *r, const pl_open_opts *o, sq_error *err)
             return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, "pipeline.reference_case", r->pc.reference_case,
                                 "the name of a load case", "no such case");
     }
+    /* the sweep's basis: the reference case, else the first straight one, else the first; of the
+     * configured cases, so that a worker given one case knows it too */
+    r->basis[0] = '\0';
+    if (r->pc.reuse && ncand > 1) {
+        int b = 0;
+        if (r->pc.reference_case && *r->pc.reference_case) {
+            for (i = 0; i < ncand; i++)
+                if (!strcmp(case_name(r, i), r->pc.reference_case)) b = i;
+        } else {
+            for (i = ncand - 1; i >= 0; i--)
+                if ((r->given ? r->given[i].steering_wheel_angle_deg : r->cfg.cases[i].steering_wheel_angle_deg) == 0) b = i;
+        }
+        snprintf(r->basis, sizeof r->basis, "%s", case_name(r, b));
+    }
     return SQ_OK;
+}
+
+int pl_basis_index(const pl_run *r)
+{
+    int i;
+    for (i = 0; r->basis[0] && i < r->ncases; i++)
+        if (!strcmp(r->names[i], r->basis)) return i;
+    return -1;
 }
 
 /* One knuckle in both models: the MBD takes the FE knuckle's condensed stiffness. */
