@@ -356,10 +356,11 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
                         double *sigma, const sq_progress *prog, sq_error *err);
 void fe_modes_free(fe_modes *md);
 /* The modes of sys from an earlier solution prev of a nearby model on the same DOFs (fe/modes_ritz.c:
- * Rayleigh-Ritz on prev's modes and one block inverse-iteration step from them): *accepted 1 when
- * every mode's residual is at most tol and the Sturm count at the band's top equals the modes
- * found (out then stands for fe_modes_solve's, its count_* filled); 0 otherwise (out holds the
- * Ritz pairs for the record; solve afresh). The factor of K - sigma M as fe_modes_solve_keep. */
+ * subspace iteration from prev's modes and its guards above the band, Rayleigh-Ritz on
+ * [X, (K - sigma M)^-1 M X], at most 8 steps): *accepted 1 when every mode's residual is at most
+ * tol and, with o->count_check, the Sturm count at the band's top equals the modes found (out then
+ * stands for fe_modes_solve's, with its own guards); 0 otherwise (out holds the Ritz pairs for the
+ * record; solve afresh). The factor of K - sigma M as fe_modes_solve_keep. */
 int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *prev, double tol, fe_modes *out,
                   int *accepted, struct fe_chol **factor, double *sigma, const sq_progress *prog, sq_error *err);
 

@@ -1,10 +1,13 @@
 /* modes_ritz.c: real modes from an earlier solution of a nearby model (the next case of a sweep,
  * whose contact and joint stiffness moved a little): Rayleigh-Ritz on
- * V = [Phi0, (K - sigma M)^-1 M Phi0], the earlier modes and one block inverse-iteration step
- * from them (one multi-column solve through the factor, BLAS-3, where Lanczos streams the factor
- * once per vector). Accepted only when every mode's residual ||K x - w^2 M x|| / ||K x|| is at
- * most tol and Sylvester's inertia of K - w_c^2 M at the top of the band counts exactly the modes
- * found below it (no mode of the band outside the span); else the caller solves afresh. */
+ * V = [Phi0, (K - sigma M)^-1 M Phi0], the earlier modes with the guards above their band and one
+ * block inverse-iteration step from them (one multi-column solve through the factor, BLAS-3, where
+ * Lanczos streams the factor once per vector; the sparse products a block at a time, the
+ * residuals from the Rayleigh-Ritz products), repeated from the lowest Ritz vectors. Accepted
+ * only when every mode's residual ||K x - w^2 M x|| / ||K x|| is at most tol and, with
+ * count_check, Sylvester's inertia of K - w_c^2 M at the top of the band counts exactly the modes
+ * found below it (no mode of the band outside the span); else the caller solves afresh. A mode
+ * that enters the band from above starts near a guard. */
 #include "fe.h"
 
 #include <math.h>

@@ -773,6 +773,7 @@ Test(fe_modes, a_nearby_models_modes_by_subspace_iteration_or_refused, .timeout 
     cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", b, 5, &sb, &e), SQ_OK, "%s",
                  sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(fe_cea_study_run(&sb, &rb, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    sb.modes.count_check = 1; /* the Sturm count proves the band complete */
     cr_assert_eq(fe_modes_ritz(&rb.contact.sys, &sb.modes, &ra.modes, 1e-4, &rz, &acc, NULL, NULL, NULL, &e), SQ_OK, "%s",
                  sq_error_format(&e, msg, sizeof msg));
     cr_expect_eq(rz.n, rb.modes.n, "subspace iteration %d modes, Lanczos %d", rz.n, rb.modes.n);
@@ -790,6 +791,7 @@ Test(fe_modes, a_nearby_models_modes_by_subspace_iteration_or_refused, .timeout 
     fe_modes_free(&rz);
     half = ra.modes; /* the earlier solution's lower half only */
     half.n = ra.modes.n / 2;
+    half.nguard = 0;
     cr_assert_eq(fe_modes_ritz(&rb.contact.sys, &sb.modes, &half, 1e-4, &rz, &acc, NULL, NULL, NULL, &e), SQ_OK);
     cr_expect(!acc, "accepted %d modes from %d earlier ones (worst residual %g)", rz.n, half.n, rz.n ? rz.residual[rz.n - 1] : 0);
     fe_modes_free(&rz);

@@ -1,6 +1,7 @@
 /* test_sweep.c: a sweep's case started from its basis case (pipeline.reuse: the static step from
  * the basis' contact state, the real modes by subspace iteration from its modes) against the same
- * case solved from scratch, on the default brake corner (coarse mesh). */
+ * case solved from scratch, on the default brake corner (coarse mesh; the band to 10 kHz for the
+ * check's time). */
 #include <criterion/criterion.h>
 #include <math.h>
 #include <stdio.h>
@@ -12,12 +13,12 @@
 
 static void load(fe_cea_study *s, const char *pressure)
 {
-    const char *sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.mu=[0.3, 0.45]", "cea.modes=170",
-                          "output.vtu_modes=0", pressure};
+    const char *sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.mu=[0.3, 0.45]", "cea.modes=120",
+                          "cea.f_max_hz=10000", "output.vtu_modes=0", pressure};
     sq_error e;
     char msg[512];
     sq_error_clear(&e);
-    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 5, s, &e), SQ_OK, "%s",
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 6, s, &e), SQ_OK, "%s",
                  sq_error_format(&e, msg, sizeof msg));
 }
 
