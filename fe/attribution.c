@@ -151,8 +151,13 @@ int fe_cea_attribution(fe_cea_study *s, const fe_cea_inputs *ref, const fe_cea_i
                             cur->nconn, s->nconn);
     sq_progress_report(prog, "attribution", 0.0);
     fe_cea_inputs_set(s, ref);
-    /* from a sweep's basis (the reference case's own state, when it is the basis), else the case's */
-    rc = fe_cea_study_static(s, &r0, s->start ? s->start : full ? &full->contact : NULL, 0, &reuse, NULL, err);
+    if (s->start && s->start_bearing && s->start_bearing->have) { /* a sweep's basis, the reference itself: its
+                                                                      * state and hub-unit linearisation */
+        fe_cea_bearing_set(s, s->start_bearing);
+        rc = fe_cea_study_static_as_is(s, &r0, s->start, 0, &reuse, NULL, err);
+    } else { /* from a sweep's basis, else the case's own state */
+        rc = fe_cea_study_static(s, &r0, s->start ? s->start : full ? &full->contact : NULL, 0, &reuse, NULL, err);
+    }
     if (rc != SQ_OK) {
         fe_contact_reuse_free(&reuse);
         fe_cea_inputs_set(s, cur);

@@ -214,6 +214,32 @@ int fe_cea_apply_bearing(fe_cea_study *s, const sq_doc *doc, sq_error *err)
 
 /* bearing.at_operating_load: the connector back at the preload tangent, no load of its own (each
  * static step starts there, so its result does not depend on the one before). */
+void fe_cea_bearing_get(const fe_cea_study *s, fe_cea_bearing_lin *b)
+{
+    const fe_mesh *m = s->base.mesh;
+    memset(b, 0, sizeof *b);
+    if (!(s->bearing_model && s->bearing_at_load) || s->bearing_elem < 0) return;
+    b->have = 1;
+    memcpy(b->K6, m->prop[m->esec[s->bearing_elem]].K6, sizeof b->K6);
+    memcpy(b->lin, s->bearing_lin, sizeof b->lin);
+    memcpy(b->p, s->bearing_p, sizeof b->p);
+    memcpy(b->load, s->bearing_load, sizeof b->load);
+    b->state = s->bearing_state;
+    b->passes = s->bearing_passes;
+}
+
+void fe_cea_bearing_set(fe_cea_study *s, const fe_cea_bearing_lin *b)
+{
+    fe_mesh *m = s->base.mesh;
+    if (!b->have || !(s->bearing_model && s->bearing_at_load) || s->bearing_elem < 0) return;
+    memcpy(m->prop[m->esec[s->bearing_elem]].K6, b->K6, sizeof b->K6);
+    memcpy(s->bearing_lin, b->lin, sizeof s->bearing_lin);
+    memcpy(s->bearing_p, b->p, sizeof s->bearing_p);
+    memcpy(s->bearing_load, b->load, sizeof s->bearing_load);
+    s->bearing_state = b->state;
+    s->bearing_passes = b->passes;
+}
+
 void fe_cea_bearing_reset(fe_cea_study *s)
 {
     fe_mesh *m = s->base.mesh;

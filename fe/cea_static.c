@@ -344,6 +344,18 @@ done:
     return rc;
 }
 
+int fe_cea_study_static_as_is(fe_cea_study *s, fe_cea_run *out, const fe_contact_result *start, int with_mass,
+                              fe_contact_reuse *reuse, const sq_progress *prog, sq_error *err)
+{
+    int rc = static_once(s, out, start, with_mass, reuse, prog, err);
+    if (rc == SQ_OK && s->bearing_model && s->bearing_at_load) {
+        out->bearing_passes = s->bearing_passes;
+        memcpy(out->bearing_load, s->bearing_load, sizeof out->bearing_load);
+        out->bearing_state = s->bearing_state;
+    }
+    return rc;
+}
+
 /* The static step; with bearing.at_operating_load, Newton on the hub unit: each solve has the
  * connector linearised at the last solve's hub motion (fe_cea_bearing_linearise; the first time
  * about the balls' equilibrium with the load the linear connector carried), until a solve moves

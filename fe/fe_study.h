@@ -192,7 +192,22 @@ typedef struct fe_cea_study {
     const fe_contact_result *start;
     const fe_modes *start_modes;
     double ritz_tol;
+    /* the hub unit where the start's static step linearised it (bearing.at_operating_load; NULL
+     * or !have: none): the attribution's reference on the start's own state takes it as it is
+     * instead of Newton from the preload (the start is the reference case in a sweep) */
+    const struct fe_cea_bearing_lin *start_bearing;
 } fe_cea_study;
+
+/* bearing.at_operating_load: the connector's linearisation a static step ended with */
+typedef struct fe_cea_bearing_lin {
+    int have;
+    double K6[36], lin[6], p[6], load[6];
+    fe_bearing_op state;
+    int passes;
+} fe_cea_bearing_lin;
+/* The study's current linearisation into b (have 0 without bearing.at_operating_load), and back. */
+void fe_cea_bearing_get(const fe_cea_study *s, fe_cea_bearing_lin *b);
+void fe_cea_bearing_set(fe_cea_study *s, const fe_cea_bearing_lin *b);
 
 /* One unstable complex mode's energies (energy.element_sets; fe/cea_energy.c). */
 #define FE_MAX_ESETS 16
@@ -306,6 +321,9 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
  * out->contact.sys gets M with_mass. */
 int fe_cea_study_static(fe_cea_study *s, fe_cea_run *out, const fe_contact_result *start, int with_mass,
                         fe_contact_reuse *reuse, const sq_progress *prog, sq_error *err);
+/* The same with the hub unit's connector as it stands (no Newton on bearing.at_operating_load). */
+int fe_cea_study_static_as_is(fe_cea_study *s, fe_cea_run *out, const fe_contact_result *start, int with_mass,
+                              fe_contact_reuse *reuse, const sq_progress *prog, sq_error *err);
 /* Point x in pad p's plane: tangential (sliding) and radial coordinates about the disc axis, in
  * the frame through the pad face's area centroid, mm. */
 void fe_cea_pad_plane(const fe_cea_study *s, const fe_cea_run *r, int p, const double *x, double *t, double *rad);

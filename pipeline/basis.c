@@ -10,6 +10,8 @@
  *   "squeal.basis/1\n\0"               16 bytes
  *   char[64] the basis case's name
  *   int64 nfull, int64 np, int64 nfree, int32 modes, int32 guards
+ *   fe_cea_bearing_lin (the hub unit's linearisation, this build's layout: a file for the
+ *   processes of one run, not for keeping)
  *   nfull x float64 displacements, np x uint8 active, (modes + guards) x float64 omega^2,
  *   (modes + guards) x nfree x float64 shapes (M-orthonormal, column by column) */
 #include "pl_impl.h"
@@ -22,7 +24,7 @@
 
 static const char magic[16] = "squeal.basis/1\n";
 
-int pl_basis_write(const char *path, const char *name, const fe_cea_run *r, sq_error *err)
+int pl_basis_write(const char *path, const char *name, const fe_cea_run *r, const fe_cea_bearing_lin *bl, sq_error *err)
 {
     char tmp[4200], nm[64];
     FILE *f;
@@ -36,7 +38,7 @@ int pl_basis_write(const char *path, const char *name, const fe_cea_run *r, sq_e
     if (!(f = fopen(tmp, "wb"))) return sq_error_set(err, SQ_ERR_IO, tmp, 0, 0, NULL, NULL, NULL, "%s", strerror(errno));
     ok = fwrite(magic, 1, 16, f) == 16 && fwrite(nm, 1, 64, f) == 64 && fwrite(&nfull, 8, 1, f) == 1 &&
          fwrite(&np, 8, 1, f) == 1 && fwrite(&nfree, 8, 1, f) == 1 && fwrite(&nm_, 4, 1, f) == 1 &&
-         fwrite(&ng, 4, 1, f) == 1;
+         fwrite(&ng, 4, 1, f) == 1 && fwrite(bl, sizeof *bl, 1, f) == 1;
     ok = ok && fwrite(r->contact.u, 8, (size_t)nfull, f) == (size_t)nfull;
     ok = ok && fwrite(r->contact.active, 1, (size_t)np, f) == (size_t)np;
     ok = ok && fwrite(r->modes.omega2, 8, cols, f) == cols;
@@ -75,7 +77,8 @@ int pl_basis_read(const char *path, int64_t nfull_want, pl_basis *b, sq_error *e
     if (!f) return sq_error_set(err, SQ_ERR_IO, path, 0, 0, NULL, NULL, NULL, "%s", strerror(errno));
     if (fread(head, 1, 16, f) != 16 || memcmp(head, magic, 16)) { rc = bad(err, path, "no squeal.basis/1 header"); goto done; }
     if (fread(b->name, 1, 64, f) != 64 || fread(&nfull, 8, 1, f) != 1 || fread(&np, 8, 1, f) != 1 ||
-        fread(&nfree, 8, 1, f) != 1 || fread(&nm, 4, 1, f) != 1 || fread(&ng, 4, 1, f) != 1) {
+        fread(&nfree, 8, 1, f) != 1 || fread(&nm, 4, 1, f) != 1 || fread(&ng, 4, 1, f) != 1 ||
+        fread(&b->bearing, sizeof b->bearing, 1, f) != 1) {
         rc = bad(err, path, "short header");
         goto done;
     }

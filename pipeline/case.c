@@ -419,17 +419,22 @@ static pl_basis *basis_for(const pl_run *c, int k, sq_warnings *warn, sq_error *
     return b;
 }
 
-/* The stages' seconds as cases/NAME/timing.csv. */
+/* The stages' wall-clock seconds as cases/NAME/timing.csv (how the corner was solved: the case
+ * file's "solution"). */
 static int timing_csv(const char *dir, const pl_case *c, sq_error *err)
 {
     char path[4200];
     sq_buf b;
+    double total = 0;
     int i, rc;
     if ((rc = sq_pathf(path, sizeof path, err, "%s/timing.csv", dir)) != SQ_OK) return rc;
     sq_buf_init(&b);
     sq_buf_printf(&b, "stage,seconds\n");
-    for (i = 0; i < PL_NSTAGES; i++) sq_buf_printf(&b, "%s,%.3f\n", pl_stage_names[i], c->seconds[i]);
-    sq_buf_printf(&b, "started from,%s\nreal modes,%s\n", c->started_from[0] ? c->started_from : "(scratch)", c->modes_method);
+    for (i = 0; i < PL_NSTAGES; i++) {
+        sq_buf_printf(&b, "%s,%.3f\n", pl_stage_names[i], c->seconds[i]);
+        total += c->seconds[i];
+    }
+    sq_buf_printf(&b, "total,%.3f\n", total);
     rc = !b.failed ? sq_file_write_atomic(path, b.data, b.len, err) : nomem(err);
     sq_buf_free(&b);
     return rc;
@@ -445,6 +450,7 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
 {
     char dir[4096], path[4096];
     pl_basis *bs = NULL;
+    fe_cea_bearing_lin bl;
     double t0 = sq_seconds(), seconds[PL_NSTAGES] = {0};
     sq_warnings bwarn;
     mbd_state st;
@@ -495,12 +501,17 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
     bs = basis_for(c, k, &bwarn, err);
     if (!bs && err && err->status == SQ_ERR_NOMEM) { rc = SQ_ERR_NOMEM; goto done; }
     if (bs) {
+        int ref = reference_of(c, name);
         c->corner.start = &bs->contact;
         c->corner.start_modes = &bs->modes;
+        /* the attribution's reference is the basis case: its hub unit as that case left it */
+        if (ref >= 0 && !strcmp(c->given ? c->given[ref].name : c->cfg.cases[ref].name, bs->name))
+            c->corner.start_bearing = &bs->bearing;
     }
     seconds[0] = sq_seconds() - t0;
     stage(prog, c, k, bs ? "FE corner (from the basis case)" : "FE corner");
     if ((rc = fe_cea_study_run(&c->corner, &r, prog, err)) != SQ_OK) goto done;
+    fe_cea_bearing_get(&c->corner, &bl); /* as the static step left it (the attribution moves it) */
     if ((rc = br_knuckle_deflection(c->corner.base.mesh, r.contact.u, defl, err)) != SQ_OK) goto done;
     if (c->pc.attribution && reference_of(c, name) >= 0) stage(prog, c, k, "attribution against the reference");
     t0 = sq_seconds();
@@ -509,6 +520,7 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
     t0 = sq_seconds();
     c->corner.start = NULL;
     c->corner.start_modes = NULL;
+    c->corner.start_bearing = NULL;
     case_fill(c, &rd[0], mc, &st, &ar, &r, defl, ca, out);
     sq_warnings_add(&out->warn, &bwarn, "");
     if (bs) snprintf(out->started_from, sizeof out->started_from, "%s", bs->name);
@@ -518,7 +530,7 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
     out->contact_iterations = r.contact.iterations;
     if (c->basis[0] && !strcmp(name, c->basis)) { /* the sweep's basis, before the case file says it is done */
         if ((rc = sq_pathf(path, sizeof path, err, "%s/basis.bin", c->out)) != SQ_OK) goto done;
-        if ((rc = pl_basis_write(path, name, &r, err)) != SQ_OK) goto done;
+        if ((rc = pl_basis_write(path, name, &r, &bl, err)) != SQ_OK) goto done;
     }
     if (mc) { /* the corner mesh is made with its own dimensions: its piston against the vehicle's */
         double d = 1e-3 * c->cfg.veh.front_piston_diameter_mm;
@@ -541,6 +553,7 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
 done:
     c->corner.start = NULL;
     c->corner.start_modes = NULL;
+    c->corner.start_bearing = NULL;
     if (bs) pl_basis_free(bs);
     sq_free(bs);
     out->attr_full = NULL; /* freed below */

@@ -43,10 +43,11 @@ typedef struct pl_basis {
     char name[64];                 /* the case it is of */
     fe_contact_result contact;     /* u [nfull], active [np], np: a static step's start */
     fe_modes modes;                /* its modes and the guards above the band */
+    fe_cea_bearing_lin bearing;    /* where its static step linearised the hub unit */
 } pl_basis;
 /* basis.bin at path of case name's run r; the same read back (nfull: the corner's 6 x nodes,
  * else an error naming the file). */
-int pl_basis_write(const char *path, const char *name, const fe_cea_run *r, sq_error *err);
+int pl_basis_write(const char *path, const char *name, const fe_cea_run *r, const fe_cea_bearing_lin *bl, sq_error *err);
 int pl_basis_read(const char *path, int64_t nfull, pl_basis *b, sq_error *err);
 void pl_basis_free(pl_basis *b);
 

@@ -6,10 +6,12 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "fe/fe.h"
 #include "fe/fe_study.h"
 #include "helpers.h"
+#include "pipeline/pl_impl.h"
 
 static void load(fe_cea_study *s, const char *pressure)
 {
@@ -112,4 +114,70 @@ Test(sweep, a_case_from_its_basis_gives_the_unstable_modes_of_its_solve_from_scr
     fe_cea_run_free(&rb1);
     fe_cea_study_free(&sa);
     fe_cea_study_free(&sb);
+}
+
+/* basis.bin (squeal.basis/1) reads back what was written, bit for bit; a file cut short, one of
+ * another corner (other DOF count) or not a basis at all is an error naming the file. */
+Test(sweep, the_basis_file_reads_back_and_a_broken_one_is_refused)
+{
+    fe_cea_run r;
+    fe_dofmap map;
+    fe_cea_bearing_lin bl;
+    pl_basis b;
+    sq_error e;
+    char d[4096], path[4200], msg[1024];
+    double u[12], om[3] = {1e4, 4e4, 9e6}, phi[3 * 5];
+    unsigned char act[2] = {1, 0};
+    FILE *f;
+    long len;
+    int i;
+    memset(&r, 0, sizeof r);
+    memset(&map, 0, sizeof map);
+    memset(&bl, 0, sizeof bl);
+    for (i = 0; i < 12; i++) u[i] = 1e-6 * (i + 1) / 3.0;
+    for (i = 0; i < 15; i++) phi[i] = sin(i + 0.5);
+    map.nfull = 12;
+    r.dofs = &map;
+    r.contact.u = u;
+    r.contact.active = act;
+    r.contact.np = 2;
+    r.modes.n = 2;
+    r.modes.nguard = 1;
+    r.modes.nfree = 5;
+    r.modes.omega2 = om;
+    r.modes.phi = phi;
+    bl.have = 1;
+    bl.K6[7] = 3.25e8;
+    cr_assert(th_tmpdir("basis", d));
+    snprintf(path, sizeof path, "%s/basis.bin", d);
+    sq_error_clear(&e);
+    cr_assert_eq(pl_basis_write(path, "straight", &r, &bl, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(pl_basis_read(path, 12, &b, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_expect_str_eq(b.name, "straight");
+    cr_expect_eq(b.contact.np, 2);
+    cr_expect(!memcmp(b.contact.u, u, sizeof u) && !memcmp(b.contact.active, act, 2));
+    cr_expect_eq(b.modes.n, 2);
+    cr_expect_eq(b.modes.nguard, 1);
+    cr_expect(!memcmp(b.modes.omega2, om, sizeof om) && !memcmp(b.modes.phi, phi, sizeof phi));
+    cr_expect(fabs(b.modes.freq_hz[1] - 200 / (2 * 3.14159265358979)) < 1e-12);
+    cr_expect(b.bearing.have && b.bearing.K6[7] == 3.25e8);
+    pl_basis_free(&b);
+    /* another corner */
+    cr_expect_neq(pl_basis_read(path, 18, &b, &e), SQ_OK);
+    cr_expect(strstr(e.file, "basis.bin") && strstr(e.what, "not of this corner"), "%s", sq_error_format(&e, msg, sizeof msg));
+    /* cut short */
+    f = fopen(path, "rb+");
+    cr_assert(f);
+    fseek(f, 0, SEEK_END);
+    len = ftell(f);
+    fclose(f);
+    cr_assert_eq(truncate(path, len - 8), 0);
+    sq_error_clear(&e);
+    cr_expect_neq(pl_basis_read(path, 12, &b, &e), SQ_OK);
+    cr_expect(strstr(e.what, "not a complete squeal.basis/1 file"), "%s", sq_error_format(&e, msg, sizeof msg));
+    /* not a basis */
+    th_write(d, "basis.bin", "format squeal.case/1\n");
+    sq_error_clear(&e);
+    cr_expect_neq(pl_basis_read(path, 12, &b, &e), SQ_OK);
+    cr_expect(strstr(e.what, "header"), "%s", sq_error_format(&e, msg, sizeof msg));
 }
