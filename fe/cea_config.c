@@ -128,7 +128,7 @@ static const sq_key keys[] = {
      "to take longer is an error before they start (0: no limit)"},
     {"cea.count_check", SQ_T_BOOL, "", 0, 0, 0, C(modes.count_check), 0, 0, 0, "false", NULL, NULL,
      "prove the real basis complete by a Sturm count (an extra LDL' factorisation of the pressed corner)"},
-    {"cea.ritz_tol", SQ_T_NUM, "-", 0, 1, 0, C(ritz_tol), 0, 0, 0, "1e-2", NULL, NULL,
+    {"cea.ritz_tol", SQ_T_NUM, "-", 0, 1, 0, C(ritz_tol), 0, 0, 0, "1e-3", NULL, NULL,
      "a sweep's case that starts from its basis case (pipeline.reuse) takes the real modes by subspace iteration "
      "from the basis' modes when every mode's relative residual ||K x - w^2 M x|| / ||K x|| is at most this (else "
      "Lanczos afresh; 0: always Lanczos)"},

@@ -36,7 +36,7 @@ static void run(fe_cea_study *s, fe_cea_run *r)
  * corner at 1.0 MPa, the case the corner at 1.6 MPa (more of each pad closes, the interface's
  * stiffness moves with the pressure). From the basis the case's static state equals the one from
  * scratch to the contact solver's tolerance (Sq, normal force to 1e-6), its real modes are
- * accepted by the subspace iteration (cea.ritz_tol 1e-2), and every unstable mode of the solve
+ * accepted by the subspace iteration (cea.ritz_tol), and every unstable mode of the solve
  * from scratch is there: frequency within 0.1 %, real part within 1 % or 1 1/s (the issue's
  * rule); the unstable sets have the same size at every mu, the strongest mode's sensitivity to mu
  * agrees to 1 %, and the warm static step takes fewer iterations. */
@@ -58,7 +58,7 @@ Test(sweep, a_case_from_its_basis_gives_the_unstable_modes_of_its_solve_from_scr
     cr_assert_eq(rb1.modes_method, 1, "the subspace iteration was refused: worst residual %g after %d steps",
                  rb1.ritz_residual, rb1.ritz_steps);
     cr_expect(rb1.contact_started);
-    cr_expect(rb1.ritz_residual <= 1e-2, "worst residual %g", rb1.ritz_residual);
+    cr_expect(rb1.ritz_residual <= sb.ritz_tol, "worst residual %g above cea.ritz_tol %g", rb1.ritz_residual, sb.ritz_tol);
     cr_expect_eq(rb1.modes.n, rb0.modes.n, "%d modes in the band from the basis, %d from scratch", rb1.modes.n, rb0.modes.n);
     cr_expect(rb1.contact.iterations < rb0.contact.iterations, "static iterations from the basis %d, from scratch %d",
               rb1.contact.iterations, rb0.contact.iterations);
