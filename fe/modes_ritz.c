@@ -6,8 +6,9 @@
  * residuals from the Rayleigh-Ritz products), repeated from the lowest Ritz vectors. Accepted
  * only when every mode's residual ||K x - w^2 M x|| / ||K x|| is at most tol and, with
  * count_check, Sylvester's inertia of K - w_c^2 M at the top of the band counts exactly the modes
- * found below it (no mode of the band outside the span); else the caller solves afresh. A mode
- * that enters the band from above starts near a guard. */
+ * found below it (no mode of the band outside the span); else the caller solves afresh -- refused
+ * as soon as the worst residual's fall per step says tol is out of reach in the steps allowed. A
+ * mode that enters the band from above starts near a guard. */
 #include "fe.h"
 
 #include <math.h>
@@ -28,7 +29,7 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
     const int m0 = prev ? prev->n : 0, b0 = prev ? prev->n + prev->nguard : 0;
     const int bmax = b0 > m0 + m0 / 4 + 8 ? b0 : m0 + m0 / 4 + 8, kmax = 2 * bmax;
     double sigma = -pow(2 * SQ_PI * (o->shift_hz > 0 ? o->shift_hz : 1.0), 2), *A = NULL, *B = NULL, *C = NULL;
-    double *D = NULL, *G = NULL, *w = NULL, *T = NULL, *Kr = NULL, *th = NULL, *Y = NULL, *sc = NULL, worst = 0;
+    double *D = NULL, *G = NULL, *w = NULL, *T = NULL, *Kr = NULL, *th = NULL, *Y = NULL, *sc = NULL, worst = 0, prev_worst = 0;
     fe_chol *F = NULL;
     int rc = SQ_OK, i, j, r = 0, m = 0, g = 0, iter, b = b0, k, nkeep;
     fe_int q;
@@ -140,6 +141,16 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
                  worst, tol);
         sq_progress_report(prog, msg, 0.0);
         if (worst <= tol) break;
+        if (iter >= 2) { /* the residual's fall per step so far: refused now where tol is out of reach */
+            double rate = prev_worst > 0 ? worst / prev_worst : 1;
+            if (rate >= 1 || iter + log(tol / worst) / log(rate) > FE_RITZ_MAX_STEPS + 0.5) {
+                snprintf(msg, sizeof msg, "real modes: the residual falls x%.3g a step: %.3g out of reach in %d steps",
+                         rate, tol, FE_RITZ_MAX_STEPS);
+                sq_progress_report(prog, msg, 0.0);
+                break;
+            }
+        }
+        prev_worst = worst;
         b = r < bmax ? r : bmax; /* the next step from the lowest Ritz vectors, with guards above */
         memcpy(A, B, (size_t)n * (size_t)b * sizeof *A);
     }
