@@ -384,8 +384,12 @@ void fe_system_free(fe_system *s)
     memset(s, 0, sizeof *s);
 }
 
-/* Scatters k (nd x nd, full DOFs) into the reduced triplets: K_ab += T_ia k_ij T_jb (a <= b). */
-static int scatter(const fe_dofmap *map, const double *k, const fe_int *dofs, int nd, trip *t)
+/* Scatters k (nd x nd, full DOFs) into the reduced triplets: K_ab += T_ia k_ij T_jb (a <= b).
+ * With keep_zeros a zero k_ij is an entry too: the stiffness' pattern is then its elements',
+ * whatever their values (the hub unit's linearisation fills blocks that are zero at the
+ * preload), so one analysis serves each assembly of a mesh (fe_chol_factor_planned). The mass
+ * drops them (a solid's consistent mass couples no two directions). */
+static int scatter(const fe_dofmap *map, const double *k, const fe_int *dofs, int nd, int keep_zeros, trip *t)
 {
     int i, j;
     for (i = 0; i < nd; i++) {
@@ -396,7 +400,7 @@ static int scatter(const fe_dofmap *map, const double *k, const fe_int *dofs, in
             for (j = 0; j < nd; j++) {
                 fe_int dj = dofs[j], pj;
                 double kij = k[i * nd + j];
-                if (kij == 0) continue;
+                if (kij == 0 && !keep_zeros) continue;
                 for (pj = map->ptr[dj]; pj < map->ptr[dj + 1]; pj++) {
                     fe_int b = map->col[pj];
                     if (a > b) continue;
@@ -438,8 +442,8 @@ int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const dou
             for (b = 0; b < nd; b++) s += ke[a * nd + b] * map->g[dofs[b]];
             fr[dofs[a]] -= s;
         }
-        if (scatter(map, ke, dofs, nd, &tk) != SQ_OK ||
-            (with_mass && scatter(map, me, dofs, nd, &tm) != SQ_OK)) {
+        if (scatter(map, ke, dofs, nd, 1, &tk) != SQ_OK ||
+            (with_mass && scatter(map, me, dofs, nd, 0, &tm) != SQ_OK)) {
             rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL,
                               "out of memory assembling (%lld triplets)", (long long)tk.n);
             goto done;
@@ -497,7 +501,7 @@ int fe_assemble_loss(const fe_mesh *m, const fe_dofmap *map, fe_csc **Keta, sq_e
             goto done;
         }
         for (i = 0; i < nd * nd; i++) ke[i] *= eta;
-        if (scatter(map, ke, dofs, nd, &t) != SQ_OK) {
+        if (scatter(map, ke, dofs, nd, 0, &t) != SQ_OK) {
             rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
             goto done;
         }
@@ -668,5 +672,43 @@ int fe_part_quadratic(const fe_mesh *m, const fe_dofmap *map, const int *part_of
 done:
     sq_free(ke);
     sq_free(me);
+    return rc;
+}
+
+int fe_assemble_element_add(fe_csc *K, const fe_mesh *m, const fe_dofmap *map, fe_int e, double scale, sq_error *err)
+{
+    double *ke = sq_malloc(MAXED * MAXED * sizeof *ke);
+    fe_int dofs[MAXED];
+    int nd, i, j, rc = SQ_OK;
+    if (!ke) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    if ((nd = element(m, e, 0, ke, NULL, dofs, err)) < 0) {
+        sq_free(ke);
+        return err && err->status ? err->status : SQ_ERR_INPUT;
+    }
+    for (i = 0; i < nd && rc == SQ_OK; i++) { /* K_ab += scale T_ia k_ij T_jb (a <= b), on K's entries */
+        fe_int pi;
+        for (pi = map->ptr[dofs[i]]; pi < map->ptr[dofs[i] + 1] && rc == SQ_OK; pi++)
+            for (j = 0; j < nd && rc == SQ_OK; j++) {
+                fe_int pj;
+                for (pj = map->ptr[dofs[j]]; pj < map->ptr[dofs[j] + 1]; pj++) {
+                    fe_int a = map->col[pi], b = map->col[pj], lo = K->p[b], hi = K->p[b + 1] - 1;
+                    double v = scale * map->coef[pi] * ke[i * nd + j] * map->coef[pj];
+                    if (a > b) continue;
+                    while (lo <= hi) { /* the sorted rows of column b */
+                        fe_int mid = lo + (hi - lo) / 2;
+                        if (K->i[mid] < a) lo = mid + 1;
+                        else hi = mid - 1;
+                    }
+                    if (lo >= K->p[b + 1] || K->i[lo] != a) {
+                        rc = sq_error_set(err, SQ_ERR_ARG, m->path, 0, 0, "assembly", NULL, NULL,
+                                          "element %lld has an entry (%lld, %lld) outside the assembled pattern",
+                                          (long long)m->elabel[e], (long long)a, (long long)b);
+                        break;
+                    }
+                    K->x[lo] += v;
+                }
+            }
+    }
+    sq_free(ke);
     return rc;
 }

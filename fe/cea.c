@@ -26,24 +26,30 @@ static int pair_vectors(const fe_contact_pair *p, const double *v, fe_int *dof, 
     return k;
 }
 
-int fe_contact_add_normal(fe_csc **Kp, const fe_dofmap *map, const fe_contact_pair *p, int np,
-                          sq_error *err)
+/* One entry of a pair's stiffness on the free DOFs (upper triangle). */
+typedef struct pair_ent {
+    fe_int r, c;
+    double v;
+} pair_ent;
+
+/* The entries K_ab += T_ia (k b_i b_j) T_jb of every pair over its DOFs (kn along n, kt across
+ * the sliding direction, ks along t), or with pattern_only every pair's whole DOF block as zeros,
+ * into *e (*ne of them; the caller frees). */
+static int pair_entries(const fe_dofmap *map, const fe_contact_pair *p, int np, int pattern_only, pair_ent **ep,
+                        size_t *nep, sq_error *err)
 {
-    fe_csc *K = *Kp, *C = NULL;
-    fe_int n = K->n, j, k, q, *cnt = NULL, nz;
-    double *dense_col = NULL;
-    int i, a, b;
-    /* the extra entries: K_ab += T_ia (kn b_i b_j) T_jb over each pair's DOFs; gathered per column */
-    typedef struct { fe_int r, c; double v; } ent;
-    ent *e = NULL;
+    pair_ent *e = NULL;
     size_t ne = 0, cap = 0;
+    int i, a, b;
     for (i = 0; i < np; i++) {
         fe_int dof[3 * (FE_MAX_MASTER + 1)];
         double bv[3 * (FE_MAX_MASTER + 1)], av[3 * (FE_MAX_MASTER + 1)], dirs[3][3], kd[3];
         int nd = 0, nk = 1, d;
         memcpy(dirs[0], p[i].n, sizeof dirs[0]);
         kd[0] = p[i].kn;
-        if (p[i].kt > 0) { /* across the sliding direction: b = n x t */
+        if (pattern_only) {
+            /* one pass over the pair's DOF block: what any direction and stiffness can fill */
+        } else if (p[i].kt > 0) { /* across the sliding direction: b = n x t */
             double len;
             sq_v3_cross(p[i].n, p[i].t, dirs[nk]);
             len = sq_v3_norm(dirs[nk]);
@@ -52,7 +58,7 @@ int fe_contact_add_normal(fe_csc **Kp, const fe_dofmap *map, const fe_contact_pa
                 kd[nk++] = p[i].kt;
             }
         }
-        if (p[i].ks > 0 && sq_v3_norm(p[i].t) > 0) { /* along it: a sticking joint */
+        if (!pattern_only && p[i].ks > 0 && sq_v3_norm(p[i].t) > 0) { /* along it: a sticking joint */
             memcpy(dirs[nk], p[i].t, sizeof dirs[nk]);
             kd[nk++] = p[i].ks;
         }
@@ -60,27 +66,47 @@ int fe_contact_add_normal(fe_csc **Kp, const fe_dofmap *map, const fe_contact_pa
             nd = pair_vectors(&p[i], dirs[d], dof, bv, av);
             for (a = 0; a < nd; a++)
                 for (b = 0; b < nd; b++) {
-                    double kab = kd[d] * av[a] * av[b];
+                    double kab = pattern_only ? 0 : kd[d] * av[a] * av[b];
                     fe_int pa, pb;
-                    if (kab == 0) continue;
+                    if (kab == 0 && !pattern_only) continue;
                     for (pa = map->ptr[dof[a]]; pa < map->ptr[dof[a] + 1]; pa++)
                         for (pb = map->ptr[dof[b]]; pb < map->ptr[dof[b] + 1]; pb++) {
                             fe_int r = map->col[pa], c = map->col[pb];
                             if (r > c) continue;
                             if (ne == cap) {
                                 size_t nc = cap ? 2 * cap : 256;
-                                ent *t = sq_realloc(e, nc * sizeof *t);
-                                if (!t) goto nomem;
+                                pair_ent *t = sq_realloc(e, nc * sizeof *t);
+                                if (!t) {
+                                    sq_free(e);
+                                    return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+                                }
                                 e = t;
                                 cap = nc;
                             }
                             e[ne].r = r;
                             e[ne].c = c;
-                            e[ne++].v = map->coef[pa] * kab * map->coef[pb];
+                            e[ne++].v = map->coef[pa] * kab * map->coef[pb]; /* 0 for a pattern */
                         }
                 }
         }
     }
+    *ep = e;
+    *nep = ne;
+    return SQ_OK;
+}
+
+/* K += each pair's stiffness (fe_contact_add_normal), or with pattern_only the entries of every
+ * pair's DOF block as explicit zeros (fe_contact_add_pattern). */
+static int add_pairs(fe_csc **Kp, const fe_dofmap *map, const fe_contact_pair *p, int np, int pattern_only,
+                     sq_error *err)
+{
+    fe_csc *K = *Kp, *C = NULL;
+    fe_int n = K->n, j, k, q, *cnt = NULL, nz;
+    double *dense_col = NULL;
+    pair_ent *e = NULL;
+    size_t ne = 0;
+    int rc;
+    if ((rc = pair_entries(map, p, np, pattern_only, &e, &ne, err)) != SQ_OK) return rc;
     /* merge into a new CSC: column by column through a dense accumulator */
     C = sq_calloc(1, sizeof *C);
     cnt = sq_calloc((size_t)n + 1, sizeof *cnt);
@@ -127,7 +153,7 @@ int fe_contact_add_normal(fe_csc **Kp, const fe_dofmap *map, const fe_contact_pa
                 dense_col[r] += K->x[q];
             }
             for (q = cnt[j]; q < cnt[j + 1]; q++) {
-                const ent *t = &e[order[q]];
+                const pair_ent *t = &e[order[q]];
                 if (!mark[t->r]) { mark[t->r] = 1; rows[nr++] = t->r; }
                 dense_col[t->r] += t->v;
             }
@@ -166,6 +192,46 @@ nomem:
     sq_free(dense_col);
     fe_csc_free(&C);
     return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+}
+
+int fe_contact_add_normal(fe_csc **Kp, const fe_dofmap *map, const fe_contact_pair *p, int np, sq_error *err)
+{
+    return add_pairs(Kp, map, p, np, 0, err);
+}
+
+int fe_contact_add_pattern(fe_csc **Kp, const fe_dofmap *map, const fe_contact_pair *p, int np, sq_error *err)
+{
+    return add_pairs(Kp, map, p, np, 1, err);
+}
+
+int fe_contact_fill(fe_csc *K, const fe_csc *P, const fe_dofmap *map, const fe_contact_pair *p, int np, sq_error *err)
+{
+    pair_ent *e = NULL;
+    size_t ne = 0, k;
+    int rc;
+    if (K->n != P->n || K->nnz != P->nnz)
+        return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "contact", NULL, NULL,
+                            "the matrix to fill (%lld entries) is not of the pattern's (%lld)", (long long)K->nnz,
+                            (long long)P->nnz);
+    if ((rc = pair_entries(map, p, np, 0, &e, &ne, err)) != SQ_OK) return rc;
+    memcpy(K->x, P->x, (size_t)P->nnz * sizeof *K->x);
+    for (k = 0; k < ne; k++) { /* into the sorted rows of column c */
+        fe_int lo = P->p[e[k].c], hi = P->p[e[k].c + 1] - 1;
+        while (lo <= hi) {
+            fe_int mid = lo + (hi - lo) / 2;
+            if (P->i[mid] < e[k].r) lo = mid + 1;
+            else hi = mid - 1;
+        }
+        if (lo >= P->p[e[k].c + 1] || P->i[lo] != e[k].r) {
+            rc = sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "contact", NULL, NULL,
+                              "a pair's entry (%lld, %lld) lies outside the pattern (fe_contact_add_pattern)",
+                              (long long)e[k].r, (long long)e[k].c);
+            break;
+        }
+        K->x[lo] += e[k].v;
+    }
+    sq_free(e);
+    return rc;
 }
 
 /* Value of mode shape i on full DOF d: phi_full = T phi (no prescribed part: shapes). */

@@ -168,6 +168,86 @@ int fe_cea_pad_patches(const fe_cea_study *s, const fe_cea_run *r, int p, int (*
     return n;
 }
 
+/* FNV-1a over n bytes, from h. */
+static unsigned long long fnv(unsigned long long h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    size_t k;
+    for (k = 0; k < n; k++) h = (h ^ b[k]) * 1099511628211ull;
+    return h;
+}
+
+/* What the assembled matrices depend on: the mesh's geometry, elements and properties (the hub
+ * unit's connector but its stiffness, which is updated in place). */
+static unsigned long long mesh_fingerprint(const fe_cea_study *s)
+{
+    const fe_mesh *m = s->base.mesh;
+    unsigned long long h = 1469598103934665603ull;
+    int k, bp = s->bearing_model && s->bearing_elem >= 0 ? m->esec[s->bearing_elem] : -1;
+    h = fnv(h, m->x, 3 * (size_t)m->nn * sizeof *m->x);
+    h = fnv(h, m->etype, (size_t)m->ne);
+    h = fnv(h, m->eptr, ((size_t)m->ne + 1) * sizeof *m->eptr);
+    h = fnv(h, m->conn, (size_t)m->eptr[m->ne] * sizeof *m->conn);
+    h = fnv(h, m->esec, (size_t)m->ne * sizeof *m->esec);
+    h = fnv(h, m->mat, (size_t)m->nmat * sizeof *m->mat);
+    h = fnv(h, m->sec, (size_t)m->nsec * sizeof *m->sec);
+    h = fnv(h, m->ori, (size_t)m->nori * sizeof *m->ori);
+    for (k = 0; k < m->nprop; k++) {
+        fe_elprop p;
+        memcpy(&p, &m->prop[k], sizeof p); /* its padding too: the bytes hashed */
+        if (k == bp) memset(p.K6, 0, sizeof p.K6);
+        h = fnv(h, &p, sizeof p);
+    }
+    return h;
+}
+
+static unsigned long long map_fingerprint(const fe_dofmap *map)
+{
+    unsigned long long h = 1469598103934665603ull;
+    h = fnv(h, &map->nfree, sizeof map->nfree);
+    h = fnv(h, map->ptr, ((size_t)map->nfull + 1) * sizeof *map->ptr);
+    h = fnv(h, map->col, (size_t)map->ptr[map->nfull] * sizeof *map->col);
+    h = fnv(h, map->coef, (size_t)map->ptr[map->nfull] * sizeof *map->coef);
+    return fnv(h, map->kind, (size_t)map->nfull);
+}
+
+/* The stiffness (and with_mass the mass) on map: the study's last assembly when it fits (the hub
+ * unit's connector moved from the stiffness assembled to the one it has now), else a new one.
+ * A static step of a case (bearing passes, the attribution's reference) assembles once: 14 s of
+ * a 40 s pass on the medium corner. */
+static int assembled(fe_cea_study *s, const fe_dofmap *map, int with_mass, const fe_system **sys,
+                     const sq_progress *prog, sq_error *err)
+{
+    fe_mesh *m = s->base.mesh;
+    unsigned long long hm = mesh_fingerprint(s), hp = map_fingerprint(map);
+    int bp = s->bearing_model && s->bearing_elem >= 0 ? m->esec[s->bearing_elem] : -1, rc;
+    *sys = NULL;
+    if (s->asm_sys.K && s->asm_mesh == hm && s->asm_map == hp && (s->asm_sys.M || !with_mass)) {
+        if (bp >= 0 && memcmp(s->asm_K6, m->prop[bp].K6, sizeof s->asm_K6)) { /* K += k_now - k_then */
+            double now[36];
+            memcpy(now, m->prop[bp].K6, sizeof now);
+            memcpy(m->prop[bp].K6, s->asm_K6, sizeof now);
+            rc = fe_assemble_element_add(s->asm_sys.K, m, map, s->bearing_elem, -1, err);
+            memcpy(m->prop[bp].K6, now, sizeof now);
+            if (rc == SQ_OK) rc = fe_assemble_element_add(s->asm_sys.K, m, map, s->bearing_elem, 1, err);
+            if (rc != SQ_OK) {
+                fe_system_free(&s->asm_sys);
+                return rc;
+            }
+            memcpy(s->asm_K6, now, sizeof now);
+        }
+        *sys = &s->asm_sys;
+        return SQ_OK;
+    }
+    fe_system_free(&s->asm_sys);
+    if ((rc = fe_assemble(m, map, with_mass, NULL, &s->asm_sys, prog, err)) != SQ_OK) return rc;
+    s->asm_mesh = hm;
+    s->asm_map = hp;
+    if (bp >= 0) memcpy(s->asm_K6, m->prop[bp].K6, sizeof s->asm_K6);
+    *sys = &s->asm_sys;
+    return SQ_OK;
+}
+
 static int static_once(fe_cea_study *s, fe_cea_run *out, const fe_contact_result *start, int with_mass,
                        fe_contact_reuse *reuse, const sq_progress *prog, sq_error *err)
 {
@@ -286,11 +366,13 @@ static int static_once(fe_cea_study *s, fe_cea_run *out, const fe_contact_result
     sq_progress_report(prog, "contact", 0.0);
     {
         fe_contact_set sets[1 + FE_MAX_JOINTS];
+        const fe_system *given = NULL;
         int first = out->cs.np;
         sets[0] = out->cs;
         for (i = 0; i < out->njcs; i++) sets[1 + i] = out->jcs[i];
-        if ((rc = fe_contact_solve_from(m, map, sets, 1 + out->njcs, f, with_mass, start, reuse, &out->contact, prog,
-                                        err)) != SQ_OK)
+        if (!(reuse && reuse->K0) && (rc = assembled(s, map, with_mass, &given, prog, err)) != SQ_OK) goto done;
+        if ((rc = fe_contact_solve_planned(m, map, sets, 1 + out->njcs, f, with_mass, start, reuse, &s->contact_plan,
+                                           given, &out->contact, prog, err)) != SQ_OK)
             goto done;
         for (i = 0; i < out->njcs; i++) { /* each joint's state */
             const fe_contact_set *j = &out->jcs[i];

@@ -9,6 +9,8 @@ struct fe_chol {
     cholmod_common c;
     cholmod_factor *L;
     fe_int n;
+    fe_int nnz;              /* a plan: the analysed pattern's entries and fingerprint */
+    unsigned long long hash;
 };
 
 static void wrap(const fe_csc *a, cholmod_sparse *s)
@@ -27,20 +29,92 @@ static void wrap(const fe_csc *a, cholmod_sparse *s)
     s->packed = 1;
 }
 
+/* A pattern's fingerprint: FNV-1a over the column pointers and row indices. */
+static unsigned long long pattern_hash(const fe_csc *A)
+{
+    unsigned long long h = 1469598103934665603ull;
+    fe_int k;
+    for (k = 0; k <= A->n; k++) h = (h ^ (unsigned long long)A->p[k]) * 1099511628211ull;
+    for (k = 0; k < A->nnz; k++) h = (h ^ (unsigned long long)A->i[k]) * 1099511628211ull;
+    return h;
+}
+
+/* The numeric factorisation of A (wrapped) into F->L; the errors of fe_chol_factor. */
+static int numeric(fe_chol *F, cholmod_sparse *A, fe_int *failed, sq_error *err)
+{
+    cholmod_l_factorize(A, F->L, &F->c);
+    if (F->c.status == CHOLMOD_NOT_POSDEF) {
+        if (failed) *failed = (fe_int)F->L->minor;
+        return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "CHOLMOD", NULL, NULL,
+                            "the matrix is not positive definite (column %lld of %lld)", (long long)F->L->minor,
+                            (long long)F->n);
+    }
+    if (F->c.status < 0)
+        return sq_error_set(err, F->c.status == CHOLMOD_OUT_OF_MEMORY ? SQ_ERR_NOMEM : SQ_ERR_NUMERIC, NULL, 0, 0,
+                            "CHOLMOD", NULL, NULL, "factorisation failed (status %d)", F->c.status);
+    return SQ_OK;
+}
+
+static fe_chol *chol_new(fe_int n)
+{
+    fe_chol *F = sq_calloc(1, sizeof *F);
+    if (!F) return NULL;
+    cholmod_l_start(&F->c);
+    F->c.print = 0;
+    F->c.error_handler = NULL;
+    F->c.supernodal = CHOLMOD_AUTO;
+    F->n = n;
+    return F;
+}
+
+int fe_chol_factor_planned(fe_chol **plan, const fe_csc *A, fe_chol **out, fe_int *failed, sq_error *err)
+{
+    cholmod_sparse sa;
+    unsigned long long h;
+    fe_chol *F;
+    int rc;
+    *out = NULL;
+    if (failed) *failed = -1;
+    if (!plan) return fe_chol_factor(A, NULL, 0, out, failed, err);
+    h = pattern_hash(A);
+    wrap(A, &sa);
+    if (!*plan || (*plan)->n != A->n || (*plan)->nnz != A->nnz || (*plan)->hash != h) { /* analyse this pattern */
+        fe_chol *P = chol_new(A->n);
+        if (!P) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        if (!(P->L = cholmod_l_analyze(&sa, &P->c))) {
+            rc = sq_error_set(err, P->c.status == CHOLMOD_OUT_OF_MEMORY ? SQ_ERR_NOMEM : SQ_ERR_NUMERIC, NULL, 0, 0,
+                              "CHOLMOD", NULL, NULL, "ordering failed (status %d)", P->c.status);
+            fe_chol_free(&P);
+            return rc;
+        }
+        P->nnz = A->nnz;
+        P->hash = h;
+        fe_chol_free(plan);
+        *plan = P;
+    }
+    if (!(F = chol_new(A->n))) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    if (!(F->L = cholmod_l_copy_factor((*plan)->L, &F->c))) {
+        fe_chol_free(&F);
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, "CHOLMOD", NULL, NULL, "copy of the analysis failed");
+    }
+    if ((rc = numeric(F, &sa, failed, err)) != SQ_OK) {
+        fe_chol_free(&F);
+        return rc;
+    }
+    *out = F;
+    return SQ_OK;
+}
+
 int fe_chol_factor(const fe_csc *A, const fe_csc *B, double sigma, fe_chol **out, fe_int *failed,
                    sq_error *err)
 {
-    fe_chol *F = sq_calloc(1, sizeof *F);
+    fe_chol *F = chol_new(A->n);
     cholmod_sparse sa, sb, *C = NULL;
     double alpha[2] = {1, 0}, beta[2] = {-sigma, 0};
     int rc = SQ_OK;
     *out = NULL;
     if (failed) *failed = -1;
     if (!F) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-    cholmod_l_start(&F->c);
-    F->c.print = 0;
-    F->c.error_handler = NULL;
-    F->n = A->n;
     wrap(A, &sa);
     if (B && sigma != 0) {
         wrap(B, &sb);
@@ -51,7 +125,6 @@ int fe_chol_factor(const fe_csc *A, const fe_csc *B, double sigma, fe_chol **out
             goto done;
         }
     }
-    F->c.supernodal = CHOLMOD_AUTO;
     F->L = cholmod_l_analyze(C ? C : &sa, &F->c);
     if (!F->L) {
         rc = sq_error_set(err, F->c.status == CHOLMOD_OUT_OF_MEMORY ? SQ_ERR_NOMEM : SQ_ERR_NUMERIC,
@@ -59,20 +132,7 @@ int fe_chol_factor(const fe_csc *A, const fe_csc *B, double sigma, fe_chol **out
                           F->c.status);
         goto done;
     }
-    cholmod_l_factorize(C ? C : &sa, F->L, &F->c);
-    if (F->c.status == CHOLMOD_NOT_POSDEF) {
-        if (failed) *failed = (fe_int)F->L->minor;
-        rc = sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "CHOLMOD", NULL, NULL,
-                          "the matrix is not positive definite (column %lld of %lld)",
-                          (long long)F->L->minor, (long long)A->n);
-        goto done;
-    }
-    if (F->c.status < 0) {
-        rc = sq_error_set(err, F->c.status == CHOLMOD_OUT_OF_MEMORY ? SQ_ERR_NOMEM : SQ_ERR_NUMERIC,
-                          NULL, 0, 0, "CHOLMOD", NULL, NULL, "factorisation failed (status %d)",
-                          F->c.status);
-        goto done;
-    }
+    rc = numeric(F, C ? C : &sa, failed, err);
 done:
     if (C) cholmod_l_free_sparse(&C, &F->c);
     if (rc != SQ_OK) {
@@ -86,7 +146,7 @@ done:
 int fe_chol_solve(fe_chol *F, double *x, int nrhs, sq_error *err)
 {
     cholmod_dense b, *X;
-    if (!F || !F->L)
+    if (!F || !F->L || F->L->xtype == CHOLMOD_PATTERN)
         return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no factorisation");
     memset(&b, 0, sizeof b);
     b.nrow = (size_t)F->n;

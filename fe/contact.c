@@ -376,8 +376,11 @@ static int evaluate(const pair_ref *pr, int np, const double *u, const unsigned 
  *   gamma = argmin |f - dF gamma|,  q <- q + f - (dX + dF) gamma.
  * The columns are a ring (*k the next slot, *n how many are filled); x0, f0 keep the previous
  * iterate and correction. The small normal equations are solved with a relative ridge of 1e-12;
- * if they fail the history restarts and the plain step is taken. */
-#define AA_M 8
+ * if they fail the history restarts and the plain step is taken. 16 columns: the medium corner's
+ * right_480_measured takes 511 + 93 iterations for its first two static solves with 8, 360 + 62
+ * with 16, more with 24 (and updating the active set before the tolerance costs more
+ * factorisations than it spares iterations: 13 instead of 6). */
+#define AA_M 16
 static void anderson_step(fe_int n, double *q, const double *f, double *dX, double *dF, double *x0,
                           double *f0, int m, int *nh, int *kh)
 {
@@ -466,6 +469,16 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
                           int nsets, const double *f_ext, int with_mass, const fe_contact_result *start,
                           fe_contact_reuse *reuse, fe_contact_result *res, const sq_progress *prog, sq_error *err)
 {
+    return fe_contact_solve_planned(m, map, sets, nsets, f_ext, with_mass, start, reuse, NULL, NULL, res, prog, err);
+}
+
+int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *sets, int nsets,
+                             const double *f_ext, int with_mass, const fe_contact_result *start,
+                             fe_contact_reuse *reuse, fe_chol **plan, const fe_system *given, fe_contact_result *res,
+                             const sq_progress *prog, sq_error *err)
+{
+    fe_chol *own_plan = NULL;
+    fe_csc *P = NULL; /* K0's pattern widened by every pair: the iteration matrices' */
     fe_system base;
     pair_ref *pr = NULL;
     fe_contact_pair *lin = NULL, *act = NULL;
@@ -506,6 +519,19 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
         }
         if ((rc = fe_reduced_load(m, map, f_ext, base.f, err)) != SQ_OK) goto done;
         K0 = reuse->K0;
+    } else if (given && given->K && given->K->n == map->nfree && (!with_mass || given->M)) { /* assembled already */
+        if (reuse) fe_contact_reuse_free(reuse);
+        if (!(base.f = sq_malloc((size_t)(map->nfree ? map->nfree : 1) * sizeof *base.f))) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            goto done;
+        }
+        if ((rc = fe_reduced_load(m, map, f_ext, base.f, err)) != SQ_OK) goto done;
+        if (with_mass && !(base.M = csc_clone(given->M))) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            goto done;
+        }
+        base.mass_total = given->mass_total;
+        K0 = given->K;
     } else {
         if (reuse) fe_contact_reuse_free(reuse);
         if ((rc = fe_assemble(m, map, with_mass, f_ext, &base, prog, err)) != SQ_OK) goto done;
@@ -570,7 +596,6 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
             if (borrowed) F = NULL; /* the reused factor is not this solve's to free */
             borrowed = 0;
             fe_chol_free(&F);
-            fe_csc_free(&KT);
             memcpy(fac_active, res->active, (size_t)np);
             na = 0;
             for (k = 0; k < np; k++) {
@@ -578,10 +603,19 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
                 kfac[2 * k + 1] = lin[k].kt + lin[k].ks;
                 if (res->active[k]) act[na++] = lin[k];
             }
-            KT = csc_clone(K0);
-            if (!KT) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-            if ((rc = fe_contact_add_normal(&KT, map, act, na, err)) != SQ_OK) goto done;
-            if ((rc = fe_chol_factor(KT, NULL, 0, &F, &failed, err)) != SQ_OK) {
+            if (!P) {
+                if (!(P = csc_clone(K0))) {
+                    rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+                    goto done;
+                }
+                if ((rc = fe_contact_add_pattern(&P, map, lin, np, err)) != SQ_OK) goto done;
+                if (!(KT = csc_clone(P))) { /* the iteration matrix, refilled at each factorisation */
+                    rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+                    goto done;
+                }
+            }
+            if ((rc = fe_contact_fill(KT, P, map, act, na, err)) != SQ_OK) goto done;
+            if ((rc = fe_chol_factor_planned(plan ? plan : &own_plan, KT, &F, &failed, err)) != SQ_OK) {
                 if (failed >= 0 && err) {
                     char where[200];
                     fe_describe_free(m, map, failed, where, sizeof where);
@@ -674,11 +708,19 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
         if (!s->joint) act[na].kt = s->pairs[pr[k].i].kt; /* pads: the lateral stiffness of the CEA */
         na++;
     }
-    fe_csc_free(&KT);
-    KT = csc_clone(K0);
-    if (!KT) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
-    if ((rc = fe_contact_add_normal(&KT, map, act, na, err)) != SQ_OK) goto done;
-    res->sys.K = KT;
+    if (!P) { /* no factorisation made here (a reused one held): the pattern for K */
+        if (!(P = csc_clone(K0))) {
+            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            goto done;
+        }
+        if ((rc = fe_contact_add_pattern(&P, map, lin, np, err)) != SQ_OK) goto done;
+    }
+    if (!KT && !(KT = csc_clone(P))) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
+    if ((rc = fe_contact_fill(KT, P, map, act, na, err)) != SQ_OK) goto done;
+    res->sys.K = KT; /* K + K_n on the pattern of every pair (zeros where open) */
     KT = NULL;
     res->sys.M = base.M;
     base.M = NULL;
@@ -691,7 +733,7 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
         } else {
             memcpy(reuse->kfac, kfac, 2 * (size_t)np * sizeof *kfac);
             memcpy(reuse->active, fac_active, (size_t)np);
-            reuse->K0 = base.K;
+            reuse->K0 = base.K ? base.K : csc_clone(K0); /* K0: the given system's */
             base.K = NULL;
             reuse->F = F;
             F = NULL;
@@ -709,6 +751,8 @@ int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_conta
     rc = SQ_OK;
 done:
     fe_system_free(&base);
+    fe_chol_free(&own_plan);
+    fe_csc_free(&P);
     if (borrowed) F = NULL;
     fe_chol_free(&F);
     sq_free(fac_active);

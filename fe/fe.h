@@ -219,6 +219,11 @@ typedef struct fe_system {
 
 int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const double *f_ext,
                 fe_system *sys, const sq_progress *prog, sq_error *err);
+/* K += scale x element e's stiffness (its properties as they are now), into entries K already
+ * has (fe_assemble keeps a stiffness' zeros, so an element's whole block is there): the update
+ * of an assembled K when one element changes (the hub unit's linearisation). SQ_ERR_ARG for an
+ * entry outside K's pattern. */
+int fe_assemble_element_add(fe_csc *K, const fe_mesh *m, const fe_dofmap *map, fe_int e, double scale, sq_error *err);
 /* Element sets' shares of nv complex vectors' quadratic forms: for the elements e with
  * part_of[e] = p (0..np-1; -1: none), kq[v * np + p] = sum u_e^H K_e u_e and mq likewise with M_e,
  * u = ur + i ui on the full DOFs (vector v at ur + v * nfull). */
@@ -298,6 +303,11 @@ typedef struct fe_chol fe_chol;
  * not positive definite, with the free DOF where it broke down in *failed (may be NULL). */
 int fe_chol_factor(const fe_csc *A, const fe_csc *B, double sigma, fe_chol **F, fe_int *failed,
                    sq_error *err);
+/* Factorises A (no shift) with the analysis (fill-reducing ordering, supernodes) kept in *plan:
+ * a plan of another pattern, or none, is replaced by A's own analysis, so the matrices of one
+ * pattern (a contact iteration's, whatever closes) are ordered once. plan NULL: fe_chol_factor.
+ * The plan is an fe_chol without numbers (fe_chol_free; never solved with). */
+int fe_chol_factor_planned(fe_chol **plan, const fe_csc *A, fe_chol **F, fe_int *failed, sq_error *err);
 /* X = A^-1 B for nrhs columns (column-major n x nrhs), in place. */
 int fe_chol_solve(fe_chol *F, double *x, int nrhs, sq_error *err);
 void fe_chol_free(fe_chol **F);
@@ -413,6 +423,12 @@ typedef struct fe_contact_pair {
  * ks t t^T along it, on the same relative motion. */
 int fe_contact_add_normal(fe_csc **K, const fe_dofmap *map, const fe_contact_pair *p, int np,
                           sq_error *err);
+/* K's pattern widened by every pair's DOF block (explicit zeros; values unchanged): a matrix that
+ * fe_contact_add_normal then fills with any subset of the pairs keeps this pattern. */
+int fe_contact_add_pattern(fe_csc **K, const fe_dofmap *map, const fe_contact_pair *p, int np, sq_error *err);
+/* K = P + the pairs' stiffness (fe_contact_add_normal's), K of P's pattern (P from
+ * fe_contact_add_pattern with these pairs among its own; K a copy of it, reused: no allocation). */
+int fe_contact_fill(fe_csc *K, const fe_csc *P, const fe_dofmap *map, const fe_contact_pair *p, int np, sq_error *err);
 
 typedef struct fe_cea_opts {
     double rayleigh_alpha;          /* C = alpha M + beta K (modal: alpha + beta w^2), 1/s */
@@ -599,6 +615,15 @@ void fe_contact_reuse_free(fe_contact_reuse *r);
 int fe_contact_solve_from(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *sets,
                           int nsets, const double *f_ext, int with_mass, const fe_contact_result *start,
                           fe_contact_reuse *reuse, fe_contact_result *res, const sq_progress *prog, sq_error *err);
+/* The same with the iteration matrix's analysis kept in *plan (fe_chol_factor_planned: its
+ * pattern is K's widened by every pair, whatever the active set, so one analysis serves every
+ * factorisation of solves on the same sets; NULL: one analysis for this solve) and, with given
+ * (NULL: none), the stiffness (and with_mass the mass) assembled already on map: only the load
+ * is formed (fe_reduced_load; f_ext - K g from the elements on prescribed DOFs). */
+int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *sets, int nsets,
+                             const double *f_ext, int with_mass, const fe_contact_result *start,
+                             fe_contact_reuse *reuse, fe_chol **plan, const fe_system *given, fe_contact_result *res,
+                             const sq_progress *prog, sq_error *err);
 void fe_contact_result_free(fe_contact_result *r);
 
 typedef struct fe_pressure_stats {

@@ -196,6 +196,15 @@ typedef struct fe_cea_study {
      * or !have: none): the attribution's reference on the start's own state takes it as it is
      * instead of Newton from the preload (the start is the reference case in a sweep) */
     const struct fe_cea_bearing_lin *start_bearing;
+    /* the contact iteration matrix's analysis (fe_chol_factor_planned): made by the first static
+     * step, kept for every later one on this mesh (bearing passes, attribution); the study's */
+    struct fe_chol *contact_plan;
+    /* the stiffness and mass the last static step assembled (static_once): a later step on the
+     * same mesh, properties and DOF map (fingerprints) takes them, the hub unit's connector
+     * updated in place from the stiffness it was assembled with (asm_K6); the study's */
+    fe_system asm_sys;
+    unsigned long long asm_mesh, asm_map;
+    double asm_K6[36];
 } fe_cea_study;
 
 /* bearing.at_operating_load: the connector's linearisation a static step ended with */

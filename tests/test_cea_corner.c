@@ -242,6 +242,7 @@ Test(fe_cea, a_static_step_on_the_last_ones_factor_matches_a_cold_one, .timeout 
     fe_cea_study s;
     fe_cea_run r0, r1, r2;
     fe_contact_reuse reuse;
+    fe_chol *plan;
     sq_error e;
     char msg[512];
     double umax = 0, dmax = 0;
@@ -254,12 +255,15 @@ Test(fe_cea, a_static_step_on_the_last_ones_factor_matches_a_cold_one, .timeout 
     s.wheel_F[2] = 3600;
     cr_assert_eq(fe_cea_study_static(&s, &r0, NULL, 0, &reuse, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_assert(reuse.K0 && reuse.F, "the first solve leaves nothing to reuse");
+    plan = s.contact_plan; /* the iteration matrix's analysis: one for every step below */
+    cr_assert_not_null(plan);
     s.wheel_F[0] = -150;
     s.wheel_M[0] = 40;
     s.conn[0].u[1] = 2e-5;
     fe_cea_study_update_connections(&s);
     cr_assert_eq(fe_cea_study_static(&s, &r1, &r0.contact, 0, &reuse, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(fe_cea_study_static(&s, &r2, NULL, 0, NULL, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_expect(s.contact_plan == plan, "a later static step on the same mesh and sets analysed its matrix again");
     for (p = 0; p < r1.npads; p++)
         cr_expect(fabs(r1.pad_stats[p].sq - r2.pad_stats[p].sq) <= 1e-6 * r2.pad_stats[p].sq, "pad %d Sq %.12g vs %.12g", p,
                   r1.pad_stats[p].sq, r2.pad_stats[p].sq);

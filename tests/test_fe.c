@@ -800,3 +800,62 @@ Test(fe_modes, a_nearby_models_modes_by_subspace_iteration_or_refused, .timeout 
     fe_cea_study_free(&sa);
     fe_cea_study_free(&sb);
 }
+
+/* An upper-triangle CSC of a tridiagonal n x n: d on the diagonal, o above it, an explicit zero
+ * at (0, n-1) with corner set (a wider pattern, same values). */
+static fe_csc *tridiagonal(fe_int n, double d, double o, int corner)
+{
+    fe_csc *a = sq_calloc(1, sizeof *a);
+    fe_int j, nz = 0;
+    cr_assert_not_null(a);
+    a->n = n;
+    a->p = sq_calloc((size_t)n + 1, sizeof *a->p);
+    a->i = sq_malloc((size_t)(2 * n + 1) * sizeof *a->i);
+    a->x = sq_malloc((size_t)(2 * n + 1) * sizeof *a->x);
+    cr_assert(a->p && a->i && a->x);
+    for (j = 0; j < n; j++) {
+        if (corner && j == n - 1) { a->i[nz] = 0; a->x[nz++] = 0; }
+        if (j > 0) { a->i[nz] = j - 1; a->x[nz++] = o; }
+        a->i[nz] = j;
+        a->x[nz++] = d + 1e-3 * (double)j;
+        a->p[j + 1] = nz;
+    }
+    a->nnz = nz;
+    return a;
+}
+
+/* fe_chol_factor_planned: the matrices of one pattern share one analysis (the plan is kept: the
+ * same object after the second factorisation) and each solves as its own fresh factorisation
+ * does (closed form check: A x = b with x recomputed by fe_chol_factor, to 1e-12); a matrix of
+ * another pattern gets a plan of its own; a plan is no factor (a solve with it is refused). */
+Test(fe_chol, one_analysis_serves_every_matrix_of_its_pattern)
+{
+    fe_csc *A = tridiagonal(200, 4, -1, 0), *B = tridiagonal(200, 9, 2.5, 0), *C = tridiagonal(200, 4, -1, 1);
+    fe_chol *plan = NULL, *F = NULL, *G = NULL, *kept;
+    double x[200], y[200];
+    sq_error e;
+    int i, k;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_chol_factor_planned(&plan, A, &F, NULL, &e), SQ_OK);
+    kept = plan;
+    cr_assert_not_null(plan);
+    fe_chol_free(&F);
+    for (k = 0; k < 2; k++) { /* B on A's plan, then C (a wider pattern, same numbers as A) on its own */
+        const fe_csc *M = k == 0 ? B : C;
+        cr_assert_eq(fe_chol_factor_planned(&plan, M, &F, NULL, &e), SQ_OK);
+        cr_assert_eq(fe_chol_factor(M, NULL, 0, &G, NULL, &e), SQ_OK);
+        if (k == 0) cr_expect(plan == kept, "a matrix of the same pattern was analysed again");
+        else cr_expect(plan != kept, "a wider pattern kept the narrower one's analysis");
+        for (i = 0; i < 200; i++) x[i] = y[i] = sin(0.1 * i) + 1;
+        cr_assert_eq(fe_chol_solve(F, x, 1, &e), SQ_OK);
+        cr_assert_eq(fe_chol_solve(G, y, 1, &e), SQ_OK);
+        for (i = 0; i < 200; i++) cr_expect(fabs(x[i] - y[i]) <= 1e-12 * fabs(y[i]), "%d: %.17g vs %.17g", i, x[i], y[i]);
+        fe_chol_free(&F);
+        fe_chol_free(&G);
+    }
+    cr_expect_neq(fe_chol_solve(plan, x, 1, &e), SQ_OK, "a solve with a plan (no numbers) was not refused");
+    fe_chol_free(&plan);
+    fe_csc_free(&A);
+    fe_csc_free(&B);
+    fe_csc_free(&C);
+}
