@@ -135,6 +135,25 @@ static void trip_free(trip *t)
     memset(t, 0, sizeof *t);
 }
 
+fe_csc *fe_csc_copy(const fe_csc *a)
+{
+    fe_csc *c = sq_calloc(1, sizeof *c);
+    if (!c) return NULL;
+    c->n = a->n;
+    c->nnz = a->nnz;
+    c->p = sq_malloc((size_t)(a->n + 1) * sizeof *c->p);
+    c->i = sq_malloc((size_t)(a->nnz ? a->nnz : 1) * sizeof *c->i);
+    c->x = sq_malloc((size_t)(a->nnz ? a->nnz : 1) * sizeof *c->x);
+    if (!c->p || !c->i || !c->x) {
+        fe_csc_free(&c);
+        return NULL;
+    }
+    memcpy(c->p, a->p, (size_t)(a->n + 1) * sizeof *c->p);
+    memcpy(c->i, a->i, (size_t)a->nnz * sizeof *c->i);
+    memcpy(c->x, a->x, (size_t)a->nnz * sizeof *c->x);
+    return c;
+}
+
 void fe_csc_free(fe_csc **a)
 {
     if (!a || !*a) return;

@@ -181,7 +181,8 @@ void fe_cea_study_free(fe_cea_study *s)
     sq_schema_free(&fe_cea_schema, s);
     fe_mesh_free(&s->base.mesh);
     fe_chol_free(&s->contact_plan);
-    fe_system_free(&s->asm_sys);
+    fe_csc_free(&s->asm_sys.K); /* asm_sys.M is asm_rest's */
+    fe_system_free(&s->asm_rest);
 }
 
 /* materials: each named deck material gets the config's constants (SI, after the deck's units

@@ -211,10 +211,12 @@ static unsigned long long map_fingerprint(const fe_dofmap *map)
     return fnv(h, map->kind, (size_t)map->nfull);
 }
 
-/* The stiffness (and with_mass the mass) on map: the study's last assembly when it fits (the hub
- * unit's connector moved from the stiffness assembled to the one it has now), else a new one.
- * A static step of a case (bearing passes, the attribution's reference) assembles once: 14 s of
- * a 40 s pass on the medium corner. */
+/* The stiffness (and with_mass the mass) on map: the study's assembly without the hub unit's
+ * connector (its stiffness zero, its entries kept) when it fits, plus the connector as it is now,
+ * else a new one. Always rest + connector, whatever came before: a case's numbers do not depend on
+ * which cases its process ran first (MPI ranks against a serial run, to 1e-9). A static step of a
+ * case (bearing passes, the attribution's reference) assembles once: 14 s of a 40 s pass on the
+ * medium corner. */
 static int assembled(fe_cea_study *s, const fe_dofmap *map, int with_mass, const fe_system **sys,
                      const sq_progress *prog, sq_error *err)
 {
@@ -222,28 +224,26 @@ static int assembled(fe_cea_study *s, const fe_dofmap *map, int with_mass, const
     unsigned long long hm = mesh_fingerprint(s), hp = map_fingerprint(map);
     int bp = s->bearing_model && s->bearing_elem >= 0 ? m->esec[s->bearing_elem] : -1, rc;
     *sys = NULL;
-    if (s->asm_sys.K && s->asm_mesh == hm && s->asm_map == hp && (s->asm_sys.M || !with_mass)) {
-        if (bp >= 0 && memcmp(s->asm_K6, m->prop[bp].K6, sizeof s->asm_K6)) { /* K += k_now - k_then */
-            double now[36];
+    if (!(s->asm_rest.K && s->asm_mesh == hm && s->asm_map == hp && (s->asm_rest.M || !with_mass))) {
+        double now[36];
+        fe_system_free(&s->asm_rest);
+        fe_csc_free(&s->asm_sys.K);
+        if (bp >= 0) { /* the rest: the connector's stiffness zero while assembling */
             memcpy(now, m->prop[bp].K6, sizeof now);
-            memcpy(m->prop[bp].K6, s->asm_K6, sizeof now);
-            rc = fe_assemble_element_add(s->asm_sys.K, m, map, s->bearing_elem, -1, err);
-            memcpy(m->prop[bp].K6, now, sizeof now);
-            if (rc == SQ_OK) rc = fe_assemble_element_add(s->asm_sys.K, m, map, s->bearing_elem, 1, err);
-            if (rc != SQ_OK) {
-                fe_system_free(&s->asm_sys);
-                return rc;
-            }
-            memcpy(s->asm_K6, now, sizeof now);
+            memset(m->prop[bp].K6, 0, sizeof now);
         }
-        *sys = &s->asm_sys;
-        return SQ_OK;
+        rc = fe_assemble(m, map, with_mass, NULL, &s->asm_rest, prog, err);
+        if (bp >= 0) memcpy(m->prop[bp].K6, now, sizeof now);
+        if (rc != SQ_OK) return rc;
+        s->asm_mesh = hm;
+        s->asm_map = hp;
     }
-    fe_system_free(&s->asm_sys);
-    if ((rc = fe_assemble(m, map, with_mass, NULL, &s->asm_sys, prog, err)) != SQ_OK) return rc;
-    s->asm_mesh = hm;
-    s->asm_map = hp;
-    if (bp >= 0) memcpy(s->asm_K6, m->prop[bp].K6, sizeof s->asm_K6);
+    if (!s->asm_sys.K && !(s->asm_sys.K = fe_csc_copy(s->asm_rest.K)))
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    memcpy(s->asm_sys.K->x, s->asm_rest.K->x, (size_t)s->asm_rest.K->nnz * sizeof *s->asm_sys.K->x);
+    if (bp >= 0 && (rc = fe_assemble_element_add(s->asm_sys.K, m, map, s->bearing_elem, 1, err)) != SQ_OK) return rc;
+    s->asm_sys.M = s->asm_rest.M; /* borrowed: the rest's */
+    s->asm_sys.mass_total = s->asm_rest.mass_total;
     *sys = &s->asm_sys;
     return SQ_OK;
 }

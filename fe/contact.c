@@ -141,25 +141,6 @@ void fe_contact_result_free(fe_contact_result *r)
     memset(r, 0, sizeof *r);
 }
 
-static fe_csc *csc_clone(const fe_csc *a)
-{
-    fe_csc *c = sq_calloc(1, sizeof *c);
-    if (!c) return NULL;
-    c->n = a->n;
-    c->nnz = a->nnz;
-    c->p = sq_malloc((size_t)(a->n + 1) * sizeof *c->p);
-    c->i = sq_malloc((size_t)(a->nnz ? a->nnz : 1) * sizeof *c->i);
-    c->x = sq_malloc((size_t)(a->nnz ? a->nnz : 1) * sizeof *c->x);
-    if (!c->p || !c->i || !c->x) {
-        fe_csc_free(&c);
-        return NULL;
-    }
-    memcpy(c->p, a->p, (size_t)(a->n + 1) * sizeof *c->p);
-    memcpy(c->i, a->i, (size_t)a->nnz * sizeof *c->i);
-    memcpy(c->x, a->x, (size_t)a->nnz * sizeof *c->x);
-    return c;
-}
-
 /* relative displacement of pair i under u: u_s - sum w u_m */
 static void rel_disp(const fe_contact_pair *p, const double *u, double *r)
 {
@@ -526,7 +507,7 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
             goto done;
         }
         if ((rc = fe_reduced_load(m, map, f_ext, base.f, err)) != SQ_OK) goto done;
-        if (with_mass && !(base.M = csc_clone(given->M))) {
+        if (with_mass && !(base.M = fe_csc_copy(given->M))) {
             rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
             goto done;
         }
@@ -604,12 +585,12 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
                 if (res->active[k]) act[na++] = lin[k];
             }
             if (!P) {
-                if (!(P = csc_clone(K0))) {
+                if (!(P = fe_csc_copy(K0))) {
                     rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
                     goto done;
                 }
                 if ((rc = fe_contact_add_pattern(&P, map, lin, np, err)) != SQ_OK) goto done;
-                if (!(KT = csc_clone(P))) { /* the iteration matrix, refilled at each factorisation */
+                if (!(KT = fe_csc_copy(P))) { /* the iteration matrix, refilled at each factorisation */
                     rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
                     goto done;
                 }
@@ -709,13 +690,13 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
         na++;
     }
     if (!P) { /* no factorisation made here (a reused one held): the pattern for K */
-        if (!(P = csc_clone(K0))) {
+        if (!(P = fe_csc_copy(K0))) {
             rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
             goto done;
         }
         if ((rc = fe_contact_add_pattern(&P, map, lin, np, err)) != SQ_OK) goto done;
     }
-    if (!KT && !(KT = csc_clone(P))) {
+    if (!KT && !(KT = fe_csc_copy(P))) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
@@ -733,7 +714,7 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
         } else {
             memcpy(reuse->kfac, kfac, 2 * (size_t)np * sizeof *kfac);
             memcpy(reuse->active, fac_active, (size_t)np);
-            reuse->K0 = base.K ? base.K : csc_clone(K0); /* K0: the given system's */
+            reuse->K0 = base.K ? base.K : fe_csc_copy(K0); /* K0: the given system's */
             base.K = NULL;
             reuse->F = F;
             F = NULL;

@@ -201,6 +201,8 @@ typedef struct fe_csc {
     double *x;            /* [nnz] */
 } fe_csc;
 
+/* A copy of a (NULL: no memory). */
+fe_csc *fe_csc_copy(const fe_csc *a);
 void fe_csc_free(fe_csc **a);
 /* y = A x for a symmetric upper-stored A. */
 void fe_csc_symv(const fe_csc *a, const double *x, double *y);

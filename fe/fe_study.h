@@ -199,12 +199,12 @@ typedef struct fe_cea_study {
     /* the contact iteration matrix's analysis (fe_chol_factor_planned): made by the first static
      * step, kept for every later one on this mesh (bearing passes, attribution); the study's */
     struct fe_chol *contact_plan;
-    /* the stiffness and mass the last static step assembled (static_once): a later step on the
-     * same mesh, properties and DOF map (fingerprints) takes them, the hub unit's connector
-     * updated in place from the stiffness it was assembled with (asm_K6); the study's */
-    fe_system asm_sys;
+    /* the stiffness and mass of the mesh without the hub unit's connector, assembled by the
+     * first static step (static_once): a later step on the same mesh, properties and DOF map
+     * (fingerprints) takes them and adds the connector as it is then (into asm_sys.K; asm_sys.M
+     * is asm_rest.M's); the study's */
+    fe_system asm_rest, asm_sys;
     unsigned long long asm_mesh, asm_map;
-    double asm_K6[36];
 } fe_cea_study;
 
 /* bearing.at_operating_load: the connector's linearisation a static step ended with */
