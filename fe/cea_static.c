@@ -183,7 +183,7 @@ static unsigned long long mesh_fingerprint(const fe_cea_study *s)
 {
     const fe_mesh *m = s->base.mesh;
     unsigned long long h = 1469598103934665603ull;
-    int k, bp = s->bearing_model && s->bearing_elem >= 0 ? m->esec[s->bearing_elem] : -1;
+    int k, bp = s->bearing_model && s->bearing_at_load ? m->esec[s->bearing_elem] : -1;
     h = fnv(h, m->x, 3 * (size_t)m->nn * sizeof *m->x);
     h = fnv(h, m->etype, (size_t)m->ne);
     h = fnv(h, m->eptr, ((size_t)m->ne + 1) * sizeof *m->eptr);
@@ -222,7 +222,7 @@ static int assembled(fe_cea_study *s, const fe_dofmap *map, int with_mass, const
 {
     fe_mesh *m = s->base.mesh;
     unsigned long long hm = mesh_fingerprint(s), hp = map_fingerprint(map);
-    int bp = s->bearing_model && s->bearing_elem >= 0 ? m->esec[s->bearing_elem] : -1, rc;
+    int bp = s->bearing_model && s->bearing_at_load ? m->esec[s->bearing_elem] : -1, rc;
     *sys = NULL;
     if (!(s->asm_rest.K && s->asm_mesh == hm && s->asm_map == hp && (s->asm_rest.M || !with_mass))) {
         double now[36];

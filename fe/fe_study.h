@@ -153,7 +153,7 @@ typedef struct fe_cea_study {
     double bearing_fi, bearing_fo, bearing_E, bearing_nu;
     double bearing_tilt_factor; /* multiplies the tilting stiffness */
     int bearing_at_load;     /* bearing.at_operating_load: the connector linearised at its load */
-    fe_int bearing_elem, bearing_node[2]; /* its connector (knuckle's node, hub's node) */
+    fe_int bearing_elem, bearing_node[2]; /* its connector (knuckle's node, hub's node): with bearing_at_load only */
     double bearing_spin;     /* the deck's stiffness about the axis (the tyre), N m/rad */
     double bearing_K0[36];   /* the connector at the preload (every static step starts there) */
     double bearing_frame[9]; /* rows: e1, e2, the axis (the bearing frame) */
