@@ -130,6 +130,8 @@ int cmd_kc(const cli_opts *o)
             printf("  %-44s %10.2f %10s %12s\n", "roll stiffness [N m/deg]", kc.roll_stiffness * SQ_DEG, "", "1221.62");
             printf("  %-44s %10.4f %10.4f %12s\n", "steering ratio (road wheel / steering wheel)", kc.steering_ratio[0], kc.steering_ratio[1], "0.06");
             printf("  %-44s %10.2f %10.2f\n", "road-wheel angles at 480 deg [deg]", kc.ackermann_deg[0], kc.ackermann_deg[1]);
+            printf("  %-44s %10.4f %10.4f\n", "wheel-centre fore-aft compliance [mm/kN]", kc.long_compliance[0] * 1e6, kc.long_compliance[1] * 1e6);
+            printf("  %-44s %10.4f %10.4f\n", "wheel-centre lateral compliance [mm/kN]", kc.lat_compliance[0] * 1e6, kc.lat_compliance[1] * 1e6);
             printf("  %-44s %10.4f\n", "lateral-force compliance steer [deg/kN]", kc.lat_compliance_steer / SQ_DEG * 1e3);
             printf("  %-44s %10.4f\n", "aligning-torque compliance steer [deg/100 N m]", kc.at_compliance_steer / SQ_DEG * 100);
         }

@@ -116,6 +116,12 @@ void mbd_kc_json(const mbd_kc *k, sq_json *j)
     sq_json_object_end(j);
     sq_json_num(j, "lateral_force_compliance_steer_deg_per_kN", k->lat_compliance_steer / SQ_DEG * 1e3);
     sq_json_num(j, "aligning_torque_compliance_steer_deg_per_100Nm", k->at_compliance_steer / SQ_DEG * 100);
+    sq_json_object_begin(j, "wheel_centre_compliance_mm_per_kN"); /* a force at the centre, fore-aft / lateral */
+    sq_json_num(j, "longitudinal_left", k->long_compliance[0] * 1e6);
+    sq_json_num(j, "longitudinal_right", k->long_compliance[1] * 1e6);
+    sq_json_num(j, "lateral_left", k->lat_compliance[0] * 1e6);
+    sq_json_num(j, "lateral_right", k->lat_compliance[1] * 1e6);
+    sq_json_object_end(j);
     sq_json_num(j, "design_wheel_load_N", k->wheel_load);
     sq_json_object_begin(j, "seed001_table4_test");
     sq_json_num(j, "roll_stiffness_Nm_per_deg", 1221.62);

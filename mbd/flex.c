@@ -402,3 +402,180 @@ int mbd_flex_apply(const mbd_config *cfg, mbd_axle_result *res, sq_error *err)
     }
     return SQ_OK;
 }
+
+/* ---- the links seen from the knuckle (issue 14) ------------------------------------------ */
+
+/* K (n x n, row-major) with a compliance C in series: K (I + C K)^-1, as (I + K C)^-1 K (the
+ * same matrix; K may be singular, a free rotation). */
+static int in_series(int n, double *K, const double *C, sq_error *err)
+{
+    double A[36], B[36];
+    int i, j, k;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++) {
+            double v = i == j;
+            for (k = 0; k < n; k++) v += K[i * n + k] * C[k * n + j];
+            A[i * n + j] = v;
+        }
+    memcpy(B, K, (size_t)n * n * sizeof *B);
+    if (sq_dense_solve(n, n, A, B, err) != SQ_OK) return SQ_ERR_NUMERIC;
+    for (i = 0; i < n; i++) /* symmetric in exact arithmetic: its mean */
+        for (j = 0; j < n; j++) K[i * n + j] = 0.5 * (B[i * n + j] + B[j * n + i]);
+    return SQ_OK;
+}
+
+int mbd_axle_links(const mbd_config *cfg, const mbd_axle_input *in, int side, int flexible, mbd_links *out,
+                   sq_error *err)
+{
+    const mbd_susp *s = &cfg->susp;
+    mbd_axle *a = NULL;
+    mbd_axle_result *res = NULL;
+    const mbd_corner_result *o;
+    double P[MBD_NPOINTS][3], KA[9], KC[36], f0A[3], w0C[6];
+    int rc, i, k, q;
+    memset(out, 0, sizeof *out);
+    if (side != 0 && side != 1)
+        return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "side", NULL, NULL, "side %d (0 left, 1 right)", side);
+    if (!(res = sq_calloc(1, sizeof *res))) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    if ((rc = mbd_axle_new(cfg, &a, err)) != SQ_OK) goto done;
+    if ((rc = mbd_axle_solve(a, in, res, err)) != SQ_OK) goto done;
+    if ((rc = mbd_flex_apply(cfg, res, err)) != SQ_OK) goto done;
+    if ((rc = mbd_axle_links_rig(a, side, 1e-4, 1e-3, 1e-6, 1e-7, KA, KC, f0A, w0C, &out->rig_steps, err)) != SQ_OK)
+        goto done;
+    out->side = side;
+    out->flexible = flexible;
+    { /* the differenced tangents: symmetric but for the preloads' follower terms (3.5e-4 of the
+       * strut's largest entry on the default axle); their symmetric parts kept */
+        double big = 0, asym = 0;
+        for (i = 0; i < 6; i++)
+            for (k = 0; k < 6; k++) {
+                big = fmax(big, fabs(KC[6 * i + k]));
+                asym = fmax(asym, fabs(KC[6 * i + k] - KC[6 * k + i]));
+            }
+        for (i = 0; i < 3; i++)
+            for (k = 0; k < 3; k++) {
+                big = fmax(big, fabs(KA[3 * i + k]));
+                asym = fmax(asym, fabs(KA[3 * i + k] - KA[3 * k + i]));
+            }
+        out->asymmetry = big > 0 ? asym / big : 0;
+        for (i = 0; i < 6; i++)
+            for (k = 0; k < i; k++) KC[6 * i + k] = KC[6 * k + i] = 0.5 * (KC[6 * i + k] + KC[6 * k + i]);
+        for (i = 0; i < 3; i++)
+            for (k = 0; k < i; k++) KA[3 * i + k] = KA[3 * k + i] = 0.5 * (KA[3 * i + k] + KA[3 * k + i]);
+    }
+    o = &res->side[side];
+    for (i = 0; i < MBD_NPOINTS; i++)
+        for (k = 0; k < 3; k++) P[i][k] = o->p0[i][k] + o->u_rigid[i][k];
+    memcpy(out->wc, P[MBD_P_WHEEL_CENTRE], sizeof out->wc);
+    { /* the load in ISO wheel axes turned with the knuckle's heading, as the axle applies it */
+        double c = cos(o->toe), sn = sin(o->toe);
+        const double *F = in->F[side], *M = in->M[side];
+        out->load[0] = c * F[0] - sn * F[1];
+        out->load[1] = sn * F[0] + c * F[1];
+        out->load[2] = F[2];
+        out->load[3] = c * M[0] - sn * M[1];
+        out->load[4] = sn * M[0] + c * M[1];
+        out->load[5] = M[2];
+    }
+    {
+        static const int pt[MBD_NLINKS] = {MBD_P_LCA_OUTER, MBD_P_TIEROD_OUTER, MBD_P_STRUT_KNUCKLE};
+        for (q = 0; q < MBD_NLINKS; q++) {
+            mbd_link *l = &out->link[q];
+            double u[3], th[3];
+            l->point = pt[q];
+            l->ndof = q == MBD_LINK_STRUT ? 6 : 3;
+            memcpy(l->x, P[pt[q]], sizeof l->x);
+            if (flexible) mbd_point_total(o, pt[q], u, th);
+            else {
+                memcpy(u, o->u_rigid[pt[q]], sizeof u);
+                memcpy(th, o->rot_rigid[pt[q]], sizeof th);
+            }
+            memcpy(l->u0, u, sizeof u);
+            if (l->ndof == 6) memcpy(l->u0 + 3, th, sizeof th);
+        }
+    }
+    { /* the LCA: the rig's, with its two arms' compliance at the ball */
+        mbd_link *l = &out->link[MBD_LINK_LCA];
+        memcpy(l->K, KA, sizeof KA);
+        memcpy(l->f0, f0A, sizeof f0A);
+        if (flexible) {
+            arm a1, a2;
+            double C1[36], C2[36], Kb[36], I6[36] = {0}, C[9];
+            arm_init(&a1, P[MBD_P_LCA_FRONT], P[MBD_P_LCA_OUTER], &s->lca);
+            arm_init(&a2, P[MBD_P_LCA_REAR], P[MBD_P_LCA_OUTER], &s->lca);
+            arm_tip_compliance(&a1, C1);
+            arm_tip_compliance(&a2, C2);
+            for (i = 0; i < 6; i++) I6[7 * i] = 1;
+            if ((rc = sq_dense_solve(6, 6, C1, I6, err)) != SQ_OK) goto done;
+            memcpy(Kb, I6, sizeof Kb);
+            memset(I6, 0, sizeof I6);
+            for (i = 0; i < 6; i++) I6[7 * i] = 1;
+            if ((rc = sq_dense_solve(6, 6, C2, I6, err)) != SQ_OK) goto done;
+            for (i = 0; i < 36; i++) Kb[i] += I6[i];
+            memset(I6, 0, sizeof I6);
+            for (i = 0; i < 6; i++) I6[7 * i] = 1;
+            if ((rc = sq_dense_solve(6, 6, Kb, I6, err)) != SQ_OK) goto done; /* the arms' compliance */
+            for (i = 0; i < 3; i++)
+                for (k = 0; k < 3; k++) C[3 * i + k] = I6[6 * i + k]; /* at the ball: forces only */
+            if ((rc = in_series(3, l->K, C, err)) != SQ_OK) goto done;
+        }
+    }
+    { /* the tie rod: a two-force member from the rack */
+        mbd_link *l = &out->link[MBD_LINK_TIEROD];
+        double e[3], L, T, kax, cax;
+        const mbd_beam *b = &s->tierod;
+        sq_v3_sub(P[MBD_P_TIEROD_OUTER], P[MBD_P_TIEROD_INNER], e);
+        L = sq_v3_norm(e);
+        for (k = 0; k < 3; k++) e[k] /= L;
+        T = sq_v3_dot(o->tierod_force, e); /* > 0: pulled outward, tension */
+        cax = L / (b->E_GPa * 1e9 * b->area_mm2 * 1e-6);
+        if (s->rack_housing_N_per_mm > 0) cax += e[1] * e[1] / (s->rack_housing_N_per_mm * 1e3);
+        kax = 1 / cax;
+        for (i = 0; i < 3; i++)
+            for (k = 0; k < 3; k++) l->K[3 * i + k] = kax * e[i] * e[k] + T / L * ((i == k) - e[i] * e[k]);
+        for (k = 0; k < 3; k++) l->f0[k] = o->wrench[MBD_P_TIEROD_OUTER][k];
+    }
+    { /* the strut: the rig's, with the strut's bending from the top mount to the clamp */
+        mbd_link *l = &out->link[MBD_LINK_STRUT];
+        memcpy(l->K, KC, sizeof KC);
+        memcpy(l->f0, w0C, sizeof w0C);
+        if (flexible) {
+            arm as;
+            double C[36];
+            arm_init(&as, P[MBD_P_STRUT_TOP], P[MBD_P_STRUT_KNUCKLE], &s->strut);
+            arm_tip_compliance(&as, C);
+            if ((rc = in_series(6, l->K, C, err)) != SQ_OK) goto done;
+        }
+    }
+done:
+    mbd_axle_free(&a);
+    sq_free(res);
+    return rc;
+}
+
+void mbd_links_rigid(const mbd_links *l, const double *o, double *K6)
+{
+    int q, i, j, a, b;
+    memset(K6, 0, 36 * sizeof *K6);
+    for (q = 0; q < MBD_NLINKS; q++) {
+        const mbd_link *k = &l->link[q];
+        double T[36] = {0}, r[3];
+        int n = k->ndof;
+        sq_v3_sub(k->x, o, r);
+        for (i = 0; i < 3; i++) T[6 * i + i] = 1; /* u_p = u_o + theta x r = u_o - [r x] theta */
+        T[0 * 6 + 4] = r[2];
+        T[0 * 6 + 5] = -r[1];
+        T[1 * 6 + 3] = -r[2];
+        T[1 * 6 + 5] = r[0];
+        T[2 * 6 + 3] = r[1];
+        T[2 * 6 + 4] = -r[0];
+        for (i = 3; i < n; i++) T[6 * i + i] = 1;
+        for (a = 0; a < 6; a++)
+            for (b = 0; b < 6; b++) {
+                double v = 0;
+                for (i = 0; i < n; i++)
+                    for (j = 0; j < n; j++) v += T[6 * i + a] * k->K[n * i + j] * T[6 * j + b];
+                K6[6 * a + b] += v;
+            }
+    }
+}

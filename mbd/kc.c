@@ -63,6 +63,24 @@ int mbd_kc_run(const mbd_config *cfg, mbd_kc *kc, const sq_progress *prog, sq_er
         RUN(0, F, NULL, NULL, Mz, &r1);
         kc->at_compliance_steer = 0.5 * ((r1.side[0].toe - r0.side[0].toe) + (r1.side[1].toe - r0.side[1].toe)) / 100;
     }
+    { /* the wheel centre's compliance to a force at it: fore-aft and lateral, per side */
+        mbd_axle_input in;
+        int d;
+        mbd_axle_result rm;
+        for (d = 0; d < 2; d++) { /* central: +-500 N (the lateral response is 4 % stiffer outward) */
+            memset(&in, 0, sizeof in);
+            for (s = 0; s < 2; s++) {
+                in.F[s][2] = F0;
+                in.F[s][d] = 500;
+            }
+            if ((rc = mbd_axle_solve(a, &in, &r1, err)) != SQ_OK) goto done;
+            for (s = 0; s < 2; s++) in.F[s][d] = -500;
+            if ((rc = mbd_axle_solve(a, &in, &rm, err)) != SQ_OK) goto done;
+            for (s = 0; s < 2; s++)
+                (d ? kc->lat_compliance : kc->long_compliance)[s] =
+                    (r1.side[s].u_rigid[MBD_P_WHEEL_CENTRE][d] - rm.side[s].u_rigid[MBD_P_WHEEL_CENTRE][d]) / 1000;
+        }
+    }
     sq_progress_report(prog, "K&C: compliance steer", 0.5);
     /* steering ratio at small angles (+-10 deg, central difference) and Ackermann at 480 deg */
     {

@@ -231,6 +231,47 @@ int mbd_axle_equilibrium(const mbd_config *cfg, const mbd_axle_input *in, mbd_ax
  * (condensed compliances: beam theory, or the knuckle's squeal.condensed/1 file). */
 int mbd_flex_apply(const mbd_config *cfg, mbd_axle_result *res, sq_error *err);
 
+/* The suspension seen from the knuckle at an equilibrium: each of the knuckle's connection points
+ * with the links' tangent stiffness there (the knuckle cut from its links: issue 14's coupled
+ * corner). Forces on the knuckle = f0 - K (motion from the equilibrium); rotations are rotation
+ * vectors; the strut clamp's moment is about the clamp point. */
+enum { MBD_LINK_LCA, MBD_LINK_TIEROD, MBD_LINK_STRUT, MBD_NLINKS };
+typedef struct mbd_link {
+    int point;        /* MBD_P_LCA_OUTER, MBD_P_TIEROD_OUTER, MBD_P_STRUT_KNUCKLE */
+    int ndof;         /* 3 (a ball joint: forces only) or 6 (the strut clamp) */
+    double x[3];      /* position at the equilibrium, m */
+    double u0[6];     /* motion from the design position (rigid ODE solve + the parts' elastic
+                       * deflection when flexible), m, rad */
+    double K[36];     /* ndof x ndof, row-major: N/m, N/rad, N m/m, N m/rad */
+    double f0[6];     /* the links' wrench on the knuckle at the equilibrium, N, N m */
+} mbd_link;
+typedef struct mbd_links {
+    mbd_link link[MBD_NLINKS];
+    double wc[3];     /* the wheel centre at the equilibrium, m */
+    double load[6];   /* the wheel-centre load on the knuckle there (vehicle axes), N, N m */
+    int side;         /* 0 left, 1 right */
+    int flexible;     /* 1: the LCA's, tie rod's and strut's beam compliance in series */
+    long rig_steps;   /* ODE steps of the rig's settles */
+    double asymmetry; /* largest |K - K^T| of the rig's tangents over their largest entry (K: the
+                       * symmetric part) */
+} mbd_links;
+
+/* The axle at `in` (a new axle, freed), then the links of `side`: the LCA and the strut by the
+ * ODE rig (mbd_axle_links_rig: central differences of +-1e-4 m, +-1e-3 rad, each settled to
+ * 1e-6 N, 1e-7 N m), the tie rod as a two-force member (axial E A / L in series with the rack
+ * housing, and T / L across it from its tension T); flexible: the beam compliances of
+ * suspension.flexible in series (the LCA's two arms at the ball, the strut as a beam from the top
+ * mount to the clamp). */
+int mbd_axle_links(const mbd_config *cfg, const mbd_axle_input *in, int side, int flexible, mbd_links *out,
+                   sq_error *err);
+/* The rig itself, on an axle at its equilibrium (the axle is left cut: free it after): KA 3x3
+ * at the LCA ball, KC 6x6 of the strut tube about the clamp, their wrenches at the cut state. */
+int mbd_axle_links_rig(mbd_axle *a, int side, double du, double dth, double ftol, double mtol, double *KA,
+                       double *KC, double *f0A, double *w0C, long *steps, sq_error *err);
+/* The links' stiffness on a rigid knuckle about point o (6x6, row-major; motion of o and the
+ * knuckle's rotation): sum of T^T K T over the links, T the rigid map from (u_o, theta). */
+void mbd_links_rigid(const mbd_links *l, const double *o, double *K6);
+
 /* Loads of a case's front wheels for the axle (measured or from the vehicle model). */
 void mbd_axle_input_of(const mbd_state *st, double swa_deg, mbd_axle_input *in);
 
@@ -242,6 +283,8 @@ typedef struct mbd_kc {
     double ackermann_swa_deg;
     double lat_compliance_steer; /* rad/N: toe per lateral force at the contact patch */
     double at_compliance_steer;  /* rad/(N m): toe per aligning torque */
+    double long_compliance[2];   /* m/N: wheel-centre fore-aft motion per fore-aft force there, per side */
+    double lat_compliance[2];    /* m/N: wheel-centre lateral motion per lateral force there */
     int n_travel;
     double travel[41], toe_travel[41], camber_travel[41]; /* m, rad, rad (left wheel) */
     double wheel_load;          /* N, the design wheel-centre load the K&C starts from */

@@ -254,6 +254,7 @@ static void residual(mbd_axle *a, double *rf, double *rm)
             }
         }
         for (k = 0; k < B_NB; k++) {
+            if (dBodyIsKinematic(c->b[k])) continue; /* held (the links' rig): its motion is given */
             *rf = fmax(*rf, sq_v3_norm(F[k]));
             *rm = fmax(*rm, sq_v3_norm(M[k]));
         }
@@ -496,6 +497,198 @@ static int rig_bushing(const mbd_bushing *bu, const double *F, const double *M, 
     if (step >= 2000000)
         return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "bushing rig", NULL, NULL, "no equilibrium");
     return SQ_OK;
+}
+
+/* ---- the links' rig: the suspension seen from the knuckle ---------------------------------- */
+
+/* Damped stepping of the axle until the residual of its free bodies is below (ftol, mtol). */
+static int rig_settle(mbd_axle *a, double ftol, double mtol, long *steps, sq_error *err)
+{
+    const mbd_susp *s = &a->cfg->susp;
+    double rf = HUGE_VAL, rm = HUGE_VAL;
+    long step;
+    for (step = 1; step <= s->max_steps; step++) {
+        apply_forces(a);
+        if (s->rack_housing_N_per_mm > 0) {
+            const dReal *rp = dBodyGetPosition(a->rack);
+            a->rack_force = -s->rack_housing_N_per_mm * 1e3 * (rp[1] - a->rack_target);
+            dBodyAddForce(a->rack, 0, a->rack_force, 0);
+        }
+        dWorldStep(a->world, s->dt);
+        if (step >= 100 && step % 50 == 0) {
+            residual(a, &rf, &rm);
+            if (!isfinite(rf) || !isfinite(rm))
+                return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "suspension", NULL, NULL,
+                                    "the links' rig diverged after %ld steps", step);
+            if (rf < ftol && rm < mtol) break;
+        }
+    }
+    *steps += step;
+    if (step > s->max_steps)
+        return sq_error_set(err, SQ_ERR_NUMERIC, NULL, 0, 0, "suspension", NULL, NULL,
+                            "the links' rig did not settle in suspension.solver.max_steps = %d steps: residual "
+                            "%.3g N, %.3g N m (rig tolerance %g N, %g N m)", s->max_steps, rf, rm, ftol, mtol);
+    return SQ_OK;
+}
+
+/* The links' wrenches on the knuckle's side of the cut: at the LCA ball (on KA) and on the strut
+ * tube (the piston's reaction and the spring's lower seat), the tube's about the clamp point. */
+static void rig_wrenches(corner *c, double *fA, double *wC)
+{
+    double xs[3], xt[3], xc[3], e[3], L, fs[3], r[3], m[3];
+    const dReal *cg = dBodyGetPosition(c->b[B_KNU]);
+    int k;
+    for (k = 0; k < 3; k++) fA[k] = c->fb_lca.f2[k];
+    point_world(c, MBD_P_STRUT_SPRING, xs);
+    point_world(c, MBD_P_STRUT_TOP, xt);
+    point_world(c, MBD_P_STRUT_KNUCKLE, xc);
+    sq_v3_sub(xt, xs, e);
+    L = sq_v3_norm(e);
+    for (k = 0; k < 3; k++) fs[k] = -c->spring_force * e[k] / L;
+    for (k = 0; k < 3; k++) wC[k] = c->fb_piston.f1[k] + fs[k];
+    for (k = 0; k < 3; k++) r[k] = cg[k] - xc[k];
+    sq_v3_cross(r, c->fb_piston.f1, m);
+    for (k = 0; k < 3; k++) wC[3 + k] = c->fb_piston.t1[k] + m[k];
+    sq_v3_sub(xs, xc, r);
+    sq_v3_cross(r, fs, m);
+    for (k = 0; k < 3; k++) wC[3 + k] += m[k];
+}
+
+typedef struct { dVector3 pos; dQuaternion q; } pose;
+
+static void pose_get(dBodyID b, pose *p)
+{
+    const dReal *x = dBodyGetPosition(b), *q = dBodyGetQuaternion(b);
+    int k;
+    for (k = 0; k < 3; k++) p->pos[k] = x[k];
+    for (k = 0; k < 4; k++) p->q[k] = q[k];
+}
+
+static void pose_set(dBodyID b, const pose *p)
+{
+    dBodySetPosition(b, p->pos[0], p->pos[1], p->pos[2]);
+    dBodySetQuaternion(b, p->q);
+    dBodySetLinearVel(b, 0, 0, 0);
+    dBodySetAngularVel(b, 0, 0, 0);
+}
+
+/* With the axle at an equilibrium, the knuckle of `side` is cut from its links: the LCA's ball
+ * joint moved to a held body KA at the ball, the tie rod's outer ball to a held body KB (the tie
+ * rod, a two-force member, is linearised by the caller), the knuckle itself held (it keeps the
+ * strut tube: the piston joint and the spring's lower seat). Each of the nine motions of the cut
+ * (KA's three translations, the tube's three translations and three rotations about the clamp
+ * point) is made +-du / +-dth about the settled cut state, the links settled again, and the
+ * change of their wrench on the knuckle differenced: KA (3x3) and KC (6x6, about the clamp),
+ * forces on the knuckle = -K motion. f0A, w0C: the wrenches at the cut state. */
+typedef struct {
+    mbd_axle *a;
+    int side;
+    double du, dth, ftol, mtol;
+    double KA[9], KC[36], f0A[3], w0C[6];
+    long steps;
+} links_args;
+
+static int links_rig(links_args *L, sq_error *err)
+{
+    mbd_axle *a = L->a;
+    corner *c = &a->c[L->side];
+    dBodyID KA, KB;
+    double xa[3], xb[3], xc[3], fA[3], wC[6], fp[9], fm[9];
+    pose free0[B_NB], knu0;
+    int rc, j, k, sgn;
+    point_world(c, MBD_P_LCA_OUTER, xa);
+    point_world(c, MBD_P_TIEROD_OUTER, xb);
+    point_world(c, MBD_P_STRUT_KNUCKLE, xc);
+    KA = dBodyCreate(a->world);
+    dBodySetPosition(KA, xa[0], xa[1], xa[2]);
+    dBodySetKinematic(KA);
+    KB = dBodyCreate(a->world);
+    dBodySetPosition(KB, xb[0], xb[1], xb[2]);
+    dBodySetKinematic(KB);
+    dJointAttach(c->ball_lca, c->b[B_LCA], KA);
+    dJointSetBallAnchor(c->ball_lca, xa[0], xa[1], xa[2]);
+    dJointAttach(c->ball_tie_out, c->b[B_TIE], KB);
+    dJointSetBallAnchor(c->ball_tie_out, xb[0], xb[1], xb[2]);
+    dBodySetKinematic(c->b[B_KNU]);
+    dBodySetLinearVel(c->b[B_KNU], 0, 0, 0);
+    dBodySetAngularVel(c->b[B_KNU], 0, 0, 0);
+    L->steps = 0;
+    if ((rc = rig_settle(a, L->ftol, L->mtol, &L->steps, err)) != SQ_OK) return rc;
+    rig_wrenches(c, L->f0A, L->w0C);
+    for (k = 0; k < B_NB; k++) pose_get(c->b[k], &free0[k]);
+    knu0 = free0[B_KNU];
+    for (j = 0; j < 9; j++) {
+        for (sgn = 0; sgn < 2; sgn++) {
+            double h = sgn ? -1 : 1, *f = sgn ? fm : fp;
+            for (k = 0; k < B_NB; k++) pose_set(c->b[k], &free0[k]); /* from the cut state */
+            dBodySetPosition(KA, xa[0], xa[1], xa[2]);
+            if (j < 3) { /* KA moved */
+                double x[3] = {xa[0], xa[1], xa[2]};
+                x[j] += h * L->du;
+                dBodySetPosition(KA, x[0], x[1], x[2]);
+            } else if (j < 6) { /* the tube moved */
+                double x[3] = {knu0.pos[0], knu0.pos[1], knu0.pos[2]};
+                x[j - 3] += h * L->du;
+                dBodySetPosition(c->b[B_KNU], x[0], x[1], x[2]);
+            } else { /* the tube turned about the clamp point */
+                dQuaternion qr, qn;
+                double ax[3] = {0, 0, 0}, r[3], rr[3], R[9];
+                ax[j - 6] = 1;
+                dQFromAxisAndAngle(qr, ax[0], ax[1], ax[2], h * L->dth);
+                dQMultiply0(qn, qr, knu0.q);
+                dBodySetQuaternion(c->b[B_KNU], qn);
+                { /* R of qr, row-major */
+                    dMatrix3 m;
+                    dRfromQ(m, qr);
+                    for (k = 0; k < 3; k++) {
+                        R[3 * k] = m[4 * k];
+                        R[3 * k + 1] = m[4 * k + 1];
+                        R[3 * k + 2] = m[4 * k + 2];
+                    }
+                }
+                for (k = 0; k < 3; k++) r[k] = knu0.pos[k] - xc[k];
+                for (k = 0; k < 3; k++) rr[k] = R[3 * k] * r[0] + R[3 * k + 1] * r[1] + R[3 * k + 2] * r[2];
+                dBodySetPosition(c->b[B_KNU], xc[0] + rr[0], xc[1] + rr[1], xc[2] + rr[2]);
+            }
+            dBodySetLinearVel(c->b[B_KNU], 0, 0, 0);
+            dBodySetAngularVel(c->b[B_KNU], 0, 0, 0);
+            if ((rc = rig_settle(a, L->ftol, L->mtol, &L->steps, err)) != SQ_OK) return rc;
+            rig_wrenches(c, fA, wC);
+            for (k = 0; k < 3; k++) f[k] = fA[k];
+            for (k = 0; k < 6; k++) f[3 + k] = wC[k];
+        }
+        {
+            double d = j < 6 ? L->du : L->dth;
+            if (j < 3)
+                for (k = 0; k < 3; k++) L->KA[3 * k + j] = -(fp[k] - fm[k]) / (2 * d);
+            else
+                for (k = 0; k < 6; k++) L->KC[6 * k + (j - 3)] = -(fp[3 + k] - fm[3 + k]) / (2 * d);
+        }
+    }
+    return SQ_OK;
+}
+
+static int links_call(void *c, sq_error *err) { return links_rig(c, err); }
+
+int mbd_axle_links_rig(mbd_axle *a, int side, double du, double dth, double ftol, double mtol, double *KA,
+                       double *KC, double *f0A, double *w0C, long *steps, sq_error *err)
+{
+    links_args L;
+    int rc;
+    memset(&L, 0, sizeof L);
+    L.a = a;
+    L.side = side;
+    L.du = du;
+    L.dth = dth;
+    L.ftol = ftol;
+    L.mtol = mtol;
+    rc = mbd_ode_call(links_call, &L, err);
+    memcpy(KA, L.KA, sizeof L.KA);
+    memcpy(KC, L.KC, sizeof L.KC);
+    memcpy(f0A, L.f0A, sizeof L.f0A);
+    memcpy(w0C, L.w0C, sizeof L.w0C);
+    *steps = L.steps;
+    return rc;
 }
 
 /* ---- the public entries, each an ODE-guarded call ------------------------------------------ */

@@ -312,3 +312,74 @@ Test(axle, an_ode_fatal_error_is_a_numerical_failure_with_its_message)
     cr_assert_eq(mbd_rig_bushing(&bu, F, M, u, th, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_expect(fabs(u[0] - 1e-3) < 1e-6, "the rig after the failures: %g m", u[0]);
 }
+
+/* Compliance of a rigid knuckle on the links about the wheel centre, direction d (m/N). */
+static double links_compliance(const mbd_links *L, int d)
+{
+    double K6[36], x[6] = {0};
+    sq_error e;
+    mbd_links_rigid(L, L->wc, K6);
+    x[d] = 1;
+    sq_error_clear(&e);
+    cr_assert_eq(sq_dense_solve(6, 1, K6, x, &e), SQ_OK);
+    return x[d];
+}
+
+/* Issue 14: the suspension seen from the knuckle (the knuckle cut from its links, each motion of
+ * the cut differenced on the ODE rig). Independent reference: the whole ODE axle under loads at
+ * its rigid knuckle, squeal kc's wheel-centre vertical rate (a 500 N step of parallel travel) and
+ * fore-aft and lateral compliance (+-500 N at the centre). The links put on a rigid knuckle give
+ * them to 2 % (measured: -0.66 %, +0.39 %, -0.21 %; what is left is the knuckle's own preload
+ * terms, which a linear corner has not either). The links' wrenches balance the wheel load on the
+ * knuckle (to 0.15 N, 0.08 N m: the settle tolerances), and the beams in series leave the vertical
+ * rate and soften the others (the strut's bending: +5.8 % fore-aft, +10 % lateral). */
+Test(axle, links_on_a_rigid_knuckle_give_the_kc_wheel_centre_rates, .timeout = 300)
+{
+    mbd_config c = th_vehicle_load(NULL, 0);
+    mbd_kc kc;
+    mbd_links L, Lf;
+    mbd_axle_input in;
+    sq_error e;
+    char msg[1024];
+    int s, q, d;
+    sq_error_clear(&e);
+    cr_assert_eq(mbd_kc_run(&c, &kc, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    memset(&in, 0, sizeof in);
+    in.F[0][2] = in.F[1][2] = kc.wheel_load;
+    for (s = 0; s < 2; s++) {
+        double F[3], M[3], rate, cx, cy;
+        cr_assert_eq(mbd_axle_links(&c, &in, s, 0, &L, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        for (d = 0; d < 3; d++) {
+            F[d] = L.load[d];
+            M[d] = L.load[3 + d];
+        }
+        for (q = 0; q < MBD_NLINKS; q++) {
+            double r[3], m[3];
+            sq_v3_sub(L.link[q].x, L.wc, r);
+            sq_v3_cross(r, L.link[q].f0, m);
+            for (d = 0; d < 3; d++) {
+                F[d] += L.link[q].f0[d];
+                M[d] += m[d] + (L.link[q].ndof == 6 ? L.link[q].f0[3 + d] : 0);
+            }
+        }
+        cr_expect(sq_v3_norm(F) < 0.5 && sq_v3_norm(M) < 0.2, "side %d: the knuckle's balance %g N, %g N m", s,
+                  sq_v3_norm(F), sq_v3_norm(M));
+        rate = 1 / links_compliance(&L, 2);
+        cx = links_compliance(&L, 0);
+        cy = links_compliance(&L, 1);
+        cr_expect(fabs(rate / kc.vertical_rate[s] - 1) < 0.02, "side %d: vertical rate %g against kc's %g N/mm", s,
+                  rate * 1e-3, kc.vertical_rate[s] * 1e-3);
+        cr_expect(fabs(cx / kc.long_compliance[s] - 1) < 0.02, "side %d: fore-aft %g against kc's %g mm/kN", s,
+                  cx * 1e6, kc.long_compliance[s] * 1e6);
+        cr_expect(fabs(cy / kc.lat_compliance[s] - 1) < 0.02, "side %d: lateral %g against kc's %g mm/kN", s,
+                  cy * 1e6, kc.lat_compliance[s] * 1e6);
+        cr_expect(L.asymmetry < 1e-3, "side %d: the rig's tangents %g from symmetric", s, L.asymmetry);
+        cr_assert_eq(mbd_axle_links(&c, &in, s, 1, &Lf, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        cr_expect(fabs(1 / links_compliance(&Lf, 2) / rate - 1) < 0.02, "side %d: flexible vertical rate %g N/mm", s,
+                  1e-3 / links_compliance(&Lf, 2));
+        cr_expect(links_compliance(&Lf, 0) > 1.02 * cx && links_compliance(&Lf, 1) > 1.02 * cy,
+                  "side %d: the beams in series soften fore-aft (%g) and lateral (%g mm/kN)", s,
+                  links_compliance(&Lf, 0) * 1e6, links_compliance(&Lf, 1) * 1e6);
+    }
+    mbd_config_free(&c);
+}
