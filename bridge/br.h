@@ -42,6 +42,24 @@ int br_check_points(const br_case *c, int side, const char *const *required, int
                     const char *file, sq_error *err);
 const br_point *br_find(const br_case *c, int side, const char *name);
 
+/* The suspension seen from the knuckle (mbd_axle_links) per case, as "squeal.suspension/1"
+ * (bridge/README.md): what `squeal mbd --out` writes beside mbd.bridge. */
+#define BR_SUSPENSION_FORMAT "squeal.suspension/1"
+typedef struct br_suspension {
+    char name[64];
+    double steering_wheel_angle_deg;
+    int have[2];          /* left, right present */
+    mbd_links side[2];
+} br_suspension;
+int br_suspension_write(const char *path, const br_suspension *cases, int n, sq_error *err);
+/* Strict: refuses an unknown or misplaced line, a newer format, a control byte, a non-number or
+ * one out of its range, a link or side twice, a side without its three links, a link's stiffness
+ * that is not symmetric, a side whose links do not hold a rigid knuckle (their stiffness about the
+ * wheel centre not positive definite), at path:line(:col). */
+int br_suspension_read(const char *path, br_suspension **cases, int *n, sq_error *err);
+void br_suspension_free(br_suspension **cases);
+const br_suspension *br_suspension_find(const br_suspension *cases, int n, const char *name);
+
 /* The FE corner's connections (couplings named after the knuckle's joints) take the case's
  * knuckle-frame displacements of `side` (the right side mirrored onto the left model), and its
  * hub (wheel_load.coupling, when set) the case's wheel-centre load without My; a point

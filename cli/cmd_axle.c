@@ -11,6 +11,7 @@ int cmd_mbd(const cli_opts *o)
     mbd_config cfg;
     mbd_axle_result *res = NULL;
     br_case *bc = NULL;
+    br_suspension *sus = NULL;
     int idx[MBD_MAX_CASES], n = 0, i, rc;
     sq_error err;
     sq_json j;
@@ -22,9 +23,11 @@ int cmd_mbd(const cli_opts *o)
     }
     res = sq_calloc((size_t)n, sizeof *res);
     bc = sq_calloc((size_t)n, sizeof *bc);
-    if (!res || !bc) {
+    sus = o->out ? sq_calloc((size_t)n, sizeof *sus) : NULL;
+    if (!res || !bc || (o->out && !sus)) {
         sq_free(res);
         sq_free(bc);
+        sq_free(sus);
         mbd_config_free(&cfg);
         return cli_fail(NULL, SQ_ERR_NOMEM);
     }
@@ -44,6 +47,15 @@ int cmd_mbd(const cli_opts *o)
         if ((rc = br_case_from_axle(c->name, c->steering_wheel_angle_deg, st.wheel[0].measured, &in,
                                     &res[i], &bc[i], &err)) != SQ_OK)
             goto done;
+        if (sus) { /* the suspension seen from each knuckle (the links' rig: ~1.5 s a side) */
+            int sd;
+            snprintf(sus[i].name, sizeof sus[i].name, "%s", c->name);
+            sus[i].steering_wheel_angle_deg = c->steering_wheel_angle_deg;
+            for (sd = 0; sd < 2; sd++) {
+                if ((rc = mbd_axle_links(&cfg, &in, sd, 1, &sus[i].side[sd], &err)) != SQ_OK) goto done;
+                sus[i].have[sd] = 1;
+            }
+        }
         sq_json_object_begin(&j, NULL);
         sq_json_str(&j, "name", c->name);
         sq_json_num(&j, "steering_wheel_angle_deg", c->steering_wheel_angle_deg);
@@ -70,6 +82,8 @@ int cmd_mbd(const cli_opts *o)
                 t2 = i;
         if ((rc = sq_path_join(path, sizeof path, o->out, "mbd.bridge", &err)) != SQ_OK) goto done;
         if ((rc = br_write(path, bc, n, &err)) != SQ_OK) goto done;
+        if ((rc = sq_path_join(path, sizeof path, o->out, "mbd.suspension", &err)) != SQ_OK) goto done;
+        if ((rc = br_suspension_write(path, sus, n, &err)) != SQ_OK) goto done;
         if (t2 >= 0) {
             if ((rc = sq_path_join(path, sizeof path, o->out, "mbd_table2.csv", &err)) != SQ_OK) goto done;
             if ((rc = mbd_table2_csv(path, &res[t2], &err)) != SQ_OK) goto done;
@@ -95,6 +109,7 @@ done:
     sq_json_free(&j);
     sq_free(res);
     sq_free(bc);
+    sq_free(sus);
     mbd_config_free(&cfg);
     return rc == SQ_OK ? 0 : cli_fail(&err, rc);
 }

@@ -119,6 +119,128 @@ Test(bridge, bad_files_are_rejected_with_the_line)
     }
 }
 
+/* A side of links with every number distinct (K symmetric positive definite: diagonal dominant). */
+static void some_links(mbd_links *l, int side, double v)
+{
+    int q, i, j;
+    memset(l, 0, sizeof *l);
+    l->side = side;
+    l->flexible = side;
+    for (i = 0; i < 3; i++) l->wc[i] = 0.1 * (i + 1) + v;
+    for (i = 0; i < 6; i++) l->load[i] = 1000.0 / 3 * (i + 1) - v;
+    for (q = 0; q < MBD_NLINKS; q++) {
+        mbd_link *k = &l->link[q];
+        k->point = q == 0 ? MBD_P_LCA_OUTER : q == 1 ? MBD_P_TIEROD_OUTER : MBD_P_STRUT_KNUCKLE;
+        k->ndof = q == 2 ? 6 : 3;
+        for (i = 0; i < 3; i++) k->x[i] = 0.01 * (q + 1) + i / 7.0;
+        for (i = 0; i < k->ndof; i++) {
+            k->u0[i] = 1e-3 / (i + 2 + q);
+            k->f0[i] = -100.0 / 7 * (i + 1) + q;
+            for (j = 0; j <= i; j++)
+                k->K[k->ndof * i + j] = k->K[k->ndof * j + i] = i == j ? 1e7 / 3 * (i + 1) : 1e5 / (i + j + 1) + v;
+        }
+    }
+}
+
+/* squeal.suspension/1 (bridge/README.md): %.17g round trips every number exactly. */
+Test(bridge, suspension_file_round_trips)
+{
+    char dbuf[1024], path[1200];
+    br_suspension c[2], *back = NULL;
+    int n, s, q, i;
+    memset(c, 0, sizeof c);
+    snprintf(c[0].name, sizeof c[0].name, "straight");
+    snprintf(c[1].name, sizeof c[1].name, "right_480");
+    c[1].steering_wheel_angle_deg = -480;
+    some_links(&c[0].side[0], 0, 0.5);
+    c[0].have[0] = 1;
+    some_links(&c[1].side[0], 0, 1.5);
+    some_links(&c[1].side[1], 1, 2.5);
+    c[1].have[0] = c[1].have[1] = 1;
+    snprintf(path, sizeof path, "%s/a.suspension", th_tmpdir("suspension", dbuf));
+    cr_assert_eq(br_suspension_write(path, c, 2, NULL), SQ_OK);
+    cr_assert_eq(br_suspension_read(path, &back, &n, NULL), SQ_OK);
+    cr_assert_eq(n, 2);
+    cr_expect(br_suspension_find(back, n, "right_480") == &back[1] && !br_suspension_find(back, n, "left_480"));
+    cr_expect_eq(back[1].steering_wheel_angle_deg, -480);
+    cr_expect(back[0].have[0] && !back[0].have[1] && back[1].have[0] && back[1].have[1]);
+    for (s = 0; s < 3; s++) {
+        const mbd_links *a = &c[s > 0].side[s > 1], *b = &back[s > 0].side[s > 1];
+        cr_expect_eq(a->flexible, b->flexible);
+        cr_expect(!memcmp(a->wc, b->wc, sizeof a->wc) && !memcmp(a->load, b->load, sizeof a->load));
+        for (q = 0; q < MBD_NLINKS; q++) {
+            const mbd_link *x = &a->link[q], *y = &b->link[q];
+            cr_expect_eq(x->point, y->point);
+            cr_expect_eq(x->ndof, y->ndof);
+            cr_expect(!memcmp(x->x, y->x, sizeof x->x));
+            for (i = 0; i < x->ndof; i++) cr_expect(x->u0[i] == y->u0[i] && x->f0[i] == y->f0[i], "link %d value %d", q, i);
+            for (i = 0; i < x->ndof * x->ndof; i++) cr_expect(x->K[i] == y->K[i], "link %d K %d", q, i);
+        }
+    }
+    br_suspension_free(&back);
+}
+
+#define SHEAD "format squeal.suspension/1\nunits SI\nframe ISO8855-vehicle\n"
+#define SWHEEL "side left rigid\nwheel_centre 0 0.7 0.3\nwheel_load 0 0 4000 0 0 0\n"
+#define SBALL(name) "link " name " 3\nposition 0 0.6 0.1\nmotion 0 0 0.01\nwrench 1 2 3\nrow 1e6 0 0\nrow 0 1e6 0\nrow 0 0 1e6\n"
+#define SCLAMP                                                                                                   \
+    "link strut_knuckle 6\nposition 0 0.6 0.4\nmotion 0 0 0 0 0 0\nwrench 0 0 -4000 0 0 0\nrow 1 0 0 0 0 0\n"     \
+    "row 0 1 0 0 0 0\nrow 0 0 1 0 0 0\nrow 0 0 0 1 0 0\nrow 0 0 0 0 1 0\nrow 0 0 0 0 0 1\n"
+static const struct bad bad_suspensions[] = {
+    {"format squeal.suspension/2\n", "a.suspension:1:8: format, expected squeal.suspension/1: a newer format than this program reads"},
+    {"format squeal.bridge/1\n", "a.suspension:1:1: format, expected format squeal.suspension/1: the first line must name the format"},
+    {SHEAD "case c1 0\n" SWHEEL SBALL("lca_outer") SBALL("tierod_outer") "end\n",
+     "a.suspension:22:1: end, expected a side with its three links: a case ends before its sides are whole"},
+    {SHEAD "case c1 0\n" SWHEEL SBALL("lca_outer") SBALL("lca_outer"),
+     "a.suspension:15:6: link, expected each link once a side: a second block of this link"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 6\n", "a.suspension:8:16: link, expected 3 (a ball joint): the link's DOF count"},
+    {SHEAD "case c1 0\n" SWHEEL "link knuckle_boss 3\n", "a.suspension:8:6: link, expected link lca_outer|tierod_outer|strut_knuckle NDOF: not a link"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6\n", "a.suspension:9:15: position, expected x y z, m (within 10 m): too few numbers"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 nan 0.1\n", "a.suspension:9:12: position, expected x y z, m (within 10 m): out of range"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nwrench 1 2 3\n",
+     "a.suspension:10:1: wrench, expected position, motion, wrench, rows: in this order: out of place"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nrow 1 0 0\n"
+           "end\n", "a.suspension:13:1: end, expected row: the link is not whole"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nrow 1 0 0\n"
+           "row 0.5 1 0\nrow 0 0 1\n", "a.suspension:14: lca_outer K[1][2], expected a symmetric matrix: 0 against 0.5 the other side"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nrow -2e6 0 0\n"
+           "row 0 -2e6 0\nrow 0 0 -2e6\n" SBALL("tierod_outer") SCLAMP,
+     "a.suspension:31: left, expected links that hold the knuckle: the side's links do not hold a rigid knuckle"},
+    {SHEAD "case c1 0\nside left rigid\nlink lca_outer 3\n", "a.suspension:6:1: link, expected wheel_centre, wheel_load: a link before the side's wheel lines"},
+    {SHEAD "case c1 0\nside up rigid\n", "a.suspension:5:6: side, expected side left|right rigid|flexible: not a side"},
+    {SHEAD "case c1 0\n" SWHEEL SBALL("lca_outer") SBALL("tierod_outer") SCLAMP "end\ncase c1 10\n",
+     "a.suspension:33:6: case, expected a name not used before: a second case of this name"},
+    {SHEAD "case ../c1 0\n", "a.suspension:4:6: case, expected 1-63 letters, digits"},
+    {SHEAD "case c1 1000\n", "a.suspension:4:9: case, expected a steering-wheel angle in [-900, 900] deg: not an angle"},
+    {SHEAD "case c1 0\n" SWHEEL SBALL("lca_outer") SBALL("tierod_outer") SCLAMP,
+     "the file ends inside a case"},
+    {SHEAD "case c1 0\nwheel_load 0 0 0 0 0 0\n", "a.suspension:5:1: wheel_load: wheel lines belong to a side"},
+    {SHEAD "case c1 0\n" SWHEEL "stiffness 1\n", "a.suspension:8:1: stiffness, expected format, program, units, frame, case, side"},
+    {"format squeal.suspension/1\nframe SAE\n", "a.suspension:2:7: frame, expected frame ISO8855-vehicle: another frame"},
+    {SHEAD "case c1 0\nside l\001eft rigid\n", "a.suspension:5:7: a control byte (0x01) in a text file"},
+    {"", "an empty file"},
+};
+
+/* The strict reader: each bad file refused at its line and column (the token). */
+Test(bridge, bad_suspension_files_are_refused_at_the_line_and_column)
+{
+    size_t i;
+    for (i = 0; i < sizeof bad_suspensions / sizeof bad_suspensions[0]; i++) {
+        char dbuf[1024], msg[1024], p2[1200];
+        const char *path = th_write(th_tmpdir("badsuspension", dbuf), "a.suspension", bad_suspensions[i].text);
+        br_suspension *cs = NULL;
+        int n;
+        sq_error e;
+        snprintf(p2, sizeof p2, "%s", path);
+        sq_error_clear(&e);
+        cr_expect_eq(br_suspension_read(p2, &cs, &n, &e), SQ_ERR_INPUT, "file %zu accepted", i);
+        sq_error_format(&e, msg, sizeof msg);
+        cr_expect(strstr(msg, bad_suspensions[i].expect) != NULL, "file %zu:\n  got      %s\n  expected %s", i, msg,
+                  bad_suspensions[i].expect);
+        br_suspension_free(&cs);
+    }
+}
+
 Test(bridge, a_missing_point_is_named)
 {
     br_case c = rigid_case();
@@ -390,6 +512,15 @@ static int rd_corner(const void *ctx, sq_error *e)
 /* Each allocation of each reader made to fail in turn (core/alloc.c's fault hook; every later
  * one fails too): the reader reports SQ_ERR_NOMEM, never another status or a crash, and frees
  * what it holds (LeakSanitizer fails the test otherwise), until the first count it survives. */
+static int rd_suspension(const void *ctx, sq_error *e)
+{
+    const reader_in *in = ctx;
+    br_suspension *cs = NULL;
+    int n, rc = br_suspension_read(in->path, &cs, &n, e);
+    br_suspension_free(&cs);
+    return rc;
+}
+
 Test(readers, every_allocation_failure_is_an_error_without_a_leak, .timeout = 300)
 {
     static const char *const veh_sets[] = {"cases.1.steering_wheel_angle_deg=-90", "vehicle.mass_kg=1400"};
@@ -400,6 +531,7 @@ Test(readers, every_allocation_failure_is_an_error_without_a_leak, .timeout = 30
     } rd[] = {
         {{"tests/fuzz/corpus/bridge/right_480_measured.bridge", NULL, 0}, rd_bridge},
         {{"tests/fuzz/corpus/condensed/two_free.condensed", NULL, 0}, rd_condensed},
+        {{"tests/fuzz/corpus/suspension/right_480_measured.suspension", NULL, 0}, rd_suspension},
         {{"vehicle_configs/compact_ehps.yaml", veh_sets, 2}, rd_vehicle},
         {{"vehicle_configs/benchmarks/disc_pad.yaml", cea_sets, 1}, rd_corner},
     };

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "bridge/br.h"
 #include "helpers.h"
 
 static char out[1 << 20], err[1 << 16];
@@ -434,11 +435,22 @@ Test(cli, mbd_and_kc_json_formats, .timeout = 120)
     cr_expect(strstr(out, "\"loads_source\": \"measured\"") != NULL);
     snprintf(path, sizeof path, "%s/mbd_table2.csv", dir);
     cr_expect(th_exists(path), "Table 2 CSV");
+    { /* the suspension seen from each knuckle, read back by the strict reader */
+        br_suspension *cs = NULL;
+        int n = 0;
+        sq_error e;
+        sq_error_clear(&e);
+        snprintf(path, sizeof path, "%s/mbd.suspension", dir);
+        cr_expect_eq(br_suspension_read(path, &cs, &n, &e), SQ_OK, "%s", e.what);
+        cr_expect(n == 1 && !strcmp(cs[0].name, "right_480_measured") && cs[0].have[0] && cs[0].have[1] &&
+                  cs[0].side[0].flexible && cs[0].steering_wheel_angle_deg == -480);
+        br_suspension_free(&cs);
+    }
     snprintf(args, sizeof args, "kc vehicle_configs/compact_ehps.yaml --json --quiet --out '%s/kc'", dir);
     cr_assert_eq(th_run(args, out, sizeof out, err, sizeof err), 0, "%s", err);
     cr_expect(strstr(out, "\"format\": \"squeal.kc/1\"") != NULL);
     cr_expect(strstr(out, "\"roll_stiffness_Nm_per_deg\": ") != NULL && strstr(out, "\"vertical_rate_N_per_mm\": {") != NULL &&
-              strstr(out, "\"steering_ratio\": {") != NULL);
+              strstr(out, "\"steering_ratio\": {") != NULL && strstr(out, "\"wheel_centre_compliance_mm_per_kN\": {") != NULL);
     snprintf(path, sizeof path, "%s/kc/kc_travel.png", dir);
     cr_expect(th_exists(path));
     cr_expect_eq(th_run("kc vehicle_configs/compact_ehps.yaml --set suspension.hardpoints.strut_top_m=[-0.03,0.57]",
