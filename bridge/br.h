@@ -67,6 +67,16 @@ const br_suspension *br_suspension_find(const br_suspension *cases, int n, const
  * is an error naming it (file: the bridge file, for the message). */
 struct fe_cea_study;
 int br_apply_to_corner(const br_case *c, int side, const char *file, struct fe_cea_study *s, sq_error *err);
+/* The corner held by the suspension's links instead of at the case's displacements (issue 14's
+ * coupled corner; after br_apply_to_corner, which sets the wheel load): every connection of s
+ * takes the link of its name from l (mbd_axle_links of `side` at case c's equilibrium) as a spring
+ * to the ground on its DOFs, in the knuckle frame (R^T K R with c's knuckle rotation; mirrored
+ * for the right side), loaded so that at the case's knuckle-frame motion it pulls with the links'
+ * wrench. The knuckle then sits where the FE's own loads put it on the links. A connection
+ * without a link, or whose DOFs are not the link's (1..3 a ball joint, 1..6 the clamp), is an
+ * error naming it. */
+int br_couple_corner(const br_case *c, const mbd_links *l, int side, const char *file, struct fe_cea_study *s,
+                     sq_error *err);
 /* The corner inputs (fe_cea_inputs) case c gives, at brake pressure pressure_MPa; s is left as it
  * was. */
 struct fe_cea_inputs;

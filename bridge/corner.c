@@ -60,6 +60,60 @@ int br_apply_to_corner(const br_case *c, int side, const char *file, fe_cea_stud
     return SQ_OK;
 }
 
+int br_couple_corner(const br_case *c, const mbd_links *l, int side, const char *file, fe_cea_study *s, sq_error *err)
+{
+    static const double mirror[6] = {1, -1, 1, -1, 1, -1}; /* y flipped; rotations are axial */
+    const double *R = c->R[side];
+    int i, q, a, b, k, j;
+    for (i = 0; i < s->nconn; i++) {
+        fe_cea_conn *cn = &s->conn[i];
+        const mbd_link *lk = NULL;
+        const br_point *p = br_find(c, side, cn->coupling);
+        double Q[36] = {0}, Kk[36], fk[6], uk[6];
+        int first = (int)cn->dofs[0], n = (int)cn->dofs[1] - first + 1;
+        char ent[128];
+        for (q = 0; q < MBD_NLINKS; q++)
+            if (!strcasecmp(mbd_point_names[l->link[q].point], cn->coupling)) lk = &l->link[q];
+        snprintf(ent, sizeof ent, "point %s", cn->coupling);
+        if (!lk || !p)
+            return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, ent, NULL, NULL,
+                                "the FE corner holds it, but case %s (%s side) has no %s for it", c->name,
+                                side ? "right" : "left", !p ? "point" : "link in the suspension");
+        if (first != 1 || n != lk->ndof)
+            return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, ent, NULL, NULL,
+                                "the corner holds DOFs %d..%d of it, its link has %d (a ball joint 1..3, the clamp 1..6)",
+                                first, (int)cn->dofs[1], lk->ndof);
+        for (b = 0; b < n; b += 3) /* Q = R^T per block: the knuckle frame's components */
+            for (a = 0; a < 3; a++)
+                for (k = 0; k < 3; k++) Q[n * (b + a) + b + k] = R[3 * k + a];
+        for (a = 0; a < n; a++) {
+            for (b = 0; b < n; b++) {
+                double v = 0;
+                for (k = 0; k < n; k++)
+                    for (j = 0; j < n; j++) v += Q[n * a + k] * lk->K[n * k + j] * Q[n * b + j];
+                Kk[n * a + b] = v;
+            }
+            fk[a] = 0;
+            for (k = 0; k < n; k++) fk[a] += Q[n * a + k] * lk->f0[k];
+            uk[a] = a < 3 ? p->uk[a] : p->rotk[a - 3];
+        }
+        if (side == 1)
+            for (a = 0; a < n; a++) {
+                fk[a] *= mirror[a];
+                uk[a] *= mirror[a];
+                for (b = 0; b < n; b++) Kk[n * a + b] *= mirror[a] * mirror[b];
+            }
+        for (a = 0; a < n; a++) { /* at the case's motion the links pull with their wrench */
+            cn->f[a] = fk[a];
+            for (b = 0; b < n; b++) cn->f[a] += Kk[n * a + b] * uk[b];
+        }
+        memcpy(cn->K, Kk, (size_t)n * n * sizeof *Kk);
+        cn->coupled = 1;
+    }
+    fe_cea_study_update_connections(s);
+    return SQ_OK;
+}
+
 /* Rotation vector of the reference node of coupling `name` in the solution u (full DOFs). */
 static int coupling_rotation(const fe_mesh *m, const double *u, const char *name, double rot[3], sq_error *err)
 {

@@ -694,40 +694,73 @@ done:
     return rc;
 }
 
+fe_int fe_csc_entry(const fe_csc *a, fe_int row, fe_int col)
+{
+    fe_int lo = a->p[col], hi = a->p[col + 1] - 1;
+    while (lo <= hi) {
+        fe_int mid = lo + (hi - lo) / 2;
+        if (a->i[mid] < row) lo = mid + 1;
+        else hi = mid - 1;
+    }
+    return lo < a->p[col + 1] && a->i[lo] == row ? lo : -1;
+}
+
+/* K_ab += scale T_ia k_ij T_jb (a <= b) over the full DOFs dofs[0..nd-1], on K's entries; 1 and
+ * (a, b) for an entry outside the pattern. */
+static int scatter_add(fe_csc *K, const fe_dofmap *map, const fe_int *dofs, int nd, const double *ke, double scale,
+                       fe_int *ra, fe_int *rb)
+{
+    int i, j;
+    for (i = 0; i < nd; i++) {
+        fe_int pi;
+        for (pi = map->ptr[dofs[i]]; pi < map->ptr[dofs[i] + 1]; pi++)
+            for (j = 0; j < nd; j++) {
+                fe_int pj;
+                for (pj = map->ptr[dofs[j]]; pj < map->ptr[dofs[j] + 1]; pj++) {
+                    fe_int a = map->col[pi], b = map->col[pj], at;
+                    if (a > b) continue;
+                    if ((at = fe_csc_entry(K, a, b)) < 0) {
+                        *ra = a;
+                        *rb = b;
+                        return 1;
+                    }
+                    K->x[at] += scale * map->coef[pi] * ke[i * nd + j] * map->coef[pj];
+                }
+            }
+    }
+    return 0;
+}
+
 int fe_assemble_element_add(fe_csc *K, const fe_mesh *m, const fe_dofmap *map, fe_int e, double scale, sq_error *err)
 {
     double *ke = sq_malloc(MAXED * MAXED * sizeof *ke);
-    fe_int dofs[MAXED];
-    int nd, i, j, rc = SQ_OK;
+    fe_int dofs[MAXED], a, b;
+    int nd, rc = SQ_OK;
     if (!ke) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     if ((nd = element(m, e, 0, ke, NULL, dofs, err)) < 0) {
         sq_free(ke);
         return err && err->status ? err->status : SQ_ERR_INPUT;
     }
-    for (i = 0; i < nd && rc == SQ_OK; i++) { /* K_ab += scale T_ia k_ij T_jb (a <= b), on K's entries */
-        fe_int pi;
-        for (pi = map->ptr[dofs[i]]; pi < map->ptr[dofs[i] + 1] && rc == SQ_OK; pi++)
-            for (j = 0; j < nd && rc == SQ_OK; j++) {
-                fe_int pj;
-                for (pj = map->ptr[dofs[j]]; pj < map->ptr[dofs[j] + 1]; pj++) {
-                    fe_int a = map->col[pi], b = map->col[pj], lo = K->p[b], hi = K->p[b + 1] - 1;
-                    double v = scale * map->coef[pi] * ke[i * nd + j] * map->coef[pj];
-                    if (a > b) continue;
-                    while (lo <= hi) { /* the sorted rows of column b */
-                        fe_int mid = lo + (hi - lo) / 2;
-                        if (K->i[mid] < a) lo = mid + 1;
-                        else hi = mid - 1;
-                    }
-                    if (lo >= K->p[b + 1] || K->i[lo] != a) {
-                        rc = sq_error_set(err, SQ_ERR_ARG, m->path, 0, 0, "assembly", NULL, NULL,
-                                          "element %lld has an entry (%lld, %lld) outside the assembled pattern",
-                                          (long long)m->elabel[e], (long long)a, (long long)b);
-                        break;
-                    }
-                    K->x[lo] += v;
-                }
-            }
-    }
+    if (scatter_add(K, map, dofs, nd, ke, scale, &a, &b))
+        rc = sq_error_set(err, SQ_ERR_ARG, m->path, 0, 0, "assembly", NULL, NULL,
+                          "element %lld has an entry (%lld, %lld) outside the assembled pattern",
+                          (long long)m->elabel[e], (long long)a, (long long)b);
     sq_free(ke);
     return rc;
+}
+
+int fe_assemble_node_block_add(fe_csc *K, const fe_mesh *m, const fe_dofmap *map, fe_int node, int first, int n,
+                               const double *kb, const char *what, sq_error *err)
+{
+    fe_int dofs[6], a, b;
+    int i;
+    if (node < 0 || node >= m->nn || first < 0 || n < 1 || first + n > 6)
+        return sq_error_set(err, SQ_ERR_ARG, m->path, 0, 0, what, NULL, NULL, "no DOFs %d..%d of node %lld", first + 1,
+                            first + n, (long long)node);
+    for (i = 0; i < n; i++) dofs[i] = 6 * node + first + i;
+    if (scatter_add(K, map, dofs, n, kb, 1, &a, &b))
+        return sq_error_set(err, SQ_ERR_ARG, m->path, 0, 0, what, NULL, NULL,
+                            "node %lld's spring has an entry (%lld, %lld) outside the assembled pattern",
+                            (long long)m->nlabel[node], (long long)a, (long long)b);
+    return SQ_OK;
 }

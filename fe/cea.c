@@ -215,20 +215,15 @@ int fe_contact_fill(fe_csc *K, const fe_csc *P, const fe_dofmap *map, const fe_c
                             (long long)P->nnz);
     if ((rc = pair_entries(map, p, np, 0, &e, &ne, err)) != SQ_OK) return rc;
     memcpy(K->x, P->x, (size_t)P->nnz * sizeof *K->x);
-    for (k = 0; k < ne; k++) { /* into the sorted rows of column c */
-        fe_int lo = P->p[e[k].c], hi = P->p[e[k].c + 1] - 1;
-        while (lo <= hi) {
-            fe_int mid = lo + (hi - lo) / 2;
-            if (P->i[mid] < e[k].r) lo = mid + 1;
-            else hi = mid - 1;
-        }
-        if (lo >= P->p[e[k].c + 1] || P->i[lo] != e[k].r) {
+    for (k = 0; k < ne; k++) {
+        fe_int at = fe_csc_entry(P, e[k].r, e[k].c);
+        if (at < 0) {
             rc = sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "contact", NULL, NULL,
                               "a pair's entry (%lld, %lld) lies outside the pattern (fe_contact_add_pattern)",
                               (long long)e[k].r, (long long)e[k].c);
             break;
         }
-        K->x[lo] += e[k].v;
+        K->x[at] += e[k].v;
     }
     sq_free(e);
     return rc;

@@ -338,6 +338,7 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
             goto done;
         }
         s->conn_ref[i] = m->nlabel[m->coup[c].ref];
+        s->conn_node[i] = m->coup[c].ref;
     }
     fe_cea_study_update_connections(s);
     s->wheel_ref = -1;
@@ -429,7 +430,7 @@ void fe_cea_study_update_connections(fe_cea_study *s)
     int i, d;
     int q = s->base.nbc;
     for (i = 0; i < s->nconn; i++)
-        for (d = (int)s->conn[i].dofs[0] - 1; d < (int)s->conn[i].dofs[1]; d++) {
+        for (d = (int)s->conn[i].dofs[0] - 1; !s->conn[i].coupled && d < (int)s->conn[i].dofs[1]; d++) {
             fe_bc_extra *x = &s->base.extra[q++];
             x->nset = NULL;
             x->node_label = s->conn_ref[i];

@@ -222,7 +222,7 @@ static int assembled(fe_cea_study *s, const fe_dofmap *map, int with_mass, const
 {
     fe_mesh *m = s->base.mesh;
     unsigned long long hm = mesh_fingerprint(s), hp = map_fingerprint(map);
-    int bp = s->bearing_model && s->bearing_at_load ? m->esec[s->bearing_elem] : -1, rc;
+    int bp = s->bearing_model && s->bearing_at_load ? m->esec[s->bearing_elem] : -1, rc, i;
     *sys = NULL;
     if (!(s->asm_rest.K && s->asm_mesh == hm && s->asm_map == hp && (s->asm_rest.M || !with_mass))) {
         double now[36];
@@ -242,6 +242,15 @@ static int assembled(fe_cea_study *s, const fe_dofmap *map, int with_mass, const
         return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     memcpy(s->asm_sys.K->x, s->asm_rest.K->x, (size_t)s->asm_rest.K->nnz * sizeof *s->asm_sys.K->x);
     if (bp >= 0 && (rc = fe_assemble_element_add(s->asm_sys.K, m, map, s->bearing_elem, 1, err)) != SQ_OK) return rc;
+    s->asm_sys.ngrounded = 0;
+    for (i = 0; i < s->nconn; i++) /* the suspension's links on the coupled connections */
+        if (s->conn[i].coupled) {
+            if (s->asm_sys.ngrounded < FE_MAX_GROUNDED) s->asm_sys.grounded[s->asm_sys.ngrounded++] = s->conn_node[i];
+            int first = (int)s->conn[i].dofs[0] - 1, n = (int)s->conn[i].dofs[1] - first;
+            if ((rc = fe_assemble_node_block_add(s->asm_sys.K, m, map, s->conn_node[i], first, n, s->conn[i].K,
+                                                 s->conn[i].coupling, err)) != SQ_OK)
+                return rc;
+        }
     s->asm_sys.M = s->asm_rest.M; /* borrowed: the rest's */
     s->asm_sys.mass_total = s->asm_rest.mass_total;
     *sys = &s->asm_sys;
@@ -282,6 +291,11 @@ static int static_once(fe_cea_study *s, fe_cea_run *out, const fe_contact_result
             f[6 * s->wheel_ref + 3 + d] += s->wheel_M[d] + rf[d];
         }
     }
+    for (i = 0; i < s->nconn; i++) /* the links' wrench on a coupled connection */
+        if (s->conn[i].coupled) {
+            int d, first = (int)s->conn[i].dofs[0] - 1;
+            for (d = first; d < (int)s->conn[i].dofs[1]; d++) f[6 * s->conn_node[i] + d] += s->conn[i].f[d - first];
+        }
     if (s->bearing_model && s->bearing_at_load) { /* the linearised bearing's own load */
         int d;
         for (d = 0; d < 6; d++) {

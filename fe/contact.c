@@ -479,7 +479,7 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
     memset(&base, 0, sizeof base);
     for (i = 0; i < nsets; i++) np += sets[i].np;
     pr = sq_malloc((size_t)(np ? np : 1) * sizeof *pr);
-    links = sq_malloc((size_t)(np ? np : 1) * sizeof *links);
+    links = sq_malloc((size_t)(np + FE_MAX_GROUNDED) * sizeof *links);
     if (!pr || !links) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
     for (i = 0, k = 0; i < nsets; i++) {
         int j;
@@ -490,9 +490,17 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
             links[k][1] = sets[i].pairs[j].master[0];
         }
     }
-    if ((rc = fe_check_held_links(m, map, (const fe_int(*)[2])links, np, err)) != SQ_OK) goto done;
     if (reuse && with_mass) reuse = NULL; /* the modes' solve assembles M: nothing to spare */
     use = reuse && reuse->K0 && reuse->np == np && reuse->nfree == map->nfree;
+    { /* the nodes the stiffness holds by springs to the ground count as supports */
+        const fe_int *gr = use ? reuse->grounded : given ? given->grounded : NULL;
+        int ng = use ? reuse->ngrounded : given ? given->ngrounded : 0;
+        for (i = 0; i < ng; i++) {
+            links[np + i][0] = gr[i];
+            links[np + i][1] = -1;
+        }
+        if ((rc = fe_check_held_links(m, map, (const fe_int(*)[2])links, np + ng, err)) != SQ_OK) goto done;
+    }
     if (use) { /* the stiffness of the last solve, this load */
         if (!(base.f = sq_malloc((size_t)(map->nfree ? map->nfree : 1) * sizeof *base.f))) {
             rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
@@ -720,6 +728,8 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
             F = NULL;
             reuse->np = np;
             reuse->nfree = map->nfree;
+            reuse->ngrounded = given ? given->ngrounded : 0;
+            if (given) memcpy(reuse->grounded, given->grounded, sizeof reuse->grounded);
         }
     }
     if (res->nactive == 0) {

@@ -203,6 +203,9 @@ typedef struct fe_csc {
 
 /* A copy of a (NULL: no memory). */
 fe_csc *fe_csc_copy(const fe_csc *a);
+/* The index in a->i / a->x of entry (row, col), or -1 when the pattern lacks it (the rows of a
+ * column sorted). */
+fe_int fe_csc_entry(const fe_csc *a, fe_int row, fe_int col);
 void fe_csc_free(fe_csc **a);
 /* y = A x for a symmetric upper-stored A. */
 void fe_csc_symv(const fe_csc *a, const double *x, double *y);
@@ -213,10 +216,13 @@ int fe_csc_symm(const fe_csc *a, int nc, const double *X, double *Y, sq_error *e
 /* Reduced stiffness K and mass M on the free DOFs, and the load vector f = T^T (f_ext - K g).
  * M may be NULL (static run); a modal run needs every solid to have a density (else an error
  * naming the material). */
+#define FE_MAX_GROUNDED 8
 typedef struct fe_system {
     fe_csc *K, *M;
     double *f;            /* [nfree] */
     double mass_total;    /* kg, of the full model */
+    fe_int grounded[FE_MAX_GROUNDED]; /* nodes K holds by springs to the ground (a coupled corner's */
+    int ngrounded;                    /* connections): they count as held parts' supports */
 } fe_system;
 
 int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const double *f_ext,
@@ -226,6 +232,11 @@ int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const dou
  * of an assembled K when one element changes (the hub unit's linearisation). SQ_ERR_ARG for an
  * entry outside K's pattern. */
 int fe_assemble_element_add(fe_csc *K, const fe_mesh *m, const fe_dofmap *map, fe_int e, double scale, sq_error *err);
+/* K += a dense n x n block (row-major) on DOFs first..first+n-1 (0-based: 0 ux .. 5 rz) of node
+ * (an index), through the DOF map, into entries K already has (SQ_ERR_ARG, naming `what`, for
+ * one outside): a spring from the node to the ground (the suspension's links on a connection). */
+int fe_assemble_node_block_add(fe_csc *K, const fe_mesh *m, const fe_dofmap *map, fe_int node, int first, int n,
+                               const double *kb, const char *what, sq_error *err);
 /* Element sets' shares of nv complex vectors' quadratic forms: for the elements e with
  * part_of[e] = p (0..np-1; -1: none), kq[v * np + p] = sum u_e^H K_e u_e and mq likewise with M_e,
  * u = ur + i ui on the full DOFs (vector v at ur + v * nfull). */
@@ -606,6 +617,8 @@ typedef struct fe_contact_reuse {
     unsigned char *active;   /* [np] the active set F was made with */
     int np;
     fe_int nfree;
+    fe_int grounded[FE_MAX_GROUNDED]; /* as the given system's (fe_system.grounded) */
+    int ngrounded;
 } fe_contact_reuse;
 void fe_contact_reuse_free(fe_contact_reuse *r);
 

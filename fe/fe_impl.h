@@ -17,7 +17,8 @@ void fe_shape(fe_etype t, const double *xi, double *N, double *dN);
 int fe_solid_scalar_mass(fe_etype t, const double *xe, double rho, double *ms);
 /* Every part must be reached by a prescribed DOF (static runs); SQ_ERR_INPUT names the part. */
 int fe_check_held(const fe_mesh *m, const fe_dofmap *map, sq_error *err);
-/* The same with node pairs that also join parts (closed contact points: slave, master node). */
+/* The same with node pairs that also join parts (closed contact points: slave, master node); a
+ * pair (n, -1) holds node n (a spring to the ground). */
 int fe_check_held_links(const fe_mesh *m, const fe_dofmap *map, const fe_int (*links)[2], fe_int nlinks,
                         sq_error *err);
 /* "node 12 DOF 3 of part DISC" for a free DOF index. */

@@ -78,6 +78,11 @@ typedef struct fe_cea_conn { /* a connection point held at a displacement (the b
     int nu, nrot;
     double dofs[2];          /* held DOFs first..last: [1, 3] a ball joint, [1, 6] a clamp */
     int ndofs;
+    /* coupled (issue 14): held by the suspension's links instead, a spring to the ground on
+     * those DOFs (fe_cea_study_couple): force on the knuckle = f - K u */
+    int coupled;
+    double K[36];            /* n x n, row-major, n = dofs[1] - dofs[0] + 1 */
+    double f[6];             /* the links' wrench at u = 0 */
 } fe_cea_conn;
 
 /* A joint of the corner that the deck models as a *TIE (piston on the inner backplate, fingers on
@@ -128,6 +133,7 @@ typedef struct fe_cea_study {
     int material_damping;    /* damping.material: the materials' loss factors in the CEA */
     int press_surf[FE_MAX_PRESS], npress; /* resolved pressure surfaces */
     fe_int conn_ref[FE_MAX_CONN]; /* the connections' reference node labels */
+    fe_int conn_node[FE_MAX_CONN]; /* and their indices */
     /* the wheel-centre load on the hub (the road on the tyre, moved to the wheel centre) */
     char *wheel_coupling;    /* kinematic coupling whose reference node takes it (NULL: none) */
     double wheel_point[3], wheel_F[3], wheel_M[3];

@@ -52,7 +52,10 @@ int fe_check_held_links(const fe_mesh *m, const fe_dofmap *map, const fe_int (*l
         if (m->etype[e] == FE_SKIN || m->etype[e] == FE_MASS) continue;
         for (k = m->eptr[e] + 1; k < m->eptr[e + 1]; k++) uf_join(p, m->conn[m->eptr[e]], m->conn[k]);
     }
-    for (k = 0; k < nlinks; k++) uf_join(p, links[k][0], links[k][1]);
+    for (k = 0; k < nlinks; k++) {
+        if (links[k][1] < 0) held[links[k][0]] = 1;
+        else uf_join(p, links[k][0], links[k][1]);
+    }
     for (i = 0; i < map->nfull; i++) {
         if (map->kind[i] == 2) held[i / 6] = 1;
         if (map->kind[i] == 3) {
