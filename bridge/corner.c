@@ -3,6 +3,7 @@
 #include "br.h"
 #include "../fe/fe_study.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
@@ -60,12 +61,48 @@ int br_apply_to_corner(const br_case *c, int side, const char *file, fe_cea_stud
     return SQ_OK;
 }
 
+/* K (n x n) with its negative directions removed, in the scaling by its diagonal's magnitudes:
+ * S = D^-1/2 K D^-1/2 = V diag(w) V^T, w < 0 set to 0. A preloaded link's tangent has them (the
+ * compressed strut pivoting on its top mount: -0.02 of its largest); the FE corner has no
+ * geometric stiffness of its own to hold them, so its Cholesky factorisation would fail.
+ * *clipped: the largest removed eigenvalue over the largest one. */
+static int positive_part(int n, double *K, double *clipped, sq_error *err)
+{
+    double S[36], w[6], d[6], out[36] = {0}, dmax = 0;
+    int i, j, k, rc;
+    for (i = 0; i < n; i++) dmax = fmax(dmax, fabs(K[n * i + i]));
+    for (i = 0; i < n; i++) d[i] = sqrt(K[n * i + i] != 0 ? fabs(K[n * i + i]) : dmax > 0 ? dmax : 1);
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++) S[n * i + j] = 0.5 * (K[n * i + j] + K[n * j + i]) / (d[i] * d[j]);
+    if ((rc = sq_dense_sym_eig(n, S, w, 1, err)) != SQ_OK) return rc;
+    *clipped = 0;
+    for (k = 0; k < n; k++) {
+        if (w[k] < 0) {
+            *clipped = fmax(*clipped, -w[k] / fmax(w[n - 1], 1e-300));
+            continue;
+        }
+        for (i = 0; i < n; i++)
+            for (j = 0; j < n; j++) out[n * i + j] += S[n * i + k] * w[k] * S[n * j + k];
+    }
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++) K[n * i + j] = out[n * i + j] * d[i] * d[j];
+    return SQ_OK;
+}
+
 int br_couple_corner(const br_case *c, const mbd_links *l, int side, const char *file, fe_cea_study *s, sq_error *err)
 {
     static const double mirror[6] = {1, -1, 1, -1, 1, -1}; /* y flipped; rotations are axial */
-    const double *R = c->R[side];
-    int i, q, a, b, k, j;
-    for (i = 0; i < s->nconn; i++) {
+    br_case *kf = sq_malloc(sizeof *kf); /* the knuckle's rotation (a case read back has its points only) */
+    const double *R;
+    int i, q, a, b, k, j, rc;
+    if (!kf) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    *kf = *c;
+    if ((rc = br_knuckle_frame(kf, err)) != SQ_OK) {
+        sq_free(kf);
+        return rc;
+    }
+    R = kf->R[side];
+    for (i = 0; i < s->nconn && rc == SQ_OK; i++) {
         fe_cea_conn *cn = &s->conn[i];
         const mbd_link *lk = NULL;
         const br_point *p = br_find(c, side, cn->coupling);
@@ -75,14 +112,18 @@ int br_couple_corner(const br_case *c, const mbd_links *l, int side, const char 
         for (q = 0; q < MBD_NLINKS; q++)
             if (!strcasecmp(mbd_point_names[l->link[q].point], cn->coupling)) lk = &l->link[q];
         snprintf(ent, sizeof ent, "point %s", cn->coupling);
-        if (!lk || !p)
-            return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, ent, NULL, NULL,
-                                "the FE corner holds it, but case %s (%s side) has no %s for it", c->name,
-                                side ? "right" : "left", !p ? "point" : "link in the suspension");
-        if (first != 1 || n != lk->ndof)
-            return sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, ent, NULL, NULL,
-                                "the corner holds DOFs %d..%d of it, its link has %d (a ball joint 1..3, the clamp 1..6)",
-                                first, (int)cn->dofs[1], lk->ndof);
+        if (!lk || !p) {
+            rc = sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, ent, NULL, NULL,
+                              "the FE corner holds it, but case %s (%s side) has no %s for it", c->name,
+                              side ? "right" : "left", !p ? "point" : "link in the suspension");
+            break;
+        }
+        if (first != 1 || n != lk->ndof) {
+            rc = sq_error_set(err, SQ_ERR_INPUT, file, 0, 0, ent, NULL, NULL,
+                              "the corner holds DOFs %d..%d of it, its link has %d (a ball joint 1..3, the clamp 1..6)",
+                              first, (int)cn->dofs[1], lk->ndof);
+            break;
+        }
         for (b = 0; b < n; b += 3) /* Q = R^T per block: the knuckle frame's components */
             for (a = 0; a < 3; a++)
                 for (k = 0; k < 3; k++) Q[n * (b + a) + b + k] = R[3 * k + a];
@@ -103,6 +144,7 @@ int br_couple_corner(const br_case *c, const mbd_links *l, int side, const char 
                 uk[a] *= mirror[a];
                 for (b = 0; b < n; b++) Kk[n * a + b] *= mirror[a] * mirror[b];
             }
+        if ((rc = positive_part(n, Kk, &cn->clipped, err)) != SQ_OK) break;
         for (a = 0; a < n; a++) { /* at the case's motion the links pull with their wrench */
             cn->f[a] = fk[a];
             for (b = 0; b < n; b++) cn->f[a] += Kk[n * a + b] * uk[b];
@@ -110,6 +152,8 @@ int br_couple_corner(const br_case *c, const mbd_links *l, int side, const char 
         memcpy(cn->K, Kk, (size_t)n * n * sizeof *Kk);
         cn->coupled = 1;
     }
+    sq_free(kf);
+    if (rc != SQ_OK) return rc;
     fe_cea_study_update_connections(s);
     return SQ_OK;
 }

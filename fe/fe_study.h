@@ -83,6 +83,8 @@ typedef struct fe_cea_conn { /* a connection point held at a displacement (the b
     int coupled;
     double K[36];            /* n x n, row-major, n = dofs[1] - dofs[0] + 1 */
     double f[6];             /* the links' wrench at u = 0 */
+    double clipped;          /* the links' negative directions left out (their largest over the
+                              * largest eigenvalue, in the diagonal's scaling) */
 } fe_cea_conn;
 
 /* A joint of the corner that the deck models as a *TIE (piston on the inner backplate, fingers on

@@ -462,6 +462,8 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
     case_attr *ca = NULL;
     const mbd_case *mc = NULL;
     const br_case *given = NULL;
+    mbd_axle_input in;
+    br_suspension *sus = NULL; /* the links, pipeline.suspension coupled */
     int rc, nrd = 0;
     const char *name;
     memset(&r, 0, sizeof r);
@@ -477,7 +479,6 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
     if ((rc = sq_mkdir_p(dir, err)) != SQ_OK) goto done;
     if (!(bc = sq_calloc(1, sizeof *bc))) { rc = nomem(err); goto done; }
     if (mc) {
-        mbd_axle_input in;
         stage(prog, c, k, "vehicle and MBD");
         if ((rc = mbd_vehicle_steady(&c->cfg, mc, &st, err)) != SQ_OK) goto done;
         mbd_axle_input_of(&st, mc->steering_wheel_angle_deg, &in);
@@ -497,6 +498,17 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
     if ((rc = br_write(path, bc, 1, err)) != SQ_OK) goto done;
     if ((rc = br_read(path, &rd, &nrd, err)) != SQ_OK) goto done;
     if ((rc = br_apply_to_corner(&rd[0], c->pc.side, mc ? path : c->bridge_in, &c->corner, err)) != SQ_OK) goto done;
+    if (mc && c->pc.suspension == 1) { /* the corner on the suspension's links at this equilibrium */
+        int sd = c->pc.side;
+        if (!(sus = sq_calloc(1, sizeof *sus))) { rc = nomem(err); goto done; }
+        snprintf(sus->name, sizeof sus->name, "%s", name);
+        sus->steering_wheel_angle_deg = mc->steering_wheel_angle_deg;
+        if ((rc = mbd_axle_links(&c->cfg, &in, sd, 1, &sus->side[sd], err)) != SQ_OK) goto done;
+        sus->have[sd] = 1;
+        if ((rc = sq_pathf(path, sizeof path, err, "%s/suspension.txt", dir)) != SQ_OK) goto done;
+        if ((rc = br_suspension_write(path, sus, 1, err)) != SQ_OK) goto done;
+        if ((rc = br_couple_corner(&rd[0], &sus->side[sd], sd, path, &c->corner, err)) != SQ_OK) goto done;
+    }
     memset(&bwarn, 0, sizeof bwarn); /* the basis' warning, if any, for the case */
     bs = basis_for(c, k, &bwarn, err);
     if (!bs && err && err->status == SQ_ERR_NOMEM) { rc = SQ_ERR_NOMEM; goto done; }
@@ -524,6 +536,7 @@ int pl_case_run(pl_run *c, int k, pl_case *out, const sq_progress *prog, sq_erro
     case_fill(c, &rd[0], mc, &st, &ar, &r, defl, ca, out);
     sq_warnings_add(&out->warn, &bwarn, "");
     if (bs) snprintf(out->started_from, sizeof out->started_from, "%s", bs->name);
+    snprintf(out->suspension, sizeof out->suspension, "%s", c->pc.suspension ? "coupled" : "held");
     snprintf(out->modes_method, sizeof out->modes_method, "%s", pl_case_method(r.modes_method));
     out->ritz_residual = r.ritz_residual;
     out->ritz_steps = r.ritz_steps;
@@ -563,6 +576,7 @@ done:
     fe_cea_run_free(&r);
     sq_free(bc);
     sq_free(rd);
+    sq_free(sus);
     if (ca) fe_attribution_free(&ca->a);
     sq_free(ca);
     return rc;

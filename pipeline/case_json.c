@@ -155,6 +155,7 @@ void pl_case_json(const pl_case *c, sq_json *j)
     sq_json_num(j, "real_modes_max_hz", c->real_modes_max_hz);
     sq_json_object_begin(j, "solution"); /* how the corner was solved (pipeline.reuse) */
     sq_json_str(j, "started_from", c->started_from);
+    sq_json_str(j, "suspension", c->suspension);
     sq_json_str(j, "real_modes_method", c->modes_method);
     if (c->ritz_steps > 0) {
         sq_json_int(j, "subspace_steps", c->ritz_steps);
@@ -318,6 +319,7 @@ int pl_case_read(const char *casedir, pl_case *c, sq_error *err)
     c->real_modes_max_hz = num(root, "real_modes_max_hz", NAN);
     if ((a = sq_node_get(root, "solution")) != NULL) {
         text(a, "started_from", c->started_from, sizeof c->started_from, "");
+        text(a, "suspension", c->suspension, sizeof c->suspension, "held");
         text(a, "real_modes_method", c->modes_method, sizeof c->modes_method, "");
         c->ritz_steps = (int)num(a, "subspace_steps", 0);
         c->ritz_residual = num(a, "subspace_worst_residual", 0);

@@ -17,6 +17,10 @@ static const sq_key keys[] = {
      NULL, "squeal.bridge/1 file whose cases replace the vehicle and MBD stages (absent: run them)"},
     {"pipeline.side", SQ_T_ENUM, "", 0, 0, 0, P(side), 0, 0, 0, "left",
      (const char *const[]){"left", "right", NULL}, NULL, "the corner the FE model stands for"},
+    {"pipeline.suspension", SQ_T_ENUM, "", 0, 0, 0, P(suspension), 0, 0, 0, "held",
+     (const char *const[]){"held", "coupled", NULL}, NULL,
+     "held: the corner's connections at the MBD's displacements; coupled: held by the suspension's links instead (their "
+     "stiffness at the case's equilibrium, mbd.suspension; no link masses)"},
     {"pipeline.corner_mesh", SQ_T_ENUM, "", 0, 0, 0, P(corner_mesh), 0, 0, 0, "generate",
      (const char *const[]){"generate", "config", NULL}, NULL,
      "generate: mesh the corner from brake.front with Gmsh (OUT/corner/); config: the corner config's mesh.inp"},
@@ -52,6 +56,13 @@ int pl_config_load(const char *path, const char *const *sets, int nsets, pl_conf
     for (i = 0; i < nsets; i++)
         if ((rc = sq_doc_override(doc, &pl_schema, sets[i], err)) != SQ_OK) goto done;
     rc = sq_schema_fill(&pl_schema, sq_doc_root(doc), "", pc, err);
+    if (rc == SQ_OK && pc->suspension == 1 && pc->bridge_file && *pc->bridge_file)
+        rc = sq_doc_error(doc, err, "pipeline.suspension", "coupled", "held with pipeline.bridge_file",
+                          "the links come from the MBD stage's axle; a bridge file has displacements only");
+    if (rc == SQ_OK && pc->suspension == 1 && pc->attribution)
+        rc = sq_doc_error(doc, err, "pipeline.suspension", "coupled", "held with pipeline.attribution (or set it false)",
+                          "the attribution puts each held connection's displacement alone on the reference; coupled "
+                          "connections have none");
 done:
     sq_doc_free(&doc);
     if (rc != SQ_OK) pl_config_free(pc);

@@ -37,6 +37,7 @@ typedef struct pl_config {
     char *knuckle_condense;   /* condensation study of the knuckle for the MBD ("": beams) */
     char *bridge_file;        /* squeal.bridge/1 cases instead of the MBD ("": run the MBD) */
     int side;                 /* 0 left, 1 right: the corner the FE model is (mirrored for right) */
+    int suspension;           /* 0 held at the bridge's displacements, 1 coupled: the links (issue 14) */
     double squeal_band_hz[2]; /* the measured squeal band the report compares with */
     int n_band;
     int corner_mesh;          /* 0 generate (Gmsh from brake.front), 1 the corner config's mesh.inp */
@@ -136,6 +137,7 @@ typedef struct pl_case {
      * case's numbers are the same whichever process runs it) */
     char started_from[64];
     char modes_method[48];
+    char suspension[16];      /* "held" or "coupled" */
     double ritz_residual;
     int ritz_steps, contact_iterations;
     double seconds[PL_NSTAGES];

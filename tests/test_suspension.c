@@ -4,10 +4,12 @@
 #include <criterion/criterion.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "bridge/br.h"
 #include "fe/fe_study.h"
+#include "helpers.h"
 #include "mbd_helpers.h"
 
 /* The wheel point's displacement in the static solution r (the hub node's motion carried to it). */
@@ -63,9 +65,10 @@ static void rigid_energy(const fe_cea_study *s, const fe_dofmap *map, const fe_c
  * force is the corner's compliance there; the independent reference is the whole ODE axle on its
  * rigid knuckle (squeal kc).
  * - Every newton of the extra load goes through the links (their force change: -500 N to 1e-5 N).
- * - The vertical rate is kc's to 2 % (measured 71.52 against 71.65 N/mm, +0.19 % compliance).
- * - Fore-aft and lateral, the corner adds its own compliance to the links' (measured 1.079 against
- *   0.584 mm/kN, 0.548 against 0.215): with the three connections free to move with the links,
+ * - The vertical rate is kc's to 2 % (measured 71.63 against 71.65 N/mm, +0.04 % compliance; the
+ *   links' negative directions left out, br_couple_corner; with them +0.19 %).
+ * - Fore-aft and lateral, the corner adds its own compliance to the links' (measured 1.072 against
+ *   0.584 mm/kN, 0.546 against 0.215): with the three connections free to move with the links,
  *   the wheel load's steering moment bends the knuckle's steering arm (the ref nodes of the tie rod
  *   and the strut turn 1.3 and 2.3 mrad about z for 500 N fore-aft), which the held corner never
  *   loads (its own compliance there 0.007 mm/kN). Not the done-when's 2 %: what the FE knuckle is.
@@ -145,4 +148,113 @@ Test(suspension, the_coupled_corner_against_the_kc_wheel_centre_rates, .timeout 
     mbd_config_free(&c);
     sq_free(res);
     sq_free(bc);
+}
+
+/* A case read back from its bridge file (as squeal run does) couples the corner as the case it
+ * was written from: the knuckle's rotation is fitted again from the points (the file has none;
+ * coupling with it unset left every spring zero and the corner free: caught on the draft corner). */
+Test(suspension, a_case_read_back_couples_the_corner_as_written, .timeout = 300)
+{
+    static const char *const sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.modes=12"};
+    mbd_config c = th_vehicle_load(NULL, 0);
+    mbd_links L;
+    mbd_axle_input in;
+    mbd_axle_result *res = sq_calloc(1, sizeof *res);
+    br_case *bc = sq_calloc(1, sizeof *bc), *back = NULL;
+    fe_cea_study s1, s2;
+    sq_error e;
+    char msg[1024], dbuf[1024], path[1200];
+    int n, i, k;
+    cr_assert(res && bc);
+    sq_error_clear(&e);
+    memset(&in, 0, sizeof in); /* a steered, braked case: the knuckle turned 0.47 rad */
+    in.steering_wheel_angle_deg = -480;
+    for (i = 0; i < 2; i++) {
+        in.F[i][0] = -1000;
+        in.F[i][2] = 4000;
+        in.M[i][1] = 300;
+    }
+    in.F[0][1] = -850;
+    cr_assert_eq(mbd_axle_equilibrium(&c, &in, res, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(br_case_from_axle("steered", -480, 0, &in, res, bc, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(mbd_axle_links(&c, &in, 1, 1, &L, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    snprintf(path, sizeof path, "%s/steered.bridge", th_tmpdir("coupled_back", dbuf));
+    cr_assert_eq(br_write(path, bc, 1, &e), SQ_OK);
+    cr_assert_eq(br_read(path, &back, &n, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 2, &s1, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 2, &s2, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(br_apply_to_corner(bc, 1, "steered", &s1, &e), SQ_OK);
+    cr_assert_eq(br_couple_corner(bc, &L, 1, "steered", &s1, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(br_apply_to_corner(&back[0], 1, path, &s2, &e), SQ_OK);
+    cr_assert_eq(br_couple_corner(&back[0], &L, 1, path, &s2, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    for (i = 0; i < s1.nconn; i++) {
+        int nd = (int)(s1.conn[i].dofs[1] - s1.conn[i].dofs[0] + 1);
+        double big = 0, fb = 0;
+        cr_expect(s1.conn[i].coupled && s2.conn[i].coupled);
+        for (k = 0; k < nd * nd; k++) big = fmax(big, fabs(s1.conn[i].K[k]));
+        for (k = 0; k < nd; k++) fb = fmax(fb, fabs(s1.conn[i].f[k]));
+        cr_expect(big > 1e4, "%s: no spring", s1.conn[i].coupling);
+        for (k = 0; k < nd * nd; k++)
+            cr_expect(fabs(s1.conn[i].K[k] - s2.conn[i].K[k]) <= 1e-9 * big, "%s K[%d]: %g against %g", s1.conn[i].coupling,
+                      k, s2.conn[i].K[k], s1.conn[i].K[k]);
+        /* the file keeps 12 digits of millimetres: the motions to ~1e-12 m, the wrench at them to 1e-6 */
+        for (k = 0; k < nd; k++)
+            cr_expect(fabs(s1.conn[i].f[k] - s2.conn[i].f[k]) <= 1e-6 * fb, "%s f[%d]: %g against %g",
+                      s1.conn[i].coupling, k, s2.conn[i].f[k], s1.conn[i].f[k]);
+    }
+    fe_cea_study_free(&s1);
+    fe_cea_study_free(&s2);
+    sq_free(back);
+    sq_free(res);
+    sq_free(bc);
+    mbd_config_free(&c);
+}
+
+static char out[1 << 16], errtext[1 << 16];
+
+/* squeal run with pipeline.suspension coupled (the draft corner, few modes): the case says so,
+ * its links are in cases/NAME/suspension.txt, and the corner now has the modes of its mass on the
+ * suspension's springs (the links carry no mass): the lowest real mode 10.1 Hz, where the held
+ * draft corner's is 131 Hz. Against the held run (measured by hand, the draft corner with the
+ * default modes): Sq straight inner 218.7 -> 221.4 kPa, outer 291.9 -> 289.1. Coupled with the
+ * attribution or a bridge file: refused. */
+Test(suspension, a_run_on_the_coupled_corner, .timeout = 900)
+{
+    char dbuf[1024], args[4096], path[1300];
+    const char *dir = th_tmpdir("coupled_run", dbuf);
+    br_suspension *cs = NULL;
+    char *text;
+    const char *p;
+    int n = 0;
+    sq_error e;
+    snprintf(args, sizeof args,
+             "run vehicle_configs/compact_ehps.yaml --quiet --out '%s' --case straight --set pipeline.corner_level=draft "
+             "--set pipeline.suspension=coupled --set pipeline.attribution=false --set pipeline.reuse=false "
+             "--set corner.cea.modes=12 --set corner.cea.f_max_hz=3000 --set corner.cea.mu=[0.4]", dir);
+    cr_assert_eq(th_run(args, out, sizeof out, errtext, sizeof errtext), 0, "%s", errtext);
+    snprintf(path, sizeof path, "%s/cases/straight/case.json", dir);
+    text = th_read(path);
+    cr_assert(text, "no case file");
+    cr_expect(strstr(text, "\"suspension\": \"coupled\"") != NULL);
+    free(text);
+    snprintf(path, sizeof path, "%s/cases/straight/suspension.txt", dir);
+    sq_error_clear(&e);
+    cr_expect_eq(br_suspension_read(path, &cs, &n, &e), SQ_OK, "%s", e.what);
+    cr_expect(n == 1 && cs[0].have[0] && !cs[0].have[1] && cs[0].side[0].flexible);
+    br_suspension_free(&cs);
+    snprintf(path, sizeof path, "%s/cases/straight/cea.json", dir);
+    text = th_read(path);
+    cr_assert(text && (p = strstr(text, "\"real_modes_hz\": [")) != NULL, "no real modes in cea.json");
+    cr_expect(strtod(p + strlen("\"real_modes_hz\": ["), NULL) < 50, "the lowest mode %.20s", p);
+    free(text);
+    cr_expect_eq(th_run("run vehicle_configs/compact_ehps.yaml --quiet --set pipeline.suspension=coupled", out, sizeof out,
+                        errtext, sizeof errtext), 1);
+    cr_expect(strstr(errtext, "pipeline.suspension = coupled, expected held with pipeline.attribution") != NULL, "%s",
+              errtext);
+    cr_expect_eq(th_run("run vehicle_configs/compact_ehps.yaml --quiet --set pipeline.suspension=coupled --set "
+                        "pipeline.attribution=false --set pipeline.bridge_file=x.bridge", out, sizeof out, errtext,
+                        sizeof errtext), 1);
+    cr_expect(strstr(errtext, "expected held with pipeline.bridge_file") != NULL, "%s", errtext);
 }
