@@ -226,7 +226,7 @@ Test(suspension, a_run_on_the_coupled_corner, .timeout = 900)
     const char *dir = th_tmpdir("coupled_run", dbuf);
     br_suspension *cs = NULL;
     char *text;
-    const char *p;
+    const char *p = NULL;
     int n = 0;
     sq_error e;
     snprintf(args, sizeof args,
