@@ -29,6 +29,9 @@ MPI_LIBS   = $(shell pkg-config --libs ompi-c) -lpthread
 
 LIB_SRC := $(wildcard core/*.c) $(wildcard lumped/*.c) $(wildcard report/*.c) \
            $(wildcard mbd/*.c) $(wildcard fe/*.c) $(wildcard bridge/*.c) $(wildcard pipeline/*.c)
+# files the program writes out whole, built in as strings (scripts/embed.sh)
+GEN_SRC := $(BUILD)/gen/viewer_js.c
+LIB_SRC += $(GEN_SRC)
 CLI_SRC := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c) tests/helpers.c tests/meshgen.c
 HDRS    := $(wildcard */*.h)
@@ -51,6 +54,10 @@ all: $(BUILD)/squeal $(BUILD)/gmsh_post $(BUILD)/meshgen $(MESHES)
 
 deps:
 	@sh scripts/install-deps.sh
+
+$(BUILD)/gen/viewer_js.c: report/viewer.js scripts/embed.sh
+	@mkdir -p $(dir $@)
+	sh scripts/embed.sh pl_viewer_js $< > $@.tmp && mv $@.tmp $@
 
 $(BUILD)/rel/%.o: %.c $(HDRS)
 	@mkdir -p $(dir $@)

@@ -52,6 +52,9 @@ void cli_warnings(const sq_warnings *w, const char *prefix);
 /* path as the user knows it: a path in the stage o->out with the stage replaced by the directory
  * the user named (into buf[n]); path itself otherwise. */
 const char *cli_shown(const cli_opts *o, const char *path, char *buf, size_t n);
+/* The 3-D viewer's scripts beside a page in dir (pl_viewer_assets; three_dir NULL: the default):
+ * a failure is a warning on stderr, the page then says what is missing. */
+void cli_viewer_assets(const char *dir, const char *three_dir);
 /* A result file on stdout (--json). */
 void cli_cat(const char *path);
 void cli_command_help(const cli_command *cmd);

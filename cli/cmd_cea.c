@@ -28,6 +28,10 @@ int cmd_cea(const cli_opts *o)
     pl_cea_json(&s, &r, &j);
     if (!sq_json_text(&j)) rc = sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     if (rc == SQ_OK && o->out) rc = pl_cea_outputs(o->out, &s, &r, sq_json_text(&j), &err);
+    if (rc == SQ_OK && o->out && r.skin.nt > 0) { /* viewer.html: the corner and its unstable modes in 3-D */
+        rc = pl_viewer_page(o->out, "squeal cea", &err);
+        if (rc == SQ_OK) cli_viewer_assets(o->out, NULL);
+    }
     if (rc == SQ_OK) {
         if (o->json) fputs(sq_json_text(&j), stdout);
         else {

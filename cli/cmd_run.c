@@ -330,6 +330,7 @@ static int run_ranks(const cli_opts *o)
         print_case_warnings(r);
         if (!o->quiet) fprintf(stderr, "squeal: run: report ...\n");
         rc = pl_report(out, o->pos[0], r->names, r->ncases, &r->pc, &err);
+        if (rc == SQ_OK) cli_viewer_assets(out, r->pc.three_js_dir);
     }
     if (rc == SQ_OK) {
         if (o->json) {
@@ -370,6 +371,7 @@ int cmd_run(const cli_opts *o)
     if (rc == SQ_OK && !o->worker) {
         if (!o->quiet) fprintf(stderr, "squeal: run: report ...\n");
         rc = pl_report(out, o->pos[0], r->names, r->ncases, &r->pc, &err);
+        if (rc == SQ_OK) cli_viewer_assets(out, r->pc.three_js_dir);
     }
     if (rc == SQ_OK && !o->worker) {
         if (o->json) {
@@ -505,6 +507,7 @@ static int point_report(const study_state *ss, const study_pt *pt, sq_error *err
     for (i = 0; i < ss->ncases; i++) nm[i] = ss->names[i];
     if ((rc = pl_config_load(ss->o->pos[0], pipe, np, &pc, err)) != SQ_OK) return rc;
     rc = pl_report(pt->dir, ss->o->pos[0], nm, ss->ncases, &pc, err);
+    if (rc == SQ_OK) cli_viewer_assets(pt->dir, pc.three_js_dir);
     pl_config_free(&pc);
     if (rc == SQ_OK && !ss->o->quiet)
         fprintf(stderr, "squeal: study: point %s: report %s/report.html\n", pt->name, cli_shown(ss->o, pt->dir, shown, sizeof shown));

@@ -1,5 +1,6 @@
 /* common.c: option parsing, error and progress printing shared by the subcommands. */
 #include "cli.h"
+#include "../pipeline/pl.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -127,6 +128,15 @@ void cli_warnings(const sq_warnings *w, const char *prefix)
         fprintf(stderr, "squeal: warning: %s%s%s%s\n", prefix ? prefix : "", w->w[i].where,
                 w->w[i].where[0] ? ": " : "", w->w[i].what);
     if (w && w->dropped) fprintf(stderr, "squeal: warning: %s%d more warnings\n", prefix ? prefix : "", w->dropped);
+}
+
+void cli_viewer_assets(const char *dir, const char *three_dir)
+{
+    sq_error err;
+    char msg[1400];
+    sq_error_clear(&err);
+    if (pl_viewer_assets(dir, three_dir, &err) != SQ_OK)
+        fprintf(stderr, "squeal: warning: the 3-D viewer (%s/viewer/): %s\n", dir, sq_error_format(&err, msg, sizeof msg));
 }
 
 const char *cli_shown(const cli_opts *o, const char *path, char *buf, size_t n)

@@ -164,6 +164,8 @@ static const sq_key keys[] = {
     {"wheel.tyre_load_N", SQ_T_NUM, "N", 0, 1e5, 0, C(tyre_load), 0, 0, 0, "0", NULL, NULL,
      "the tyre's vertical load (its loaded radius); 0: the file's FNOMIN"},
     {"output.vtu_modes", SQ_T_INT, "-", 0, 16, 0, C(vtu_modes), 0, 0, 0, "6", NULL, NULL, "unstable complex modes per mu to VTU"},
+    {"output.viewer", SQ_T_BOOL, "", 0, 0, 0, C(viewer), 0, 0, 0, "true", NULL, NULL,
+     "every unstable complex mode's shape on the solids' outer surface and the contact pressure, for the report's 3-D viewer (viewer_data.js)"},
     {"energy.element_sets", SQ_T_STR, "", 0, 0, 0, C(energy_sets), 0, 0, 0, NULL, NULL, NULL,
      "element sets (comma-separated) whose shares of each unstable mode's kinetic and strain energy are reported"},
     {"cea.track_modes", SQ_T_BOOL, "", 0, 0, 0, C(track_modes), 0, 0, 0, "true", NULL, NULL,

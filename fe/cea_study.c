@@ -406,13 +406,14 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             }
             na = operating_pairs(s, out, s->pressure_MPa, s->speed_kmh, act);
             mu_i = mu_at(s, out, s->mu[i], s->speed_kmh);
-            if (s->track_modes || s->sensitivities)
+            if (s->track_modes || s->sensitivities || s->viewer)
                 rc = fe_cea_solve_lr(&out->modes, map, act, na, mu_i, &copt, out->cmodes[i], &out->ncmodes[i], q, ql,
                                      den, err);
             else /* eigenvalues alone: no identities, no shapes */
                 rc = fe_cea_solve(&out->modes, map, act, na, mu_i, &copt, out->cmodes[i], &out->ncmodes[i], err);
             if (rc == SQ_OK && s->track_modes) rc = fe_cea_track_mu(s, out, i, q, qprev, &next_id, err);
             if (rc == SQ_OK && s->track_modes) rc = fe_cea_energy_mu(s, out, i, q, act, na, mu_i, err);
+            if (rc == SQ_OK) rc = fe_cea_view_mu(s, out, i, q, err);
             if (rc == SQ_OK && s->sensitivities) rc = keep_unstable(out, i, q, ql, den, &kept[i], err);
             sq_free(act);
             if (rc == SQ_OK) {
@@ -565,12 +566,15 @@ void fe_cea_run_free(fe_cea_run *r)
         sq_free(r->shape[i]);
         sq_free(r->sn_k[i]);
         sq_free(r->sn_shape[i]);
+        sq_free(r->vw_k[i]);
+        sq_free(r->vw_shape[i]);
         sq_free(r->energy[i]);
         sq_free(r->sens[i]);
     }
     sq_free(r->sens_dkn);
     sq_free(r->sens_dN0);
     fe_chol_free(&r->sens_F);
+    fe_skin_free(&r->skin);
     sq_free(r->sn_node);
     sq_free(r->sn_w);
     sq_free(r->map);

@@ -42,41 +42,65 @@ int fe_cea_track_points(const fe_cea_study *s, fe_cea_run *r, sq_error *err)
     return SQ_OK;
 }
 
-/* The shapes Phi q of step i's positive-frequency modes at the tracking points (full DOFs: the
- * free values through the DOF map's dependencies; prescribed parts are not shapes). */
-static int keep_shapes(const fe_cea_study *s, fe_cea_run *r, int i, const double complex *q, sq_error *err)
+/* The shapes Phi q of step i's positive-frequency modes (the unstable ones alone with
+ * only_unstable) at the nodes' translations (full DOFs: the free values through the DOF map's
+ * dependencies; prescribed parts are not shapes), each divided by its largest component with
+ * normalise: their count into *count, their index in cmodes[i] into *kk, the shapes into *shape. */
+static int shapes_at(fe_cea_run *r, int i, const double complex *q, const fe_int *node, fe_int nnode, int only_unstable,
+                     int normalise, int *count, int **kk, float complex **shape, sq_error *err)
 {
     const fe_dofmap *map = r->dofs;
     int nm = r->modes.n, k, nk = 0, j;
-    size_t ns = 3 * (size_t)r->nsn;
-    (void)s;
-    if (r->nsn == 0) return SQ_OK;
-    for (k = 0; k < r->ncmodes[i]; k++) nk += r->cmodes[i][k].freq_hz > 0;
-    r->sn_k[i] = sq_malloc((size_t)(nk ? nk : 1) * sizeof *r->sn_k[i]);
-    r->sn_shape[i] = sq_malloc((size_t)(nk ? nk : 1) * ns * sizeof *r->sn_shape[i]);
-    if (!r->sn_k[i] || !r->sn_shape[i]) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-    r->sn_count[i] = 0;
+    size_t ns = 3 * (size_t)nnode, t;
+    double complex *v = NULL;
+    *count = 0;
+    if (nnode == 0) return SQ_OK;
+    for (k = 0; k < r->ncmodes[i]; k++) nk += r->cmodes[i][k].freq_hz > 0 && (!only_unstable || r->cmodes[i][k].unstable);
+    *kk = sq_malloc((size_t)(nk ? nk : 1) * sizeof **kk);
+    *shape = sq_malloc((size_t)(nk ? nk : 1) * ns * sizeof **shape);
+    v = sq_malloc(ns * sizeof *v);
+    if (!*kk || !*shape || !v) {
+        sq_free(v);
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
     for (k = 0; k < r->ncmodes[i]; k++) {
         const fe_cea_mode *md = &r->cmodes[i][k];
+        const double complex *qk = q + (size_t)md->index * nm;
         float complex *out;
-        size_t t;
-        if (md->freq_hz <= 0) continue;
-        out = r->sn_shape[i] + (size_t)r->sn_count[i] * ns;
+        double big = 0;
+        if (md->freq_hz <= 0 || (only_unstable && !md->unstable)) continue;
+        out = *shape + (size_t)*count * ns;
         for (t = 0; t < ns; t++) {
-            fe_int full = 6 * r->sn_node[t / 3] + (fe_int)(t % 3), p;
-            double complex v = 0;
+            fe_int full = 6 * node[t / 3] + (fe_int)(t % 3), p;
+            v[t] = 0;
             for (p = map->ptr[full]; p < map->ptr[full + 1]; p++) {
-                const double complex *qk = q + (size_t)md->index * nm;
                 double complex phi = 0;
                 fe_int f = map->col[p];
                 for (j = 0; j < nm; j++) phi += qk[j] * r->modes.phi[(size_t)j * r->modes.nfree + f];
-                v += map->coef[p] * phi;
+                v[t] += map->coef[p] * phi;
             }
-            out[t] = (float complex)v;
+            big = fmax(big, cabs(v[t]));
         }
-        r->sn_k[i][r->sn_count[i]++] = k;
+        if (!normalise || big == 0) big = 1;
+        for (t = 0; t < ns; t++) out[t] = (float complex)(v[t] / big);
+        (*kk)[(*count)++] = k;
     }
+    sq_free(v);
     return SQ_OK;
+}
+
+static int keep_shapes(fe_cea_run *r, int i, const double complex *q, sq_error *err)
+{
+    if (r->nsn == 0) return SQ_OK;
+    return shapes_at(r, i, q, r->sn_node, r->nsn, 0, 0, &r->sn_count[i], &r->sn_k[i], &r->sn_shape[i], err);
+}
+
+int fe_cea_view_mu(const fe_cea_study *s, fe_cea_run *r, int i, const double complex *q, sq_error *err)
+{
+    int rc;
+    if (!s->viewer || !r->dofs) return SQ_OK;
+    if (i == 0 && (rc = fe_mesh_skin(s->base.mesh, &r->skin, err)) != SQ_OK) return rc;
+    return shapes_at(r, i, q, r->skin.node, r->skin.nn, 1, 1, &r->vw_count[i], &r->vw_k[i], &r->vw_shape[i], err);
 }
 
 /* The identities of the complex modes at mu step i (fe/track.c): the first step's modes by
@@ -92,6 +116,7 @@ int fe_cea_track_mu(const fe_cea_study *s, fe_cea_run *out, int i, const double 
     fe_cea_mode *cm = out->cmodes[i], *pm = i > 0 ? out->cmodes[i - 1] : NULL;
     int *ia = sq_malloc((size_t)(np + n + 2) * 2 * sizeof *ia), *ib, *ida, *idb;
     double *fa = sq_malloc((size_t)(np + n + 2) * 2 * sizeof *fa), *fb, *macb, *mac = NULL;
+    (void)s;
     if (!ia || !fa) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
     ib = ia + np + 1;
     ida = ib + n + 1;
@@ -130,7 +155,7 @@ int fe_cea_track_mu(const fe_cea_study *s, fe_cea_run *out, int i, const double 
             cm[ib[k + 1]].coalesced = x->id;
         }
     }
-    if (rc == SQ_OK) rc = keep_shapes(s, out, i, q, err);
+    if (rc == SQ_OK) rc = keep_shapes(out, i, q, err);
 done:
     sq_free(ia);
     sq_free(fa);

@@ -144,6 +144,19 @@ const fe_set *fe_mesh_elset(const fe_mesh *m, const char *name);
 int fe_mesh_surface(const fe_mesh *m, const char *name); /* index or -1 */
 const fe_coupling *fe_mesh_coupling(const fe_mesh *m, const char *name);
 
+/* The outer surface of each solid section (fe/skin.c): a face no other element of its section
+ * has, as triangles of its corner nodes (a quad in two) ordered counter-clockwise seen from
+ * outside, sorted by section; parts that touch each keep a closed skin. For drawing. */
+typedef struct fe_skin {
+    fe_int nt;    /* triangles */
+    fe_int *tri;  /* [3 nt] mesh node indices */
+    int *part;    /* [nt] section index (m->sec[part].elset names it), ascending */
+    fe_int nn;    /* nodes on the skin */
+    fe_int *node; /* [nn] their mesh indices, ascending */
+} fe_skin;
+int fe_mesh_skin(const fe_mesh *m, fe_skin *sk, sq_error *err);
+void fe_skin_free(fe_skin *sk);
+
 /* ---------------------------------------------------------------------------------------------
  * Elements (fe/solid.c, fe/springs.c).
  * ------------------------------------------------------------------------------------------- */

@@ -48,6 +48,9 @@ struct fe_cea_run;
 int fe_cea_track_points(const struct fe_cea_study *s, struct fe_cea_run *r, sq_error *err);
 int fe_cea_track_mu(const struct fe_cea_study *s, struct fe_cea_run *out, int i, const double complex *q,
                     const double complex *qprev, int *next_id, sq_error *err);
+/* Step i's unstable modes' shapes on the solids' skin for the 3-D viewer (output.viewer; the skin
+ * itself at step 0). */
+int fe_cea_view_mu(const struct fe_cea_study *s, struct fe_cea_run *r, int i, const double complex *q, sq_error *err);
 /* The unstable modes' energy shares and friction work at mu step i (fe/cea_energy.c): act, na the
  * operating pairs (the pads' in order), mu the friction coefficient of the step. */
 int fe_cea_energy_mu(const struct fe_cea_study *s, struct fe_cea_run *out, int i, const double complex *q,

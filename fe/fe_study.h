@@ -201,6 +201,7 @@ typedef struct fe_cea_study {
     int map_max;             /* map.max_points: the budget */
     double max_minutes;      /* cea.max_minutes: the complex step's time budget (0: none) */
     int vtu_modes;           /* unstable complex modes per mu written to VTU (0: none) */
+    int viewer;              /* every unstable mode's shape on the skin (output.viewer) */
     int shape_nodes;         /* nodes at which every complex mode's shape is kept (0: none) */
     int track_modes;         /* mode identities along mu and the shapes (cea.track_modes) */
     char *energy_sets;       /* element sets for the modes' energy shares, comma-separated ("": none) */
@@ -319,6 +320,12 @@ typedef struct fe_cea_run {
     int sn_count[64];        /* shapes kept per mu */
     int *sn_k[64];           /* [sn_count]: their index in cmodes[mu] */
     float complex *sn_shape[64]; /* [sn_count * 3 nsn]: x, y, z per point */
+    /* every unstable positive-frequency complex mode's shape on the solids' outer surface
+     * (output.viewer), normalised to its largest component: the 3-D viewer's */
+    fe_skin skin;            /* the outer surface (triangles per section) */
+    int vw_count[64];        /* shapes kept per mu */
+    int *vw_k[64];           /* [vw_count]: their index in cmodes[mu] */
+    float complex *vw_shape[64]; /* [vw_count * 3 skin.nn]: x, y, z per skin node */
     /* the unstable modes' energies per mu (energy.element_sets) */
     int nparts;
     char energy_part[FE_MAX_ESETS][32];

@@ -409,6 +409,7 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
         if (rc != SQ_OK) return rc;
     }
     if ((rc = paraview_script(dir, s, r, err)) != SQ_OK) return rc;
+    if ((rc = pl_viewer_data(dir, s, r, err)) != SQ_OK) return rc;
     if (s->map && r->nmapband > 0) { /* the band's every mode over pressure and speed, the unstable coloured (seed 002 Figs. 8, 10) */
         double *x = sq_malloc(4 * (size_t)r->nmapband * sizeof *x);
         unsigned char *hot = sq_malloc((size_t)r->nmapband);

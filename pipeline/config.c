@@ -38,6 +38,9 @@ static const sq_key keys[] = {
      "the cases of a run start from its basis case's solution (the reference case, else the first straight one): the "
      "static step from its contact state, the real modes by subspace iteration from its modes (accepted by "
      "corner.cea.ritz_tol, else Lanczos); results agree with solving each case alone within the solvers' tolerances"},
+    {"pipeline.three_js_dir", SQ_T_STR, "", 0, 0, 0, P(three_js_dir), 0, 0, 0, PL_THREE_JS_DIR, NULL, NULL,
+     "where three.js is (three.min.js, examples/js/controls/OrbitControls.js; Debian libjs-three): copied into the "
+     "run directory's viewer/ for the report's 3-D viewer"},
     {"pipeline.squeal_band_hz", SQ_T_VEC, "Hz", 0, 1e6, 0, P(squeal_band_hz),
      P(n_band), 2, 2, "[3189, 3389]", NULL, NULL,
      "measured squeal band (seed 001: 3289 Hz +- 100 Hz)"},

@@ -46,6 +46,7 @@ typedef struct pl_config {
     int attribution;          /* each input of a case alone on its reference's state */
     char *reference_case;     /* the straight case the others are set against ("": automatic) */
     int reuse;                /* every case starts from the basis case's solution (basis.c) */
+    char *three_js_dir;       /* three.js for the report's 3-D viewer (Debian libjs-three) */
 } pl_config;
 
 extern const sq_schema pl_schema; /* keys "pipeline.*" of the vehicle config */
@@ -255,6 +256,18 @@ const char *pl_case_method(int method);
 /* The outputs of one CEA run into dir (cea.json with the json text given, tables, pressure
  * maps, root locus, VTU, stability map), shared by squeal cea and the pipeline. */
 int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, const char *json, sq_error *err);
+/* The 3-D viewer (pipeline/viewer.c): a CEA run's viewer_data.js in dir (its skin, contact
+ * pressure and unstable modes' shapes; nothing without output.viewer); the page's scripts in
+ * dir/viewer/ (three.js and its orbit controls copied from three_dir, NULL: PL_THREE_JS_DIR; the
+ * viewer's own script); the viewer's HTML section for n cases (their data files srcs, relative
+ * to the page; assets the scripts' directory, relative too) and its style rules; a page of its own
+ * (dir/viewer.html, one run: dir's viewer_data.js). */
+#define PL_THREE_JS_DIR "/usr/share/javascript/three"
+int pl_viewer_data(const char *dir, const fe_cea_study *s, const fe_cea_run *r, sq_error *err);
+int pl_viewer_assets(const char *dir, const char *three_dir, sq_error *err);
+void pl_viewer_section(sq_buf *h, const char *const *names, const char *const *srcs, int n, const char *assets);
+const char *pl_viewer_css(void);
+int pl_viewer_page(const char *dir, const char *title, sq_error *err);
 /* The squeal.cea/1 JSON of a run (an object). */
 void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j);
 /* The pads' filled pressure maps (PNG at path), or with ref_p (the reference's pressures per

@@ -436,7 +436,7 @@ static const char *css =
     "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}"
     "table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #bbb;padding:3px 7px;"
     "text-align:right}th{background:#eee}img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}"
-    "h2{border-bottom:2px solid #ccc;margin-top:2em}.note{color:#555}</style>\n";
+    "h2{border-bottom:2px solid #ccc;margin-top:2em}.note{color:#555}";
 
 int pl_report(const char *dir, const char *config, const char *const *names, int n, const pl_config *pc,
               sq_error *err)
@@ -502,7 +502,7 @@ int pl_report(const char *dir, const char *config, const char *const *names, int
     if (n == 0) goto done;
     if ((rc = plots(dir, rows, n, err)) != SQ_OK) goto done;
     sc = squeal_case(rows, n);
-    sq_buf_printf(&h, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>squeal report</title>\n%s</head><body>\n", css);
+    sq_buf_printf(&h, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>squeal report</title>\n%s%s</style></head><body>\n", css, pl_viewer_css());
     sq_buf_printf(&h, "<h1>Steering brake squeal: %s</h1>\n<p class=\"note\">squeal %s; config %s; %d load cases; "
                       "FE corner %d DOF; the %s corner; squeal case <b>%s</b>. Tables: "
                       "<a href=\"report_cases.csv\">report_cases.csv</a>, <a href=\"report_unstable.csv\">report_unstable.csv</a>; "
@@ -639,6 +639,32 @@ int pl_report(const char *dir, const char *config, const char *const *names, int
                               "<img src=\"cases/%s/pad_pressure_change.png\" alt=\"pad pressure change, %s\">\n",
                           rows[i].attr_ref, rows[i].attr_ref, rows[i].name, rows[i].name);
     }
+    { /* the 3-D viewer: the cases whose CEA wrote its data (output.viewer) */
+        const char **vn = sq_malloc((size_t)n * sizeof *vn), **vs = sq_malloc((size_t)n * sizeof *vs);
+        char (*src)[300] = sq_malloc((size_t)n * sizeof *src);
+        int nv = 0;
+        if (!vn || !vs || !src) rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        for (i = 0; rc == SQ_OK && i < n; i++) {
+            char full[4400];
+            snprintf(src[nv], sizeof src[nv], "cases/%s/viewer_data.js", rows[i].name);
+            if (sq_pathf(full, sizeof full, err, "%s/%s", dir, src[nv]) != SQ_OK || access(full, R_OK) != 0) continue;
+            vn[nv] = rows[i].name;
+            vs[nv] = src[nv];
+            nv++;
+        }
+        if (rc == SQ_OK && nv > 0) {
+            sq_buf_puts(&h, "<h2>3-D view: contact pressure and the unstable complex modes</h2>\n<p class=\"note\">The solids' "
+                            "outer surface; the pads' faces coloured by the static contact pressure; each unstable mode "
+                            "of the case at the chosen &mu; animated as x(t) = x<sub>0</sub> + a Re(&phi; e<sup>i&omega;t</sup>), "
+                            "a the slider's per cent of the model's size for the largest component (drag: turn, wheel: "
+                            "zoom, right-drag: pan). Data per case: <code>cases/NAME/viewer_data.js</code>.</p>\n");
+            pl_viewer_section(&h, vn, vs, nv, "viewer");
+        }
+        sq_free(vn);
+        sq_free(vs);
+        sq_free(src);
+        if (rc != SQ_OK) goto done;
+    }
     sq_buf_puts(&h, "<h2>Unstable modes against steering angle and mu</h2>\n<img src=\"unstable.png\" alt=\"unstable modes\">\n");
     sq_buf_printf(&h, "<h3>At the squeal case %s (seed 001 Table 5 layout): per mu, the unstable mode nearest the "
                       "band %.0f&ndash;%.0f Hz</h3>\n<table><tr><th>mu</th>", rows[sc].name, pc->squeal_band_hz[0],
@@ -742,7 +768,7 @@ int pl_compare(const char *case_a, const char *case_b, const char *label_a, cons
     html_text(&h, lb[0]);
     sq_buf_puts(&h, " ");
     html_text(&h, lb[1]);
-    sq_buf_printf(&h, "</title>\n%s</head><body>\n<h1>", css);
+    sq_buf_printf(&h, "</title>\n%s</style></head><body>\n<h1>", css);
     html_text(&h, lb[1]);
     sq_buf_puts(&h, " against ");
     html_text(&h, lb[0]);

@@ -6,7 +6,7 @@ set -eu
 PKGS="build-essential pkg-config time libyaml-dev liblapack-dev liblapacke-dev libopenblas-dev \
 libsuitesparse-dev libarpack2-dev libsundials-dev libfftw3-dev libode-dev \
 libcriterion-dev gnuplot-nox gmsh calculix-ccx clang libclang-rt-14-dev python3 \
-libopenmpi-dev openmpi-bin"
+libopenmpi-dev openmpi-bin libjs-three chromium"
 
 missing=""
 for p in $PKGS; do
