@@ -507,13 +507,14 @@ int fe_assemble_loss(const fe_mesh *m, const fe_dofmap *map, fe_csc **Keta, sq_e
     int rc = SQ_OK, any = 0, a;
     *Keta = NULL;
     for (a = 0; a < m->nmat; a++) any |= m->mat[a].eta > 0;
+    for (e = 0; m->eta_elem && e < m->ne; e++) any |= m->eta_elem[e] > 0;
     if (!any) return SQ_OK;
     if (!(ke = sq_malloc(MAXED * MAXED * sizeof *ke))) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     for (e = 0; e < m->ne; e++) {
         double eta;
         int nd, i;
-        if (!fe_is_solid(m->etype[e]) || m->esec[e] < 0) continue;
-        eta = m->mat[m->sec[m->esec[e]].material].eta;
+        if (m->esec[e] < 0 || m->etype[e] == FE_MASS || m->etype[e] == FE_SKIN) continue;
+        eta = fe_element_eta(m, e); /* solids, springs and connectors (an elastomer bush's set) */
         if (!(eta > 0)) continue;
         if ((nd = element(m, e, 0, ke, NULL, dofs, err)) < 0) {
             rc = err && err->status ? err->status : SQ_ERR_INPUT;

@@ -49,7 +49,9 @@ static const sq_schema mat_schema = {"material", mat_keys, sizeof mat_keys / siz
 
 #define LS(f) offsetof(fe_cea_loss, f)
 static const sq_key loss_keys[] = {
-    {"material", SQ_T_STR, "", 0, 0, SQ_REQ, LS(material), 0, 0, 0, NULL, NULL, NULL, "a *MATERIAL of the mesh"},
+    {"material", SQ_T_STR, "", 0, 0, 0, LS(material), 0, 0, 0, NULL, NULL, NULL, "a *MATERIAL of the mesh (or elset)"},
+    {"elset", SQ_T_STR, "", 0, 0, 0, LS(elset), 0, 0, 0, NULL, NULL, NULL,
+     "an *ELSET of the mesh: its elements, springs and connectors too (an elastomer bush), over their material's"},
     {"eta", SQ_T_NUM, "-", 0, 1, SQ_REQ, LS(eta), 0, 0, 0, NULL, NULL, NULL,
      "its structural loss factor (the energy dissipated per cycle / 2 pi the strain energy)"},
 };
@@ -236,14 +238,29 @@ static int apply_materials(fe_cea_study *s, const sq_doc *doc, sq_error *err)
             mt->has_rho = 1;
         }
     }
-    for (i = 0; i < s->nlosses; i++) { /* damping.loss_factors */
+    for (i = 0; i < s->nlosses; i++) { /* damping.loss_factors: the materials' first, the sets' over them */
         char key[64];
         fe_material *mt = NULL;
+        const fe_cea_loss *ls = &s->losses[i];
+        snprintf(key, sizeof key, "damping.loss_factors.%d", i);
+        if ((ls->material != NULL) == (ls->elset != NULL))
+            return sq_doc_error(doc, err, key, NULL, "one of material or elset",
+                                ls->material ? "both given" : "neither given");
+        if (!ls->material) continue;
         for (k = 0; k < m->nmat; k++)
-            if (!strcasecmp(m->mat[k].name, s->losses[i].material)) mt = &m->mat[k];
+            if (!strcasecmp(m->mat[k].name, ls->material)) mt = &m->mat[k];
         snprintf(key, sizeof key, "damping.loss_factors.%d.material", i);
-        if (!mt) return sq_doc_error(doc, err, key, s->losses[i].material, "a *MATERIAL of the mesh", NULL);
-        mt->eta = s->losses[i].eta;
+        if (!mt) return sq_doc_error(doc, err, key, ls->material, "a *MATERIAL of the mesh", NULL);
+        mt->eta = ls->eta;
+    }
+    for (i = 0; i < s->nlosses; i++) {
+        char key[64];
+        int st;
+        if (!s->losses[i].elset) continue;
+        snprintf(key, sizeof key, "damping.loss_factors.%d.elset", i);
+        if ((st = fe_mesh_set_eta(m, s->losses[i].elset, s->losses[i].eta, err)) < 0 && st != SQ_ERR_NOMEM)
+            return sq_doc_error(doc, err, key, s->losses[i].elset, "an *ELSET of the mesh", NULL);
+        if (st != SQ_OK) return st;
     }
     return SQ_OK;
 }

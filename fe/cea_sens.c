@@ -501,7 +501,7 @@ static double part_eta(const fe_mesh *m, const int *part_of, int p)
     for (e = 0; e < m->ne; e++) {
         double ee;
         if (part_of[e] != p || !fe_is_solid(m->etype[e]) || m->esec[e] < 0) continue;
-        ee = m->mat[m->sec[m->esec[e]].material].eta;
+        ee = fe_element_eta(m, e);
         if (eta == -2) eta = ee;
         else if (ee != eta) return -1;
     }

@@ -545,6 +545,9 @@ void fe_cea_damping_text(const fe_cea_study *s, const fe_cea_run *r, char *buf, 
         PUT("structural loss factors");
         for (i = 0; i < m->nmat; i++)
             if (m->mat[i].eta > 0) PUT("%s %s %.3g", any++ ? "," : "", m->mat[i].name, m->mat[i].eta);
+        for (i = 0; i < s->nlosses; i++) /* the element sets' (elastomer bushes) */
+            if (s->losses[i].elset && s->losses[i].eta > 0)
+                PUT("%s set %s %.3g", any++ ? "," : "", s->losses[i].elset, s->losses[i].eta);
     }
     if (s->cea.rayleigh_alpha > 0 || s->cea.rayleigh_beta > 0)
         PUT("%sRayleigh alpha %.3g 1/s, beta %.3g s", k ? "; " : "", s->cea.rayleigh_alpha, s->cea.rayleigh_beta);

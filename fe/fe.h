@@ -125,6 +125,8 @@ typedef struct fe_mesh {
     fe_tie *tie;
     fe_bc *bc;
     fe_elprop *prop;
+    double *eta_elem;     /* [ne] a structural loss factor given to the element's set (damping.loss_factors'
+                           * elset), NaN: its material's; NULL: none given */
     char path[1024];      /* the top input file */
     void *index;          /* label -> index maps (private) */
 } fe_mesh;
@@ -143,6 +145,11 @@ const fe_set *fe_mesh_nset(const fe_mesh *m, const char *name);
 const fe_set *fe_mesh_elset(const fe_mesh *m, const char *name);
 int fe_mesh_surface(const fe_mesh *m, const char *name); /* index or -1 */
 const fe_coupling *fe_mesh_coupling(const fe_mesh *m, const char *name);
+/* Element e's structural loss factor: its set's (eta_elem), else a solid's material's, else 0. */
+double fe_element_eta(const fe_mesh *m, fe_int e);
+/* Gives every element of the set the loss factor eta (over its material's): 0, -1 no such set,
+ * or SQ_ERR_NOMEM. */
+int fe_mesh_set_eta(fe_mesh *m, const char *elset, double eta, sq_error *err);
 
 /* The outer surface of each solid section (fe/skin.c): a face no other element of its section
  * has, as triangles of its corner nodes (a quad in two) ordered counter-clockwise seen from
@@ -271,8 +278,9 @@ void fe_system_free(fe_system *sys);
 /* The reduced load of fe_assemble alone, T^T (f_ext - K g) into f [nfree], visiting only the
  * elements on a DOF with a prescribed value (K assembled once serves other loads and values). */
 int fe_reduced_load(const fe_mesh *m, const fe_dofmap *map, const double *f_ext, double *f, sq_error *err);
-/* K_eta = sum over the solids of eta K_e on the free DOFs (eta the loss factor of the element's
- * material), the structural damping's stiffness; *Keta NULL when no material has eta > 0. */
+/* K_eta = sum over the elements of eta K_e on the free DOFs (eta fe_element_eta: the element
+ * set's loss factor, else a solid's material's), the structural damping's stiffness; *Keta NULL
+ * when no element has eta > 0. */
 int fe_assemble_loss(const fe_mesh *m, const fe_dofmap *map, fe_csc **Keta, sq_error *err);
 /* Full-DOF internal force K_full u_full (element by element), for reactions. */
 int fe_internal_force(const fe_mesh *m, const fe_dofmap *map, const double *u_full, double *r,

@@ -69,8 +69,9 @@ typedef struct fe_cea_material { /* a deck material's constants replaced (parame
     double density;          /* kg/m^3, 0: the deck's */
 } fe_cea_material;
 
-typedef struct fe_cea_loss { /* a deck material's structural loss factor (damping.loss_factors) */
-    char *material;          /* the *MATERIAL's NAME */
+typedef struct fe_cea_loss { /* a structural loss factor (damping.loss_factors) of a deck material or an element set */
+    char *material;          /* the *MATERIAL's NAME (or NULL) */
+    char *elset;             /* an *ELSET: every element of it, springs and connectors too (or NULL) */
     double eta;              /* loss factor, - */
 } fe_cea_loss;
 

@@ -2,6 +2,7 @@
 #include "fe.h"
 #include "fe_impl.h"
 
+#include <math.h>
 #include <string.h>
 #include <strings.h>
 
@@ -156,6 +157,27 @@ void fe_mesh_to_si(fe_mesh *m, fe_units units)
         if (m->bc[i].dof < 3) m->bc[i].value *= 1e-3;
 }
 
+double fe_element_eta(const fe_mesh *m, fe_int e)
+{
+    if (m->eta_elem && !isnan(m->eta_elem[e])) return m->eta_elem[e];
+    if (fe_is_solid(m->etype[e]) && m->esec[e] >= 0) return m->mat[m->sec[m->esec[e]].material].eta;
+    return 0;
+}
+
+int fe_mesh_set_eta(fe_mesh *m, const char *elset, double eta, sq_error *err)
+{
+    const fe_set *es = fe_mesh_elset(m, elset);
+    fe_int e;
+    if (!es) return -1;
+    if (!m->eta_elem) {
+        if (!(m->eta_elem = sq_malloc((size_t)(m->ne ? m->ne : 1) * sizeof *m->eta_elem)))
+            return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        for (e = 0; e < m->ne; e++) m->eta_elem[e] = NAN;
+    }
+    for (e = 0; e < es->n; e++) m->eta_elem[es->items[e]] = eta;
+    return SQ_OK;
+}
+
 void fe_mesh_free(fe_mesh **mp)
 {
     fe_mesh *m;
@@ -170,6 +192,7 @@ void fe_mesh_free(fe_mesh **mp)
     sq_free(m->conn);
     sq_free(m->esec);
     sq_free(m->eline);
+    sq_free(m->eta_elem);
     for (i = 0; m->nsets && i < m->nnsets; i++) sq_free(m->nsets[i].items);
     for (i = 0; m->elsets && i < m->nelsets; i++) sq_free(m->elsets[i].items);
     sq_free(m->nsets);

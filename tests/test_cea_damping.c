@@ -187,3 +187,118 @@ Test(fe_cea, disc_pad_unstable_set_with_and_without_the_default_damping, .timeou
         cr_expect(grow[0][i] < grow[1][i], "mu index %d: the fastest grows at %g damped, %g undamped", i, grow[0][i],
                   grow[1][i]);
 }
+
+/* Loss factors per element set (issue 18 item 4: the joints' elastomer bushes): a mass on two
+ * axial springs in two element sets, each with its own loss factor given to the set
+ * (fe_mesh_set_eta, what damping.loss_factors' elset does), no material. The hysteretic system
+ * m x'' + (K1 (1 + i eta1) + K2 (1 + i eta2)) x = 0 has lambda^2 = -mu / m, mu the eigenvalues of
+ * the complex 2 x 2 matrix A = K1 (1 + i eta1) + K2 (1 + i eta2): tr/2 +- sqrt(tr^2/4 - det). The
+ * CEA's two roots equal it to 1e-9 of |lambda|; without the sets' loss factors the roots are
+ * undamped (Re = 0 to 1e-9 |lambda|). */
+Test(fe_cea, an_element_sets_loss_factor_damps_its_springs_at_the_closed_form)
+{
+    const double m = 0.5, k1 = 2e6, k2 = 5e5, a1 = 20 * SQ_PI / 180, a2 = 110 * SQ_PI / 180, eta1 = 0.1, eta2 = 0.3;
+    char dbuf[1024], text[2048], msg[1024];
+    const char *dir = th_tmpdir("set_damp", dbuf), *path;
+    fe_mesh *mesh = NULL;
+    fe_dofmap *map = NULL;
+    fe_system sys;
+    fe_modes md;
+    fe_modes_opts mo;
+    fe_cea_opts o = {0, 0, 0, NULL, 0, NULL, NULL};
+    fe_cea_mode cm[8];
+    double *c = NULL, K1[4], K2[4];
+    double complex A[4], tr, det, mu[2];
+    sq_error e;
+    int n = 0, k, pass;
+    snprintf(text, sizeof text,
+             "*NODE\n1, 0, 0, 0\n2, %.15g, %.15g, 0\n3, %.15g, %.15g, 0\n"
+             "*ELEMENT, TYPE=SPRINGA, ELSET=BUSH_A\n1, 1, 2\n*ELEMENT, TYPE=SPRINGA, ELSET=BUSH_B\n2, 1, 3\n"
+             "*ELEMENT, TYPE=MASS, ELSET=PAD\n3, 1\n*SPRING, ELSET=BUSH_A\n%.15g\n*SPRING, ELSET=BUSH_B\n%.15g\n"
+             "*MASS, ELSET=PAD\n%.15g\n*BOUNDARY\n2, 1, 3\n3, 1, 3\n1, 3, 3\n",
+             0.1 * cos(a1), 0.1 * sin(a1), 0.1 * cos(a2), 0.1 * sin(a2), k1, k2, m);
+    path = th_write(dir, "bush.inp", text);
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp(path, &mesh, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_mesh_set_eta(mesh, "NO_SUCH_SET", 0.1, &e), -1, "an unknown set is refused");
+    cr_assert_eq(fe_dofmap_build(mesh, NULL, 0, &map, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(map->nfree, 2);
+    cr_assert_eq(fe_assemble(mesh, map, 1, NULL, &sys, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    fe_modes_opts_defaults(&mo);
+    mo.count = 2;
+    cr_assert_eq(fe_modes_solve(&sys, &mo, &md, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(md.n, 2);
+    K1[0] = k1 * cos(a1) * cos(a1), K1[1] = K1[2] = k1 * cos(a1) * sin(a1), K1[3] = k1 * sin(a1) * sin(a1);
+    K2[0] = k2 * cos(a2) * cos(a2), K2[1] = K2[2] = k2 * cos(a2) * sin(a2), K2[3] = k2 * sin(a2) * sin(a2);
+    for (pass = 0; pass < 2; pass++) { /* without, then with the sets' loss factors */
+        double e1 = pass ? eta1 : 0, e2 = pass ? eta2 : 0;
+        if (pass) {
+            cr_assert_eq(fe_mesh_set_eta(mesh, "BUSH_A", eta1, &e), SQ_OK);
+            cr_assert_eq(fe_mesh_set_eta(mesh, "BUSH_B", eta2, &e), SQ_OK);
+            cr_assert_eq(mesh->elabel[0], 1);
+            cr_expect_eq(fe_element_eta(mesh, 0), eta1, "spring 1 (BUSH_A) has %g", fe_element_eta(mesh, 0));
+        }
+        free(c);
+        c = NULL;
+        cr_assert_eq(fe_cea_structural_modal(mesh, map, &md, &c, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        cr_expect((c != NULL) == pass, "the modal loss matrix exists with the sets' loss factors only");
+        o.cstruct = c;
+        cr_assert_eq(fe_cea_solve(&md, map, NULL, 0, 0.0, &o, cm, &n, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        cr_assert_eq(n, 2, "%d roots", n);
+        for (k = 0; k < 4; k++) A[k] = K1[k] * (1 + I * e1) + K2[k] * (1 + I * e2);
+        tr = A[0] + A[3];
+        det = A[0] * A[3] - A[1] * A[2];
+        mu[0] = tr / 2 - csqrt(tr * tr / 4 - det);
+        mu[1] = tr / 2 + csqrt(tr * tr / 4 - det);
+        for (k = 0; k < 2; k++) {
+            double complex lam = cm[k].real_per_s + I * 2 * SQ_PI * cm[k].freq_hz, best = 0;
+            double bd = HUGE_VAL;
+            int j;
+            for (j = 0; j < 2; j++) { /* the root with Im >= 0 of lambda^2 = -mu/m */
+                double complex l = csqrt(-mu[j] / m);
+                if (cimag(l) < 0) l = -l;
+                if (cabs(l - lam) < bd) bd = cabs(l - lam), best = l;
+            }
+            cr_expect(bd <= 1e-9 * cabs(best), "pass %d, root %d: %.12g %+.12gi, closed form %.12g %+.12gi", pass, k,
+                      creal(lam), cimag(lam), creal(best), cimag(best));
+            if (pass) cr_expect(creal(lam) < 0, "a damped root decays (%g 1/s)", creal(lam));
+        }
+    }
+    free(c);
+    fe_modes_free(&md);
+    fe_system_free(&sys);
+    fe_dofmap_free(&map);
+    fe_mesh_free(&mesh);
+}
+
+/* The study's damping.loss_factors entries name a material or an element set, one of the two: an
+ * unknown set, both, or neither is refused at the entry's key, naming what was given. */
+Test(fe_cea, a_loss_factor_names_one_material_or_one_element_set)
+{
+    static const char *const bad[3][2] = {
+        {"damping.loss_factors=[{elset: NO_SUCH_SET, eta: 0.1}]", "damping.loss_factors[0].elset = NO_SUCH_SET"},
+        {"damping.loss_factors=[{material: STEEL, elset: EBACK, eta: 0.1}]", "damping.loss_factors[0]"},
+        {"damping.loss_factors=[{eta: 0.1}]", "damping.loss_factors[0]"}};
+    fe_cea_study s;
+    sq_error e;
+    char msg[1024];
+    int i;
+    for (i = 0; i < 3; i++) {
+        sq_error_clear(&e);
+        cr_expect_neq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml", &bad[i][0], 1, &s, &e), SQ_OK, "%s accepted",
+                      bad[i][0]);
+        sq_error_format(&e, msg, sizeof msg);
+        cr_expect(strstr(msg, bad[i][1]) != NULL, "%s: %s", bad[i][0], msg);
+        if (e.status == SQ_OK) fe_cea_study_free(&s);
+    }
+    sq_error_clear(&e);
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/benchmarks/disc_pad.yaml",
+                                   (const char *[]){"damping.loss_factors=[{elset: EBACK, eta: 0.25}]"}, 1, &s, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    {
+        const fe_set *es = fe_mesh_elset(s.base.mesh, "EBACK");
+        cr_assert_not_null(es);
+        cr_expect_eq(fe_element_eta(s.base.mesh, es->items[0]), 0.25);
+    }
+    fe_cea_study_free(&s);
+}

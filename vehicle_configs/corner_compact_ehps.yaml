@@ -77,6 +77,10 @@ damping:
     - {material: NODULAR_IRON, eta: 0.00066} # knuckle, caliper, bracket: 0.22 x grey iron
     - {material: STEEL, eta: 0.001}          # hub, piston, backplates
     - {material: LINING, eta: 0.1}           # friction material
+    # the caliper's guide-pin bushes (connectors, no material): rubber, viscous damping ratio ~0.05
+    # (Adams and Askenazi, Building Better Products with FEA, 1999; SolidWorks Simulation help,
+    # "Viscous damping ratios"), eta = 2 zeta
+    - {elset: E_PINS, eta: 0.1}
 # each unstable mode's kinetic and strain energy shares per part, and each pad's friction work
 # (cea.json modes[].energy; the strongest in case.json and the report)
 energy:
