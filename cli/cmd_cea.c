@@ -66,6 +66,17 @@ int cmd_cea(const cli_opts *o)
                            r.mapband[best][0], r.mapband[best][1], r.mapband[best][2]);
                 printf("\n");
             }
+            if (r.nband > 0) { /* the band's real modes by where their kinetic energy is (fe_cea_band_modes) */
+                int b;
+                printf("  real modes in %.0f-%.0f Hz by their parts' kinetic energy (cea.json band_modes):", s.map_band[0],
+                       s.map_band[1]);
+                for (b = 0; b < r.nband; b++) {
+                    char cls[128];
+                    fe_band_mode_class(&r, &r.band[b], cls, sizeof cls);
+                    printf("%s %.1f Hz %s", b ? "," : "", r.band[b].freq_hz, cls);
+                }
+                printf("\n");
+            }
         }
     }
     sq_json_free(&j);

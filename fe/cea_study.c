@@ -378,6 +378,7 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         if ((rc = fe_cea_connector_damping_modal(m, map, &out->modes, s->tyre_patch, D, out->cvisc, err)) != SQ_OK) goto done;
         copt.cvisc = out->cvisc;
     }
+    if ((rc = fe_cea_band_modes(s, out, err)) != SQ_OK) goto done;
     out->nmu = s->n_mu;
     {
         size_t nq = 4 * (size_t)(out->modes.n ? out->modes.n : 1) * (size_t)(out->modes.n ? out->modes.n : 1);
@@ -414,6 +415,11 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             if (rc == SQ_OK && s->track_modes) rc = fe_cea_track_mu(s, out, i, q, qprev, &next_id, err);
             if (rc == SQ_OK && s->track_modes) rc = fe_cea_energy_mu(s, out, i, q, act, na, mu_i, err);
             if (rc == SQ_OK) rc = fe_cea_view_mu(s, out, i, q, err);
+            if (rc == SQ_OK && (s->track_modes || s->sensitivities || s->viewer)) fe_cea_dominant_mu(out, i, q);
+            else if (rc == SQ_OK) {
+                int k2;
+                for (k2 = 0; k2 < out->ncmodes[i]; k2++) out->cmodes[i][k2].real_mode = -1;
+            }
             if (rc == SQ_OK && s->sensitivities) rc = keep_unstable(out, i, q, ql, den, &kept[i], err);
             sq_free(act);
             if (rc == SQ_OK) {
@@ -585,6 +591,7 @@ void fe_cea_run_free(fe_cea_run *r)
     sq_free(r->cstruct);
     sq_free(r->cvisc);
     sq_free(r->mapband);
+    sq_free(r->band);
     fe_csc_free(&r->keta);
     fe_dofmap_free(&r->dofs);
     memset(r, 0, sizeof *r);

@@ -145,6 +145,12 @@ const fe_set *fe_mesh_nset(const fe_mesh *m, const char *name);
 const fe_set *fe_mesh_elset(const fe_mesh *m, const char *name);
 int fe_mesh_surface(const fe_mesh *m, const char *name); /* index or -1 */
 const fe_coupling *fe_mesh_coupling(const fe_mesh *m, const char *name);
+/* The share of a motion u (full DOFs, 6 per node) over the nodes with in_part[n] (NULL: all) that
+ * is a rigid turn about the axis through point along the unit axis: theta^2 sum w |t|^2 / sum w |u|^2
+ * with the fitted turn theta = sum w t.u / sum w |t|^2, t = axis x (x - point), w 3 weights per
+ * node (a lumped mass: the mass matrix's diagonal). 1 for a rigid turn, 0 for no turn. */
+double fe_spin_share(const fe_mesh *m, const double *w, const unsigned char *in_part, const double *u,
+                     const double *point, const double *axis);
 /* Element e's structural loss factor: its set's (eta_elem), else a solid's material's, else 0. */
 double fe_element_eta(const fe_mesh *m, fe_int e);
 /* Gives every element of the set the loss factor eta (over its material's): 0, -1 no such set,
@@ -509,6 +515,10 @@ typedef struct fe_cea_mode {
      * with (the same frequency to 1e-6, real parts split), else 0 */
     int id, coalesced;
     double mac_prev;                /* MAC with the mode of this identity at the previous mu (0: new) */
+    /* the real mode with the largest share |q_j|^2 / |q|^2 of its modal coordinates (fe/cea_ident.c;
+     * -1: not computed) and that share */
+    int real_mode;
+    double real_share;
 } fe_cea_mode;
 
 /* MAC of two complex shapes (seed 001 eq. 8), |a^H W b|^2 / ((a^H W a)(b^H W b)) with W the

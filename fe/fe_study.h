@@ -243,6 +243,18 @@ void fe_cea_bearing_set(fe_cea_study *s, const fe_cea_bearing_lin *b);
 
 /* One unstable complex mode's energies (energy.element_sets; fe/cea_energy.c). */
 #define FE_MAX_ESETS 16
+#define FE_MAX_BAND 256 /* real modes identified in map.band_hz */
+typedef struct fe_band_mode { /* a real mode in map.band_hz by where its kinetic energy is (fe/cea_ident.c) */
+    int mode;                       /* its index in the real modes */
+    double freq_hz;
+    double kinetic[FE_MAX_ESETS];   /* each energy.element_sets part's share of phi^T M phi */
+    double spin[FE_MAX_ESETS];      /* the share of the part's motion that is a rigid turn about the disc axis */
+    double masses;                  /* the point masses' share (the tyre's belt and beads) */
+    double rest;                    /* the other elements' (solids in no part) */
+    int part;                       /* what names it: -1 the point masses when they hold 3/4 or more, else the
+                                     * part with the largest share, -2 the rest when it holds more */
+} fe_band_mode;
+
 #define FE_MAX_ENERGY 16         /* unstable modes per mu */
 typedef struct fe_cea_energy {
     int cmode;                   /* its index in cmodes[mu] */
@@ -327,6 +339,9 @@ typedef struct fe_cea_run {
     int vw_count[64];        /* shapes kept per mu */
     int *vw_k[64];           /* [vw_count]: their index in cmodes[mu] */
     float complex *vw_shape[64]; /* [vw_count * 3 skin.nn]: x, y, z per skin node */
+    /* the real modes in map.band_hz identified by their parts' kinetic energy (energy.element_sets) */
+    int nband;
+    fe_band_mode *band;
     /* the unstable modes' energies per mu (energy.element_sets) */
     int nparts;
     char energy_part[FE_MAX_ESETS][32];
@@ -431,5 +446,14 @@ void fe_cea_study_update_connections(fe_cea_study *s);
 void fe_cea_run_free(fe_cea_run *r);
 /* The damping the run's CEA took, as text into buf[n]: "structural: GREY_IRON 0.003, LINING 0.1
  * (damping.material)", Rayleigh and modal terms, or "none (undamped)". */
+/* The real modes in map.band_hz by their parts' kinetic energy and each part's turn about the
+ * disc axis (out->band; none without energy.element_sets); each complex mode's dominant real mode
+ * at mu step i from its modal coordinates q; a band mode's class in words: the tyre's belt when the
+ * point masses hold 3/4 of it or more, else the part with the largest share ("RIM", or the other
+ * elements), "RIM turning about the axle" (a rim's torsion, a caliper's rotation on its pins)
+ * when half its motion or more turns about the disc axis (fe/cea_ident.c). */
+int fe_cea_band_modes(const fe_cea_study *s, fe_cea_run *out, sq_error *err);
+void fe_cea_dominant_mu(fe_cea_run *out, int i, const double complex *q);
+void fe_band_mode_class(const fe_cea_run *r, const fe_band_mode *b, char *buf, size_t n);
 void fe_cea_damping_text(const fe_cea_study *s, const fe_cea_run *r, char *buf, size_t n);
 #endif

@@ -8,6 +8,51 @@
 #include <stdio.h>
 #include <string.h>
 
+/* the band mode (fe_cea_band_modes) of real mode j, or NULL: j is outside map.band_hz */
+static const fe_band_mode *band_of(const fe_cea_run *r, int j)
+{
+    int b;
+    for (b = 0; b < r->nband; b++)
+        if (r->band[b].mode == j) return &r->band[b];
+    return NULL;
+}
+
+/* the real modes in map.band_hz by their parts' kinetic energy (cea.json band_modes) */
+static void band_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
+{
+    int b, p;
+    char cls[128];
+    if (r->nband == 0) return;
+    sq_json_object_begin(j, "band_modes");
+    sq_json_num(j, "low_hz", s->map_band[0]);
+    sq_json_num(j, "high_hz", s->map_band[1]);
+    sq_json_str(j, "rule", "each real mode's kinetic energy phi^T M phi split over energy.element_sets, the point "
+                           "masses (the tyre's belt and beads) and the rest; spin: the share of a part's motion (lumped mass "
+                           "weights) that is a rigid turn about the disc axis; class: the tyre's belt when the point "
+                           "masses hold 3/4 or more, else the part with the largest share (or the rest), "
+                           "'PART turning about the axle' when its spin is 0.5 or more");
+    sq_json_array_begin(j, "modes");
+    for (b = 0; b < r->nband; b++) {
+        const fe_band_mode *bm = &r->band[b];
+        sq_json_object_begin(j, NULL);
+        sq_json_int(j, "real_mode", bm->mode + 1);
+        sq_json_num(j, "freq_hz", bm->freq_hz);
+        fe_band_mode_class(r, bm, cls, sizeof cls);
+        sq_json_str(j, "class", cls);
+        sq_json_object_begin(j, "kinetic");
+        for (p = 0; p < r->nparts; p++) sq_json_num(j, r->energy_part[p], bm->kinetic[p]);
+        sq_json_num(j, "point_masses", bm->masses);
+        sq_json_num(j, "rest", bm->rest);
+        sq_json_object_end(j);
+        sq_json_object_begin(j, "spin");
+        for (p = 0; p < r->nparts; p++) sq_json_num(j, r->energy_part[p], bm->spin[p]);
+        sq_json_object_end(j);
+        sq_json_object_end(j);
+    }
+    sq_json_array_end(j);
+    sq_json_object_end(j);
+}
+
 static void pads_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
 {
     pl_pad pad[FE_MAX_PADS];
@@ -105,6 +150,16 @@ void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
             sq_json_num(j, "real_per_s", md->real_per_s);
             sq_json_num(j, "damping_ratio", md->damping_ratio);
             sq_json_bool(j, "unstable", md->unstable);
+            if (md->real_mode >= 0) {
+                const fe_band_mode *bm = band_of(r, md->real_mode);
+                sq_json_int(j, "real_mode", md->real_mode + 1);
+                sq_json_num(j, "real_mode_share", md->real_share);
+                if (bm) {
+                    char cls[128];
+                    fe_band_mode_class(r, bm, cls, sizeof cls);
+                    sq_json_str(j, "real_mode_class", cls);
+                }
+            }
             if (md->id > 0) {
                 sq_json_int(j, "mode_id", md->id);
                 sq_json_num(j, "mac_previous_mu", md->mac_prev);
@@ -126,6 +181,7 @@ void pl_cea_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
         sq_json_object_end(j);
     }
     sq_json_array_end(j);
+    band_json(s, r, j);
     sq_json_int(j, "stability_map_unstable_points", r->nmap);
     if (s->map) { /* the band's modes apart (the moan band): how many map points, how many unstable, the strongest */
         int q, nu = 0, best = -1;
@@ -260,7 +316,8 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
     if ((rc = sq_mkdir_p(dir, err)) != SQ_OK) return rc;
     if ((rc = sq_path_join(path, sizeof path, dir, "cea.json", err)) != SQ_OK) return rc;
     if ((rc = sq_file_write_atomic(path, json, strlen(json), err)) != SQ_OK) return rc;
-    sq_csv_init(&c, "mu,mode,freq_hz,real_per_s,damping_ratio,unstable,mode_id,mac_previous_mu,coalesced_with");
+    sq_csv_init(&c, "mu,mode,freq_hz,real_per_s,damping_ratio,unstable,mode_id,mac_previous_mu,coalesced_with,real_mode,"
+                    "real_mode_share,real_mode_class");
     for (i = 0; i < r->nmu; i++)
         for (k = 0; k < r->ncmodes[i]; k++) {
             sq_csv_num(&c, s->mu[i]);
@@ -272,6 +329,14 @@ int pl_cea_outputs(const char *dir, const fe_cea_study *s, const fe_cea_run *r, 
             sq_csv_num(&c, r->cmodes[i][k].id);
             sq_csv_num(&c, r->cmodes[i][k].mac_prev);
             sq_csv_num(&c, r->cmodes[i][k].coalesced);
+            sq_csv_num(&c, r->cmodes[i][k].real_mode + 1); /* 0: not computed */
+            sq_csv_num(&c, r->cmodes[i][k].real_share);
+            {
+                const fe_band_mode *bm = r->cmodes[i][k].real_mode >= 0 ? band_of(r, r->cmodes[i][k].real_mode) : NULL;
+                char cls[128] = "";
+                if (bm) fe_band_mode_class(r, bm, cls, sizeof cls);
+                sq_csv_str(&c, cls);
+            }
             sq_csv_endrow(&c);
         }
     rc = sq_path_join(path, sizeof path, dir, "cea_modes.csv", err);

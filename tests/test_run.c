@@ -165,9 +165,10 @@ Test(run, killed_and_resumed_gives_the_uninterrupted_results, .timeout = 900)
         snprintf(pa, sizeof pa, "%s/report.html", a);
         html = th_read(pa);
         cr_assert(html);
-        for (p = html; (p = strstr(p, "src=\"")) != NULL; nimg++) {
+        for (p = html; (p = strstr(p, "src=\"")) != NULL;) { /* images and the viewer's scripts */
             char rel[512], full[1600];
             size_t n;
+            nimg += p - html >= 5 && !strncmp(p - 5, "<img ", 5);
             p += 5;
             n = strcspn(p, "\"");
             snprintf(rel, sizeof rel, "%.*s", (int)n, p);

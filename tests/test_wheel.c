@@ -98,6 +98,40 @@ static void torsion_on_a_spring(const design *d)
                 "%.6g Hz against sqrt(k/J)/2pi %.6g Hz (%+.4f %%), next mode %.5g Hz",
                 d->name, J, Jg, 100 * (J / Jg - 1), sys.mass_total, md.freq_hz[0], f, 100 * (md.freq_hz[0] / f - 1),
                 md.freq_hz[1]);
+    { /* issue 14 item 4's measure (fe_spin_share): a rigid turn about the axis is all spin (1 to
+       * 1e-12), a translation across it none (the spokes' n-fold symmetry: below 1e-3), and the spring
+       * mode, the rim turning on the spring far below its own modes, nearly all (> 0.999) */
+        const double pt[3] = {0, 0, ZC}, ax[3] = {0, 1, 0};
+        double *w = calloc(3 * (size_t)m->nn, sizeof *w), *u = calloc((size_t)map->nfull, sizeof *u), turn, shift, spring;
+        fe_int n, f2;
+        int c;
+        cr_assert(w && u);
+        for (n = 0; n < m->nn; n++)
+            for (c = 0; c < 3; c++) {
+                fe_int fr = map->free_of[6 * n + c], q;
+                if (fr >= 0)
+                    for (q = sys.M->p[fr]; q < sys.M->p[fr + 1]; q++)
+                        if (sys.M->i[q] == fr) w[3 * n + c] = sys.M->x[q];
+            }
+        for (n = 0; n < m->nn; n++) { /* a turn of 1 mrad about y through (0, ZC): u = theta (y x r) */
+            u[6 * n] = 1e-3 * (m->x[3 * n + 2] - ZC);
+            u[6 * n + 1] = 0;
+            u[6 * n + 2] = -1e-3 * m->x[3 * n];
+        }
+        turn = fe_spin_share(m, w, NULL, u, pt, ax);
+        for (n = 0; n < m->nn; n++) u[6 * n] = 1e-3, u[6 * n + 1] = 0, u[6 * n + 2] = 0;
+        shift = fe_spin_share(m, w, NULL, u, pt, ax);
+        fe_expand(map, md.phi, u);
+        for (f2 = 0; f2 < map->nfull; f2++) u[f2] -= map->g[f2];
+        spring = fe_spin_share(m, w, NULL, u, pt, ax);
+        cr_log_info("rim %s: spin share of a rigid turn %.15f, of a shift %.3g, of the spring mode %.6f", d->name, turn, shift,
+                    spring);
+        cr_expect(fabs(turn - 1) < 1e-12, "rim %s: a rigid turn's spin share %.15g", d->name, turn);
+        cr_expect(shift < 1e-3, "rim %s: a shift's spin share %.3g", d->name, shift);
+        cr_expect(spring > 0.999, "rim %s: the spring mode's spin share %.6f", d->name, spring);
+        free(w);
+        free(u);
+    }
     /* the issue's 1 %: the spring mode's frequency against the closed form on the FE inertia */
     cr_expect(fabs(md.freq_hz[0] / f - 1) < 0.01, "rim %s: %.6g Hz against %.6g", d->name, md.freq_hz[0], f);
     /* the mesh's inertia against the recipe's dimensions: the straight-sided tetrahedra's chords on
@@ -372,14 +406,14 @@ Test(wheel, the_corner_with_its_wheel, .timeout = 900)
     const char *with[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.modes=12", "cea.mu=[0.3]",
                           "cea.sensitivities=false", "energy.element_sets=RING, RIM", "bearing.at_operating_load=false",
                           "joints.piston.model=tie", "joints.fingers.model=tie", "joints.ears.model=bushing",
-                          "wheel.rim=../data/meshes/rim_a_coarse.inp"};
+                          "wheel.rim=../data/meshes/rim_a_coarse.inp", "map.band_hz=[0, 200]"};
     fe_cea_study s0, s1;
     fe_cea_run r0, r1;
     sq_error e;
     char msg[1200];
     int p, k, below = 0;
     cr_assert_eq(corner_run(alone, 9, &s0, &r0, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
-    cr_assert_eq(corner_run(with, 10, &s1, &r1, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(corner_run(with, 11, &s1, &r1, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     for (p = 0; p < 2; p++) {
         const fe_pressure_stats *a = &r0.pad_stats[p], *b = &r1.pad_stats[p];
         cr_log_info("pad %s: normal force %.6g N with the wheel, %.6g N without (%+.3f %%); Sq %.5g / %.5g Pa; contact ratio "
@@ -392,6 +426,33 @@ Test(wheel, the_corner_with_its_wheel, .timeout = 900)
                 r0.modes.freq_hz[0], below, r1.modes.n, r1.modes.freq_hz[0], r1.modes.freq_hz[1], r1.modes.freq_hz[2],
                 r1.modes.freq_hz[3], r1.modes.freq_hz[4], r1.modes.freq_hz[5], r1.modes.freq_hz[6]);
     cr_expect(below >= 6, "%d modes below the corner's first", below);
+    { /* issue 14 item 4: every real mode in the band (here 0-200 Hz: all twelve) named by where its
+       * kinetic energy is; the shares and the rest add to 1, the wheel's turn on its tyre is the RIM
+       * turning about the axle, and the tyre's belt (its point masses) carries some of the modes */
+        int b, torsion = 0, belt = 0, inband = 0;
+        for (k = 0; k < r1.modes.n; k++) inband += r1.modes.freq_hz[k] <= 200;
+        cr_expect_eq(r1.nband, inband, "%d band modes of %d", r1.nband, inband);
+        for (b = 0; b < r1.nband; b++) {
+            const fe_band_mode *bm = &r1.band[b];
+            char cls[128];
+            double sum = bm->rest + bm->masses;
+            int q;
+            for (q = 0; q < r1.nparts; q++) {
+                cr_expect(bm->kinetic[q] >= -1e-12 && bm->spin[q] >= 0 && bm->spin[q] <= 1 + 1e-12, "mode %d part %d", b, q);
+                sum += bm->kinetic[q];
+            }
+            cr_expect(fabs(sum - 1) < 1e-9, "mode %d: the shares add to %.12g", b, sum);
+            fe_band_mode_class(&r1, bm, cls, sizeof cls);
+            cr_log_info("%.2f Hz: %s (RING %.3f, RIM %.3f spin %.3f, point masses %.3f, rest %.3f)", bm->freq_hz, cls,
+                        bm->kinetic[0], bm->kinetic[1], bm->spin[1], bm->masses, bm->rest);
+            torsion += !strcmp(cls, "RIM turning about the axle");
+            belt += bm->part == -1;
+        }
+        cr_expect(torsion >= 1 && belt >= 1, "%d RIM turning and %d belt modes", torsion, belt);
+        for (k = 0; k < r1.ncmodes[0]; k++) /* each complex mode's dominant real mode, a share of it */
+            cr_expect(r1.cmodes[0][k].real_mode >= 0 && r1.cmodes[0][k].real_share > 0 && r1.cmodes[0][k].real_share <= 1 + 1e-12,
+                      "complex mode %d: real mode %d share %g", k, r1.cmodes[0][k].real_mode, r1.cmodes[0][k].real_share);
+    }
     { /* a falling friction curve on the corner with its wheel (issue 14's third bullet): the friction
        * damping c_f = dmu/dv N0 a a^T goes into the state matrix [[0, I], [-K, -C]], whose trace,
        * the sum of all 2m eigenvalues, is -tr(C): a negative slope raises the real parts' sum by
