@@ -48,6 +48,23 @@ double fe_spin_share(const fe_mesh *m, const double *w, const unsigned char *in_
     return den > 0 && tot > 0 ? num * num / den / tot : 0;
 }
 
+double fe_shift_share(const fe_mesh *m, const double *w, const unsigned char *in_part, const double *u, const double *dir)
+{
+    double num = 0, den = 0, tot = 0;
+    fe_int n;
+    int d;
+    for (n = 0; n < m->nn; n++) {
+        if (in_part && !in_part[n]) continue;
+        for (d = 0; d < 3; d++) {
+            double wd = w[3 * n + d], ud = u[6 * n + d];
+            num += wd * dir[d] * ud;
+            den += wd * dir[d] * dir[d];
+            tot += wd * ud * ud;
+        }
+    }
+    return den > 0 && tot > 0 ? num * num / den / tot : 0;
+}
+
 int fe_cea_band_modes(const fe_cea_study *s, fe_cea_run *out, sq_error *err)
 {
     const fe_mesh *m = s->base.mesh;
@@ -113,8 +130,16 @@ int fe_cea_band_modes(const fe_cea_study *s, fe_cea_run *out, sq_error *err)
             bm->rest = 1 - sum - bm->masses;
             if (bm->rest > best) bm->part = -2;
             if (bm->masses >= 0.75) bm->part = -1; /* the belt's own modes; below, the solid that moves most names it */
-            for (p = 0; p < np; p++) /* the part's turn about the disc axis */
-                bm->spin[p] = fe_spin_share(m, w, in_part + (size_t)p * (size_t)m->nn, u, s->axis_point, ax);
+            for (p = 0; p < np; p++) { /* the part's turn about the disc axis, its shifts along x, y, z */
+                static const double e3[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+                const unsigned char *inp = in_part + (size_t)p * (size_t)m->nn;
+                bm->spin[p] = fe_spin_share(m, w, inp, u, s->axis_point, ax);
+                for (d = 0; d < 3; d++) bm->shift[p][d] = fe_shift_share(m, w, inp, u, e3[d]);
+            }
+            for (d = 0; d < 3; d++) {
+                const double dir[3] = {d == 0, d == 1, d == 2};
+                bm->whole_shift[d] = fe_shift_share(m, w, NULL, u, dir);
+            }
 
         }
     }
@@ -150,8 +175,19 @@ void fe_cea_dominant_mu(fe_cea_run *out, int i, const double complex *q)
 
 void fe_band_mode_class(const fe_cea_run *r, const fe_band_mode *b, char *buf, size_t n)
 {
+    static const char *const along[3] = {"along x (fore-aft)", "along y (lateral)", "along z (vertical)"};
+    int w = 0, d;
+    for (d = 1; d < 3; d++)
+        if (b->whole_shift[d] > b->whole_shift[w]) w = d;
     if (b->part == -1) snprintf(buf, n, "point masses (the tyre's belt)");
+    else if (b->whole_shift[w] >= 0.5) snprintf(buf, n, "the whole corner %s", along[w]);
     else if (b->part < 0) snprintf(buf, n, "other elements (in no energy.element_sets part)");
     else if (b->spin[b->part] >= 0.5) snprintf(buf, n, "%s turning about the axle", r->energy_part[b->part]);
-    else snprintf(buf, n, "%s", r->energy_part[b->part]);
+    else {
+        int big = 0;
+        for (d = 1; d < 3; d++)
+            if (b->shift[b->part][d] > b->shift[b->part][big]) big = d;
+        if (b->shift[b->part][big] >= 0.5) snprintf(buf, n, "%s %s", r->energy_part[b->part], along[big]);
+        else snprintf(buf, n, "%s", r->energy_part[b->part]);
+    }
 }

@@ -151,6 +151,8 @@ const fe_coupling *fe_mesh_coupling(const fe_mesh *m, const char *name);
  * node (a lumped mass: the mass matrix's diagonal). 1 for a rigid turn, 0 for no turn. */
 double fe_spin_share(const fe_mesh *m, const double *w, const unsigned char *in_part, const double *u,
                      const double *point, const double *axis);
+/* The same for a rigid shift along the unit direction dir: (sum w dir.u)^2 / sum w dir^2 / sum w |u|^2. */
+double fe_shift_share(const fe_mesh *m, const double *w, const unsigned char *in_part, const double *u, const double *dir);
 /* Element e's structural loss factor: its set's (eta_elem), else a solid's material's, else 0. */
 double fe_element_eta(const fe_mesh *m, fe_int e);
 /* Gives every element of the set the loss factor eta (over its material's): 0, -1 no such set,

@@ -249,6 +249,8 @@ typedef struct fe_band_mode { /* a real mode in map.band_hz by where its kinetic
     double freq_hz;
     double kinetic[FE_MAX_ESETS];   /* each energy.element_sets part's share of phi^T M phi */
     double spin[FE_MAX_ESETS];      /* the share of the part's motion that is a rigid turn about the disc axis */
+    double shift[FE_MAX_ESETS][3];  /* ... that is a rigid shift along x, y, z (the deck's axes: the vehicle's) */
+    double whole_shift[3];          /* the whole model's (every node): the corner moving on its suspension */
     double masses;                  /* the point masses' share (the tyre's belt and beads) */
     double rest;                    /* the other elements' (solids in no part) */
     int part;                       /* what names it: -1 the point masses when they hold 3/4 or more, else the
@@ -450,8 +452,10 @@ void fe_cea_run_free(fe_cea_run *r);
  * disc axis (out->band; none without energy.element_sets); each complex mode's dominant real mode
  * at mu step i from its modal coordinates q; a band mode's class in words: the tyre's belt when the
  * point masses hold 3/4 of it or more, else the part with the largest share ("RIM", or the other
- * elements), "RIM turning about the axle" (a rim's torsion, a caliper's rotation on its pins)
- * when half its motion or more turns about the disc axis (fe/cea_ident.c). */
+ * elements), "the whole corner along x (fore-aft)" when half or more of every node's motion is one
+ * shift (the corner on its suspension), "RIM turning about the axle" (a rim's torsion, a caliper's rotation on its pins)
+ * when half its motion or more turns about the disc axis, else "KNUCKLE along x (fore-aft)" (y
+ * lateral, z vertical) when half or more is a shift along that axis (fe/cea_ident.c). */
 int fe_cea_band_modes(const fe_cea_study *s, fe_cea_run *out, sq_error *err);
 void fe_cea_dominant_mu(fe_cea_run *out, int i, const double complex *q);
 void fe_band_mode_class(const fe_cea_run *r, const fe_band_mode *b, char *buf, size_t n);

@@ -30,7 +30,9 @@ static void band_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
                            "masses (the tyre's belt and beads) and the rest; spin: the share of a part's motion (lumped mass "
                            "weights) that is a rigid turn about the disc axis; class: the tyre's belt when the point "
                            "masses hold 3/4 or more, else the part with the largest share (or the rest), "
-                           "'PART turning about the axle' when its spin is 0.5 or more");
+                           "'the whole corner along x (fore-aft)' (y, z) when a rigid shift of every node holds 0.5 or more "
+                           "of the motion, 'PART turning about the axle' when its spin is 0.5 or more, else 'PART along x (fore-aft)' (y "
+                           "lateral, z vertical) when a rigid shift along that axis holds 0.5 or more of its motion");
     sq_json_array_begin(j, "modes");
     for (b = 0; b < r->nband; b++) {
         const fe_band_mode *bm = &r->band[b];
@@ -46,6 +48,10 @@ static void band_json(const fe_cea_study *s, const fe_cea_run *r, sq_json *j)
         sq_json_object_end(j);
         sq_json_object_begin(j, "spin");
         for (p = 0; p < r->nparts; p++) sq_json_num(j, r->energy_part[p], bm->spin[p]);
+        sq_json_object_end(j);
+        sq_json_nums(j, "whole_shift_xyz", bm->whole_shift, 3);
+        sq_json_object_begin(j, "shift_xyz");
+        for (p = 0; p < r->nparts; p++) sq_json_nums(j, r->energy_part[p], bm->shift[p], 3);
         sq_json_object_end(j);
         sq_json_object_end(j);
     }

@@ -119,7 +119,15 @@ static void torsion_on_a_spring(const design *d)
             u[6 * n + 2] = -1e-3 * m->x[3 * n];
         }
         turn = fe_spin_share(m, w, NULL, u, pt, ax);
-        for (n = 0; n < m->nn; n++) u[6 * n] = 1e-3, u[6 * n + 1] = 0, u[6 * n + 2] = 0;
+        {
+            const double ex[3] = {1, 0, 0};
+            double turn_as_shift = fe_shift_share(m, w, NULL, u, ex), shift_as_shift;
+            for (n = 0; n < m->nn; n++) u[6 * n] = 1e-3, u[6 * n + 1] = 0, u[6 * n + 2] = 0;
+            shift_as_shift = fe_shift_share(m, w, NULL, u, ex);
+            cr_log_info("rim %s: shift share along x of the turn %.3g, of the shift %.15f", d->name, turn_as_shift, shift_as_shift);
+            cr_expect(fabs(shift_as_shift - 1) < 1e-12 && turn_as_shift < 1e-3, "rim %s: shift shares %.15g / %.3g", d->name,
+                      shift_as_shift, turn_as_shift);
+        }
         shift = fe_spin_share(m, w, NULL, u, pt, ax);
         fe_expand(map, md.phi, u);
         for (f2 = 0; f2 < map->nfull; f2++) u[f2] -= map->g[f2];
