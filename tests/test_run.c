@@ -25,7 +25,7 @@
 
 static const char *const case_names[3] = {"straight", "right_240", "right_480"};
 
-static char out[1 << 16], err[1 << 16];
+static char out[1 << 20], err[1 << 16]; /* out: squeal cea --json, ~70 kB on the coarse corner */
 
 /* The two files say the same: equal text, numbers equal to 1e-6 relative (1e-11 absolute for the
  * round-off zeros, e.g. the real parts of neutral modes: up to ~1e-12 1/s against |lambda| ~ 1e4
@@ -233,6 +233,7 @@ Test(run, killed_and_resumed_gives_the_uninterrupted_results, .timeout = 900)
         }
         rc = th_run(set, out, sizeof out, err, sizeof err);
         cr_assert_eq(rc, 0, "squeal cea failed: %s", err);
+        cr_assert(strlen(out) < sizeof out - 1, "squeal cea's JSON filled the %zu-byte buffer: truncated", sizeof out);
         snprintf(pa, sizeof pa, "%s/cases/straight/cea.json", a);
         ce = th_read(pa);
         cr_assert(ce);
