@@ -25,19 +25,26 @@ static double mdiag(const fe_csc *M, const fe_dofmap *map, fe_int d)
     return 0;
 }
 
-double fe_spin_share(const fe_mesh *m, const double *w, const unsigned char *in_part, const double *u,
-                     const double *point, const double *axis)
+/* The share of u over the flagged nodes that is the rigid field t: a turn about the axis through
+ * point (t = axis x r) when axis is given, else a shift along dir (t = dir). */
+static double rigid_share(const fe_mesh *m, const double *w, const unsigned char *in_part, const double *u,
+                          const double *point, const double *axis, const double *dir)
 {
     double num = 0, den = 0, tot = 0;
     fe_int n;
     int d;
     for (n = 0; n < m->nn; n++) {
-        double r[3], t[3];
+        double t[3];
         if (in_part && !in_part[n]) continue;
-        for (d = 0; d < 3; d++) r[d] = m->x[3 * n + d] - point[d];
-        t[0] = axis[1] * r[2] - axis[2] * r[1];
-        t[1] = axis[2] * r[0] - axis[0] * r[2];
-        t[2] = axis[0] * r[1] - axis[1] * r[0];
+        if (axis) {
+            double r[3];
+            for (d = 0; d < 3; d++) r[d] = m->x[3 * n + d] - point[d];
+            t[0] = axis[1] * r[2] - axis[2] * r[1];
+            t[1] = axis[2] * r[0] - axis[0] * r[2];
+            t[2] = axis[0] * r[1] - axis[1] * r[0];
+        } else {
+            for (d = 0; d < 3; d++) t[d] = dir[d];
+        }
         for (d = 0; d < 3; d++) {
             double wd = w[3 * n + d], ud = u[6 * n + d];
             num += wd * t[d] * ud;
@@ -48,21 +55,15 @@ double fe_spin_share(const fe_mesh *m, const double *w, const unsigned char *in_
     return den > 0 && tot > 0 ? num * num / den / tot : 0;
 }
 
+double fe_spin_share(const fe_mesh *m, const double *w, const unsigned char *in_part, const double *u,
+                     const double *point, const double *axis)
+{
+    return rigid_share(m, w, in_part, u, point, axis, NULL);
+}
+
 double fe_shift_share(const fe_mesh *m, const double *w, const unsigned char *in_part, const double *u, const double *dir)
 {
-    double num = 0, den = 0, tot = 0;
-    fe_int n;
-    int d;
-    for (n = 0; n < m->nn; n++) {
-        if (in_part && !in_part[n]) continue;
-        for (d = 0; d < 3; d++) {
-            double wd = w[3 * n + d], ud = u[6 * n + d];
-            num += wd * dir[d] * ud;
-            den += wd * dir[d] * dir[d];
-            tot += wd * ud * ud;
-        }
-    }
-    return den > 0 && tot > 0 ? num * num / den / tot : 0;
+    return rigid_share(m, w, in_part, u, NULL, NULL, dir);
 }
 
 int fe_cea_band_modes(const fe_cea_study *s, fe_cea_run *out, sq_error *err)
