@@ -36,7 +36,7 @@ CLI_SRC := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c) tests/helpers.c tests/meshgen.c
 HDRS    := $(wildcard */*.h)
 
-MESHES  := $(BUILD)/meshes/knuckle_mesh.inp $(BUILD)/meshes/corner_coarse.inp \
+MESHES  := $(BUILD)/meshes/knuckle_mesh.inp $(BUILD)/meshes/knuckle_coarse_mesh.inp $(BUILD)/meshes/corner_coarse.inp \
            $(BUILD)/meshes/corner_medium.inp $(BUILD)/meshes/rim_a_coarse.inp $(BUILD)/meshes/rim_b_coarse.inp \
            $(BUILD)/meshes/rim_a_medium.inp $(BUILD)/meshes/rim_b_medium.inp
 GEO_LEVEL_coarse := 0
@@ -86,7 +86,11 @@ $(BUILD)/bench_ritz: bench/ritz_main.c $(filter-out $(BUILD)/rel/cli/%,$(REL_OBJ
 $(BUILD)/bench_yaml: bench/yaml_main.c $(filter $(BUILD)/rel/core/%,$(REL_OBJ))
 	$(CC) $(CPPFLAGS) $(CFLAGS_REL) $^ -o $@ $(LDLIBS)
 
-# meshes from Gmsh recipes (.geo), made at build time
+# meshes from Gmsh recipes (.geo), made at build time; the knuckle alone also at the coarse
+# corner's size (corner.geo's h of level 0)
+$(BUILD)/meshes/knuckle_coarse_mesh.inp: data/meshes/knuckle.geo data/meshes/knuckle_body.geo
+	@mkdir -p $(dir $@)
+	gmsh -3 $< -setnumber h_knuckle 0.016 -format inp -o $@ > $@.log 2>&1 || (cat $@.log; exit 1)
 $(BUILD)/meshes/%_mesh.inp: data/meshes/%.geo data/meshes/knuckle_body.geo
 	@mkdir -p $(dir $@)
 	gmsh -3 $< -format inp -o $@ > $@.log 2>&1 || (cat $@.log; exit 1)

@@ -124,7 +124,7 @@ int cmd_kc(const cli_opts *o)
     int rc;
     sq_error_clear(&err);
     if ((rc = mbd_config_load(o->pos[0], o->sets, o->nsets, &cfg, &err)) != SQ_OK) return cli_fail(&err, rc);
-    if ((rc = mbd_kc_run(&cfg, &kc, &prog, &err)) != SQ_OK) {
+    if ((rc = mbd_kc_run(&cfg, &kc, &prog, &err)) != SQ_OK || (rc = mbd_kc_flexible(&cfg, &kc, &err)) != SQ_OK) {
         mbd_config_free(&cfg);
         return cli_fail(&err, rc);
     }
@@ -149,6 +149,11 @@ int cmd_kc(const cli_opts *o)
             printf("  %-44s %10.4f %10.4f\n", "wheel-centre lateral compliance [mm/kN]", kc.lat_compliance[0] * 1e6, kc.lat_compliance[1] * 1e6);
             printf("  %-44s %10.4f\n", "lateral-force compliance steer [deg/kN]", kc.lat_compliance_steer / SQ_DEG * 1e3);
             printf("  %-44s %10.4f\n", "aligning-torque compliance steer [deg/100 N m]", kc.at_compliance_steer / SQ_DEG * 100);
+            printf("\n  with the flexible parts (the links' beams; the knuckle's %s):\n",
+                   kc.flex_condensed ? "condensed stiffness file" : "beam frame");
+            printf("  %-44s %10.2f %10.2f\n", "wheel-centre vertical rate [N/mm]", kc.flex_vertical_rate[0] * 1e-3, kc.flex_vertical_rate[1] * 1e-3);
+            printf("  %-44s %10.4f %10.4f\n", "wheel-centre fore-aft compliance [mm/kN]", kc.flex_long_compliance[0] * 1e6, kc.flex_long_compliance[1] * 1e6);
+            printf("  %-44s %10.4f %10.4f\n", "wheel-centre lateral compliance [mm/kN]", kc.flex_lat_compliance[0] * 1e6, kc.flex_lat_compliance[1] * 1e6);
         }
     }
     sq_json_free(&j);

@@ -122,6 +122,17 @@ void mbd_kc_json(const mbd_kc *k, sq_json *j)
     sq_json_num(j, "lateral_left", k->lat_compliance[0] * 1e6);
     sq_json_num(j, "lateral_right", k->lat_compliance[1] * 1e6);
     sq_json_object_end(j);
+    if (k->flex_done) { /* mbd_kc_flexible: the same wheel centre on the flexible parts */
+        sq_json_object_begin(j, "wheel_centre_flexible");
+        sq_json_str(j, "knuckle", k->flex_condensed ? "condensed_file" : "beam_frame");
+        sq_json_num(j, "vertical_rate_left_N_per_mm", k->flex_vertical_rate[0] * 1e-3);
+        sq_json_num(j, "vertical_rate_right_N_per_mm", k->flex_vertical_rate[1] * 1e-3);
+        sq_json_num(j, "longitudinal_left_mm_per_kN", k->flex_long_compliance[0] * 1e6);
+        sq_json_num(j, "longitudinal_right_mm_per_kN", k->flex_long_compliance[1] * 1e6);
+        sq_json_num(j, "lateral_left_mm_per_kN", k->flex_lat_compliance[0] * 1e6);
+        sq_json_num(j, "lateral_right_mm_per_kN", k->flex_lat_compliance[1] * 1e6);
+        sq_json_object_end(j);
+    }
     sq_json_num(j, "design_wheel_load_N", k->wheel_load);
     sq_json_object_begin(j, "seed001_table4_test");
     sq_json_num(j, "roll_stiffness_Nm_per_deg", 1221.62);

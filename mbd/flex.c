@@ -225,30 +225,38 @@ int mbd_axle_equilibrium(const mbd_config *cfg, const mbd_axle_input *in, mbd_ax
     return rc;
 }
 
+/* The suspension point of each node of a condensed knuckle (map[i]) and the wheel-centre node
+ * (*ref); a node that is no point, too many nodes or no wheel centre: SQ_ERR_INPUT naming path. */
+static int condensed_points(const br_condensed *c, const char *path, int *map, int *ref, sq_error *err)
+{
+    int i, j;
+    *ref = -1;
+    if (c->nref > 16)
+        return sq_error_set(err, SQ_ERR_INPUT, path, 0, 0, "nodes", NULL, "at most 16", "%d nodes", c->nref);
+    for (i = 0; i < c->nref; i++) {
+        map[i] = -1;
+        for (j = 0; j < MBD_NPOINTS; j++)
+            if (!strcmp(c->names[i], mbd_point_names[j])) map[i] = j;
+        if (map[i] < 0)
+            return sq_error_set(err, SQ_ERR_INPUT, path, 0, 0, c->names[i], NULL, "a connection-point name",
+                                "node of the condensed knuckle is not a suspension point");
+        if (map[i] == MBD_P_WHEEL_CENTRE) *ref = i;
+    }
+    if (*ref < 0)
+        return sq_error_set(err, SQ_ERR_INPUT, path, 0, 0, "wheel_centre", NULL, NULL,
+                            "the condensed knuckle needs a wheel_centre node (its reference support)");
+    return SQ_OK;
+}
+
 /* Knuckle compliance from a condensed stiffness: fix the wheel_centre node, invert the rest. */
 static int knuckle_from_file(const mbd_config *cfg, mbd_corner_result *o, int side,
                              const double (*W)[6], sq_error *err)
 {
     br_condensed c;
-    int rc, ref = -1, i, j, n, map[16];
+    int rc, ref = -1, i, n, map[16];
     double *K = NULL, *X = NULL, Rk[9];
     if ((rc = br_condensed_read(cfg->susp.knuckle_condensed, &c, err)) != SQ_OK) return rc;
-    for (i = 0; i < c.nref; i++) {
-        map[i] = -1;
-        for (j = 0; j < MBD_NPOINTS; j++)
-            if (!strcmp(c.names[i], mbd_point_names[j])) map[i] = j;
-        if (map[i] < 0) {
-            rc = sq_error_set(err, SQ_ERR_INPUT, cfg->susp.knuckle_condensed, 0, 0, c.names[i], NULL,
-                              "a connection-point name", "node of the condensed knuckle is not a suspension point");
-            goto done;
-        }
-        if (map[i] == MBD_P_WHEEL_CENTRE) ref = i;
-    }
-    if (ref < 0 || c.nref > 16) {
-        rc = sq_error_set(err, SQ_ERR_INPUT, cfg->susp.knuckle_condensed, 0, 0, "wheel_centre", NULL, NULL,
-                          "the condensed knuckle needs a wheel_centre node (its reference support)");
-        goto done;
-    }
+    if ((rc = condensed_points(&c, cfg->susp.knuckle_condensed, map, &ref, err)) != SQ_OK) goto done;
     n = 6 * (c.nref - 1);
     sq_rotvec_to_matrix(o->knuckle_rot, Rk); /* the file is in the knuckle's design frame */
     K = sq_malloc((size_t)n * n * sizeof *K);
@@ -475,6 +483,7 @@ int mbd_axle_links(const mbd_config *cfg, const mbd_axle_input *in, int side, in
     for (i = 0; i < MBD_NPOINTS; i++)
         for (k = 0; k < 3; k++) P[i][k] = o->p0[i][k] + o->u_rigid[i][k];
     memcpy(out->wc, P[MBD_P_WHEEL_CENTRE], sizeof out->wc);
+    memcpy(out->knuckle_rot, o->knuckle_rot, sizeof out->knuckle_rot);
     { /* the load in ISO wheel axes turned with the knuckle's heading, as the axle applies it */
         double c = cos(o->toe), sn = sin(o->toe);
         const double *F = in->F[side], *M = in->M[side];
@@ -550,23 +559,31 @@ done:
     return rc;
 }
 
+/* T (6x6, row-major): the rigid map from (u_o, theta) to (u_p, theta), u_p = u_o + theta x r,
+ * r = p - o. */
+static void rigid_map(const double *r, double *T)
+{
+    int i;
+    memset(T, 0, 36 * sizeof *T);
+    for (i = 0; i < 6; i++) T[7 * i] = 1;
+    T[0 * 6 + 4] = r[2];
+    T[0 * 6 + 5] = -r[1];
+    T[1 * 6 + 3] = -r[2];
+    T[1 * 6 + 5] = r[0];
+    T[2 * 6 + 3] = r[1];
+    T[2 * 6 + 4] = -r[0];
+}
+
 void mbd_links_rigid(const mbd_links *l, const double *o, double *K6)
 {
     int q, i, j, a, b;
     memset(K6, 0, 36 * sizeof *K6);
     for (q = 0; q < MBD_NLINKS; q++) {
         const mbd_link *k = &l->link[q];
-        double T[36] = {0}, r[3];
+        double T[36], r[3];
         int n = k->ndof;
         sq_v3_sub(k->x, o, r);
-        for (i = 0; i < 3; i++) T[6 * i + i] = 1; /* u_p = u_o + theta x r = u_o - [r x] theta */
-        T[0 * 6 + 4] = r[2];
-        T[0 * 6 + 5] = -r[1];
-        T[1 * 6 + 3] = -r[2];
-        T[1 * 6 + 5] = r[0];
-        T[2 * 6 + 3] = r[1];
-        T[2 * 6 + 4] = -r[0];
-        for (i = 3; i < n; i++) T[6 * i + i] = 1;
+        rigid_map(r, T);
         for (a = 0; a < 6; a++)
             for (b = 0; b < 6; b++) {
                 double v = 0;
@@ -575,4 +592,142 @@ void mbd_links_rigid(const mbd_links *l, const double *o, double *K6)
                 K6[6 * a + b] += v;
             }
     }
+}
+
+/* A += B^T K B over the DOFs of nodes na, nb (6 each) of an n-DOF system: K (12x12) of a two-node
+ * part whose relative motion is the tip's d = u_b - T u_a (B = [-T, I]) with stiffness Kt (6x6). */
+static void add_arm(double *A, int n, int na, int nb, const double *T, const double *Kt)
+{
+    double Bm[6 * 12];
+    int i, j, c[12];
+    for (i = 0; i < 6; i++)
+        for (j = 0; j < 6; j++) {
+            Bm[12 * i + j] = -T[6 * i + j];
+            Bm[12 * i + 6 + j] = i == j;
+        }
+    for (i = 0; i < 6; i++) {
+        c[i] = 6 * na + i;
+        c[6 + i] = 6 * nb + i;
+    }
+    for (i = 0; i < 12; i++)
+        for (j = 0; j < 12; j++) {
+            double v = 0;
+            int a, b;
+            for (a = 0; a < 6; a++)
+                for (b = 0; b < 6; b++) v += Bm[12 * a + i] * Kt[6 * a + b] * Bm[12 * b + j];
+            A[(size_t)c[i] * n + c[j]] += v;
+        }
+}
+
+int mbd_links_on_knuckle(const mbd_config *cfg, const mbd_links *l, double *C6, sq_error *err)
+{
+    const mbd_susp *s = &cfg->susp;
+    br_condensed c;
+    int node[16], nn = 0, wc = -1, lk[MBD_NLINKS], q, i, j, a, b, n, rc = SQ_OK;
+    double *A = NULL, *X = NULL, X0[16][3];
+    memset(&c, 0, sizeof c);
+    if (s->knuckle_condensed && *s->knuckle_condensed) {
+        if ((rc = br_condensed_read(s->knuckle_condensed, &c, err)) != SQ_OK) return rc;
+        if ((rc = condensed_points(&c, s->knuckle_condensed, node, &wc, err)) != SQ_OK) goto done;
+        nn = c.nref;
+    } else { /* the beam frame: the wheel centre and the link points */
+        node[nn++] = MBD_P_WHEEL_CENTRE;
+        for (q = 0; q < MBD_NLINKS; q++) node[nn++] = l->link[q].point;
+    }
+    if (!c.nref) wc = 0;
+    for (q = 0; q < MBD_NLINKS; q++) {
+        lk[q] = -1;
+        for (i = 0; i < nn; i++)
+            if (node[i] == l->link[q].point) lk[q] = i;
+    }
+    for (q = 0; q < MBD_NLINKS; q++)
+        if (lk[q] < 0) {
+            rc = sq_error_set(err, SQ_ERR_INPUT, s->knuckle_condensed, 0, 0, mbd_point_names[l->link[q].point], NULL,
+                              "a node of this name", "the condensed knuckle has no node for this link's point");
+            goto done;
+        }
+    n = 6 * nn;
+    A = sq_calloc((size_t)n * n, sizeof *A);
+    X = sq_calloc((size_t)n * 6, sizeof *X);
+    if (!A || !X) { rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL); goto done; }
+    if (c.nref) { /* K_v = G^T K_l G per block, G = diag(M_t R^T, M_r R^T): the file's frame is the
+                   * left knuckle's design frame; a node's position is the wheel centre's plus its
+                   * offset from the design wheel centre, turned (R M_t) */
+        double R[9], G[36] = {0};
+        double mt[3] = {1, l->side ? -1 : 1, 1}, mr[3] = {l->side ? -1 : 1, 1, l->side ? -1 : 1};
+        sq_rotvec_to_matrix(l->knuckle_rot, R);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                G[6 * i + j] = mt[i] * R[3 * j + i];
+                G[6 * (3 + i) + 3 + j] = mr[i] * R[3 * j + i];
+            }
+        for (i = 0; i < nn; i++) {
+            double d[3];
+            sq_v3_sub(c.pos + 3 * i, s->p[MBD_P_WHEEL_CENTRE], d);
+            for (a = 0; a < 3; a++)
+                X0[i][a] = l->wc[a] + R[3 * a] * mt[0] * d[0] + R[3 * a + 1] * mt[1] * d[1] + R[3 * a + 2] * mt[2] * d[2];
+        }
+        for (i = 0; i < nn; i++)
+            for (j = 0; j < nn; j++)
+                for (a = 0; a < 6; a++)
+                    for (b = 0; b < 6; b++) {
+                        double v = 0;
+                        int p, r;
+                        for (p = 0; p < 6; p++)
+                            for (r = 0; r < 6; r++)
+                                v += G[6 * p + a] * c.K[(size_t)(6 * i + p) * 6 * c.nref + 6 * j + r] * G[6 * r + b];
+                        A[(size_t)(6 * i + a) * n + 6 * j + b] = v;
+                    }
+    } else {
+        memcpy(X0[wc], l->wc, sizeof X0[wc]);
+        for (q = 0; q < MBD_NLINKS; q++) memcpy(X0[lk[q]], l->link[q].x, sizeof X0[lk[q]]);
+        for (q = 0; q < MBD_NLINKS; q++) {
+            arm ar;
+            double C[36], Kt[36] = {0}, T[36], r[3];
+            arm_init(&ar, l->wc, l->link[q].x, &s->knuckle);
+            arm_tip_compliance(&ar, C);
+            for (i = 0; i < 6; i++) Kt[7 * i] = 1;
+            if ((rc = sq_dense_solve(6, 6, C, Kt, err)) != SQ_OK) goto done;
+            sq_v3_sub(l->link[q].x, l->wc, r);
+            rigid_map(r, T);
+            add_arm(A, n, wc, lk[q], T, Kt);
+        }
+    }
+    for (q = 0; q < MBD_NLINKS; q++) { /* the links, springs to the ground at their points (moved
+                                        * rigidly onto a node that lies elsewhere) */
+        const mbd_link *k = &l->link[q];
+        double T[36], r[3];
+        sq_v3_sub(k->x, X0[lk[q]], r);
+        rigid_map(r, T);
+        for (a = 0; a < 6; a++)
+            for (b = 0; b < 6; b++) {
+                double v = 0;
+                int p, t;
+                for (p = 0; p < k->ndof; p++)
+                    for (t = 0; t < k->ndof; t++) v += T[6 * p + a] * k->K[k->ndof * p + t] * T[6 * t + b];
+                A[(size_t)(6 * lk[q] + a) * n + 6 * lk[q] + b] += v;
+            }
+    }
+    { /* unit loads at the wheel centre, carried to its node: f_node = T^T f, u_wc = T u_node */
+        double T[36], r[3], Cn[36];
+        sq_v3_sub(l->wc, X0[wc], r);
+        rigid_map(r, T);
+        for (a = 0; a < 6; a++)
+            for (b = 0; b < 6; b++) X[(size_t)(6 * wc + a) * 6 + b] = T[6 * b + a];
+        if ((rc = sq_dense_solve(n, 6, A, X, err)) != SQ_OK) goto done;
+        for (a = 0; a < 6; a++)
+            for (b = 0; b < 6; b++) Cn[6 * a + b] = X[(size_t)(6 * wc + a) * 6 + b];
+        for (a = 0; a < 6; a++)
+            for (b = 0; b < 6; b++) {
+                double v = 0;
+                int p;
+                for (p = 0; p < 6; p++) v += T[6 * a + p] * Cn[6 * p + b];
+                C6[6 * a + b] = v;
+            }
+    }
+done:
+    sq_free(A);
+    sq_free(X);
+    br_condensed_free(&c);
+    return rc;
 }

@@ -110,3 +110,23 @@ done:
     mbd_axle_free(&a);
     return rc;
 }
+
+int mbd_kc_flexible(const mbd_config *cfg, mbd_kc *kc, sq_error *err)
+{
+    mbd_axle_input in;
+    int s, rc;
+    memset(&in, 0, sizeof in);
+    in.F[0][2] = in.F[1][2] = kc->wheel_load;
+    for (s = 0; s < 2; s++) {
+        mbd_links L;
+        double C[36];
+        if ((rc = mbd_axle_links(cfg, &in, s, 1, &L, err)) != SQ_OK) return rc;
+        if ((rc = mbd_links_on_knuckle(cfg, &L, C, err)) != SQ_OK) return rc;
+        kc->flex_long_compliance[s] = C[0];
+        kc->flex_lat_compliance[s] = C[7];
+        kc->flex_vertical_rate[s] = 1 / C[14];
+    }
+    kc->flex_condensed = cfg->susp.knuckle_condensed && *cfg->susp.knuckle_condensed;
+    kc->flex_done = 1;
+    return SQ_OK;
+}

@@ -249,6 +249,7 @@ typedef struct mbd_links {
     mbd_link link[MBD_NLINKS];
     double wc[3];     /* the wheel centre at the equilibrium, m */
     double load[6];   /* the wheel-centre load on the knuckle there (vehicle axes), N, N m */
+    double knuckle_rot[3]; /* the knuckle's rotation vector there (the axle's), rad */
     int side;         /* 0 left, 1 right */
     int flexible;     /* 1: the LCA's, tie rod's and strut's beam compliance in series */
     long rig_steps;   /* ODE steps of the rig's settles */
@@ -271,6 +272,16 @@ int mbd_axle_links_rig(mbd_axle *a, int side, double du, double dth, double ftol
 /* The links' stiffness on a rigid knuckle about point o (6x6, row-major; motion of o and the
  * knuckle's rotation): sum of T^T K T over the links, T the rigid map from (u_o, theta). */
 void mbd_links_rigid(const mbd_links *l, const double *o, double *K6);
+/* The wheel centre's compliance C6 (6x6, row-major: its motion and rotation per unit force and
+ * moment there, m/N, rad/(N m), ...) of the links l on the flexible knuckle of cfg: the condensed
+ * stiffness of suspension.flexible.knuckle.condensed_file when given (its nodes named after the
+ * points, wheel_centre and the three link points among them; the file is the left knuckle in its
+ * design frame: turned by l's knuckle rotation, mirrored for the right side; its other nodes, the
+ * caliper bolts, free), else the beam frame of suspension.flexible.knuckle (an arm from the wheel
+ * centre to each link point). The knuckle's own static condensation with the links as springs:
+ * what a linear corner on the same links and the same knuckle must give at its wheel centre.
+ * SQ_ERR_INPUT naming the file and node for a file without a needed point. */
+int mbd_links_on_knuckle(const mbd_config *cfg, const mbd_links *l, double *C6, sq_error *err);
 
 /* Loads of a case's front wheels for the axle (measured or from the vehicle model). */
 void mbd_axle_input_of(const mbd_state *st, double swa_deg, mbd_axle_input *in);
@@ -288,9 +299,21 @@ typedef struct mbd_kc {
     int n_travel;
     double travel[41], toe_travel[41], camber_travel[41]; /* m, rad, rad (left wheel) */
     double wheel_load;          /* N, the design wheel-centre load the K&C starts from */
+    /* mbd_kc_flexible: the wheel centre on the flexible parts (per side, at the design load) */
+    int flex_done;               /* 1 when filled */
+    int flex_condensed;          /* the knuckle: 1 the condensed file, 0 the beam frame */
+    double flex_vertical_rate[2]; /* N/m */
+    double flex_long_compliance[2], flex_lat_compliance[2]; /* m/N */
 } mbd_kc;
 
 int mbd_kc_run(const mbd_config *cfg, mbd_kc *kc, const sq_progress *prog, sq_error *err);
+/* The wheel centre's vertical rate and fore-aft and lateral compliance with the flexible parts:
+ * per side, the links at kc's design load with their beams in series (mbd_axle_links, flexible)
+ * on the flexible knuckle of cfg (mbd_links_on_knuckle: the condensed file or the beam frame).
+ * The rigid-knuckle values of mbd_kc_run stay; these are what an FE corner with that knuckle on
+ * the same links gives (about 3 s: two cuts of the axle). kc->wheel_load must be set (by
+ * mbd_kc_run). */
+int mbd_kc_flexible(const mbd_config *cfg, mbd_kc *kc, sq_error *err);
 
 /* total (rigid + elastic) displacement and rotation of a point */
 void mbd_point_total(const mbd_corner_result *o, int p, double *u, double *rot);

@@ -450,7 +450,8 @@ Test(cli, mbd_and_kc_json_formats, .timeout = 120)
     cr_assert_eq(th_run(args, out, sizeof out, err, sizeof err), 0, "%s", err);
     cr_expect(strstr(out, "\"format\": \"squeal.kc/1\"") != NULL);
     cr_expect(strstr(out, "\"roll_stiffness_Nm_per_deg\": ") != NULL && strstr(out, "\"vertical_rate_N_per_mm\": {") != NULL &&
-              strstr(out, "\"steering_ratio\": {") != NULL && strstr(out, "\"wheel_centre_compliance_mm_per_kN\": {") != NULL);
+              strstr(out, "\"steering_ratio\": {") != NULL && strstr(out, "\"wheel_centre_compliance_mm_per_kN\": {") != NULL &&
+              strstr(out, "\"wheel_centre_flexible\": {\n    \"knuckle\": \"beam_frame\"") != NULL);
     snprintf(path, sizeof path, "%s/kc/kc_travel.png", dir);
     cr_expect(th_exists(path));
     cr_expect_eq(th_run("kc vehicle_configs/compact_ehps.yaml --set suspension.hardpoints.strut_top_m=[-0.03,0.57]",

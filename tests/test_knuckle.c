@@ -144,26 +144,144 @@ static double *set_nodes(const fe_mesh *m, const char *elset, fe_int *n)
 }
 
 /* One knuckle in both models: the knuckle the MBD condenses (knuckle.inp) and the default (medium)
- * corner's knuckle are one Gmsh mesh of knuckle_body.geo -- the same nodes to 1e-9 m. */
+ * corner's knuckle are one Gmsh mesh of knuckle_body.geo -- the same nodes to 1e-9 m; and the
+ * knuckle at the coarse corner's size (knuckle_coarse.inp, for the coupled coarse corner's check)
+ * is the coarse corner's knuckle. */
 Test(knuckle, the_condensed_knuckle_is_the_corners_knuckle, .timeout = 120)
 {
-    fe_mesh *a = NULL, *b = NULL;
-    fe_int na, nb, i;
-    double *xa, *xb, worst = 0;
+    static const char *const pair[2][2] = {{KNUCKLE, "data/meshes/corner_medium.inp"},
+                                           {"data/meshes/knuckle_coarse.inp", "data/meshes/corner_coarse.inp"}};
+    int p;
+    for (p = 0; p < 2; p++) {
+        fe_mesh *a = NULL, *b = NULL;
+        fe_int na, nb, i;
+        double *xa, *xb, worst = 0;
+        sq_error e;
+        char msg[512];
+        sq_error_clear(&e);
+        cr_assert_eq(fe_mesh_read_inp(pair[p][0], &a, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        cr_assert_eq(fe_mesh_read_inp(pair[p][1], &b, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        xa = set_nodes(a, "KNUCKLE", &na);
+        xb = set_nodes(b, "KNUCKLE", &nb);
+        cr_assert_eq(na, nb, "%s: %lld vs %lld knuckle nodes", pair[p][0], (long long)na, (long long)nb);
+        for (i = 0; i < 3 * na; i++) worst = fmax(worst, fabs(xa[i] - xb[i]));
+        cr_expect(worst < 1e-9, "%s: knuckle nodes differ by %g m", pair[p][0], worst);
+        sq_free(xa);
+        sq_free(xb);
+        fe_mesh_free(&a);
+        fe_mesh_free(&b);
+    }
+}
+
+/* C (6x6) = K^-1 */
+static void invert6(const double *K, double *C)
+{
+    double A[36];
     sq_error e;
-    char msg[512];
+    int i;
+    memcpy(A, K, sizeof A);
+    memset(C, 0, 36 * sizeof *C);
+    for (i = 0; i < 6; i++) C[7 * i] = 1;
     sq_error_clear(&e);
-    cr_assert_eq(fe_mesh_read_inp(KNUCKLE, &a, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
-    cr_assert_eq(fe_mesh_read_inp("data/meshes/corner_medium.inp", &b, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
-    xa = set_nodes(a, "KNUCKLE", &na);
-    xb = set_nodes(b, "KNUCKLE", &nb);
-    cr_assert_eq(na, nb, "%lld vs %lld knuckle nodes", (long long)na, (long long)nb);
-    for (i = 0; i < 3 * na; i++) worst = fmax(worst, fabs(xa[i] - xb[i]));
-    cr_expect(worst < 1e-9, "knuckle nodes differ by %g m", worst);
-    sq_free(xa);
-    sq_free(xb);
-    fe_mesh_free(&a);
-    fe_mesh_free(&b);
+    cr_assert_eq(sq_dense_solve(6, 6, A, C, &e), SQ_OK);
+}
+
+/* Issue 14: the links on a flexible knuckle (mbd_links_on_knuckle), the wheel-centre compliance an
+ * FE corner on the same links with the same knuckle must give. Independent references:
+ * - the FE knuckle 1e4 times stiffer gives the links on a rigid knuckle (mbd_links_rigid: the sum
+ *   of the links' T^T K T about the wheel centre) to 1e-3 in every diagonal entry on both sides --
+ *   the file's turn into the vehicle frame, its mirror for the right side and the load carried
+ *   from the MBD's wheel centre to the file's node (20 mm outboard) change nothing a rigid body
+ *   would not;
+ * - the axle is mirror-symmetric: left and right agree (1e-3) with the real knuckle and the beam frame;
+ * - each flexible knuckle is more compliant than the rigid one, the FE knuckle (arms of 22-32 mm
+ *   diameter) more than the beam frame (I = 2e5 mm^4); measured (the links without their beams):
+ *   fore-aft 0.587 (rigid), 0.719 (beam), 1.039 mm/kN (FE), lateral 0.214, 0.305, 0.515;
+ * - a file without a link's point is refused naming it. */
+Test(knuckle, the_links_on_the_flexible_knuckle, .timeout = 300)
+{
+    char dbuf[1024], file[1200], stiff[1200], part[1200], msg[1024], set[1400];
+    const char *sets[1] = {set};
+    fe_mesh *m = NULL;
+    br_condensed c;
+    mbd_config cfg;
+    mbd_kc kc;
+    mbd_axle_input in;
+    sq_error e;
+    double C[3][2][36];
+    int i, s, k, d;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp(KNUCKLE, &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_condense(m, pts, 6, NULL, 0, &c, NULL, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    th_tmpdir("knuckle_links", dbuf);
+    snprintf(file, sizeof file, "%s/knuckle.condensed", dbuf);
+    snprintf(stiff, sizeof stiff, "%s/stiff.condensed", dbuf);
+    snprintf(part, sizeof part, "%s/part.condensed", dbuf);
+    cr_assert_eq(br_condensed_write(file, &c, KNUCKLE, NULL), SQ_OK);
+    for (i = 0; i < 36 * c.nref * c.nref; i++) c.K[i] *= 1e4;
+    cr_assert_eq(br_condensed_write(stiff, &c, KNUCKLE, NULL), SQ_OK);
+    br_condensed_free(&c);
+    fe_mesh_free(&m);
+    cfg = th_vehicle_load(NULL, 0);
+    cr_assert_eq(mbd_kc_run(&cfg, &kc, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    memset(&in, 0, sizeof in);
+    in.F[0][2] = in.F[1][2] = kc.wheel_load;
+    for (s = 0; s < 2; s++) {
+        mbd_links L;
+        double K6[36], Cr[36];
+        cr_assert_eq(mbd_axle_links(&cfg, &in, s, 0, &L, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        mbd_links_rigid(&L, L.wc, K6);
+        invert6(K6, Cr);
+        for (k = 0; k < 3; k++) { /* the beam frame, the FE knuckle, the stiff FE knuckle */
+            sq_free(cfg.susp.knuckle_condensed);
+            cfg.susp.knuckle_condensed = k ? sq_strdup(k == 1 ? file : stiff) : NULL;
+            cr_assert_eq(mbd_links_on_knuckle(&cfg, &L, C[k][s], &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        }
+        for (d = 0; d < 6; d++) {
+            double a = C[2][s][7 * d], b = Cr[7 * d];
+            cr_expect(fabs(a / b - 1) < 1e-3, "side %d, entry %d: the stiff knuckle %g against the rigid %g", s, d, a, b);
+            cr_expect(C[0][s][7 * d] > b && C[1][s][7 * d] > C[0][s][7 * d] * (d == 2 ? 0.999 : 1),
+                      "side %d, entry %d: rigid %g, beam %g, FE %g", s, d, b, C[0][s][7 * d], C[1][s][7 * d]);
+        }
+        cr_log_info("side %d: fore-aft rigid %.4f, beam %.4f, FE %.4f mm/kN; lateral %.4f, %.4f, %.4f; vertical rate "
+                    "%.2f, %.2f, %.2f N/mm", s, Cr[0] * 1e6, C[0][s][0] * 1e6, C[1][s][0] * 1e6, Cr[7] * 1e6,
+                    C[0][s][7] * 1e6, C[1][s][7] * 1e6, 1e-3 / Cr[14], 1e-3 / C[0][s][14], 1e-3 / C[1][s][14]);
+        if (s == 1) { /* a file without the tie rod's point */
+            cr_assert_eq(br_condensed_alloc(&c, 2), SQ_OK);
+            snprintf(c.names[0], sizeof c.names[0], "wheel_centre");
+            snprintf(c.names[1], sizeof c.names[1], "lca_outer");
+            for (i = 0; i < 12; i++) {
+                double kk = i % 6 < 3 ? 1e8 : 1e5;
+                c.K[i * 12 + i] = kk;
+                c.K[i * 12 + (i + 6) % 12] = -kk;
+            }
+            cr_assert_eq(br_condensed_write(part, &c, NULL, NULL), SQ_OK);
+            br_condensed_free(&c);
+            sq_free(cfg.susp.knuckle_condensed);
+            cfg.susp.knuckle_condensed = sq_strdup(part);
+            sq_error_clear(&e);
+            cr_expect_eq(mbd_links_on_knuckle(&cfg, &L, Cr, &e), SQ_ERR_INPUT);
+            sq_error_format(&e, msg, sizeof msg);
+            cr_expect(strstr(msg, "part.condensed: tierod_outer, expected a node of this name: the condensed knuckle "
+                                  "has no node for this link's point") != NULL, "%s", msg);
+        }
+    }
+    for (k = 0; k < 2; k++)
+        for (d = 0; d < 6; d++)
+            cr_expect(fabs(C[k][1][7 * d] / C[k][0][7 * d] - 1) < 1e-3, "%s, entry %d: left %g, right %g",
+                      k ? "FE" : "beam", d, C[k][0][7 * d], C[k][1][7 * d]);
+    { /* squeal kc's report of it (mbd_kc_flexible) */
+        snprintf(set, sizeof set, "suspension.flexible.knuckle.condensed_file=%s", file);
+        mbd_config_free(&cfg);
+        cfg = th_vehicle_load(sets, 1);
+        cr_assert_eq(mbd_kc_flexible(&cfg, &kc, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        cr_expect(kc.flex_done && kc.flex_condensed);
+        cr_expect(kc.flex_long_compliance[0] > C[1][0][0], "the links' beams in series: %g against %g",
+                  kc.flex_long_compliance[0], C[1][0][0]);
+        cr_log_info("kc, flexible parts: vertical rate %.2f N/mm, fore-aft %.4f, lateral %.4f mm/kN",
+                    kc.flex_vertical_rate[0] * 1e-3, kc.flex_long_compliance[0] * 1e6, kc.flex_lat_compliance[0] * 1e6);
+    }
+    mbd_config_free(&cfg);
 }
 
 /* Issue 17: a condensed knuckle whose nodes are not the suspension's points is refused, naming

@@ -59,26 +59,30 @@ static void rigid_energy(const fe_cea_study *s, const fe_dofmap *map, const fe_c
 }
 
 /* The corner (coarse mesh, brake pressure 1 MPa so the pads clamp the disc, the hub unit at its
- * operating load) on the left side's links at the K&C rig's design load (the rigid-link model,
- * as kc's axle), from a cold static step; then +500 N at the wheel centre along x, y and z in
- * turn, each a static step on the first one's stiffness and factor. The wheel point's motion per
- * force is the corner's compliance there; the independent reference is the whole ODE axle on its
- * rigid knuckle (squeal kc).
+ * operating load) on the left side's links at the K&C rig's design load (the links with their
+ * beams in series, as squeal run couples them), from a cold static step; then +500 N at the wheel
+ * centre along x, y and z in turn, each a static step on the first one's stiffness and factor.
+ * The wheel point's motion per force is the corner's compliance there. The independent reference
+ * is squeal kc on the same ODE axle with the same knuckle: its wheel centre on the flexible parts
+ * (mbd_kc_flexible: the links' beams, the FE knuckle condensed -- knuckle_coarse.inp, the coarse
+ * corner's knuckle node for node -- as the MBD's flexible knuckle).
  * - Every newton of the extra load goes through the links (their force change: -500 N to 1e-5 N).
- * - The vertical rate is kc's to 2 % (measured 71.63 against 71.65 N/mm, +0.04 % compliance; the
- *   links' negative directions left out, br_couple_corner; with them +0.19 %).
- * - Fore-aft and lateral, the corner adds its own compliance to the links' (measured 1.072 against
- *   0.584 mm/kN, 0.546 against 0.215): with the three connections free to move with the links,
- *   the wheel load's steering moment bends the knuckle's steering arm (the ref nodes of the tie rod
- *   and the strut turn 1.3 and 2.3 mrad about z for 500 N fore-aft), which the held corner never
- *   loads (its own compliance there 0.007 mm/kN). Not the done-when's 2 %: what the FE knuckle is.
+ * - Vertical rate, fore-aft and lateral compliance equal kc's to 2 % (issue 14's done-when).
+ * - Against kc's rigid knuckle the vertical rate holds too (2 %), and fore-aft and lateral the
+ *   corner is far more compliant (measured 1.07 against 0.58 mm/kN, 0.55 against 0.21): the wheel
+ *   load's steering moment bends the knuckle's arms toward the tie rod and the strut, which the
+ *   held corner never loads (its own compliance there 0.007 mm/kN) -- what the FE knuckle is.
  * - The corner's tangent without the links stores no energy in rigid translations (1e-9 of the
  *   links') and little in rigid rotations (0.1-0.7 % of the links': contact and tie pairs whose
  *   points are apart, e.g. the ties' 1 mm position tolerance, resist a turn of the whole). */
 Test(suspension, the_coupled_corner_against_the_kc_wheel_centre_rates, .timeout = 900)
 {
     static const char *const sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.modes=12"};
-    mbd_config c = th_vehicle_load(NULL, 0);
+    static const char *const pts[6] = {"wheel_centre", "lca_outer", "tierod_outer", "strut_knuckle",
+                                       "caliper_mount_upper", "caliper_mount_lower"};
+    char dbuf[1024], file[1200], set[1400];
+    const char *vsets[1] = {set};
+    mbd_config c;
     mbd_kc kc;
     mbd_links L;
     mbd_axle_input in;
@@ -91,14 +95,29 @@ Test(suspension, the_coupled_corner_against_the_kc_wheel_centre_rates, .timeout 
     char msg[1024];
     double w0[3], F0[3];
     int d, i;
+    sq_error_clear(&e);
+    { /* the coarse corner's knuckle, condensed for the MBD */
+        fe_mesh *m = NULL;
+        br_condensed kn;
+        cr_assert_eq(fe_mesh_read_inp("data/meshes/knuckle_coarse.inp", &m, &e), SQ_OK, "%s",
+                     sq_error_format(&e, msg, sizeof msg));
+        cr_assert_eq(fe_condense(m, pts, 6, NULL, 0, &kn, NULL, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        snprintf(file, sizeof file, "%s/knuckle_coarse.condensed", th_tmpdir("suspension_kc", dbuf));
+        cr_assert_eq(br_condensed_write(file, &kn, "data/meshes/knuckle_coarse.inp", &e), SQ_OK);
+        br_condensed_free(&kn);
+        fe_mesh_free(&m);
+        snprintf(set, sizeof set, "suspension.flexible.knuckle.condensed_file=%s", file);
+        c = th_vehicle_load(vsets, 1);
+    }
     cr_assert(res && bc);
     sq_error_clear(&e);
     cr_assert_eq(mbd_kc_run(&c, &kc, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(mbd_kc_flexible(&c, &kc, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     memset(&in, 0, sizeof in);
     in.F[0][2] = in.F[1][2] = kc.wheel_load;
     cr_assert_eq(mbd_axle_equilibrium(&c, &in, res, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(br_case_from_axle("design", 0, 0, &in, res, bc, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
-    cr_assert_eq(mbd_axle_links(&c, &in, 0, 0, &L, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(mbd_axle_links(&c, &in, 0, 1, &L, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 2, &s, &e), SQ_OK, "%s",
                  sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(br_apply_to_corner(bc, 0, "design", &s, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
@@ -119,7 +138,7 @@ Test(suspension, the_coupled_corner_against_the_kc_wheel_centre_rates, .timeout 
     memcpy(F0, s.wheel_F, sizeof F0);
     for (d = 0; d < 3; d++) {
         fe_cea_run r1;
-        double w1[3], cmp, ref, Fl[3] = {0, 0, 0};
+        double w1[3], cmp, ref, rig, Fl[3] = {0, 0, 0};
         memcpy(s.wheel_F, F0, sizeof F0);
         s.wheel_F[d] += 500;
         cr_assert_eq(fe_cea_study_static(&s, &r1, &r0.contact, 0, &reuse, NULL, &e), SQ_OK, "%s",
@@ -135,11 +154,14 @@ Test(suspension, the_coupled_corner_against_the_kc_wheel_centre_rates, .timeout 
             cr_expect(fabs(Fl[i] + (i == d) * 500) < 1e-5, "direction %d: the links' force change %g %g %g N", d, Fl[0],
                       Fl[1], Fl[2]);
         cmp = (w1[d] - w0[d]) / 500;
-        ref = d == 0 ? kc.long_compliance[0] : d == 1 ? kc.lat_compliance[0] : 1 / kc.vertical_rate[0];
-        cr_log_info("direction %d: the coupled corner's compliance %.5g mm/kN against kc's %.5g (%+.2f %%)", d,
-                    cmp * 1e6, ref * 1e6, 100 * (cmp / ref - 1));
-        if (d == 2) cr_expect(fabs(cmp / ref - 1) < 0.02, "vertical: %g against kc's %g mm/kN", cmp * 1e6, ref * 1e6);
-        else cr_expect(cmp > 0.98 * ref, "direction %d: %g below kc's %g mm/kN", d, cmp * 1e6, ref * 1e6);
+        ref = d == 0 ? kc.flex_long_compliance[0] : d == 1 ? kc.flex_lat_compliance[0] : 1 / kc.flex_vertical_rate[0];
+        rig = d == 0 ? kc.long_compliance[0] : d == 1 ? kc.lat_compliance[0] : 1 / kc.vertical_rate[0];
+        cr_log_info("direction %d: the coupled corner's compliance %.5g mm/kN against kc's %.5g on the flexible parts "
+                    "(%+.2f %%), %.5g on its rigid knuckle (%+.2f %%)", d, cmp * 1e6, ref * 1e6, 100 * (cmp / ref - 1),
+                    rig * 1e6, 100 * (cmp / rig - 1));
+        cr_expect(fabs(cmp / ref - 1) < 0.02, "direction %d: %g against kc's %g mm/kN", d, cmp * 1e6, ref * 1e6);
+        if (d == 2) cr_expect(fabs(cmp / rig - 1) < 0.02, "vertical: %g against kc's rigid %g mm/kN", cmp * 1e6, rig * 1e6);
+        else cr_expect(cmp > 1.5 * rig, "direction %d: %g not above kc's rigid %g mm/kN", d, cmp * 1e6, rig * 1e6);
         fe_cea_run_free(&r1);
     }
     fe_cea_run_free(&r0);
