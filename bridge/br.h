@@ -42,9 +42,9 @@ int br_check_points(const br_case *c, int side, const char *const *required, int
                     const char *file, sq_error *err);
 const br_point *br_find(const br_case *c, int side, const char *name);
 
-/* The suspension seen from the knuckle (mbd_axle_links) per case, as "squeal.suspension/1"
+/* The suspension seen from the knuckle (mbd_axle_links) per case, as "squeal.suspension/2" (each link with its mass; /1 files, massless, are read too)
  * (bridge/README.md): what `squeal mbd --out` writes beside mbd.bridge. */
-#define BR_SUSPENSION_FORMAT "squeal.suspension/1"
+#define BR_SUSPENSION_FORMAT "squeal.suspension/2"
 typedef struct br_suspension {
     char name[64];
     double steering_wheel_angle_deg;

@@ -150,6 +150,13 @@ int br_couple_corner(const br_case *c, const mbd_links *l, int side, const char 
             for (b = 0; b < n; b++) cn->f[a] += Kk[n * a + b] * uk[b];
         }
         memcpy(cn->K, Kk, (size_t)n * n * sizeof *Kk);
+        for (a = 0; a < 3; a++) /* the link's mass at the point, in the knuckle frame (Q's first block) */
+            for (b = 0; b < 3; b++) {
+                double v = 0;
+                for (k = 0; k < 3; k++)
+                    for (j = 0; j < 3; j++) v += Q[n * a + k] * lk->M[3 * k + j] * Q[n * b + j];
+                cn->M[3 * a + b] = v * (side == 1 ? mirror[a] * mirror[b] : 1);
+            }
         cn->coupled = 1;
     }
     sq_free(kf);

@@ -1,7 +1,8 @@
 /* suspension.c: the suspension seen from the knuckle (mbd_axle_links) as the versioned text file
- * "squeal.suspension/1" beside the bridge file: per case and side, each of the knuckle's
+ * "squeal.suspension/2" beside the bridge file: per case and side, each of the knuckle's
  * connection points with its position, its motion from the design position, the links' wrench on
- * the knuckle and their tangent stiffness there. A strict reader (bridge/README.md). */
+ * the knuckle, the link's mass seen there and their tangent stiffness. A strict reader
+ * (bridge/README.md); "/1" files (no masses) are read as massless links. */
 #include "br.h"
 
 #include <ctype.h>
@@ -46,6 +47,7 @@ int br_suspension_write(const char *path, const br_suspension *cases, int n, sq_
                 put_numbers(&b, "position", k->x, 3);
                 put_numbers(&b, "motion", k->u0, k->ndof);
                 put_numbers(&b, "wrench", k->f0, k->ndof);
+                put_numbers(&b, "mass", k->M, 9);
                 for (i = 0; i < k->ndof; i++) put_numbers(&b, "row", k->K + k->ndof * i, k->ndof);
             }
         }
@@ -126,6 +128,30 @@ static int check_symmetric(reader *r, const char *name, const double *K, int n)
     return SQ_OK;
 }
 
+/* A link's mass at its point: symmetric (1e-9 of its trace) and positive semi-definite (no
+ * eigenvalue below -1e-12 of the trace). */
+static int check_mass(reader *r, const char *name, const double *M)
+{
+    double A[9], w[3], tr = M[0] + M[4] + M[8];
+    int i, j;
+    char ent[96];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < i; j++)
+            if (!(fabs(M[3 * i + j] - M[3 * j + i]) <= 1e-9 * fabs(tr))) {
+                snprintf(ent, sizeof ent, "%s mass[%d][%d]", name, j + 1, i + 1);
+                return sq_error_set(r->err, SQ_ERR_INPUT, r->path, r->ln, 0, ent, NULL, "a symmetric matrix",
+                                    "%.6g against %.6g the other side", M[3 * j + i], M[3 * i + j]);
+            }
+    memcpy(A, M, sizeof A);
+    if (sq_dense_sym_eig(3, A, w, 0, r->err) != SQ_OK) return SQ_ERR_NUMERIC;
+    if (!(w[0] >= -1e-12 * fabs(tr))) {
+        snprintf(ent, sizeof ent, "%s mass", name);
+        return sq_error_set(r->err, SQ_ERR_INPUT, r->path, r->ln, 0, ent, NULL, "a positive semi-definite mass",
+                            "an eigenvalue %.6g kg", w[0]);
+    }
+    return SQ_OK;
+}
+
 /* A side's links hold the knuckle: on a rigid knuckle about the wheel centre their stiffness is
  * positive definite (in its diagonal's scaling, every eigenvalue above 1e-12 of the largest). */
 static int check_side(reader *r, const mbd_links *l)
@@ -170,7 +196,7 @@ int br_suspension_read(const char *path, br_suspension **cases_out, int *n_out, 
     br_suspension *cs = NULL, *cur = NULL;
     mbd_links *side = NULL;
     mbd_link *lk = NULL;
-    int n = 0, ncap = 0, rc = SQ_OK, got, have_format = 0, have_frame = 0, rows = 0, seen = 0, lmask = 0, stage = 0;
+    int n = 0, ncap = 0, rc = SQ_OK, got, have_format = 0, version = 2, have_frame = 0, rows = 0, seen = 0, lmask = 0, stage = 0;
     reader r;
     *cases_out = NULL;
     *n_out = 0;
@@ -192,7 +218,8 @@ int br_suspension_read(const char *path, br_suspension **cases_out, int *n_out, 
                 rc = bad(&r, 0, "format " BR_SUSPENSION_FORMAT, "the first line must name the format");
                 break;
             }
-            if (strcmp(r.tok[1], BR_SUSPENSION_FORMAT)) {
+            if (!strcmp(r.tok[1], "squeal.suspension/1")) version = 1; /* no masses: the links massless */
+            else if (strcmp(r.tok[1], BR_SUSPENSION_FORMAT)) {
                 rc = bad(&r, 1, BR_SUSPENSION_FORMAT, "a newer format than this program reads");
                 break;
             }
@@ -200,11 +227,13 @@ int br_suspension_read(const char *path, br_suspension **cases_out, int *n_out, 
             continue;
         }
         if (stage == 3 && rows < lk->ndof) { /* a link: its position, motion, wrench and rows first */
-            int ok = rows < 0 ? !strcmp(key, "position") || !strcmp(key, "motion") || !strcmp(key, "wrench")
+            int ok = rows < 0 ? !strcmp(key, "position") || !strcmp(key, "motion") || !strcmp(key, "wrench") ||
+                                    (version > 1 && !strcmp(key, "mass"))
                               : !strcmp(key, "row");
             if (!ok) {
-                rc = bad(&r, 0, rows < 0 ? "position, motion, wrench" : "row",
-                         "the link is not whole (position, motion, wrench, then a stiffness row per DOF)");
+                rc = bad(&r, 0, rows < 0 ? (version > 1 ? "position, motion, wrench, mass" : "position, motion, wrench") : "row",
+                         version > 1 ? "the link is not whole (position, motion, wrench, mass, then a stiffness row per DOF)"
+                                     : "the link is not whole (position, motion, wrench, then a stiffness row per DOF)");
                 break;
             }
         }
@@ -282,12 +311,21 @@ int br_suspension_read(const char *path, br_suspension **cases_out, int *n_out, 
             lk->point = q == MBD_LINK_LCA ? MBD_P_LCA_OUTER : q == MBD_LINK_TIEROD ? MBD_P_TIEROD_OUTER : MBD_P_STRUT_KNUCKLE;
             lk->ndof = link_ndof[q];
             stage = 3;
-            rows = -3; /* position, motion, wrench, then the rows */
-        } else if (!strcmp(key, "position") || !strcmp(key, "motion") || !strcmp(key, "wrench")) {
-            int want = !strcmp(key, "position") ? -3 : !strcmp(key, "motion") ? -2 : -1;
-            if (stage != 3 || rows != want) { rc = bad(&r, 0, "position, motion, wrench, rows: in this order", "out of place"); break; }
-            if (want == -3) rc = numbers(&r, lk->x, 3, 10, "x y z, m (within 10 m)");
-            else if (want == -2) {
+            rows = version > 1 ? -4 : -3; /* position, motion, wrench, (mass), then the rows */
+        } else if (!strcmp(key, "position") || !strcmp(key, "motion") || !strcmp(key, "wrench") ||
+                   (version > 1 && !strcmp(key, "mass"))) {
+            int nh = version > 1 ? 4 : 3;
+            int want = !strcmp(key, "position") ? -nh : !strcmp(key, "motion") ? 1 - nh : !strcmp(key, "wrench") ? 2 - nh : -1;
+            if (stage != 3 || rows != want) {
+                rc = bad(&r, 0, version > 1 ? "position, motion, wrench, mass, rows: in this order"
+                                            : "position, motion, wrench, rows: in this order", "out of place");
+                break;
+            }
+            if (want == -nh) rc = numbers(&r, lk->x, 3, 10, "x y z, m (within 10 m)");
+            else if (!strcmp(key, "mass")) {
+                if ((rc = numbers(&r, lk->M, 9, 1e3, "the link's mass at its point, 3x3 row-major, kg (within 1e3)")) == SQ_OK)
+                    rc = check_mass(&r, link_name[lk - side->link], lk->M);
+            } else if (want == 1 - nh) {
                 double v[6];
                 int i;
                 if ((rc = numbers(&r, v, lk->ndof, 1, "the motion from the design position: m, rad (within 1)")) == SQ_OK)

@@ -431,6 +431,26 @@ static int scatter(const fe_dofmap *map, const double *k, const fe_int *dofs, in
     return SQ_OK;
 }
 
+fe_csc *fe_csc_with_node_blocks(const fe_csc *a, const fe_dofmap *map, const fe_int *nodes, int n)
+{
+    static const double zero[9] = {0};
+    trip t = {0};
+    fe_csc *out = NULL;
+    fe_int j, k;
+    int q;
+    for (j = 0; j < a->n; j++)
+        for (k = a->p[j]; k < a->p[j + 1]; k++)
+            if (trip_add(&t, a->i[k], j, a->x[k]) != SQ_OK) goto done;
+    for (q = 0; q < n; q++) {
+        fe_int dofs[3] = {6 * nodes[q], 6 * nodes[q] + 1, 6 * nodes[q] + 2};
+        if (scatter(map, zero, dofs, 3, 1, &t) != SQ_OK) goto done;
+    }
+    out = compress(&t, a->n);
+done:
+    trip_free(&t);
+    return out;
+}
+
 int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const double *f_ext,
                 fe_system *sys, const sq_progress *prog, sq_error *err)
 {

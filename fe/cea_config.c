@@ -199,7 +199,8 @@ void fe_cea_study_free(fe_cea_study *s)
     sq_schema_free(&fe_cea_schema, s);
     fe_mesh_free(&s->base.mesh);
     fe_chol_free(&s->contact_plan);
-    fe_csc_free(&s->asm_sys.K); /* asm_sys.M is asm_rest's */
+    fe_csc_free(&s->asm_sys.K); /* asm_sys.M is asm_rest's or asm_Mlinks */
+    fe_csc_free(&s->asm_Mlinks);
     fe_system_free(&s->asm_rest);
 }
 

@@ -228,6 +228,7 @@ static int assembled(fe_cea_study *s, const fe_dofmap *map, int with_mass, const
         double now[36];
         fe_system_free(&s->asm_rest);
         fe_csc_free(&s->asm_sys.K);
+        fe_csc_free(&s->asm_Mlinks);
         if (bp >= 0) { /* the rest: the connector's stiffness zero while assembling */
             memcpy(now, m->prop[bp].K6, sizeof now);
             memset(m->prop[bp].K6, 0, sizeof now);
@@ -254,8 +255,30 @@ static int assembled(fe_cea_study *s, const fe_dofmap *map, int with_mass, const
                                                  s->conn[i].coupling, err)) != SQ_OK)
                 return rc;
         }
-    s->asm_sys.M = s->asm_rest.M; /* borrowed: the rest's */
+    s->asm_sys.M = s->asm_rest.M; /* borrowed: the rest's, or with the links' masses its copy */
     s->asm_sys.mass_total = s->asm_rest.mass_total;
+    if (s->asm_rest.M) {
+        int any = 0;
+        for (i = 0; i < s->nconn; i++)
+            if (s->conn[i].coupled) any |= s->conn[i].M[0] != 0 || s->conn[i].M[4] != 0 || s->conn[i].M[8] != 0;
+        if (any) {
+            fe_int nodes[FE_MAX_CONN];
+            int nn = 0;
+            for (i = 0; i < s->nconn; i++)
+                if (s->conn[i].coupled) nodes[nn++] = s->conn_node[i];
+            fe_csc_free(&s->asm_Mlinks); /* the rest's mass with room for the links' blocks */
+            if (!(s->asm_Mlinks = fe_csc_with_node_blocks(s->asm_rest.M, map, nodes, nn)))
+                return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+            for (i = 0; i < s->nconn; i++)
+                if (s->conn[i].coupled) {
+                    if ((rc = fe_assemble_node_block_add(s->asm_Mlinks, m, map, s->conn_node[i], 0, 3, s->conn[i].M,
+                                                         s->conn[i].coupling, err)) != SQ_OK)
+                        return rc;
+                    s->asm_sys.mass_total += s->conn[i].M[0];
+                }
+            s->asm_sys.M = s->asm_Mlinks;
+        }
+    }
     *sys = &s->asm_sys;
     return SQ_OK;
 }

@@ -234,6 +234,10 @@ typedef struct fe_csc {
 
 /* A copy of a (NULL: no memory). */
 fe_csc *fe_csc_copy(const fe_csc *a);
+/* A copy of a (the upper triangle of a symmetric matrix on map's free DOFs) whose pattern also
+ * holds each of the nodes' 3x3 translation blocks (explicit zeros where a has none): room for a
+ * node mass with off-diagonal terms, which a solid's consistent mass never has. NULL: no memory. */
+fe_csc *fe_csc_with_node_blocks(const fe_csc *a, const fe_dofmap *map, const fe_int *nodes, int n);
 /* The index in a->i / a->x of entry (row, col), or -1 when the pattern lacks it (the rows of a
  * column sorted). */
 fe_int fe_csc_entry(const fe_csc *a, fe_int row, fe_int col);

@@ -88,6 +88,8 @@ typedef struct fe_cea_conn { /* a connection point held at a displacement (the b
     double f[6];             /* the links' wrench at u = 0 */
     double clipped;          /* the links' negative directions left out (their largest over the
                               * largest eigenvalue, in the diagonal's scaling) */
+    double M[9];             /* the links' mass at the point (3x3, translations), kg: added to the
+                              * mass matrix on the reference node */
 } fe_cea_conn;
 
 /* A joint of the corner that the deck models as a *TIE (piston on the inner backplate, fingers on
@@ -227,6 +229,7 @@ typedef struct fe_cea_study {
      * (fingerprints) takes them and adds the connector as it is then (into asm_sys.K; asm_sys.M
      * is asm_rest.M's); the study's */
     fe_system asm_rest, asm_sys;
+    fe_csc *asm_Mlinks;      /* asm_rest.M with the coupled links' masses (when they have any) */
     unsigned long long asm_mesh, asm_map;
 } fe_cea_study;
 

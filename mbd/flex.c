@@ -511,6 +511,31 @@ int mbd_axle_links(const mbd_config *cfg, const mbd_axle_input *in, int side, in
             if (l->ndof == 6) memcpy(l->u0 + 3, th, sizeof th);
         }
     }
+    { /* the links' masses seen at their points: each a uniform bar of its beam's area and density
+       * from its body end to the point, pivoting about the body end as the point moves (v(s) = s/L
+       * v), so its kinetic energy is (m/3) |v|^2 / 2 in every direction -- the LCA's two arms at
+       * the ball, the tie rod from the rack; the strut from the top mount across its axis, while
+       * along the axis the damper tube (clamp to rod guide) slides whole with the knuckle */
+        double e[3], L, Lt, d[3];
+        int j;
+        for (j = 0; j < 2; j++) {
+            sq_v3_sub(P[MBD_P_LCA_OUTER], P[j ? MBD_P_LCA_REAR : MBD_P_LCA_FRONT], d);
+            for (k = 0; k < 3; k++)
+                out->link[MBD_LINK_LCA].M[4 * k] += s->lca.density * s->lca.area_mm2 * 1e-6 * sq_v3_norm(d) / 3;
+        }
+        sq_v3_sub(P[MBD_P_TIEROD_OUTER], P[MBD_P_TIEROD_INNER], d);
+        for (k = 0; k < 3; k++)
+            out->link[MBD_LINK_TIEROD].M[4 * k] = s->tierod.density * s->tierod.area_mm2 * 1e-6 * sq_v3_norm(d) / 3;
+        sq_v3_sub(P[MBD_P_STRUT_TOP], P[MBD_P_STRUT_KNUCKLE], e);
+        L = sq_v3_norm(e);
+        for (k = 0; k < 3; k++) e[k] /= L;
+        sq_v3_sub(P[MBD_P_STRUT_DAMPING], P[MBD_P_STRUT_KNUCKLE], d);
+        Lt = sq_v3_norm(d);
+        for (i = 0; i < 3; i++)
+            for (k = 0; k < 3; k++)
+                out->link[MBD_LINK_STRUT].M[3 * i + k] =
+                    s->strut.density * s->strut.area_mm2 * 1e-6 * (L / 3 * ((i == k) - e[i] * e[k]) + Lt * e[i] * e[k]);
+    }
     { /* the LCA: the rig's, with its two arms' compliance at the ball */
         mbd_link *l = &out->link[MBD_LINK_LCA];
         memcpy(l->K, KA, sizeof KA);

@@ -85,6 +85,7 @@ typedef struct mbd_bushing {
 typedef struct mbd_beam {  /* section of a slender part, for its elastic compliance */
     double E_GPa, G_GPa;  /* moduli */
     double area_mm2, I_mm4, J_mm4; /* area, bending inertia (both axes), torsion constant */
+    double density;       /* kg/m^3: the part's mass (area x length x density), for the links' masses */
 } mbd_beam;
 
 typedef struct mbd_susp {
@@ -244,6 +245,8 @@ typedef struct mbd_link {
                        * deflection when flexible), m, rad */
     double K[36];     /* ndof x ndof, row-major: N/m, N/rad, N m/m, N m/rad */
     double f0[6];     /* the links' wrench on the knuckle at the equilibrium, N, N m */
+    double M[9];      /* the link's mass seen at the point (3x3, its translations, vehicle axes), kg:
+                       * the kinetic energy of the link moving with the point (mbd_axle_links) */
 } mbd_link;
 typedef struct mbd_links {
     mbd_link link[MBD_NLINKS];

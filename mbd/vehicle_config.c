@@ -47,6 +47,9 @@ const char *const mbd_point_names[MBD_NPOINTS] = {
      I, NULL, NULL, "bending second moment (both axes)"},                                      \
     {"suspension.flexible." name ".torsion_mm4", SQ_T_NUM, "mm^4", 0, 1e9, SQ_LO_OPEN, U(f.J_mm4), 0, 0, 0, \
      J, NULL, NULL, "torsion constant"}
+#define DENSITY(name, f)                                                                        \
+    {"suspension.flexible." name ".density_kg_m3", SQ_T_NUM, "kg/m^3", 0, 1e5, 0, U(f.density), 0, 0, 0, \
+     "7850", NULL, NULL, "the link's mass: area x length x density (steel), seen by the coupled corner"}
 
 static const sq_key case_keys[] = {
     {"name", SQ_T_STR, "", 0, 0, SQ_REQ, C(name), 0, 0, 0, NULL, NULL, NULL, "case name"},
@@ -174,6 +177,7 @@ static const sq_key keys[] = {
     BEAM("tie_rod", tierod, "210", "80", "250", "5.0e3", "1.0e4"),
     BEAM("strut", strut, "210", "80", "900", "4.0e5", "8.0e5"),
     BEAM("knuckle", knuckle, "170", "65", "1200", "2.0e5", "3.0e5"),
+    DENSITY("lower_control_arm", lca), DENSITY("tie_rod", tierod), DENSITY("strut", strut),
     {"suspension.flexible.knuckle.condensed_file", SQ_T_STR, "", 0, 0, 0, U(knuckle_condensed), 0, 0,
      0, NULL, NULL, NULL, "squeal.condensed/1 stiffness of the knuckle (instead of the beam frame)"},
     {"suspension.solver.time_step_s", SQ_T_NUM, "s", 1e-7, 1e-2, 0, U(dt), 0, 0, 0, "1e-4", NULL,

@@ -139,10 +139,28 @@ static void some_links(mbd_links *l, int side, double v)
             for (j = 0; j <= i; j++)
                 k->K[k->ndof * i + j] = k->K[k->ndof * j + i] = i == j ? 1e7 / 3 * (i + 1) : 1e5 / (i + j + 1) + v;
         }
+        for (i = 0; i < 3; i++) {
+            for (j = 0; j <= i; j++) k->M[3 * i + j] = k->M[3 * j + i] = i == j ? (q + 1) / 3.0 + v : 0.01 / (i + j + 1);
+        }
     }
 }
 
-/* squeal.suspension/1 (bridge/README.md): %.17g round trips every number exactly. */
+#define SHEAD_V1 "format squeal.suspension/1\nunits SI\nframe ISO8855-vehicle\n"
+#define SHEAD "format squeal.suspension/2\nunits SI\nframe ISO8855-vehicle\n"
+#define SWHEEL "side left rigid\nwheel_centre 0 0.7 0.3\nwheel_load 0 0 4000 0 0 0\n"
+#define SBALL_V1(name) "link " name " 3\nposition 0 0.6 0.1\nmotion 0 0 0.01\nwrench 1 2 3\nrow 1e6 0 0\nrow 0 1e6 0\nrow 0 0 1e6\n"
+#define SCLAMP_V1                                                                                                \
+    "link strut_knuckle 6\nposition 0 0.6 0.4\nmotion 0 0 0 0 0 0\nwrench 0 0 -4000 0 0 0\nrow 1 0 0 0 0 0\n"     \
+    "row 0 1 0 0 0 0\nrow 0 0 1 0 0 0\nrow 0 0 0 1 0 0\nrow 0 0 0 0 1 0\nrow 0 0 0 0 0 1\n"
+#define SMASS "mass 1 0 0 0 1 0 0 0 1\n"
+#define SBALL(name)                                                                                              \
+    "link " name " 3\nposition 0 0.6 0.1\nmotion 0 0 0.01\nwrench 1 2 3\n" SMASS "row 1e6 0 0\nrow 0 1e6 0\nrow 0 0 1e6\n"
+#define SCLAMP                                                                                                   \
+    "link strut_knuckle 6\nposition 0 0.6 0.4\nmotion 0 0 0 0 0 0\nwrench 0 0 -4000 0 0 0\n" SMASS "row 1 0 0 0 0 0\n" \
+    "row 0 1 0 0 0 0\nrow 0 0 1 0 0 0\nrow 0 0 0 1 0 0\nrow 0 0 0 0 1 0\nrow 0 0 0 0 0 1\n"
+
+/* squeal.suspension/2 (bridge/README.md): %.17g round trips every number exactly, the links'
+ * masses too; a /1 file (no masses) reads as massless links. */
 Test(bridge, suspension_file_round_trips)
 {
     char dbuf[1024], path[1200];
@@ -175,49 +193,63 @@ Test(bridge, suspension_file_round_trips)
             cr_expect(!memcmp(x->x, y->x, sizeof x->x));
             for (i = 0; i < x->ndof; i++) cr_expect(x->u0[i] == y->u0[i] && x->f0[i] == y->f0[i], "link %d value %d", q, i);
             for (i = 0; i < x->ndof * x->ndof; i++) cr_expect(x->K[i] == y->K[i], "link %d K %d", q, i);
+            for (i = 0; i < 9; i++) cr_expect(x->M[i] == y->M[i] && (i % 4 || x->M[i] > 0), "link %d M %d", q, i);
         }
     }
     br_suspension_free(&back);
+    { /* the first version: the same case without its mass lines */
+        const char *v1 = th_write(dbuf, "v1.suspension", SHEAD_V1 "case c1 0\n" SWHEEL SBALL_V1("lca_outer") SBALL_V1("tierod_outer") SCLAMP_V1 "end\n");
+        char p1[1200];
+        snprintf(p1, sizeof p1, "%s", v1);
+        cr_assert_eq(br_suspension_read(p1, &back, &n, NULL), SQ_OK);
+        for (q = 0; q < MBD_NLINKS; q++)
+            for (i = 0; i < 9; i++) cr_expect(back[0].side[0].link[q].M[i] == 0, "a /1 link %d with a mass", q);
+        br_suspension_free(&back);
+    }
 }
 
-#define SHEAD "format squeal.suspension/1\nunits SI\nframe ISO8855-vehicle\n"
-#define SWHEEL "side left rigid\nwheel_centre 0 0.7 0.3\nwheel_load 0 0 4000 0 0 0\n"
-#define SBALL(name) "link " name " 3\nposition 0 0.6 0.1\nmotion 0 0 0.01\nwrench 1 2 3\nrow 1e6 0 0\nrow 0 1e6 0\nrow 0 0 1e6\n"
-#define SCLAMP                                                                                                   \
-    "link strut_knuckle 6\nposition 0 0.6 0.4\nmotion 0 0 0 0 0 0\nwrench 0 0 -4000 0 0 0\nrow 1 0 0 0 0 0\n"     \
-    "row 0 1 0 0 0 0\nrow 0 0 1 0 0 0\nrow 0 0 0 1 0 0\nrow 0 0 0 0 1 0\nrow 0 0 0 0 0 1\n"
 static const struct bad bad_suspensions[] = {
-    {"format squeal.suspension/2\n", "a.suspension:1:8: format, expected squeal.suspension/1: a newer format than this program reads"},
-    {"format squeal.bridge/1\n", "a.suspension:1:1: format, expected format squeal.suspension/1: the first line must name the format"},
-    {SHEAD "case c1 0\n" SWHEEL SBALL("lca_outer") SBALL("tierod_outer") "end\n",
+    {"format squeal.suspension/3\n", "a.suspension:1:8: format, expected squeal.suspension/2: a newer format than this program reads"},
+    {"format squeal.bridge/1\n", "a.suspension:1:1: format, expected format squeal.suspension/2: the first line must name the format"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nrow 1 0 0\n",
+     "a.suspension:12:1: row, expected position, motion, wrench, mass: the link is not whole (position, motion, wrench, mass, then"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nmass 1 0.5 0 0 1 0 0 0 1\n",
+     "a.suspension:12: lca_outer mass[1][2], expected a symmetric matrix: 0.5 against 0 the other side"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nmass 1 0 0 0 -1 0 0 0 1\n",
+     "a.suspension:12: lca_outer mass, expected a positive semi-definite mass: an eigenvalue -1 kg"},
+    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nmass 1 0 0 0 1 0 0 0\n",
+     "a.suspension:12:21: mass, expected the link's mass at its point, 3x3 row-major, kg (within 1e3): too few numbers"},
+    {SHEAD_V1 "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nmass 1 0 0 0 1 0 0 0 1\n",
+     "a.suspension:12:1: mass, expected row: the link is not whole"},
+    {SHEAD_V1 "case c1 0\n" SWHEEL SBALL_V1("lca_outer") SBALL_V1("tierod_outer") "end\n",
      "a.suspension:22:1: end, expected a side with its three links: a case ends before its sides are whole"},
-    {SHEAD "case c1 0\n" SWHEEL SBALL("lca_outer") SBALL("lca_outer"),
+    {SHEAD_V1 "case c1 0\n" SWHEEL SBALL_V1("lca_outer") SBALL_V1("lca_outer"),
      "a.suspension:15:6: link, expected each link once a side: a second block of this link"},
-    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 6\n", "a.suspension:8:16: link, expected 3 (a ball joint): the link's DOF count"},
-    {SHEAD "case c1 0\n" SWHEEL "link knuckle_boss 3\n", "a.suspension:8:6: link, expected link lca_outer|tierod_outer|strut_knuckle NDOF: not a link"},
-    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6\n", "a.suspension:9:15: position, expected x y z, m (within 10 m): too few numbers"},
-    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 nan 0.1\n", "a.suspension:9:12: position, expected x y z, m (within 10 m): out of range"},
-    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nwrench 1 2 3\n",
+    {SHEAD_V1 "case c1 0\n" SWHEEL "link lca_outer 6\n", "a.suspension:8:16: link, expected 3 (a ball joint): the link's DOF count"},
+    {SHEAD_V1 "case c1 0\n" SWHEEL "link knuckle_boss 3\n", "a.suspension:8:6: link, expected link lca_outer|tierod_outer|strut_knuckle NDOF: not a link"},
+    {SHEAD_V1 "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6\n", "a.suspension:9:15: position, expected x y z, m (within 10 m): too few numbers"},
+    {SHEAD_V1 "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 nan 0.1\n", "a.suspension:9:12: position, expected x y z, m (within 10 m): out of range"},
+    {SHEAD_V1 "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nwrench 1 2 3\n",
      "a.suspension:10:1: wrench, expected position, motion, wrench, rows: in this order: out of place"},
-    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nrow 1 0 0\n"
+    {SHEAD_V1 "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nrow 1 0 0\n"
            "end\n", "a.suspension:13:1: end, expected row: the link is not whole"},
-    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nrow 1 0 0\n"
+    {SHEAD_V1 "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nrow 1 0 0\n"
            "row 0.5 1 0\nrow 0 0 1\n", "a.suspension:14: lca_outer K[1][2], expected a symmetric matrix: 0 against 0.5 the other side"},
-    {SHEAD "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nrow -2e6 0 0\n"
-           "row 0 -2e6 0\nrow 0 0 -2e6\n" SBALL("tierod_outer") SCLAMP,
+    {SHEAD_V1 "case c1 0\n" SWHEEL "link lca_outer 3\nposition 0 0.6 0.1\nmotion 0 0 0\nwrench 1 2 3\nrow -2e6 0 0\n"
+           "row 0 -2e6 0\nrow 0 0 -2e6\n" SBALL_V1("tierod_outer") SCLAMP_V1,
      "a.suspension:31: left, expected links that hold the knuckle: the side's links do not hold a rigid knuckle"},
-    {SHEAD "case c1 0\nside left rigid\nlink lca_outer 3\n", "a.suspension:6:1: link, expected wheel_centre, wheel_load: a link before the side's wheel lines"},
-    {SHEAD "case c1 0\nside up rigid\n", "a.suspension:5:6: side, expected side left|right rigid|flexible: not a side"},
-    {SHEAD "case c1 0\n" SWHEEL SBALL("lca_outer") SBALL("tierod_outer") SCLAMP "end\ncase c1 10\n",
+    {SHEAD_V1 "case c1 0\nside left rigid\nlink lca_outer 3\n", "a.suspension:6:1: link, expected wheel_centre, wheel_load: a link before the side's wheel lines"},
+    {SHEAD_V1 "case c1 0\nside up rigid\n", "a.suspension:5:6: side, expected side left|right rigid|flexible: not a side"},
+    {SHEAD_V1 "case c1 0\n" SWHEEL SBALL_V1("lca_outer") SBALL_V1("tierod_outer") SCLAMP_V1 "end\ncase c1 10\n",
      "a.suspension:33:6: case, expected a name not used before: a second case of this name"},
-    {SHEAD "case ../c1 0\n", "a.suspension:4:6: case, expected 1-63 letters, digits"},
-    {SHEAD "case c1 1000\n", "a.suspension:4:9: case, expected a steering-wheel angle in [-900, 900] deg: not an angle"},
-    {SHEAD "case c1 0\n" SWHEEL SBALL("lca_outer") SBALL("tierod_outer") SCLAMP,
+    {SHEAD_V1 "case ../c1 0\n", "a.suspension:4:6: case, expected 1-63 letters, digits"},
+    {SHEAD_V1 "case c1 1000\n", "a.suspension:4:9: case, expected a steering-wheel angle in [-900, 900] deg: not an angle"},
+    {SHEAD_V1 "case c1 0\n" SWHEEL SBALL_V1("lca_outer") SBALL_V1("tierod_outer") SCLAMP_V1,
      "the file ends inside a case"},
-    {SHEAD "case c1 0\nwheel_load 0 0 0 0 0 0\n", "a.suspension:5:1: wheel_load: wheel lines belong to a side"},
-    {SHEAD "case c1 0\n" SWHEEL "stiffness 1\n", "a.suspension:8:1: stiffness, expected format, program, units, frame, case, side"},
+    {SHEAD_V1 "case c1 0\nwheel_load 0 0 0 0 0 0\n", "a.suspension:5:1: wheel_load: wheel lines belong to a side"},
+    {SHEAD_V1 "case c1 0\n" SWHEEL "stiffness 1\n", "a.suspension:8:1: stiffness, expected format, program, units, frame, case, side"},
     {"format squeal.suspension/1\nframe SAE\n", "a.suspension:2:7: frame, expected frame ISO8855-vehicle: another frame"},
-    {SHEAD "case c1 0\nside l\001eft rigid\n", "a.suspension:5:7: a control byte (0x01) in a text file"},
+    {SHEAD_V1 "case c1 0\nside l\001eft rigid\n", "a.suspension:5:7: a control byte (0x01) in a text file"},
     {"", "an empty file"},
 };
 

@@ -124,8 +124,37 @@ Test(suspension, the_coupled_corner_against_the_kc_wheel_centre_rates, .timeout 
     cr_assert_eq(br_couple_corner(bc, &L, 0, "design", &s, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
     cr_expect_eq(s.nextra, s.base.nbc, "a coupled connection still held");
     memset(&reuse, 0, sizeof reuse);
-    cr_assert_eq(fe_cea_study_static(&s, &r0, NULL, 0, &reuse, NULL, &e), SQ_OK, "%s",
+    cr_assert_eq(fe_cea_study_static(&s, &r0, NULL, 1, &reuse, NULL, &e), SQ_OK, "%s",
                  sq_error_format(&e, msg, sizeof msg));
+    { /* the links' masses on the corner: a unit rigid translation's kinetic energy (2T) is the
+       * corner's plus the links' masses along it, the links' in the knuckle frame; their sum over
+       * x, y, z (the trace) is frame-free: the MBD's to 1e-9 */
+        double tr = 0, add = 0;
+        for (i = 0; i < MBD_NLINKS; i++) tr += L.link[i].M[0] + L.link[i].M[4] + L.link[i].M[8];
+        for (d = 0; d < 3; d++) {
+            double Es, Er, ml = 0;
+            fe_int f;
+            double *q = sq_calloc((size_t)r0.dofs->nfree, sizeof *q), *Mq = sq_calloc((size_t)r0.dofs->nfree, sizeof *Mq);
+            cr_assert(q && Mq && r0.contact.sys.M && r0.contact.sys.M != s.asm_rest.M, "the links' masses not in M");
+            for (f = 0; f < r0.dofs->nfree; f++) q[f] = r0.dofs->full_of[f] % 6 == d;
+            fe_csc_symv(r0.contact.sys.M, q, Mq);
+            for (Es = 0, f = 0; f < r0.dofs->nfree; f++) Es += q[f] * Mq[f];
+            fe_csc_symv(s.asm_rest.M, q, Mq);
+            for (Er = 0, f = 0; f < r0.dofs->nfree; f++) Er += q[f] * Mq[f];
+            for (i = 0; i < MBD_NLINKS; i++) ml += L.link[i].M[4 * d];
+            cr_log_info("rigid translation %c: corner %.4f kg, with the links %.4f (links %.4f in the vehicle frame)",
+                        "xyz"[d], Er, Es, ml);
+            cr_expect(fabs(Es - Er - ml) < 1e-2 * ml, "%c: the links add %g kg, their masses %g", "xyz"[d], Es - Er, ml);
+            add += Es - Er;
+            sq_free(q);
+            sq_free(Mq);
+        }
+        cr_expect(fabs(add - tr) < 1e-9 * tr, "the links' masses %g kg on the corner, %g in the MBD (trace)", add, tr);
+        /* each a bar of its beam pivoting about its body end: m/3 (the strut along its axis: the
+         * damper tube whole), from the config's sections and the hardpoints at the design load */
+        cr_expect(fabs(L.link[MBD_LINK_LCA].M[0] - 1.19) < 0.02 && fabs(L.link[MBD_LINK_TIEROD].M[0] - 0.197) < 0.005,
+                  "LCA %g, tie rod %g kg", L.link[MBD_LINK_LCA].M[0], L.link[MBD_LINK_TIEROD].M[0]);
+    }
     for (d = 0; d < 6; d++) {
         double E, El;
         rigid_energy(&s, r0.dofs, r0.contact.sys.K, d, &E, &El);
@@ -225,6 +254,10 @@ Test(suspension, a_case_read_back_couples_the_corner_as_written, .timeout = 300)
         for (k = 0; k < nd; k++)
             cr_expect(fabs(s1.conn[i].f[k] - s2.conn[i].f[k]) <= 1e-6 * fb, "%s f[%d]: %g against %g",
                       s1.conn[i].coupling, k, s2.conn[i].f[k], s1.conn[i].f[k]);
+        cr_expect(s1.conn[i].M[0] > 0.1, "%s: no mass", s1.conn[i].coupling); /* the links' masses (kg) */
+        for (k = 0; k < 9; k++)
+            cr_expect(fabs(s1.conn[i].M[k] - s2.conn[i].M[k]) <= 1e-9 * s1.conn[i].M[0], "%s M[%d]: %g against %g",
+                      s1.conn[i].coupling, k, s2.conn[i].M[k], s1.conn[i].M[k]);
     }
     fe_cea_study_free(&s1);
     fe_cea_study_free(&s2);

@@ -1,4 +1,4 @@
-/* fuzz_suspension.c: libFuzzer harness of the squeal.suspension/1 reader (bridge/suspension.c)
+/* fuzz_suspension.c: libFuzzer harness of the squeal.suspension/2 reader (and /1) (bridge/suspension.c)
  * with its stiffness checks (symmetry, semi-definiteness). */
 #include "fz.h"
 
