@@ -434,3 +434,27 @@ Test(viewer, the_report_opens_in_headless_chromium_and_shows_the_modes, .timeout
     png_stats(png[2], NULL, box, &colours, &fg, &changed);
     cr_expect(colours > 100 && fg > 0.05, "the straight case's pressure view: %.0f colours, %.4f drawn", colours, fg);
 }
+
+/* Without three.js where pipeline.three_js_dir points (Debian libjs-three not installed) the
+ * viewer's assets are refused naming the missing file and the key (the CLI prints it as a warning
+ * and the run goes on), the viewer's own script is still written, no three.js file is, and that
+ * script tells the reader of the page what is missing and how to get it. */
+Test(viewer, a_missing_three_js_is_named_and_the_page_says_so)
+{
+    char dbuf[1024], path[1300], msg[1024];
+    const char *dir = th_tmpdir("viewer_nothree", dbuf);
+    char *js;
+    sq_error e;
+    sq_error_clear(&e);
+    cr_expect_eq(pl_viewer_assets(dir, "/nonexistent/three", &e), SQ_ERR_IO);
+    sq_error_format(&e, msg, sizeof msg);
+    cr_expect(strstr(msg, "/nonexistent/three/three.min.js: pipeline.three_js_dir, expected three.js (Debian libjs-three)") !=
+                  NULL, "%s", msg);
+    snprintf(path, sizeof path, "%s/viewer/three.min.js", dir);
+    cr_expect(!th_exists(path), "a three.js file written");
+    snprintf(path, sizeof path, "%s/viewer/squeal_viewer.js", dir);
+    js = th_read(path);
+    cr_assert(js, "no squeal_viewer.js");
+    cr_expect(strstr(js, "three.js was not found beside the page") != NULL && strstr(js, "libjs-three") != NULL);
+    free(js);
+}
