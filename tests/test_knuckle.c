@@ -173,6 +173,24 @@ Test(knuckle, the_condensed_knuckle_is_the_corners_knuckle, .timeout = 120)
     }
 }
 
+/* A two-node free part (wheel_centre and `other`, joined by springs of 1e8 N/m, 1e5 N m/rad)
+ * written as a condensed file at path. */
+static void two_node_file(const char *path, const char *other)
+{
+    br_condensed c;
+    int i;
+    cr_assert_eq(br_condensed_alloc(&c, 2), SQ_OK);
+    snprintf(c.names[0], sizeof c.names[0], "wheel_centre");
+    snprintf(c.names[1], sizeof c.names[1], "%s", other);
+    for (i = 0; i < 12; i++) {
+        double kk = i % 6 < 3 ? 1e8 : 1e5;
+        c.K[i * 12 + i] = kk;
+        c.K[i * 12 + (i + 6) % 12] = -kk;
+    }
+    cr_assert_eq(br_condensed_write(path, &c, NULL, NULL), SQ_OK);
+    br_condensed_free(&c);
+}
+
 /* C (6x6) = K^-1 */
 static void invert6(const double *K, double *C)
 {
@@ -247,16 +265,7 @@ Test(knuckle, the_links_on_the_flexible_knuckle, .timeout = 300)
                     "%.2f, %.2f, %.2f N/mm", s, Cr[0] * 1e6, C[0][s][0] * 1e6, C[1][s][0] * 1e6, Cr[7] * 1e6,
                     C[0][s][7] * 1e6, C[1][s][7] * 1e6, 1e-3 / Cr[14], 1e-3 / C[0][s][14], 1e-3 / C[1][s][14]);
         if (s == 1) { /* a file without the tie rod's point */
-            cr_assert_eq(br_condensed_alloc(&c, 2), SQ_OK);
-            snprintf(c.names[0], sizeof c.names[0], "wheel_centre");
-            snprintf(c.names[1], sizeof c.names[1], "lca_outer");
-            for (i = 0; i < 12; i++) {
-                double kk = i % 6 < 3 ? 1e8 : 1e5;
-                c.K[i * 12 + i] = kk;
-                c.K[i * 12 + (i + 6) % 12] = -kk;
-            }
-            cr_assert_eq(br_condensed_write(part, &c, NULL, NULL), SQ_OK);
-            br_condensed_free(&c);
+            two_node_file(part, "lca_outer");
             sq_free(cfg.susp.knuckle_condensed);
             cfg.susp.knuckle_condensed = sq_strdup(part);
             sq_error_clear(&e);
@@ -289,23 +298,12 @@ Test(knuckle, the_links_on_the_flexible_knuckle, .timeout = 300)
 Test(knuckle, a_condensed_knuckle_with_a_foreign_node_is_refused, .timeout = 120)
 {
     char dbuf[1024], file[1200], msg[1024];
-    br_condensed c;
     mbd_config cfg;
     mbd_axle_input in;
     mbd_axle_result r;
     sq_error e;
-    int i;
-    cr_assert_eq(br_condensed_alloc(&c, 2), SQ_OK);
-    snprintf(c.names[0], sizeof c.names[0], "wheel_centre");
-    snprintf(c.names[1], sizeof c.names[1], "knuckle_boss");
-    for (i = 0; i < 12; i++) {
-        double kk = i % 6 < 3 ? 1e8 : 1e5;
-        c.K[i * 12 + i] = kk;
-        c.K[i * 12 + (i + 6) % 12] = -kk;
-    }
     snprintf(file, sizeof file, "%s/foreign.condensed", th_tmpdir("knuckle_foreign", dbuf));
-    cr_assert_eq(br_condensed_write(file, &c, NULL, NULL), SQ_OK);
-    br_condensed_free(&c);
+    two_node_file(file, "knuckle_boss");
     cfg = knuckle_vehicle(file, "straight", 0, &in);
     sq_error_clear(&e);
     cr_expect_eq(mbd_axle_equilibrium(&cfg, &in, &r, &e), SQ_ERR_INPUT);
