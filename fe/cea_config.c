@@ -566,6 +566,7 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
         }
         jt->slave = m->tie[t].slave;
         jt->master = m->tie[t].master;
+        fe_tie_proj_free(&m->tie[t].proj);
         memmove(&m->tie[t], &m->tie[t + 1], (size_t)(m->ntie - t - 1) * sizeof *m->tie);
         m->ntie--;
     }
@@ -581,6 +582,8 @@ int fe_cea_study_load(const char *path, const char *const *sets, int nsets, fe_c
         if (J->model && (rc = fe_cea_resolve_points(s, J, s->joints[i].name, doc, err)) != SQ_OK) goto done;
     }
     if (s->bearing_model && (rc = fe_cea_apply_bearing(s, doc, err)) != SQ_OK) goto done;
+    /* the mesh is final: its ties projected once for the static steps of every case */
+    if ((rc = fe_mesh_prepare_ties(s->base.mesh, err)) != SQ_OK) goto done;
     s->modes.shift_hz = 1.0;
 done:
     sq_buf_free(&wheel_text);

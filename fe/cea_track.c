@@ -45,47 +45,80 @@ int fe_cea_track_points(const fe_cea_study *s, fe_cea_run *r, sq_error *err)
 /* The shapes Phi q of step i's positive-frequency modes (the unstable ones alone with
  * only_unstable) at the nodes' translations (full DOFs: the free values through the DOF map's
  * dependencies; prescribed parts are not shapes), each divided by its largest component with
- * normalise: their count into *count, their index in cmodes[i] into *kk, the shapes into *shape. */
+ * normalise: their count into *count, their index in cmodes[i] into *kk, the shapes into *shape.
+ * The basis' rows at the nodes are gathered a block of rows at a time (each mode's column read
+ * in order) and multiplied with the modes' coordinates, real and imaginary parts side by side,
+ * in one BLAS-3 product per block. */
+enum { SHAPE_ROWS = 1024 };
+
 static int shapes_at(fe_cea_run *r, int i, const double complex *q, const fe_int *node, fe_int nnode, int only_unstable,
                      int normalise, int *count, int **kk, float complex **shape, sq_error *err)
 {
     const fe_dofmap *map = r->dofs;
-    int nm = r->modes.n, k, nk = 0, j;
-    size_t ns = 3 * (size_t)nnode, t;
-    double complex *v = NULL;
+    int nm = r->modes.n, k, nk = 0, j, c, pass;
+    size_t ns = 3 * (size_t)nnode, t0, t;
+    double *Q = NULL, *P = NULL, *V = NULL, *big = NULL;
     *count = 0;
     if (nnode == 0) return SQ_OK;
     for (k = 0; k < r->ncmodes[i]; k++) nk += r->cmodes[i][k].freq_hz > 0 && (!only_unstable || r->cmodes[i][k].unstable);
     *kk = sq_malloc((size_t)(nk ? nk : 1) * sizeof **kk);
     *shape = sq_malloc((size_t)(nk ? nk : 1) * ns * sizeof **shape);
-    v = sq_malloc(ns * sizeof *v);
-    if (!*kk || !*shape || !v) {
-        sq_free(v);
-        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-    }
+    if (!*kk || !*shape) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
     for (k = 0; k < r->ncmodes[i]; k++) {
         const fe_cea_mode *md = &r->cmodes[i][k];
-        const double complex *qk = q + (size_t)md->index * nm;
-        float complex *out;
-        double big = 0;
-        if (md->freq_hz <= 0 || (only_unstable && !md->unstable)) continue;
-        out = *shape + (size_t)*count * ns;
-        for (t = 0; t < ns; t++) {
-            fe_int full = 6 * node[t / 3] + (fe_int)(t % 3), p;
-            v[t] = 0;
-            for (p = map->ptr[full]; p < map->ptr[full + 1]; p++) {
-                double complex phi = 0;
-                fe_int f = map->col[p];
-                for (j = 0; j < nm; j++) phi += qk[j] * r->modes.phi[(size_t)j * r->modes.nfree + f];
-                v[t] += map->coef[p] * phi;
-            }
-            big = fmax(big, cabs(v[t]));
-        }
-        if (!normalise || big == 0) big = 1;
-        for (t = 0; t < ns; t++) out[t] = (float complex)(v[t] / big);
-        (*kk)[(*count)++] = k;
+        if (md->freq_hz > 0 && (!only_unstable || md->unstable)) (*kk)[(*count)++] = k;
     }
-    sq_free(v);
+    if (nk == 0 || nm == 0) {
+        for (t = 0; t < (size_t)nk * ns; t++) (*shape)[t] = 0;
+        return SQ_OK;
+    }
+    Q = sq_malloc(2 * (size_t)nm * (size_t)nk * sizeof *Q);      /* [Re q_k | Im q_k], nm x 2nk */
+    P = sq_malloc((size_t)SHAPE_ROWS * (size_t)nm * sizeof *P);   /* the basis' rows of a block */
+    V = sq_malloc((size_t)SHAPE_ROWS * 2 * (size_t)nk * sizeof *V);
+    big = sq_calloc((size_t)nk, sizeof *big);
+    if (!Q || !P || !V || !big) {
+        sq_free(Q);
+        sq_free(P);
+        sq_free(V);
+        sq_free(big);
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
+    for (c = 0; c < nk; c++) {
+        const double complex *qk = q + (size_t)r->cmodes[i][(*kk)[c]].index * nm;
+        for (j = 0; j < nm; j++) {
+            Q[(size_t)c * nm + j] = creal(qk[j]);
+            Q[(size_t)(nk + c) * nm + j] = cimag(qk[j]);
+        }
+    }
+    for (pass = normalise ? 0 : 1; pass < 2; pass++) /* normalise: the largest components first */
+        for (t0 = 0; t0 < ns; t0 += SHAPE_ROWS) {
+            int nr = (int)(ns - t0 < SHAPE_ROWS ? ns - t0 : SHAPE_ROWS), a;
+            for (j = 0; j < nm; j++) {
+                const double *phi = r->modes.phi + (size_t)j * r->modes.nfree;
+                double *pj = P + (size_t)j * nr;
+                for (a = 0; a < nr; a++) {
+                    size_t tt = t0 + (size_t)a;
+                    fe_int full = 6 * node[tt / 3] + (fe_int)(tt % 3), p;
+                    double v = 0;
+                    for (p = map->ptr[full]; p < map->ptr[full + 1]; p++) v += map->coef[p] * phi[map->col[p]];
+                    pj[a] = v;
+                }
+            }
+            sq_gemm(0, nr, 2 * nk, nm, 1.0, P, nr, Q, nm, 0.0, V, nr);
+            for (c = 0; c < nk; c++) {
+                float complex *out = *shape + (size_t)c * ns + t0;
+                const double *vr = V + (size_t)c * nr, *vi = V + (size_t)(nk + c) * nr;
+                double d = pass == 0 || big[c] == 0 ? 1 : big[c];
+                for (a = 0; a < nr; a++) {
+                    if (pass == 0) big[c] = fmax(big[c], hypot(vr[a], vi[a]));
+                    else out[a] = (float complex)((vr[a] + I * vi[a]) / d);
+                }
+            }
+        }
+    sq_free(Q);
+    sq_free(P);
+    sq_free(V);
+    sq_free(big);
     return SQ_OK;
 }
 

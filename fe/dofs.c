@@ -206,59 +206,114 @@ static int distributing(builder *b, const fe_coupling *c)
 
 /* ---- ties: slave nodes follow the master face they project on ---------------------------- */
 
-static int tie(builder *b, const fe_tie *t, fe_int *n_tied)
+struct fe_tie_proj {
+    fe_int n;           /* slave nodes within the tolerance */
+    double tol;         /* the tolerance used, m */
+    fe_int *slave;      /* [n] */
+    unsigned char *nn;  /* [n] master face nodes */
+    fe_int *fn;         /* [8 n] */
+    double *N;          /* [8 n] shape weights at the projection */
+};
+
+void fe_tie_proj_free(fe_tie_proj **pp)
 {
-    const fe_mesh *m = b->m;
+    if (!pp || !*pp) return;
+    sq_free((*pp)->slave);
+    sq_free((*pp)->nn);
+    sq_free((*pp)->fn);
+    sq_free((*pp)->N);
+    sq_free(*pp);
+    *pp = NULL;
+}
+
+/* The slave nodes of tie t (not on the master surface) within its tolerance of the master faces:
+ * each one's face nodes and shape weights at its projection. */
+static int tie_project(const fe_mesh *m, const fe_tie *t, fe_tie_proj **out, sq_error *err)
+{
     const fe_surface *ms = &m->surf[t->master], *ss = &m->surf[t->slave];
-    double hsum = 0, tol;
-    fe_int k, f, tied = 0;
-    unsigned char *is_master = sq_calloc((size_t)m->nn, 1);
-    if (!is_master) return NOMEM(b);
+    double hsum = 0;
+    fe_int k, f;
+    unsigned char *is_master = sq_calloc((size_t)(m->nn ? m->nn : 1), 1);
+    fe_tie_proj *p = sq_calloc(1, sizeof *p);
+    fe_int cap = ss->nn ? ss->nn : 1;
+    *out = NULL;
+    if (p) {
+        p->slave = sq_malloc((size_t)cap * sizeof *p->slave);
+        p->nn = sq_malloc((size_t)cap);
+        p->fn = sq_malloc(8 * (size_t)cap * sizeof *p->fn);
+        p->N = sq_malloc(8 * (size_t)cap * sizeof *p->N);
+    }
+    if (!is_master || !p || !p->slave || !p->nn || !p->fn || !p->N) {
+        sq_free(is_master);
+        fe_tie_proj_free(&p);
+        return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    }
     for (k = 0; k < ms->nn; k++) is_master[ms->nodes[k]] = 1;
     for (f = 0; f < ms->n; f++) { /* typical face size: first edge */
         fe_int fn[8];
+        const double *p0, *p1;
         fe_face_nodes(m, ms->faces[f].elem, ms->faces[f].face, fn);
-        {
-            const double *p0 = m->x + 3 * fn[0], *p1 = m->x + 3 * fn[1];
-            hsum += sqrt((p0[0] - p1[0]) * (p0[0] - p1[0]) + (p0[1] - p1[1]) * (p0[1] - p1[1]) +
-                         (p0[2] - p1[2]) * (p0[2] - p1[2]));
-        }
+        p0 = m->x + 3 * fn[0];
+        p1 = m->x + 3 * fn[1];
+        hsum += sqrt((p0[0] - p1[0]) * (p0[0] - p1[0]) + (p0[1] - p1[1]) * (p0[1] - p1[1]) +
+                     (p0[2] - p1[2]) * (p0[2] - p1[2]));
     }
     /* Abaqus's default position tolerance: 5% of the typical master face size */
-    tol = t->tol > 0 ? t->tol : 0.05 * hsum / (double)(ms->n ? ms->n : 1);
+    p->tol = t->tol > 0 ? t->tol : 0.05 * hsum / (double)(ms->n ? ms->n : 1);
     for (k = 0; k < ss->nn; k++) {
-        fe_int s = ss->nodes[k], best, bestfn[8];
-        double bestd, bestN[8];
+        fe_int s = ss->nodes[k], best;
+        double bestd;
         int bestnn = 0;
         if (is_master[s]) continue;
-        best = fe_surface_closest(m, ms, m->x + 3 * s, &bestd, bestN, bestfn, &bestnn);
-        if (best < 0 || bestd > tol) continue; /* outside the tolerance: not tied (as Abaqus) */
-        {
-            int i, a;
-            for (i = 0; i < 3; i++) {
-                rel *q;
-                fe_int d = 6 * s + i;
-                if (!b->used[d]) continue;
-                if (!(q = dep(b, d, t->name))) {
-                    sq_free(is_master);
-                    return b->err && b->err->status ? b->err->status : NOMEM(b);
-                }
-                for (a = 0; a < bestnn; a++)
-                    if (term(b, q, 6 * bestfn[a] + i, bestN[a]) != SQ_OK) {
-                        sq_free(is_master);
-                        return NOMEM(b);
-                    }
-            }
-        }
-        tied++;
+        best = fe_surface_closest(m, ms, m->x + 3 * s, &bestd, p->N + 8 * p->n, p->fn + 8 * p->n, &bestnn);
+        if (best < 0 || bestd > p->tol) continue; /* outside the tolerance: not tied (as Abaqus) */
+        p->slave[p->n] = s;
+        p->nn[p->n++] = (unsigned char)bestnn;
     }
     sq_free(is_master);
-    *n_tied = tied;
-    if (tied == 0)
-        return sq_error_set(b->err, SQ_ERR_INPUT, m->path, t->line, 0, NULL, NULL, NULL,
-                            "*TIE %s: no slave node of %s lies within %g of %s", t->name,
-                            ss->name, tol, ms->name);
+    *out = p;
     return SQ_OK;
+}
+
+int fe_mesh_prepare_ties(fe_mesh *m, sq_error *err)
+{
+    int k, rc;
+    for (k = 0; k < m->ntie; k++) {
+        fe_tie_proj_free(&m->tie[k].proj);
+        if ((rc = tie_project(m, &m->tie[k], &m->tie[k].proj, err)) != SQ_OK) return rc;
+    }
+    return SQ_OK;
+}
+
+static int tie(builder *b, const fe_tie *t, fe_int *n_tied)
+{
+    fe_tie_proj *own = NULL;
+    const fe_tie_proj *p = t->proj;
+    fe_int k;
+    int i, a, rc = SQ_OK;
+    if (!p) {
+        if ((rc = tie_project(b->m, t, &own, b->err)) != SQ_OK) return rc;
+        p = own;
+    }
+    for (k = 0; k < p->n && rc == SQ_OK; k++)
+        for (i = 0; i < 3 && rc == SQ_OK; i++) {
+            rel *q;
+            fe_int d = 6 * p->slave[k] + i;
+            if (!b->used[d]) continue;
+            if (!(q = dep(b, d, t->name))) {
+                rc = b->err && b->err->status ? b->err->status : NOMEM(b);
+                break;
+            }
+            for (a = 0; a < p->nn[k] && rc == SQ_OK; a++)
+                if (term(b, q, 6 * p->fn[8 * k + a] + i, p->N[8 * k + a]) != SQ_OK) rc = NOMEM(b);
+        }
+    *n_tied = p->n;
+    if (rc == SQ_OK && p->n == 0)
+        rc = sq_error_set(b->err, SQ_ERR_INPUT, b->m->path, t->line, 0, NULL, NULL, NULL,
+                          "*TIE %s: no slave node of %s lies within %g of %s", t->name,
+                          b->m->surf[t->slave].name, p->tol, b->m->surf[t->master].name);
+    fe_tie_proj_free(&own);
+    return rc;
 }
 
 /* ---- expansion of relations onto free DOFs ---------------------------------------------- */

@@ -79,11 +79,14 @@ typedef struct fe_coupling {
     int line;
 } fe_coupling;
 
+typedef struct fe_tie_proj fe_tie_proj; /* a tie's slave nodes on its master faces (fe_mesh_prepare_ties) */
+
 typedef struct fe_tie {
     char name[80];
     int slave, master;    /* surface indices */
     double tol;           /* position tolerance, m (0: automatic) */
     int line;
+    fe_tie_proj *proj;    /* NULL: projected by every DOF map build */
 } fe_tie;
 
 typedef struct fe_bc {
@@ -219,6 +222,11 @@ typedef struct fe_bc_extra { /* boundary conditions added by the study config */
 } fe_bc_extra;
 
 /* Builds the DOF map: BCs of the .inp plus extra, couplings and ties. extra may be NULL. */
+/* Projects every tie's slave nodes on its master surface once, so that later DOF map builds of
+ * this mesh (a static step per load case and per attributed input) reuse it; call it when the
+ * mesh's nodes, surfaces and ties are final (they must not change after). The map is the same
+ * with or without it. */
+int fe_mesh_prepare_ties(fe_mesh *m, sq_error *err);
 int fe_dofmap_build(const fe_mesh *m, const fe_bc_extra *extra, int nextra, fe_dofmap **map,
                     sq_error *err);
 void fe_dofmap_free(fe_dofmap **map);

@@ -31,6 +31,7 @@ double fe_face_project(const double *xf, int nn, const double *p, double *N);
  * at the projection, the face nodes fn[8] and their count. */
 fe_int fe_surface_closest(const fe_mesh *m, const fe_surface *ms, const double *x, double *dist,
                           double *N, fe_int *fn, int *nn);
+void fe_tie_proj_free(fe_tie_proj **p);
 /* Area of face `face` of element e, and its outward unit normal. */
 double fe_face_area_normal(const fe_mesh *m, fe_int e, int face, double *n);
 /* The corner study's joints resolved on its mesh (fe/cea_joints.c), errors at the config's marks. */

@@ -207,6 +207,7 @@ void fe_mesh_free(fe_mesh **mp)
     sq_free(m->sec);
     for (i = 0; m->coup && i < m->ncoup; i++) sq_free(m->coup[i].nodes);
     sq_free(m->coup);
+    for (i = 0; m->tie && i < m->ntie; i++) fe_tie_proj_free(&m->tie[i].proj);
     sq_free(m->tie);
     sq_free(m->bc);
     sq_free(m->prop);

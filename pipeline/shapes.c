@@ -133,27 +133,62 @@ out:
     return rc;
 }
 
+/* The MAC of every pair as two real products: with x = xr + i xi weighted by sqrt(w), x^H y =
+ * [xr; xi]^T [yr; yi] + i [xr; xi]^T [yi; -yr]. */
 int pl_shapes_mac(const pl_shapes *a, int ia, const pl_shapes *b, int ib, double *mac, sq_error *err)
 {
-    size_t n3 = 3 * (size_t)a->n, t;
-    double complex *x, *y;
-    int j, k;
+    size_t n3 = 3 * (size_t)a->n, t, n2 = 2 * n3;
+    int na = a->nmodes[ia], nb = b->nmodes[ib], j, k;
+    double *X, *Y, *Z, *re, *im, *xx, *yy;
     if (a->n != b->n) return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, NULL, NULL, NULL,
                                           "the two runs' shapes are at %d and %d points: another mesh", a->n, b->n);
     for (t = 0; t < (size_t)a->n; t++)
         if (a->label[t] != b->label[t])
             return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, NULL, NULL, NULL,
                                 "the two runs' shapes are at other nodes (%ld against %ld): another mesh", a->label[t], b->label[t]);
-    x = sq_malloc(2 * (n3 ? n3 : 1) * sizeof *x);
-    if (!x) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-    y = x + n3;
-    for (j = 0; j < a->nmodes[ia]; j++) {
-        for (t = 0; t < n3; t++) x[t] = a->shape[ia][(size_t)j * n3 + t];
-        for (k = 0; k < b->nmodes[ib]; k++) {
-            for (t = 0; t < n3; t++) y[t] = b->shape[ib][(size_t)k * n3 + t];
-            mac[(size_t)j * b->nmodes[ib] + k] = fe_mac(x, y, n3, a->w);
-        }
+    if (na == 0 || nb == 0 || n3 == 0) {
+        for (j = 0; j < na * nb; j++) mac[j] = 0;
+        return SQ_OK;
     }
-    sq_free(x);
+    X = sq_malloc((n2 * ((size_t)na + 2 * (size_t)nb) + 2 * (size_t)na * nb + (size_t)na + nb) * sizeof *X);
+    if (!X) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    Y = X + n2 * na;
+    Z = Y + n2 * nb;
+    re = Z + n2 * nb;
+    im = re + (size_t)na * nb;
+    xx = im + (size_t)na * nb;
+    yy = xx + na;
+    for (j = 0; j < na; j++) {
+        double *x = X + n2 * j, s = 0;
+        for (t = 0; t < n3; t++) {
+            double w = a->w ? sqrt(fmax(a->w[t], 0)) : 1;
+            float complex v = a->shape[ia][(size_t)j * n3 + t];
+            x[t] = w * crealf(v);
+            x[n3 + t] = w * cimagf(v);
+            s += x[t] * x[t] + x[n3 + t] * x[n3 + t];
+        }
+        xx[j] = s;
+    }
+    for (k = 0; k < nb; k++) {
+        double *y = Y + n2 * k, *z = Z + n2 * k, s = 0;
+        for (t = 0; t < n3; t++) {
+            double w = a->w ? sqrt(fmax(a->w[t], 0)) : 1;
+            float complex v = b->shape[ib][(size_t)k * n3 + t];
+            y[t] = w * crealf(v);
+            y[n3 + t] = w * cimagf(v);
+            z[t] = y[n3 + t];
+            z[n3 + t] = -y[t];
+            s += y[t] * y[t] + y[n3 + t] * y[n3 + t];
+        }
+        yy[k] = s;
+    }
+    sq_gemm(1, na, nb, (int)n2, 1.0, X, (int)n2, Y, (int)n2, 0.0, re, na);
+    sq_gemm(1, na, nb, (int)n2, 1.0, X, (int)n2, Z, (int)n2, 0.0, im, na);
+    for (j = 0; j < na; j++)
+        for (k = 0; k < nb; k++) {
+            double r = re[(size_t)k * na + j], i = im[(size_t)k * na + j];
+            mac[(size_t)j * nb + k] = xx[j] > 0 && yy[k] > 0 ? (r * r + i * i) / (xx[j] * yy[k]) : 0;
+        }
+    sq_free(X);
     return SQ_OK;
 }

@@ -859,3 +859,57 @@ Test(fe_chol, one_analysis_serves_every_matrix_of_its_pattern)
     fe_csc_free(&B);
     fe_csc_free(&C);
 }
+
+/* A study projects its mesh's ties once (fe_mesh_prepare_ties) for the static steps of every
+ * case; the DOF map must be the one a build that projects them itself gives, entry for entry:
+ * the coarse corner (its ties: pads to backplates, the clamp joints, the hat to the disc), and a
+ * tie whose slave surface lies outside the tolerance refused with the same message either way. */
+Test(fe_input, the_prepared_ties_give_the_same_dof_map)
+{
+    fe_mesh *m = NULL;
+    fe_dofmap *a = NULL, *b = NULL;
+    sq_error e;
+    char msg[1024], dbuf[1024], m1[1024], m2[1024];
+    fe_int i;
+    int k, rc1, rc2;
+    const char *dir, *path;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp("data/meshes/corner_coarse.inp", &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    fe_mesh_to_si(m, FE_UNITS_SI);
+    cr_assert_gt(m->ntie, 2, "the corner has %d ties", m->ntie);
+    cr_assert_eq(fe_dofmap_build(m, NULL, 0, &a, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_mesh_prepare_ties(m, &e), SQ_OK);
+    for (k = 0; k < m->ntie; k++) cr_assert_not_null(m->tie[k].proj);
+    cr_assert_eq(fe_dofmap_build(m, NULL, 0, &b, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(a->nfree, b->nfree);
+    cr_assert_eq(a->ptr[a->nfull], b->ptr[b->nfull]);
+    for (i = 0; i <= a->nfull; i++) cr_assert_eq(a->ptr[i], b->ptr[i], "ptr[%ld]", (long)i);
+    for (i = 0; i < a->ptr[a->nfull]; i++) {
+        cr_assert_eq(a->col[i], b->col[i], "col[%ld]", (long)i);
+        cr_assert_eq(a->coef[i], b->coef[i], "coef[%ld]: %.17g against %.17g", (long)i, a->coef[i], b->coef[i]);
+    }
+    for (i = 0; i < a->nfull; i++) cr_assert_eq(a->kind[i], b->kind[i], "kind[%ld]", (long)i);
+    fe_dofmap_free(&a);
+    fe_dofmap_free(&b);
+    fe_mesh_free(&m);
+    /* two unit cubes 2 m apart: the tie's slave face is not within 5 % of the master's size */
+    dir = th_tmpdir("tie", dbuf);
+    path = th_write(dir, "deck.inp",
+                    HEAD "9, 0, 0, 3\n10, 1, 0, 3\n11, 1, 1, 3\n12, 0, 1, 3\n13, 0, 0, 4\n14, 1, 0, 4\n15, 1, 1, 4\n16, 0, 1, 4\n"
+                    "*ELEMENT, TYPE=C3D8, ELSET=E1\n1, 1, 2, 3, 4, 5, 6, 7, 8\n*ELEMENT, TYPE=C3D8, ELSET=E2\n"
+                    "2, 9, 10, 11, 12, 13, 14, 15, 16\n*ELSET, ELSET=E\nE1, E2\n" MAT
+                    "*SURFACE, NAME=SA\nE1, S2\n*SURFACE, NAME=SB\nE2, S1\n*TIE, NAME=T\nSB, SA\n");
+    cr_assert_eq(fe_mesh_read_inp(path, &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    rc1 = fe_dofmap_build(m, NULL, 0, &a, &e);
+    sq_error_format(&e, m1, sizeof m1);
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_prepare_ties(m, &e), SQ_OK);
+    rc2 = fe_dofmap_build(m, NULL, 0, &b, &e);
+    sq_error_format(&e, m2, sizeof m2);
+    cr_expect(rc1 < 0 && rc2 < 0, "the far tie accepted (%d, %d)", rc1, rc2);
+    cr_expect(strstr(m1, "*TIE T: no slave node of SB lies within 0.05 of SA") != NULL, "%s", m1);
+    cr_expect_str_eq(m1, m2);
+    fe_dofmap_free(&a);
+    fe_dofmap_free(&b);
+    fe_mesh_free(&m);
+}
