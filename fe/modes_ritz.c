@@ -2,8 +2,11 @@
  * whose contact and joint stiffness moved a little): Rayleigh-Ritz on
  * V = [Phi0, (K - sigma M)^-1 M Phi0], the earlier modes with the guards above their band and one
  * block inverse-iteration step from them (one multi-column solve through the factor, BLAS-3, where
- * Lanczos streams the factor once per vector; the sparse products a block at a time, the
- * residuals from the Rayleigh-Ritz products), repeated from the lowest Ritz vectors. Accepted
+ * Lanczos streams the factor once per vector; the sparse products a block at a time), repeated
+ * from the lowest Ritz vectors. A step needs one product with M and none with K: the Ritz vectors
+ * carry their M X and K X, and K Y = M X + sigma M Y for Y = (K - sigma M)^-1 M X, so V^T K V and
+ * the new K X come from the Gram products; the accepted modes' residuals are computed once more
+ * with K and M themselves (the identity holds only as exactly as the solve). Accepted
  * only when every mode's residual ||K x - w^2 M x|| / ||K x|| is at most tol and, with
  * count_check, Sylvester's inertia of K - w_c^2 M at the top of the band counts exactly the modes
  * found below it (no mode of the band outside the span); else the caller solves afresh -- refused
@@ -69,21 +72,36 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
     sq_progress_report(prog, "real modes: factorisation of K - sigma M (CHOLMOD)", 0.0);
     if ((rc = fe_chol_factor(sys->K, sys->M, sigma, &F, NULL, err)) != SQ_OK) goto done;
     memcpy(A, prev->phi, (size_t)n * (size_t)b0 * sizeof *A);
+    /* the earlier modes' M X and K X; later steps carry them along with their Ritz vectors */
+    if ((rc = fe_csc_symm(sys->M, b, A, B, err)) != SQ_OK) goto done;
+    if ((rc = fe_csc_symm(sys->K, b, A, C, err)) != SQ_OK) goto done;
     for (iter = 1; iter <= FE_RITZ_MAX_STEPS; iter++) { /* until every mode's residual passes */
-        double wmax = 0;
+        double wmax = 0, *t;
         k = 2 * b;
         snprintf(msg, sizeof msg, "real modes: subspace step %d: %d-column solve", iter, b);
         sq_progress_report(prog, msg, 0.0);
-        /* V = [X, (K - sigma M)^-1 M X] in A, M V in B; X the b lowest vectors so far */
-        if ((rc = fe_csc_symm(sys->M, b, A, B, err)) != SQ_OK) goto done;
+        /* V = [X, Y] in A, Y = (K - sigma M)^-1 M X; M V in B; K V in C, K Y = M X + sigma M Y */
         memcpy(A + (size_t)b * (size_t)n, B, (size_t)n * (size_t)b * sizeof *A);
         if ((rc = fe_chol_solve(F, A + (size_t)b * (size_t)n, b, err)) != SQ_OK) goto done;
         if ((rc = fe_csc_symm(sys->M, b, A + (size_t)b * (size_t)n, B + (size_t)b * (size_t)n, err)) != SQ_OK) goto done;
-        /* M-orthonormal W = V S Q D^-1/2 of (S V^T M V S) = Q D Q^T, S the columns' M-norms' inverse
+        for (q = 0; q < (fe_int)b * n; q++) C[(size_t)b * (size_t)n + (size_t)q] = B[q] + sigma * B[(size_t)b * (size_t)n + (size_t)q];
+        /* M-orthonormal coefficients T of (S V^T M V S) = Q D Q^T, S the columns' M-norms' inverse
          * (a step's are 1 / (w^2 - sigma) long), without the directions below 1e-12 of the largest
-         * (what a step added nothing new to) */
+         * (what a step added nothing new to): W = V T */
         sq_progress_report(prog, "real modes: Rayleigh-Ritz", 0.0);
         sq_gemm(1, k, k, (int)n, 1.0, A, (int)n, B, (int)n, 0.0, G, k);
+        /* V^T K V from the same products: X^T K X, and X^T K Y = X^T M X + sigma X^T M Y,
+         * Y^T K Y = Y^T M X + sigma Y^T M Y */
+        sq_gemm(1, b, b, (int)n, 1.0, A, (int)n, C, (int)n, 0.0, Kr, k);
+        for (j = b; j < k; j++) /* the Y columns, then the Y rows of the X columns by symmetry */
+            for (i = 0; i < k; i++)
+                Kr[(size_t)j * (size_t)k + (size_t)i] = G[(size_t)(j - b) * (size_t)k + (size_t)i] + sigma * G[(size_t)j * (size_t)k + (size_t)i];
+        for (j = 0; j < b; j++)
+            for (i = b; i < k; i++) Kr[(size_t)j * (size_t)k + (size_t)i] = Kr[(size_t)i * (size_t)k + (size_t)j];
+        for (i = 0; i < k; i++) /* symmetric to round-off: its mean */
+            for (j = i + 1; j < k; j++)
+                Kr[(size_t)i * (size_t)k + (size_t)j] = Kr[(size_t)j * (size_t)k + (size_t)i] =
+                    0.5 * (Kr[(size_t)i * (size_t)k + (size_t)j] + Kr[(size_t)j * (size_t)k + (size_t)i]);
         for (j = 0; j < k; j++) sc[j] = G[(size_t)j * (size_t)k + (size_t)j] > 0 ? 1 / sqrt(G[(size_t)j * (size_t)k + (size_t)j]) : 0;
         for (j = 0; j < k; j++)
             for (i = 0; i < k; i++) G[(size_t)j * (size_t)k + (size_t)i] *= sc[i] * sc[j];
@@ -95,25 +113,30 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
                 T[(size_t)r * (size_t)k + (size_t)i] = sc[i] * G[(size_t)i * (size_t)k + (size_t)j] / sqrt(w[j]);
             r++;
         }
-        sq_gemm(0, (int)n, r, k, 1.0, A, (int)n, T, k, 0.0, C, (int)n); /* W */
-        sq_gemm(0, (int)n, r, k, 1.0, B, (int)n, T, k, 0.0, D, (int)n); /* M W */
-        if ((rc = fe_csc_symm(sys->K, r, C, A, err)) != SQ_OK) goto done; /* K W */
-        sq_gemm(1, r, r, (int)n, 1.0, C, (int)n, A, (int)n, 0.0, Kr, r);
-        for (i = 0; i < r; i++) /* symmetric to round-off: its mean */
+        /* the projected stiffness T^T (V^T K V) T, its eigenvectors Z; the Ritz vectors V T Z */
+        sq_gemm(0, k, r, k, 1.0, Kr, k, T, k, 0.0, Y, k);
+        sq_gemm(1, r, r, k, 1.0, T, k, Y, k, 0.0, G, r);
+        for (i = 0; i < r; i++)
             for (j = i + 1; j < r; j++)
-                Kr[(size_t)i * (size_t)r + (size_t)j] = Kr[(size_t)j * (size_t)r + (size_t)i] =
-                    0.5 * (Kr[(size_t)i * (size_t)r + (size_t)j] + Kr[(size_t)j * (size_t)r + (size_t)i]);
-        if ((rc = sq_dense_sym_eig(r, Kr, th, 1, err)) != SQ_OK) goto done;
+                G[(size_t)i * (size_t)r + (size_t)j] = G[(size_t)j * (size_t)r + (size_t)i] =
+                    0.5 * (G[(size_t)i * (size_t)r + (size_t)j] + G[(size_t)j * (size_t)r + (size_t)i]);
+        if ((rc = sq_dense_sym_eig(r, G, th, 1, err)) != SQ_OK) goto done;
         for (j = 0; j < r; j++) /* column-major: vector j */
-            for (i = 0; i < r; i++) Y[(size_t)j * (size_t)r + (size_t)i] = Kr[(size_t)i * (size_t)r + (size_t)j];
-        sq_gemm(0, (int)n, r, r, 1.0, C, (int)n, Y, r, 0.0, B, (int)n); /* X */
-        sq_gemm(0, (int)n, r, r, 1.0, A, (int)n, Y, r, 0.0, C, (int)n); /* K X */
-        sq_gemm(0, (int)n, r, r, 1.0, D, (int)n, Y, r, 0.0, A, (int)n); /* M X */
+            for (i = 0; i < r; i++) Kr[(size_t)j * (size_t)r + (size_t)i] = G[(size_t)i * (size_t)r + (size_t)j];
+        sq_gemm(0, k, r, r, 1.0, T, k, Kr, r, 0.0, Y, k); /* coefficients of the Ritz vectors in V */
+        sq_gemm(0, (int)n, r, k, 1.0, A, (int)n, Y, k, 0.0, D, (int)n); /* X */
+        sq_gemm(0, (int)n, r, k, 1.0, B, (int)n, Y, k, 0.0, A, (int)n); /* M X */
+        sq_gemm(0, (int)n, r, k, 1.0, C, (int)n, Y, k, 0.0, B, (int)n); /* K X */
+        t = A; /* the blocks turn: X in A, M X in B, K X in C */
+        A = D;
+        D = C;
+        C = B;
+        B = t;
         /* the band's modes, ascending, at most count, with their residuals; then the vectors above
          * the band (guards) up to bmax in all */
         for (j = 0, m = 0, g = 0, worst = 0; j < r; j++) {
             const double lam = th[j], f = lam > 0 ? sqrt(lam) / (2 * SQ_PI) : 0;
-            const double *kx = C + (size_t)j * (size_t)n, *mx = A + (size_t)j * (size_t)n;
+            const double *kx = C + (size_t)j * (size_t)n, *mx = B + (size_t)j * (size_t)n;
             double nr = 0, nk = 0;
             int above = (o->f_max_hz > 0 && f > o->f_max_hz) || m == o->count, slot;
             if (f < o->f_min_hz) continue;
@@ -128,7 +151,7 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
             out->freq_hz[slot] = f;
             out->residual[slot] = nk > 0 ? sqrt(nr / nk) : sqrt(nr);
             if (slot < kmax && slot < nkeep)
-                memcpy(out->phi + (size_t)slot * (size_t)n, B + (size_t)j * (size_t)n, (size_t)n * sizeof *out->phi);
+                memcpy(out->phi + (size_t)slot * (size_t)n, A + (size_t)j * (size_t)n, (size_t)n * sizeof *out->phi);
             if (above) {
                 g++;
             } else {
@@ -151,8 +174,24 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
             }
         }
         prev_worst = worst;
-        b = r < bmax ? r : bmax; /* the next step from the lowest Ritz vectors, with guards above */
-        memcpy(A, B, (size_t)n * (size_t)b * sizeof *A);
+        b = r < bmax ? r : bmax; /* the next step from the lowest Ritz vectors, with guards above, and their
+                                  * M X and K X: the blocks' first columns */
+    }
+    if (m > 0 && worst <= tol) { /* the residuals of the modes kept with K and M themselves (the steps' K X is
+                                  * M X + sigma M Y: as exact as the solve) */
+        int nk = m + g < kmax && m + g < nkeep ? m + g : (kmax < nkeep ? kmax : nkeep);
+        if ((rc = fe_csc_symm(sys->K, nk, out->phi, D, err)) != SQ_OK) goto done;
+        if ((rc = fe_csc_symm(sys->M, nk, out->phi, C, err)) != SQ_OK) goto done;
+        for (j = 0, worst = 0; j < nk; j++) {
+            const double *kx = D + (size_t)j * (size_t)n, *mx = C + (size_t)j * (size_t)n, lam = out->omega2[j];
+            double nr = 0, nkx = 0;
+            for (q = 0; q < n; q++) {
+                nr += (kx[q] - lam * mx[q]) * (kx[q] - lam * mx[q]);
+                nkx += kx[q] * kx[q];
+            }
+            out->residual[j] = nkx > 0 ? sqrt(nr / nkx) : sqrt(nr);
+            if (j < m) worst = fmax(worst, out->residual[j]);
+        }
     }
     out->n = m;
     out->nguard = g;
