@@ -34,7 +34,7 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
     double sigma = -pow(2 * SQ_PI * (o->shift_hz > 0 ? o->shift_hz : 1.0), 2), *A = NULL, *B = NULL, *C = NULL;
     double *D = NULL, *G = NULL, *w = NULL, *T = NULL, *Kr = NULL, *th = NULL, *Y = NULL, *sc = NULL, worst = 0, prev_worst = 0;
     fe_chol *F = NULL;
-    int rc = SQ_OK, i, j, r = 0, m = 0, g = 0, iter, b = b0, k, nkeep;
+    int rc = SQ_OK, i, j, r = 0, m = 0, g = 0, iter, b = b0, k, nkeep, nx = 0;
     fe_int q;
     char msg[200];
     memset(out, 0, sizeof *out);
@@ -123,10 +123,15 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
         if ((rc = sq_dense_sym_eig(r, G, th, 1, err)) != SQ_OK) goto done;
         for (j = 0; j < r; j++) /* column-major: vector j */
             for (i = 0; i < r; i++) Kr[(size_t)j * (size_t)r + (size_t)i] = G[(size_t)i * (size_t)r + (size_t)j];
-        sq_gemm(0, k, r, r, 1.0, T, k, Kr, r, 0.0, Y, k); /* coefficients of the Ritz vectors in V */
-        sq_gemm(0, (int)n, r, k, 1.0, A, (int)n, Y, k, 0.0, D, (int)n); /* X */
-        sq_gemm(0, (int)n, r, k, 1.0, B, (int)n, Y, k, 0.0, A, (int)n); /* M X */
-        sq_gemm(0, (int)n, r, k, 1.0, C, (int)n, Y, k, 0.0, B, (int)n); /* K X */
+        /* the Ritz vectors the band, its guards and the next step use (ascending: those below the
+         * band, then at most max(count, bmax)); the rest of the span is not formed */
+        for (j = 0, nx = 0; j < r; j++) nx += th[j] <= 0 || sqrt(th[j]) / (2 * SQ_PI) < o->f_min_hz;
+        nx += o->count > bmax ? o->count : bmax;
+        if (nx > r) nx = r;
+        sq_gemm(0, k, nx, r, 1.0, T, k, Kr, r, 0.0, Y, k); /* coefficients of the Ritz vectors in V */
+        sq_gemm(0, (int)n, nx, k, 1.0, A, (int)n, Y, k, 0.0, D, (int)n); /* X */
+        sq_gemm(0, (int)n, nx, k, 1.0, B, (int)n, Y, k, 0.0, A, (int)n); /* M X */
+        sq_gemm(0, (int)n, nx, k, 1.0, C, (int)n, Y, k, 0.0, B, (int)n); /* K X */
         t = A; /* the blocks turn: X in A, M X in B, K X in C */
         A = D;
         D = C;
@@ -134,7 +139,7 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
         B = t;
         /* the band's modes, ascending, at most count, with their residuals; then the vectors above
          * the band (guards) up to bmax in all */
-        for (j = 0, m = 0, g = 0, worst = 0; j < r; j++) {
+        for (j = 0, m = 0, g = 0, worst = 0; j < nx; j++) {
             const double lam = th[j], f = lam > 0 ? sqrt(lam) / (2 * SQ_PI) : 0;
             const double *kx = C + (size_t)j * (size_t)n, *mx = B + (size_t)j * (size_t)n;
             double nr = 0, nk = 0;
@@ -174,7 +179,7 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
             }
         }
         prev_worst = worst;
-        b = r < bmax ? r : bmax; /* the next step from the lowest Ritz vectors, with guards above, and their
+        b = nx < bmax ? nx : bmax; /* the next step from the lowest Ritz vectors, with guards above, and their
                                   * M X and K X: the blocks' first columns */
     }
     if (m > 0 && worst <= tol) { /* the residuals of the modes kept with K and M themselves (the steps' K X is
