@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "helpers.h"
 #include "mbd_helpers.h"
+#include "fe_helpers.h"
 #include "core/sq.h"
 
 #include <criterion/criterion.h>
@@ -125,4 +126,40 @@ long th_alloc_sweep(const char *what, int (*fn)(const void *ctx, struct sq_error
     cr_expect(k >= 2, "%s: no allocation failed before it succeeded", what);
     cr_log_info("%s: succeeded after %ld failure points", what, k - 1);
     return k - 1;
+}
+
+void th_slope_sums(const fe_cea_study *s, const fe_cea_run *r, double sum[3], int *npairs)
+{
+    fe_contact_pair *act = malloc((size_t)(r->cs.np ? r->cs.np : 1) * sizeof *act);
+    fe_cea_mode *cm = malloc(2 * (size_t)(r->modes.n ? r->modes.n : 1) * sizeof *cm);
+    fe_cea_opts co = s->cea;
+    sq_error e;
+    char msg[1024];
+    int q, na = 0, v, nc = 0;
+    cr_assert(act && cm);
+    sq_error_clear(&e);
+    co.cstruct = NULL; /* real state matrix: its roots in conjugate pairs (a complex stiffness pairs them not) */
+    co.cvisc = r->cvisc;
+    co.gyro = NULL;
+    for (v = 0; v < 3; v++) {
+        na = 0;
+        for (q = 0; q < r->cs.np; q++)
+            if (r->contact.active[q]) {
+                act[na] = r->cs.pairs[q];
+                act[na].kn = r->contact.kn[q];
+                act[na].N0 = r->contact.force[q];
+                act[na].dmu_dv = -0.5 * v; /* s/m: 0, -0.5, -1 */
+                na++;
+            }
+        cr_assert_eq(fe_cea_solve(&r->modes, r->dofs, act, na, 0.3, &co, cm, &nc, &e), SQ_OK, "%s",
+                     sq_error_format(&e, msg, sizeof msg));
+        /* every root a lightly damped pair (fe_cea_solve keeps the positive frequency): the sum over
+         * the 2m states is twice the kept roots' */
+        cr_assert_eq(nc, r->modes.n, "%d pairs of %d modes", nc, r->modes.n);
+        sum[v] = 0;
+        for (q = 0; q < nc; q++) sum[v] += 2 * cm[q].real_per_s;
+    }
+    *npairs = na;
+    free(act);
+    free(cm);
 }

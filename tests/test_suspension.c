@@ -9,6 +9,7 @@
 
 #include "bridge/br.h"
 #include "fe/fe_study.h"
+#include "fe_helpers.h"
 #include "helpers.h"
 #include "mbd_helpers.h"
 
@@ -203,10 +204,14 @@ Test(suspension, the_coupled_corner_against_the_kc_wheel_centre_rates, .timeout 
 
 /* A case read back from its bridge file (as squeal run does) couples the corner as the case it
  * was written from: the knuckle's rotation is fitted again from the points (the file has none;
- * coupling with it unset left every spring zero and the corner free: caught on the draft corner). */
-Test(suspension, a_case_read_back_couples_the_corner_as_written, .timeout = 300)
+ * coupling with it unset left every spring zero and the corner free: caught on the draft corner).
+ * On that coupled corner (issue 14's third bullet) a falling friction curve raises the real parts:
+ * their sum over the 2m roots rises by exactly -tr(c_f), linear in the slope, as on the held corner
+ * with its wheel (wheel/the_corner_with_its_wheel). */
+Test(suspension, a_case_read_back_couples_the_corner_as_written, .timeout = 600)
 {
-    static const char *const sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.modes=12"};
+    static const char *const sets[] = {"mesh.inp=../data/meshes/corner_coarse.inp", "cea.modes=12", "cea.mu=[0.3]",
+                                       "cea.sensitivities=false", "cea.track_modes=false", "output.vtu_modes=0"};
     mbd_config c = th_vehicle_load(NULL, 0);
     mbd_links L;
     mbd_axle_input in;
@@ -232,9 +237,9 @@ Test(suspension, a_case_read_back_couples_the_corner_as_written, .timeout = 300)
     snprintf(path, sizeof path, "%s/steered.bridge", th_tmpdir("coupled_back", dbuf));
     cr_assert_eq(br_write(path, bc, 1, &e), SQ_OK);
     cr_assert_eq(br_read(path, &back, &n, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
-    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 2, &s1, &e), SQ_OK, "%s",
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 6, &s1, &e), SQ_OK, "%s",
                  sq_error_format(&e, msg, sizeof msg));
-    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 2, &s2, &e), SQ_OK, "%s",
+    cr_assert_eq(fe_cea_study_load("vehicle_configs/corner_compact_ehps.yaml", sets, 6, &s2, &e), SQ_OK, "%s",
                  sq_error_format(&e, msg, sizeof msg));
     cr_assert_eq(br_apply_to_corner(bc, 1, "steered", &s1, &e), SQ_OK);
     cr_assert_eq(br_couple_corner(bc, &L, 1, "steered", &s1, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
@@ -258,6 +263,22 @@ Test(suspension, a_case_read_back_couples_the_corner_as_written, .timeout = 300)
         for (k = 0; k < 9; k++)
             cr_expect(fabs(s1.conn[i].M[k] - s2.conn[i].M[k]) <= 1e-9 * s1.conn[i].M[0], "%s M[%d]: %g against %g",
                       s1.conn[i].coupling, k, s2.conn[i].M[k], s1.conn[i].M[k]);
+    }
+    { /* the friction slope on the coupled corner */
+        static fe_cea_run r;
+        double sum[3];
+        int na = 0;
+        cr_assert_eq(fe_cea_study_run(&s1, &r, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+        cr_assert_gt(r.modes.n, 0);
+        cr_expect(r.modes.freq_hz[0] < 30, "the coupled corner's lowest mode %.2f Hz: not on its links", r.modes.freq_hz[0]);
+        th_slope_sums(&s1, &r, sum, &na);
+        cr_log_info("coupled corner: the real parts' sum over the %d states %.10g, %.10g, %.10g 1/s at dmu/dv 0, -0.5, -1 s/m "
+                    "(%d pairs; lowest mode %.2f Hz)", 2 * r.modes.n, sum[0], sum[1], sum[2], na, r.modes.freq_hz[0]);
+        cr_expect(na > 0 && sum[1] > sum[0], "a falling friction curve does not raise the real parts' sum: %.10g against %.10g",
+                  sum[1], sum[0]);
+        cr_expect(fabs((sum[2] - sum[0]) - 2 * (sum[1] - sum[0])) < 1e-9 * fabs(sum[2] - sum[0]) + 1e-9 * fabs(sum[0]),
+                  "not linear in the slope: %.12g, %.12g", sum[2] - sum[0], sum[1] - sum[0]);
+        fe_cea_run_free(&r);
     }
     fe_cea_study_free(&s1);
     fe_cea_study_free(&s2);

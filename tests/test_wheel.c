@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "fe/fe.h"
+#include "fe_helpers.h"
 #include "helpers.h"
 
 #define ZC 0.290     /* the wheel axis' height (rim.geo, corner.geo) */
@@ -465,40 +466,14 @@ Test(wheel, the_corner_with_its_wheel, .timeout = 900)
        * damping c_f = dmu/dv N0 a a^T goes into the state matrix [[0, I], [-K, -C]], whose trace,
        * the sum of all 2m eigenvalues, is -tr(C): a negative slope raises the real parts' sum by
        * exactly -tr(c_f) > 0, linear in the slope (twice the slope, twice the rise; to 1e-9) */
-        fe_contact_pair *act = malloc((size_t)r1.cs.np * sizeof *act);
-        fe_cea_mode *cm = malloc(2 * (size_t)r1.modes.n * sizeof *cm);
-        fe_cea_opts co = s1.cea;
         double sum[3];
-        int q, na = 0, v, nc = 0;
-        cr_assert(act && cm);
-        co.cstruct = NULL; /* real state matrix: its roots in conjugate pairs (a complex stiffness pairs them not) */
-        co.cvisc = r1.cvisc;
-        co.gyro = NULL;
-        for (v = 0; v < 3; v++) {
-            na = 0;
-            for (q = 0; q < r1.cs.np; q++)
-                if (r1.contact.active[q]) {
-                    act[na] = r1.cs.pairs[q];
-                    act[na].kn = r1.contact.kn[q];
-                    act[na].N0 = r1.contact.force[q];
-                    act[na].dmu_dv = -0.5 * v; /* s/m: 0, -0.5, -1 */
-                    na++;
-                }
-            cr_assert_eq(fe_cea_solve(&r1.modes, r1.dofs, act, na, 0.3, &co, cm, &nc, &e), SQ_OK, "%s",
-                         sq_error_format(&e, msg, sizeof msg));
-            /* every root a lightly damped pair (fe_cea_solve keeps the positive frequency): the sum over
-             * the 2m states is twice the kept roots' */
-            cr_assert_eq(nc, r1.modes.n, "%d pairs of %d modes", nc, r1.modes.n);
-            sum[v] = 0;
-            for (q = 0; q < nc; q++) sum[v] += 2 * cm[q].real_per_s;
-        }
-        cr_log_info("the real parts' sum over the %d states: %.10g, %.10g, %.10g 1/s at dmu/dv 0, -0.5, -1 s/m (%d pairs)", 2 * nc,
-                    sum[0], sum[1], sum[2], na);
-        cr_expect(sum[1] > sum[0], "a falling friction curve lowers the real parts' sum: %.10g against %.10g", sum[1], sum[0]);
+        int na = 0;
+        th_slope_sums(&s1, &r1, sum, &na);
+        cr_log_info("the real parts' sum over the %d states: %.10g, %.10g, %.10g 1/s at dmu/dv 0, -0.5, -1 s/m (%d pairs)",
+                    2 * r1.modes.n, sum[0], sum[1], sum[2], na);
+        cr_expect(sum[1] > sum[0], "a falling friction curve does not raise the real parts' sum: %.10g against %.10g", sum[1], sum[0]);
         cr_expect(fabs((sum[2] - sum[0]) - 2 * (sum[1] - sum[0])) < 1e-9 * fabs(sum[2] - sum[0]) + 1e-9 * fabs(sum[0]),
                   "not linear in the slope: %.12g, %.12g", sum[2] - sum[0], sum[1] - sum[0]);
-        free(act);
-        free(cm);
     }
     cr_expect(r1.dof > r0.dof, "the wheel adds DOFs (%lld against %lld)", (long long)r1.dof, (long long)r0.dof);
     fe_cea_run_free(&r0);
