@@ -20,6 +20,18 @@
 
 #define FE_RITZ_MAX_STEPS 8 /* subspace-iteration steps before the caller solves afresh */
 
+/* ||k - lam m|| / ||k|| (||k - lam m|| where k = 0): a mode's residual from its K x and M x */
+static double residual(fe_int n, const double *kx, const double *mx, double lam)
+{
+    double nr = 0, nk = 0;
+    fe_int q;
+    for (q = 0; q < n; q++) {
+        nr += (kx[q] - lam * mx[q]) * (kx[q] - lam * mx[q]);
+        nk += kx[q] * kx[q];
+    }
+    return nk > 0 ? sqrt(nr / nk) : sqrt(nr);
+}
+
 static int nomem(sq_error *err)
 {
     return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
@@ -141,20 +153,14 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
          * the band (guards) up to bmax in all */
         for (j = 0, m = 0, g = 0, worst = 0; j < nx; j++) {
             const double lam = th[j], f = lam > 0 ? sqrt(lam) / (2 * SQ_PI) : 0;
-            const double *kx = C + (size_t)j * (size_t)n, *mx = B + (size_t)j * (size_t)n;
-            double nr = 0, nk = 0;
             int above = (o->f_max_hz > 0 && f > o->f_max_hz) || m == o->count, slot;
             if (f < o->f_min_hz) continue;
             if (above && m + g >= bmax) break;
-            for (q = 0; q < n; q++) {
-                nr += (kx[q] - lam * mx[q]) * (kx[q] - lam * mx[q]);
-                nk += kx[q] * kx[q];
-            }
             slot = m + g;
             if (!above && g > 0) break; /* a mode of the band above a guard: not expected (ascending) */
             out->omega2[slot] = lam;
             out->freq_hz[slot] = f;
-            out->residual[slot] = nk > 0 ? sqrt(nr / nk) : sqrt(nr);
+            out->residual[slot] = residual(n, C + (size_t)j * (size_t)n, B + (size_t)j * (size_t)n, lam);
             if (slot < kmax && slot < nkeep)
                 memcpy(out->phi + (size_t)slot * (size_t)n, A + (size_t)j * (size_t)n, (size_t)n * sizeof *out->phi);
             if (above) {
@@ -188,13 +194,7 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
         if ((rc = fe_csc_symm(sys->K, nk, out->phi, D, err)) != SQ_OK) goto done;
         if ((rc = fe_csc_symm(sys->M, nk, out->phi, C, err)) != SQ_OK) goto done;
         for (j = 0, worst = 0; j < nk; j++) {
-            const double *kx = D + (size_t)j * (size_t)n, *mx = C + (size_t)j * (size_t)n, lam = out->omega2[j];
-            double nr = 0, nkx = 0;
-            for (q = 0; q < n; q++) {
-                nr += (kx[q] - lam * mx[q]) * (kx[q] - lam * mx[q]);
-                nkx += kx[q] * kx[q];
-            }
-            out->residual[j] = nkx > 0 ? sqrt(nr / nkx) : sqrt(nr);
+            out->residual[j] = residual(n, D + (size_t)j * (size_t)n, C + (size_t)j * (size_t)n, out->omega2[j]);
             if (j < m) worst = fmax(worst, out->residual[j]);
         }
     }
