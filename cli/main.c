@@ -28,7 +28,7 @@ static const cli_command commands[] = {
      "  --set, --quiet        as for every command\n\n"
      "Example: squeal vehicle vehicle_configs/compact_ehps.yaml --case right_480",
      cmd_vehicle, NULL, 1},
-    {"modes", "Real modes of an Abaqus-style .inp model (CHOLMOD + ARPACK shift-invert Lanczos).",
+    {"modes", "Real modes of an Abaqus-style .inp model (CHOLMOD + block shift-invert Lanczos, or ARPACK).",
      "CONFIG.yaml [--set key.path=VALUE]... [--out DIR] [--json] [--quiet]",
      "CONFIG gives mesh.inp (relative to the config), mesh.units (SI or mm-N-t-s), modes.count,\n"
      "modes.f_max_hz and extra boundary conditions. Prints each mode's frequency and residual\n"

@@ -288,7 +288,8 @@ int fe_csc_symm(const fe_csc *a, int nc, const double *X, double *Y, sq_error *e
 {
     const fe_int n = a->n;
     enum { CH = 64 }; /* columns a pass: a row of the chunk stays in cache */
-    double *xr = sq_malloc((size_t)(n ? n : 1) * CH * sizeof *xr), *yr = sq_malloc((size_t)(n ? n : 1) * CH * sizeof *yr);
+    const size_t wmax = nc < CH ? (size_t)(nc > 0 ? nc : 1) : CH; /* the panels as wide as the columns asked */
+    double *xr = sq_malloc((size_t)(n ? n : 1) * wmax * sizeof *xr), *yr = sq_malloc((size_t)(n ? n : 1) * wmax * sizeof *yr);
     int c0, c, w;
     fe_int j, k, q;
     if (!xr || !yr) {

@@ -137,8 +137,13 @@ static const sq_key keys[] = {
      "a sweep's case that starts from its basis case (pipeline.reuse) takes the real modes by subspace iteration "
      "from the basis' modes when every mode's relative residual ||K x - w^2 M x|| / ||K x|| is at most this (else "
      "Lanczos afresh; 0: always Lanczos)"},
+    {"cea.modes_method", SQ_T_ENUM, "", 0, 0, 0, C(modes.method), 0, 0, 0, "block", (const char *const[]){"block", "arpack", NULL}, NULL,
+     "the real modes' eigensolver: block (block shift-invert Lanczos with thick restarts, cea.modes_block columns "
+     "solved together) or arpack (ARPACK's single-vector shift-invert Lanczos)"},
+    {"cea.modes_block", SQ_T_INT, "-", 1, 64, 0, C(modes.block), 0, 0, 0, "16", NULL, NULL,
+     "block Lanczos: the columns solved through the factor together"},
     {"cea.arpack_max_restarts", SQ_T_INT, "-", 1, 100000, 0, C(modes.max_restarts), 0, 0, 0, "1000", NULL, NULL,
-     "ARPACK's implicit restarts at most (fewer modes converged: a warning in the results)"},
+     "the eigensolver's restarts at most (ARPACK's implicit, block Lanczos' thick; fewer modes converged: a warning in the results)"},
     {"damping.rayleigh_alpha_per_s", SQ_T_NUM, "1/s", 0, 1e6, 0, C(cea.rayleigh_alpha), 0, 0, 0, "0", NULL, NULL, "C = alpha M + beta K"},
     {"damping.rayleigh_beta_s", SQ_T_NUM, "s", 0, 1, 0, C(cea.rayleigh_beta), 0, 0, 0, "0", NULL, NULL, ""},
     {"damping.modal_ratio", SQ_T_NUM, "-", 0, 1, 0, C(cea.modal_zeta), 0, 0, 0, "0", NULL, NULL, "added modal damping ratio"},

@@ -328,7 +328,9 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
         }
     }
     if (out->modes_method != 1) {
-        sq_progress_report(prog, "real modes of the pressed system (ARPACK)", 0.0);
+        sq_progress_report(prog, s->modes.method == FE_MODES_METHOD_ARPACK ? "real modes of the pressed system (ARPACK)"
+                                                                            : "real modes of the pressed system (block Lanczos)",
+                           0.0);
         rc = s->sensitivities ? fe_modes_solve_keep(&out->contact.sys, &s->modes, &out->modes, &out->sens_F,
                                                     &out->sens_sigma, prog, err)
                               : fe_modes_solve(&out->contact.sys, &s->modes, &out->modes, prog, err);
@@ -336,9 +338,10 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
     }
     if (rc == SQ_WARN_NOT_CONVERGED)
         sq_warn(&out->warn, rc, "real modes",
-                "ARPACK converged %d of the %d modes asked within cea.arpack_max_restarts = %d: the basis "
+                "%s converged %d of the %d modes asked within cea.arpack_max_restarts = %d: the basis "
                 "may miss modes (raise cea.arpack_max_restarts or lower cea.modes)",
-                out->modes.converged, out->modes.requested, s->modes.max_restarts);
+                s->modes.method == FE_MODES_METHOD_ARPACK ? "ARPACK" : "block Lanczos", out->modes.converged,
+                out->modes.requested, s->modes.max_restarts);
     if (out->modes.count_hz > 0 && out->modes.count_inertia != out->modes.count_found)
         sq_warn(&out->warn, SQ_WARN_CHECK, "real modes",
                 "the Sturm count of K - w^2 M finds %ld modes below %.1f Hz, the basis holds %ld: %s", out->modes.count_inertia,

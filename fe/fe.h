@@ -393,7 +393,13 @@ typedef struct fe_modes_opts {
     int max_restarts;     /* ARPACK's implicit restarts at most (0: 1000) */
     double max_memory_gb; /* the Lanczos arrays' budget (0: half of this machine's memory) */
     int count_check;      /* prove the band complete by a Sturm count (fe_chol_inertia) */
+    int method;           /* FE_MODES_METHOD_BLOCK (block Lanczos, fe/modes_block.c) or _ARPACK */
+    int block;            /* block Lanczos: columns solved together (0: FE_MODES_BLOCK) */
 } fe_modes_opts;
+enum { FE_MODES_METHOD_BLOCK = 0, FE_MODES_METHOD_ARPACK = 1 };
+#define FE_MODES_BLOCK 16      /* block Lanczos: columns a block */
+#define FE_MODES_BLOCK_SPREAD 1e4 /* block Lanczos: ARPACK instead where the first Ritz values of OP spread wider */
+#define FE_MODES_BLOCK_TOL 1e-12 /* block Lanczos: a Ritz pair converged at |OP x - theta x|_M <= tol theta */
 
 void fe_modes_opts_defaults(fe_modes_opts *o);
 
@@ -410,6 +416,8 @@ typedef struct fe_modes {
     double count_hz;
     long count_inertia, count_found;
     int ritz_steps;       /* fe_modes_ritz: the subspace-iteration steps taken (0: Lanczos) */
+    int restarts;         /* block Lanczos: the thick restarts taken */
+    int fallback;         /* block Lanczos stalled, ARPACK solved instead (fe_modes_solve) */
     int nguard;           /* vectors above the band kept after the n modes (phi, omega2, freq_hz
                            * [n .. n + nguard)): a nearby model's subspace iteration starts from them too */
 } fe_modes;

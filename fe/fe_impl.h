@@ -74,4 +74,14 @@ int fe_cea_sens_mu(const struct fe_cea_study *s, struct fe_cea_run *out, int i, 
                    const double complex *q, const double complex *ql, const double complex *den,
                    const struct fe_contact_pair *act, int na, double mu, const struct fe_cea_opts *o, sq_error *err);
 
+/* Block Lanczos with thick restarts (fe/modes_block.c) on F = K - sigma M: the nev largest
+ * eigenvalues theta of OP = F^-1 M converged to |OP x - theta x|_M <= tol theta (at most
+ * max_restarts restarts) into theta[nev] and their M-orthonormal vectors into X (n x nev), *nconv
+ * of them; blocks of b columns (1..64), a basis of m >= nev + 2 b vectors. *stalled 1 (and
+ * *nconv 0) where the estimates stopped falling short of tol, 2 where modes lie at the shift (theta > 0.1
+ * / -sigma, sigma < 0) and the first Ritz values spread over more than FE_MODES_BLOCK_SPREAD: solve otherwise. */
+int fe_modes_block_lanczos(const fe_csc *M, fe_chol *F, double sigma, int nev, int b, int m, double tol, int max_restarts,
+                           double *theta, double *X, int *nconv, int *restarts, int *stalled,
+                           const sq_progress *prog, sq_error *err);
+
 #endif

@@ -2,6 +2,7 @@
  * on a CHOLMOD factorisation of K - sigma M; mass-normalised shapes and residuals. The only file
  * that includes ARPACK. */
 #include "fe.h"
+#include "fe_impl.h"
 
 #include <arpack/arpack.h>
 #include <math.h>
@@ -19,6 +20,8 @@ void fe_modes_opts_defaults(fe_modes_opts *o)
     o->tol = 0;
     o->max_restarts = 0;
     o->max_memory_gb = 0;
+    o->method = FE_MODES_METHOD_BLOCK;
+    o->block = 0;
 }
 
 /* Half of the machine's memory, bytes (8 GiB when it cannot be read). */
@@ -109,69 +112,27 @@ int fe_modes_solve(const fe_system *sys, const fe_modes_opts *o, fe_modes *out,
     return fe_modes_solve_keep(sys, o, out, NULL, NULL, prog, err);
 }
 
-int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *out, fe_chol **factor,
-                        double *sigma_out, const sq_progress *prog, sq_error *err)
+/* ARPACK's shift-invert Lanczos (dsaupd / dseupd, mode 3) on the factor F of K - sigma M: the
+ * converged eigenvalues w^2 into d[nev], their M-normalised vectors into z (n x nev). */
+static int arpack(const fe_system *sys, fe_chol *F, double sigma, a_int nev, a_int ncv, const fe_modes_opts *o,
+                  double *d, double *z, int *nconv, const sq_progress *prog, sq_error *err)
 {
     const fe_int n = sys->K->n;
-    fe_chol *F = NULL;
-    double sigma = -pow(2 * SQ_PI * (o->shift_hz > 0 ? o->shift_hz : 1.0), 2);
-    a_int nev, ncv, ido = 0, info = 0, iparam[11] = {0}, ipntr[14] = {0}, lworkl, *select = NULL;
-    double *resid = NULL, *v = NULL, *workd = NULL, *workl = NULL, *d = NULL, *z = NULL, *tmp = NULL;
-    int rc = SQ_OK, iter = 0, i, k;
+    a_int ido = 0, info = 0, iparam[11] = {0}, ipntr[14] = {0}, lworkl = ncv * (ncv + 8), *select = NULL;
+    double *resid = NULL, *v = NULL, *workd = NULL, *workl = NULL;
+    int rc = SQ_OK, iter = 0;
     sq_meter meter;
-    memset(out, 0, sizeof *out);
-    if (factor) *factor = NULL;
-    if (!sys->M) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no mass matrix");
-    if (n < 2) return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, NULL, NULL, NULL,
-                                   "the model has %lld free DOFs", (long long)n);
-    nev = o->count;
-    if (nev > n - 1) nev = (a_int)(n - 1);
-    ncv = 2 * nev + 20;
-    /* ARPACK needs nev < n; where its basis would span the model (small models, or modes asked
-     * of most of a model's DOFs: 2000 of 2664 ran > 200 s in Lanczos restarts), every mode
-     * exactly by LAPACK on the dense matrices, some seconds at FE_MODES_DENSE_MAX DOFs */
-    if (n <= 64 || (ncv >= n && n <= FE_MODES_DENSE_MAX)) {
-        char msg[128];
-        snprintf(msg, sizeof msg, "real modes: all of %lld DOFs, dense (LAPACK dsygv)", (long long)n);
-        sq_progress_report(prog, msg, 0.0);
-        rc = dense_modes(sys, o, out, err);
-        out->requested = out->converged = out->n;
-        if (rc == SQ_OK) sq_progress_report(prog, "modes", 1.0);
-        return rc;
-    }
-    if (ncv > n) ncv = (a_int)n;
-    if (ncv <= nev) ncv = nev + 1;
-    lworkl = ncv * (ncv + 8);
-    { /* the Lanczos arrays against the budget, before they are asked for */
-        double bytes = 8.0 * ((double)n * ((double)ncv + (double)nev + 6) + (double)lworkl);
-        double budget = o->max_memory_gb > 0 ? o->max_memory_gb * 1073741824.0 : half_memory();
-        char msg[200];
-        if (bytes > budget)
-            return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "modes", NULL, NULL,
-                                "%d modes of %lld DOFs need %d Lanczos vectors, %.3g GB, above the budget of "
-                                "%.3g GB (half of this machine's memory, or the config's max_memory_gb): ask for "
-                                "fewer modes (a band: f_max_hz) or raise the budget",
-                                (int)nev, (long long)n, (int)ncv, bytes / 1e9, budget / 1e9);
-        snprintf(msg, sizeof msg, "real modes: %d of %lld DOFs, %d Lanczos vectors (%.0f MB)", (int)nev, (long long)n,
-                 (int)ncv, bytes / 1e6);
-        sq_progress_report(prog, msg, 0.0);
-    }
+    *nconv = 0;
     resid = sq_malloc((size_t)n * sizeof *resid);
     v = sq_malloc((size_t)n * (size_t)ncv * sizeof *v);
     workd = sq_malloc(3 * (size_t)n * sizeof *workd);
     workl = sq_malloc((size_t)lworkl * sizeof *workl);
-    d = sq_malloc((size_t)nev * sizeof *d);
-    z = sq_malloc((size_t)n * (size_t)nev * sizeof *z);
     select = sq_calloc((size_t)ncv, sizeof *select);
-    tmp = sq_malloc((size_t)n * sizeof *tmp);
-    if (!resid || !v || !workd || !workl || !d || !z || !select || !tmp) {
+    if (!resid || !v || !workd || !workl || !select) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL,
                           "out of memory for %d Lanczos vectors of %lld DOFs", (int)ncv, (long long)n);
         goto done;
     }
-    sq_progress_report(prog, "factorisation of K - sigma M (CHOLMOD)", 0.0);
-    if ((rc = fe_chol_factor(sys->K, sys->M, sigma, &F, NULL, err)) != SQ_OK) goto done;
-    sq_progress_report(prog, "factorisation of K - sigma M (CHOLMOD)", 1.0);
     { /* a fixed starting vector (info = 1): the same modes whatever ARPACK ran before in this
        * process, so a resumed study reproduces an uninterrupted one digit for digit */
         unsigned long long x = 0x9E3779B97F4A7C15ull;
@@ -215,8 +176,111 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
                           "failed with info = %d", (int)info);
         goto done;
     }
+    *nconv = (int)iparam[4];
+done:
+    sq_free(resid);
+    sq_free(v);
+    sq_free(workd);
+    sq_free(workl);
+    sq_free(select);
+    return rc;
+}
+
+int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *out, fe_chol **factor,
+                        double *sigma_out, const sq_progress *prog, sq_error *err)
+{
+    const fe_int n = sys->K->n;
+    fe_chol *F = NULL;
+    double sigma = -pow(2 * SQ_PI * (o->shift_hz > 0 ? o->shift_hz : 1.0), 2);
+    a_int nev, ncv;
+    double *d = NULL, *z = NULL, *kx = NULL, *mx = NULL;
+    int rc = SQ_OK, i, k, nconv = 0, bsize = o->block > 0 ? o->block : FE_MODES_BLOCK;
+    const int block = o->method == FE_MODES_METHOD_BLOCK;
+    memset(out, 0, sizeof *out);
+    if (factor) *factor = NULL;
+    if (!sys->M) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no mass matrix");
+    if (n < 2) return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, NULL, NULL, NULL,
+                                   "the model has %lld free DOFs", (long long)n);
+    nev = o->count;
+    if (nev > n - 1) nev = (a_int)(n - 1);
+    ncv = 2 * nev + 20;
+    /* the block basis: as many vectors as ARPACK's, whole blocks, at least two blocks beyond the modes */
+    if (block) {
+        ncv = ((ncv + bsize - 1) / bsize) * bsize;
+        if (ncv < nev + 2 * bsize) ncv = nev + 2 * bsize;
+    }
+    /* ARPACK needs nev < n; where its basis would span the model (small models, or modes asked
+     * of most of a model's DOFs: 2000 of 2664 ran > 200 s in Lanczos restarts), every mode
+     * exactly by LAPACK on the dense matrices, some seconds at FE_MODES_DENSE_MAX DOFs */
+    if (n <= 64 || ((ncv + (block ? bsize : 0)) >= n && n <= FE_MODES_DENSE_MAX)) {
+        char msg[128];
+        snprintf(msg, sizeof msg, "real modes: all of %lld DOFs, dense (LAPACK dsygv)", (long long)n);
+        sq_progress_report(prog, msg, 0.0);
+        rc = dense_modes(sys, o, out, err);
+        out->requested = out->converged = out->n;
+        if (rc == SQ_OK) sq_progress_report(prog, "modes", 1.0);
+        return rc;
+    }
+    if (block && ncv + bsize > n)
+        return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "modes", NULL, NULL,
+                            "%d modes of %lld DOFs need a block-Lanczos basis of %d vectors: ask for fewer modes",
+                            (int)nev, (long long)n, (int)(ncv + bsize));
+    if (ncv > n) ncv = (a_int)n;
+    if (ncv <= nev) ncv = nev + 1;
+    { /* the Lanczos arrays against the budget, before they are asked for */
+        double bytes = block ? 8.0 * ((double)n * ((double)ncv + 4.0 * bsize + (double)nev + 2) + 3.0 * (double)ncv * ncv)
+                             : 8.0 * ((double)n * ((double)ncv + (double)nev + 6) + (double)ncv * (ncv + 8));
+        double budget = o->max_memory_gb > 0 ? o->max_memory_gb * 1073741824.0 : half_memory();
+        char msg[200];
+        if (bytes > budget)
+            return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "modes", NULL, NULL,
+                                "%d modes of %lld DOFs need %d Lanczos vectors, %.3g GB, above the budget of "
+                                "%.3g GB (half of this machine's memory, or the config's max_memory_gb): ask for "
+                                "fewer modes (a band: f_max_hz) or raise the budget",
+                                (int)nev, (long long)n, (int)ncv, bytes / 1e9, budget / 1e9);
+        if (block)
+            snprintf(msg, sizeof msg, "real modes: %d of %lld DOFs, block Lanczos, %d vectors in blocks of %d (%.0f MB)",
+                     (int)nev, (long long)n, (int)ncv, bsize, bytes / 1e6);
+        else
+            snprintf(msg, sizeof msg, "real modes: %d of %lld DOFs, %d Lanczos vectors (%.0f MB)", (int)nev, (long long)n,
+                     (int)ncv, bytes / 1e6);
+        sq_progress_report(prog, msg, 0.0);
+    }
+    d = sq_malloc((size_t)nev * sizeof *d);
+    z = sq_malloc((size_t)n * (size_t)nev * sizeof *z);
+    if (!d || !z) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL,
+                          "out of memory for %d modes of %lld DOFs", (int)nev, (long long)n);
+        goto done;
+    }
+    sq_progress_report(prog, "factorisation of K - sigma M (CHOLMOD)", 0.0);
+    if ((rc = fe_chol_factor(sys->K, sys->M, sigma, &F, NULL, err)) != SQ_OK) goto done;
+    sq_progress_report(prog, "factorisation of K - sigma M (CHOLMOD)", 1.0);
+    if (block) {
+        int restarts, stalled;
+        double tol = o->tol > 0 ? o->tol : FE_MODES_BLOCK_TOL;
+        if ((rc = fe_modes_block_lanczos(sys->M, F, sigma, (int)nev, bsize, (int)ncv, tol,
+                                         o->max_restarts > 0 ? o->max_restarts : 1000, d, z, &nconv, &restarts,
+                                         &stalled, prog, err)) != SQ_OK)
+            goto done;
+        for (i = 0; i < nconv; i++) d[i] = sigma + 1 / d[i]; /* theta = 1 / (w^2 - sigma) */
+        out->restarts = restarts;
+        if (stalled) { /* ARPACK's single vectors on the same factor (a free-free model at a small shift) */
+            sq_progress_report(prog, stalled == 2 ? "real modes: modes at the shift (rigid ones?) too far below the rest for block Lanczos: ARPACK"
+                                                  : "real modes: block Lanczos stalled: ARPACK", 0.0);
+            out->fallback = 1;
+            ncv = 2 * nev + 20 < n ? 2 * nev + 20 : (a_int)n;
+            if ((rc = arpack(sys, F, sigma, nev, ncv, o, d, z, &nconv, prog, err)) != SQ_OK) goto done;
+        }
+    } else if ((rc = arpack(sys, F, sigma, nev, ncv, o, d, z, &nconv, prog, err)) != SQ_OK) {
+        goto done;
+    }
+     if (!(kx = sq_malloc((size_t)n * FE_MODES_BLOCK * sizeof *kx)) || !(mx = sq_malloc((size_t)n * FE_MODES_BLOCK * sizeof *mx))) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
     {
-        int nconv = (int)iparam[4], *order = sq_malloc((size_t)(nconv ? nconv : 1) * sizeof *order), m = 0;
+        int *order = sq_malloc((size_t)(nconv ? nconv : 1) * sizeof *order), m = 0;
         if (!order) {
             rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
             goto done;
@@ -234,25 +298,30 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
             goto done;
         }
         for (i = 0; i < nconv; i++) {
-            double lam = d[order[i]], f = lam > 0 ? sqrt(lam) / (2 * SQ_PI) : 0, nk = 0, nr = 0;
+            double lam = d[order[i]], f = lam > 0 ? sqrt(lam) / (2 * SQ_PI) : 0;
             const double *ph = z + (size_t)order[i] * (size_t)n;
             if (f < o->f_min_hz || (o->f_max_hz > 0 && f > o->f_max_hz)) continue;
             out->omega2[m] = lam;
             out->freq_hz[m] = f;
             memcpy(out->phi + (size_t)m * (size_t)n, ph, (size_t)n * sizeof *ph);
-            /* residual ||K phi - lam M phi|| / ||K phi|| */
-            fe_csc_symv(sys->M, ph, tmp);
-            for (k = 0; k < n; k++) tmp[k] *= lam;
-            {
-                double *kp = workd; /* reuse: n entries */
-                fe_csc_symv(sys->K, ph, kp);
+            m++;
+        }
+        for (i = 0; i < m; i += FE_MODES_BLOCK) { /* residual ||K phi - lam M phi|| / ||K phi||, a block at a time */
+            int nb = m - i < FE_MODES_BLOCK ? m - i : FE_MODES_BLOCK, j;
+            const double *ph = out->phi + (size_t)i * (size_t)n;
+            if ((rc = fe_csc_symm(sys->K, nb, ph, kx, err)) != SQ_OK || (rc = fe_csc_symm(sys->M, nb, ph, mx, err)) != SQ_OK) {
+                sq_free(order);
+                goto done;
+            }
+            for (j = 0; j < nb; j++) {
+                const double lam = out->omega2[i + j], *kp = kx + (size_t)j * (size_t)n, *mp = mx + (size_t)j * (size_t)n;
+                double nk = 0, nr = 0;
                 for (k = 0; k < n; k++) {
-                    nr += (kp[k] - tmp[k]) * (kp[k] - tmp[k]);
+                    nr += (kp[k] - lam * mp[k]) * (kp[k] - lam * mp[k]);
                     nk += kp[k] * kp[k];
                 }
+                out->residual[i + j] = nk > 0 ? sqrt(nr / nk) : sqrt(nr);
             }
-            out->residual[m] = nk > 0 ? sqrt(nr / nk) : sqrt(nr);
-            m++;
         }
         out->n = m;
         for (i = 0; i < nconv; i++) { /* the converged modes above the band, after the band's: the
@@ -296,14 +365,10 @@ done:
         F = NULL;
     }
     fe_chol_free(&F);
-    sq_free(resid);
-    sq_free(v);
-    sq_free(workd);
-    sq_free(workl);
+    sq_free(kx);
+    sq_free(mx);
     sq_free(d);
     sq_free(z);
-    sq_free(select);
-    sq_free(tmp);
     if (rc < 0) fe_modes_free(out);
     return rc;
 }

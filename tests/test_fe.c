@@ -33,8 +33,11 @@ static fe_mesh *read_spec(const char *dir, const mg_spec *s, const char *extra)
 }
 
 /* Modes of mesh m with node set fixed (or free-free when NULL): count of them, below f_max (0: no
- * bound), with the Sturm count when count_check (issue 16). */
-static fe_modes counted_modes(const fe_mesh *m, const char *fixed, int count, double f_max, int count_check)
+ * bound), with the Sturm count when count_check (issue 16), by the eigensolver method (FE_MODES_METHOD_*)
+ * in blocks of block columns (0: the default), shifted to -(2 pi shift_hz)^2 (0: the default); the mass-orthonormality of the shapes into *orth
+ * (max |Phi^T M Phi - I|) when orth is not NULL. */
+static fe_modes solved_modes(const fe_mesh *m, const char *fixed, int count, double f_max, int count_check, int method,
+                             int block, double shift_hz, double *orth)
 {
     fe_bc_extra bc = {fixed, -1, 1, 3, 0};
     fe_dofmap *map = NULL;
@@ -50,10 +53,34 @@ static fe_modes counted_modes(const fe_mesh *m, const char *fixed, int count, do
     o.count = count;
     o.f_max_hz = f_max;
     o.count_check = count_check;
+    o.method = method;
+    o.block = block;
+    if (shift_hz > 0) o.shift_hz = shift_hz;
     cr_assert_eq(fe_modes_solve(&sys, &o, &md, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    if (orth) {
+        const fe_int n = md.nfree;
+        double *mp = malloc((size_t)n * (size_t)md.n * sizeof *mp);
+        int i, j;
+        fe_int q;
+        cr_assert_not_null(mp);
+        cr_assert_eq(fe_csc_symm(sys.M, md.n, md.phi, mp, &e), SQ_OK);
+        *orth = 0;
+        for (i = 0; i < md.n; i++)
+            for (j = 0; j < md.n; j++) {
+                double g = 0;
+                for (q = 0; q < n; q++) g += md.phi[(size_t)i * (size_t)n + (size_t)q] * mp[(size_t)j * (size_t)n + (size_t)q];
+                *orth = fmax(*orth, fabs(g - (i == j)));
+            }
+        free(mp);
+    }
     fe_system_free(&sys);
     fe_dofmap_free(&map);
     return md;
+}
+
+static fe_modes counted_modes(const fe_mesh *m, const char *fixed, int count, double f_max, int count_check)
+{
+    return solved_modes(m, fixed, count, f_max, count_check, FE_MODES_METHOD_BLOCK, 0, 0, NULL);
 }
 
 static fe_modes modes_of(const fe_mesh *m, const char *fixed, int count)
@@ -271,6 +298,81 @@ Test(fe_modes, the_sturm_count_proves_a_band_complete_with_repeated_modes, .time
         cr_expect(triplets > 0, "the cube has repeated elastic modes");
     }
     fe_modes_free(&md);
+    fe_mesh_free(&cube);
+}
+
+/* Issue 16: the block shift-invert Lanczos (fe/modes_block.c, the default) against ARPACK's
+ * single-vector one, on the symmetric disc (clamped at its bore; doublets) and the free-free cube
+ * (six rigid modes, triplets), for blocks of 1, 3, 16 and 64 columns (3: smaller than the cube's
+ * multiplets; 64: a basis of two blocks past the modes). The cube shifted to 2 kHz: at the
+ * default 1 Hz its rigid modes' theta = 1 / (0 - sigma) is 1.8e9 times the 42nd mode's, each
+ * solve's round-off along them, magnified by that, spoils the block method (frequencies off by up
+ * to 3.6e-7 measured), so beyond a spread of FE_MODES_BLOCK_SPREAD it hands over to ARPACK on the
+ * same factor (ARPACK's residuals there up to 1.4e-7): the second part checks that it does and
+ * that every mode is still found, within 1e-7 of the shifted solve. Every elastic mode within 1e-9 relative of ARPACK's (both
+ * converge far below that), the rigid ones below 1e-5 of the first elastic, every residual
+ * ||K x - w^2 M x|| / ||K x|| below 1e-8 (the issue's bound; measured 2.7e-11 on the disc, 2.5e-10
+ * on the cube), the shapes M-orthonormal to 1e-10, and the Sturm count equal to the modes found. */
+Test(fe_modes, block_lanczos_finds_arpacks_modes_and_repeated_ones, .timeout = 300)
+{
+    char dbuf[1024], msg[1200];
+    static const int blocks[4] = {1, 3, 16, 64};
+    mg_spec s = {"C3D8", {4, 4, 4}, 0, 0.1, 0.1, 0.1, 2.1e11, 0.3, 7850, 0};
+    fe_mesh *disc = NULL, *cube;
+    sq_error e;
+    int model, b, i;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp("data/meshes/disc_c3d8i_coarse.inp", &disc, &e), SQ_OK, "%s",
+                 sq_error_format(&e, msg, sizeof msg));
+    cube = read_spec(th_tmpdir("cube_block", dbuf), &s, NULL);
+    for (model = 0; model < 2; model++) {
+        const fe_mesh *m = model == 0 ? disc : cube;
+        const char *fixed = model == 0 ? "NINNER" : NULL, *name = model == 0 ? "disc" : "cube";
+        const int count = model == 0 ? 31 : 42, rigid = model == 0 ? 0 : 6;
+        const double shift = model == 0 ? 0 : 2000;
+        fe_modes ref = solved_modes(m, fixed, count, 0, 1, FE_MODES_METHOD_ARPACK, 0, shift, NULL);
+        int repeated = 0;
+        cr_assert_eq(ref.n, count, "%s: ARPACK found %d of %d", name, ref.n, count);
+        for (i = rigid + 1; i < ref.n; i++) repeated += fabs(ref.freq_hz[i] - ref.freq_hz[i - 1]) < 1e-6 * ref.freq_hz[i];
+        cr_expect(repeated >= 2, "%s: %d repeated pairs", name, repeated);
+        for (b = 0; b < 4; b++) {
+            double orth = 1, worst = 0;
+            fe_modes md = solved_modes(m, fixed, count, 0, 1, FE_MODES_METHOD_BLOCK, blocks[b], shift, &orth);
+            cr_assert_eq(md.n, count, "%s, blocks of %d: %d of %d modes", name, blocks[b], md.n, count);
+            for (i = 0; i < md.n; i++) {
+                if (i < rigid) {
+                    cr_expect(md.freq_hz[i] < 1e-5 * ref.freq_hz[rigid], "%s, blocks of %d: rigid mode %d at %g Hz", name,
+                              blocks[b], i + 1, md.freq_hz[i]);
+                    continue;
+                }
+                cr_expect(fabs(md.freq_hz[i] - ref.freq_hz[i]) <= 1e-9 * ref.freq_hz[i],
+                          "%s, blocks of %d: mode %d %.12g Hz, ARPACK %.12g Hz", name, blocks[b], i + 1, md.freq_hz[i],
+                          ref.freq_hz[i]);
+                worst = fmax(worst, md.residual[i]);
+            }
+            cr_expect(worst < 1e-8, "%s, blocks of %d: worst residual %g", name, blocks[b], worst);
+            cr_expect(orth < 1e-10, "%s, blocks of %d: |Phi^T M Phi - I| = %g", name, blocks[b], orth);
+            cr_expect(md.count_inertia == md.count_found && md.count_found == count,
+                      "%s, blocks of %d: Sturm count %ld, found %ld", name, blocks[b], md.count_inertia, md.count_found);
+            cr_expect(!md.fallback, "%s, blocks of %d: the block method stalled", name, blocks[b]);
+            if (model == 1) { /* the default 1 Hz shift: every mode still, to the accuracy it allows */
+                fe_modes lo = solved_modes(m, fixed, count, 0, 1, FE_MODES_METHOD_BLOCK, blocks[b], 0, NULL);
+                cr_assert_eq(lo.n, count, "cube at 1 Hz, blocks of %d: %d of %d modes", blocks[b], lo.n, count);
+                cr_expect(lo.fallback, "cube at 1 Hz, blocks of %d: the block method did not hand over", blocks[b]);
+                for (i = rigid; i < lo.n; i++)
+                    cr_expect(fabs(lo.freq_hz[i] - md.freq_hz[i]) <= 1e-7 * md.freq_hz[i],
+                              "cube at 1 Hz, blocks of %d: mode %d %.12g Hz, at 2 kHz %.12g Hz", blocks[b], i + 1,
+                              lo.freq_hz[i], md.freq_hz[i]);
+                cr_expect(lo.count_inertia == lo.count_found && lo.count_found == count,
+                          "cube at 1 Hz, blocks of %d: Sturm count %ld, found %ld", blocks[b], lo.count_inertia,
+                          lo.count_found);
+                fe_modes_free(&lo);
+            }
+            fe_modes_free(&md);
+        }
+        fe_modes_free(&ref);
+    }
+    fe_mesh_free(&disc);
     fe_mesh_free(&cube);
 }
 
