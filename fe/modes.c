@@ -195,7 +195,7 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
     a_int nev, ncv;
     double *d = NULL, *z = NULL, *kx = NULL, *mx = NULL;
     int rc = SQ_OK, i, k, nconv = 0, bsize = o->block > 0 ? o->block : FE_MODES_BLOCK;
-    const int block = o->method == FE_MODES_METHOD_BLOCK;
+    int block = o->method == FE_MODES_METHOD_BLOCK;
     memset(out, 0, sizeof *out);
     if (factor) *factor = NULL;
     if (!sys->M) return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, NULL, NULL, NULL, "no mass matrix");
@@ -221,10 +221,11 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
         if (rc == SQ_OK) sq_progress_report(prog, "modes", 1.0);
         return rc;
     }
-    if (block && ncv + bsize > n)
-        return sq_error_set(err, SQ_ERR_INPUT, NULL, 0, 0, "modes", NULL, NULL,
-                            "%d modes of %lld DOFs need a block-Lanczos basis of %d vectors: ask for fewer modes",
-                            (int)nev, (long long)n, (int)(ncv + bsize));
+    if (block && ncv + bsize > n) { /* a basis past the model's size (modes asked of most of a
+                                     * model above the dense limit): ARPACK's, which fits */
+        block = 0;
+        ncv = 2 * nev + 20;
+    }
     if (ncv > n) ncv = (a_int)n;
     if (ncv <= nev) ncv = nev + 1;
     { /* the Lanczos arrays against the budget, before they are asked for */
