@@ -139,20 +139,30 @@ static int evaluate(const pair_ref *pr, int np, const double *u, const unsigned 
  * with 16, more with 24 (and updating the active set before the tolerance costs more
  * factorisations than it spares iterations: 13 instead of 6). */
 #define AA_M 16
+/* G (AA_M x AA_M) keeps the Gram matrix dF^T dF of the filled columns from call to call: a step
+ * adds one column and one row of dot products to it, not the whole matrix (16 columns: 32 dot
+ * products a step instead of 152). */
 static void anderson_step(fe_int n, double *q, const double *f, double *dX, double *dF, double *x0,
-                          double *f0, int m, int *nh, int *kh)
+                          double *f0, double *G, int m, int *nh, int *kh)
 {
     double A[AA_M * AA_M], b[AA_M], tr = 0;
     fe_int i;
     int a, c, h;
     if (*kh >= 0) { /* a previous step of the same iteration matrix: store the differences */
-        double *dx = dX + (size_t)(*kh) * (size_t)n, *df = dF + (size_t)(*kh) * (size_t)n;
+        const int slot = *kh;
+        double *dx = dX + (size_t)slot * (size_t)n, *df = dF + (size_t)slot * (size_t)n;
         for (i = 0; i < n; i++) {
             dx[i] = q[i] - x0[i];
             df[i] = f[i] - f0[i];
         }
         *kh = (*kh + 1) % m;
         if (*nh < m) (*nh)++;
+        for (c = 0; c < *nh; c++) { /* the new column's row of the Gram matrix */
+            const double *fc = dF + (size_t)c * (size_t)n;
+            double t = 0;
+            for (i = 0; i < n; i++) t += df[i] * fc[i];
+            G[slot * m + c] = G[c * m + slot] = t;
+        }
     } else {
         *kh = 0;
         *nh = 0;
@@ -166,12 +176,7 @@ static void anderson_step(fe_int n, double *q, const double *f, double *dX, doub
             double sb = 0;
             for (i = 0; i < n; i++) sb += fa[i] * f[i];
             b[a] = sb;
-            for (c = 0; c <= a; c++) {
-                const double *fc = dF + (size_t)c * (size_t)n;
-                double t = 0;
-                for (i = 0; i < n; i++) t += fa[i] * fc[i];
-                A[a * h + c] = A[c * h + a] = t;
-            }
+            for (c = 0; c < h; c++) A[a * h + c] = G[a * m + c];
             tr += A[a * h + a];
         }
         for (a = 0; a < h; a++) A[a * h + a] += 1e-12 * tr;
@@ -182,21 +187,15 @@ static void anderson_step(fe_int n, double *q, const double *f, double *dX, doub
             for (i = 0; ok && i < n; i++) { /* the accelerated step, unless it runs off (1e6 x the plain one) */
                 double sq = f[i];
                 for (a = 0; a < h; a++) sq -= (dX[(size_t)a * (size_t)n + i] + dF[(size_t)a * (size_t)n + i]) * b[a];
+                q[i] = x0[i] + sq;
                 step = fmax(step, fabs(sq));
                 plain = fmax(plain, fabs(f[i]));
             }
-            if (ok && isfinite(step) && step <= 1e6 * plain) {
-                for (i = 0; i < n; i++) {
-                    double sq = q[i] + f[i];
-                    for (a = 0; a < h; a++) sq -= (dX[(size_t)a * (size_t)n + i] + dF[(size_t)a * (size_t)n + i]) * b[a];
-                    q[i] = sq;
-                }
-                return;
-            }
+            if (ok && isfinite(step) && step <= 1e6 * plain) return;
         }
         *nh = 0; /* singular: restart from the plain step */
     }
-    for (i = 0; i < n; i++) q[i] += f[i];
+    for (i = 0; i < n; i++) q[i] = x0[i] + f[i];
 }
 
 int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *cs,
@@ -242,7 +241,7 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
     fe_contact_pair *lin = NULL, *act = NULL;
     fe_int (*links)[2] = NULL;
     double *fc = NULL, *r = NULL, *q = NULL, *Kq = NULL, *kfac = NULL;
-    double *aa_dx = NULL, *aa_df = NULL, *aa_x0 = NULL, *aa_f0 = NULL;
+    double *aa_dx = NULL, *aa_df = NULL, *aa_x0 = NULL, *aa_f0 = NULL, aa_g[AA_M * AA_M];
     int aa_n = 0, aa_k = -1;
     double (*fpair)[3] = NULL, (*fprev)[3] = NULL;
     unsigned char *stick_fac = NULL;
@@ -401,7 +400,7 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
         if ((rc = fe_chol_solve(F, r, 1, err)) != SQ_OK) goto done;
         if (refactor || flips) aa_k = -1; /* a new iteration matrix or stick-slip state: a fresh history */
         for (k = 0; k < map->nfree; k++) du = fmax(du, fabs(r[k]));
-        anderson_step(map->nfree, q, r, aa_dx, aa_df, aa_x0, aa_f0, AA_M, &aa_n, &aa_k);
+        anderson_step(map->nfree, q, r, aa_dx, aa_df, aa_x0, aa_f0, aa_g, AA_M, &aa_n, &aa_k);
         for (k = 0; k < map->nfree; k++) {
             if (!isfinite(q[k])) {
                 rc = sq_error_set(err, SQ_ERR_NUMERIC, m->path, 0, 0, "contact", NULL, NULL,
