@@ -285,11 +285,11 @@ Test(run, a_bridge_file_from_the_future_is_refused)
     cr_expect_eq(th_lines(err), 1, "%s", err);
 }
 
-/* A worker's warning reaches its case file, the report and the terminal: ARPACK held to two
- * restarts (cea.arpack_max_restarts) converges only part of a 100-mode basis on the coarse
- * corner (68 of 100 measured), in a worker process (--jobs 2) that runs --quiet; the parent
- * prints it from the case file, even under --quiet. */
-Test(run, a_workers_arpack_warning_reaches_its_case_file_and_the_report, .timeout = 900)
+/* A worker's warning reaches its case file, the report and the terminal: the eigensolver (block
+ * Lanczos, the default) held to two restarts (cea.arpack_max_restarts) converges only part of a
+ * 100-mode basis on the coarse corner (76 of 100 measured; ARPACK 68), in a worker process
+ * (--jobs 2) that runs --quiet; the parent prints it from the case file, even under --quiet. */
+Test(run, a_workers_eigensolver_warning_reaches_its_case_file_and_the_report, .timeout = 900)
 {
     char d[1024], cmd[8192], path[1200];
     char *text;
@@ -303,24 +303,25 @@ Test(run, a_workers_arpack_warning_reaches_its_case_file_and_the_report, .timeou
              d);
     rc = th_run(cmd, out, sizeof out, err, sizeof err);
     cr_assert_eq(rc, 0, "%s", err);
-    cr_expect(strstr(err, "warning: case straight: FE corner: real modes: ARPACK converged") != NULL, "%s", err);
+    cr_expect(strstr(err, "warning: case straight: FE corner: real modes: block Lanczos converged 76 of the 100") != NULL, "%s",
+              err);
     snprintf(path, sizeof path, "%s/cases/straight/case.json", d);
     text = th_read(path);
     cr_assert_not_null(text);
-    cr_expect(strstr(text, "\"where\": \"FE corner: real modes\"") && strstr(text, "ARPACK converged") &&
+    cr_expect(strstr(text, "\"where\": \"FE corner: real modes\"") && strstr(text, "block Lanczos converged") &&
                   strstr(text, "\"status\": 1"),
-              "no ARPACK warning in the case file");
+              "no eigensolver warning in the case file");
     free(text);
     snprintf(path, sizeof path, "%s/report.html", d);
     text = th_read(path);
     cr_assert_not_null(text);
-    cr_expect(strstr(text, "<h2>Warnings</h2>") && strstr(text, "ARPACK converged"), "no ARPACK warning in the report");
+    cr_expect(strstr(text, "<h2>Warnings</h2>") && strstr(text, "block Lanczos converged"), "no eigensolver warning in the report");
     free(text);
     /* the modes that did converge stand: the case has its complex modes, unstable ones among them */
     snprintf(path, sizeof path, "%s/cases/straight/case.json", d);
     text = th_read(path);
     cr_assert_not_null(text);
-    cr_expect(strstr(text, "\"real_modes\": 6") && strstr(strstr(text, "\"cea\""), "\"freq_hz\""),
+    cr_expect(strstr(text, "\"real_modes\": 76,") && strstr(strstr(text, "\"cea\""), "\"freq_hz\""),
               "the partly converged basis lost its complex modes");
     /* the strongest unstable modes' sensitivities, and the report's tornado chart of them */
     cr_expect(strstr(text, "\"mode_sensitivities\": [\n    {") && strstr(text, "\"parameter\": \"E RING\"") &&
