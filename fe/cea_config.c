@@ -140,8 +140,8 @@ static const sq_key keys[] = {
     {"cea.modes_method", SQ_T_ENUM, "", 0, 0, 0, C(modes.method), 0, 0, 0, "block", (const char *const[]){"block", "arpack", NULL}, NULL,
      "the real modes' eigensolver: block (block shift-invert Lanczos with thick restarts, cea.modes_block columns "
      "solved together) or arpack (ARPACK's single-vector shift-invert Lanczos)"},
-    {"cea.modes_block", SQ_T_INT, "-", 1, 64, 0, C(modes.block), 0, 0, 0, "16", NULL, NULL,
-     "block Lanczos: the columns solved through the factor together"},
+    {"cea.modes_block", SQ_T_INT, "-", 0, 64, 0, C(modes.block), 0, 0, 0, "0", NULL, NULL,
+     "block Lanczos: the columns solved through the factor together (0: a twelfth of the modes, 4 to 16)"},
     {"cea.arpack_max_restarts", SQ_T_INT, "-", 1, 100000, 0, C(modes.max_restarts), 0, 0, 0, "1000", NULL, NULL,
      "the eigensolver's restarts at most (ARPACK's implicit, block Lanczos' thick; fewer modes converged: a warning in the results)"},
     {"damping.rayleigh_alpha_per_s", SQ_T_NUM, "1/s", 0, 1e6, 0, C(cea.rayleigh_alpha), 0, 0, 0, "0", NULL, NULL, "C = alpha M + beta K"},

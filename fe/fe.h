@@ -394,10 +394,10 @@ typedef struct fe_modes_opts {
     double max_memory_gb; /* the Lanczos arrays' budget (0: half of this machine's memory) */
     int count_check;      /* prove the band complete by a Sturm count (fe_chol_inertia) */
     int method;           /* FE_MODES_METHOD_BLOCK (block Lanczos, fe/modes_block.c) or _ARPACK */
-    int block;            /* block Lanczos: columns solved together (0: FE_MODES_BLOCK) */
+    int block;            /* block Lanczos: columns solved together (0: a twelfth of the modes, 4..FE_MODES_BLOCK) */
 } fe_modes_opts;
 enum { FE_MODES_METHOD_BLOCK = 0, FE_MODES_METHOD_ARPACK = 1 };
-#define FE_MODES_BLOCK 16      /* block Lanczos: columns a block */
+#define FE_MODES_BLOCK 16      /* block Lanczos: the largest automatic block */
 #define FE_MODES_BLOCK_SPREAD 1e4 /* block Lanczos: ARPACK instead where the first Ritz values of OP spread wider */
 #define FE_MODES_BLOCK_TOL 1e-12 /* block Lanczos: a Ritz pair converged at |OP x - theta x|_M <= tol theta */
 

@@ -194,7 +194,7 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
     double sigma = -pow(2 * SQ_PI * (o->shift_hz > 0 ? o->shift_hz : 1.0), 2);
     a_int nev, ncv;
     double *d = NULL, *z = NULL, *kx = NULL, *mx = NULL;
-    int rc = SQ_OK, i, k, nconv = 0, bsize = o->block > 0 ? o->block : FE_MODES_BLOCK;
+    int rc = SQ_OK, i, k, nconv = 0, bsize = o->block;
     int block = o->method == FE_MODES_METHOD_BLOCK;
     memset(out, 0, sizeof *out);
     if (factor) *factor = NULL;
@@ -204,6 +204,9 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
     nev = o->count;
     if (nev > n - 1) nev = (a_int)(n - 1);
     ncv = 2 * nev + 20;
+    /* the block: a twelfth of the modes, 4 to 16 columns (a 131,100-DOF C3D10 bracket: 50 modes in
+     * 21.5 s with 4, 23.5 s with 8, 28.7 s with 16; 200 modes 53.4 s with 8, 49.5 s with 16) */
+    if (bsize <= 0) bsize = (int)nev / 12 < 4 ? 4 : (int)nev / 12 > FE_MODES_BLOCK ? FE_MODES_BLOCK : (int)nev / 12;
     /* the block basis: as many vectors as ARPACK's, whole blocks, at least two blocks beyond the modes */
     if (block) {
         ncv = ((ncv + bsize - 1) / bsize) * bsize;

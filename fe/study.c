@@ -43,8 +43,8 @@ static const sq_key keys[] = {
     {"modes.method", SQ_T_ENUM, "", 0, 0, 0, S(modes.method), 0, 0, 0, "block", (const char *const[]){"block", "arpack", NULL}, NULL,
      "the eigensolver: block (block shift-invert Lanczos with thick restarts, modes.block columns solved together) "
      "or arpack (ARPACK's single-vector shift-invert Lanczos)"},
-    {"modes.block", SQ_T_INT, "-", 1, 64, 0, S(modes.block), 0, 0, 0, "16", NULL, NULL,
-     "block Lanczos: the columns solved through the factor together"},
+    {"modes.block", SQ_T_INT, "-", 0, 64, 0, S(modes.block), 0, 0, 0, "0", NULL, NULL,
+     "block Lanczos: the columns solved through the factor together (0: a twelfth of the modes, 4 to 16)"},
     {"modes.arpack_max_restarts", SQ_T_INT, "-", 1, 100000, 0, S(modes.max_restarts), 0, 0, 0, "1000", NULL, NULL,
      "the eigensolver's restarts at most (ARPACK's implicit, block Lanczos' thick; fewer modes converged: a warning)"},
     {"boundary", SQ_T_LIST, "", 0, 0, 0, S(bcs), S(nbc), 0, 1000, NULL, NULL, &fe_study_bc_schema,
