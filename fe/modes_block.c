@@ -202,9 +202,10 @@ static int within(bk *k, const double *V, int c, int from, double *W, double *MW
     return r;
 }
 
-/* The next block at V + c n from OP applied to the block before it (its M product in MVl):
- * coefficients into H's column block c - b (rows 0..c-1) and R into rows c..c+b-1; MVl becomes the
- * new block's M product. */
+/* The next block at V + c n from OP applied to the block before it (its M product in MVl; the
+ * first nlock columns locked, the last restart's kept Ritz vectors ending at column kept):
+ * coefficients into H's column block c - b (the rows a Lanczos step couples with) and R into rows
+ * c..c+b-1; MVl becomes the new block's M product. */
 static int step(bk *k, fe_chol *F, double *V, int c, int nlock, int kept, int b, double *MVl, double *MW, double *H, int ldh, sq_error *err)
 {
     const fe_int n = k->n;
