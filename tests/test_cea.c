@@ -222,6 +222,8 @@ Test(fe_cea, disc_pad_bad_inputs_name_the_key)
         /* a misspelt set is refused when the study loads, whether or not a mode grows */
         {"energy.element_sets=EDISC, ELINNG", "energy.element_sets = ELINNG, expected an *ELSET of the mesh"},
         {"cea.arpack_max_restarts=0", "cea.arpack_max_restarts = 0, expected"},
+        {"cea.modes_method=lanczos", "cea.modes_method = lanczos, expected one of block or arpack"},
+        {"cea.modes_block=65", "cea.modes_block = 65, expected in [0, 64]"},
         {"output.mode_shape_nodes=-1", "output.mode_shape_nodes = -1, expected"},
         /* a loss factor of a material the deck lacks, and one out of range */
         {"damping.loss_factors=[{material: GREY_IRON, eta: 0.003}, {material: GRAY_IRON, eta: 0.003}]",
