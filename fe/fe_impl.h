@@ -74,6 +74,10 @@ int fe_cea_sens_mu(const struct fe_cea_study *s, struct fe_cea_run *out, int i, 
                    const double complex *q, const double complex *ql, const double complex *den,
                    const struct fe_contact_pair *act, int na, double mu, const struct fe_cea_opts *o, sq_error *err);
 
+/* ||k - lam m|| / ||k|| (||k - lam m|| where k = 0): a mode's residual from its K x and M x over n
+ * entries (fe/modes.c; the solvers' and the subspace iteration's). */
+double fe_modes_residual(fe_int n, const double *kx, const double *mx, double lam);
+
 /* Block Lanczos with thick restarts (fe/modes_block.c) on F = K - sigma M: the nev largest
  * eigenvalues theta of OP = F^-1 M converged to |OP x - theta x|_M <= tol theta (at most
  * max_restarts restarts) into theta[nev] and their M-orthonormal vectors into X (n x nev), *nconv

@@ -41,6 +41,17 @@ void fe_modes_free(fe_modes *md)
     memset(md, 0, sizeof *md);
 }
 
+double fe_modes_residual(fe_int n, const double *kx, const double *mx, double lam)
+{
+    double nr = 0, nk = 0;
+    fe_int q;
+    for (q = 0; q < n; q++) {
+        nr += (kx[q] - lam * mx[q]) * (kx[q] - lam * mx[q]);
+        nk += kx[q] * kx[q];
+    }
+    return nk > 0 ? sqrt(nr / nk) : sqrt(nr);
+}
+
 static const double *sort_vals; /* qsort has no context argument in C11 */
 static int cmp_idx(const void *a, const void *b)
 {
@@ -78,7 +89,7 @@ static int dense_modes(const fe_system *sys, const fe_modes_opts *o, fe_modes *o
         goto done;
     }
     for (i = 0; i < (int)n && m < o->count; i++) {
-        double f = w[i] > 0 ? sqrt(w[i]) / (2 * SQ_PI) : 0, nr = 0, nk = 0;
+        double f = w[i] > 0 ? sqrt(w[i]) / (2 * SQ_PI) : 0;
         if (f < o->f_min_hz || (o->f_max_hz > 0 && f > o->f_max_hz)) continue;
         for (k = 0; k < n; k++) x[k] = K[k * n + i];
         out->omega2[m] = w[i];
@@ -86,11 +97,7 @@ static int dense_modes(const fe_system *sys, const fe_modes_opts *o, fe_modes *o
         memcpy(out->phi + (size_t)m * (size_t)n, x, (size_t)n * sizeof *x);
         fe_csc_symv(sys->K, x, y);
         fe_csc_symv(sys->M, x, z);
-        for (k = 0; k < n; k++) {
-            nr += (y[k] - w[i] * z[k]) * (y[k] - w[i] * z[k]);
-            nk += y[k] * y[k];
-        }
-        out->residual[m] = nk > 0 ? sqrt(nr / nk) : sqrt(nr);
+        out->residual[m] = fe_modes_residual(n, y, z, w[i]);
         m++;
     }
     out->n = m;
@@ -317,15 +324,9 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
                 sq_free(order);
                 goto done;
             }
-            for (j = 0; j < nb; j++) {
-                const double lam = out->omega2[i + j], *kp = kx + (size_t)j * (size_t)n, *mp = mx + (size_t)j * (size_t)n;
-                double nk = 0, nr = 0;
-                for (k = 0; k < n; k++) {
-                    nr += (kp[k] - lam * mp[k]) * (kp[k] - lam * mp[k]);
-                    nk += kp[k] * kp[k];
-                }
-                out->residual[i + j] = nk > 0 ? sqrt(nr / nk) : sqrt(nr);
-            }
+            for (j = 0; j < nb; j++)
+                out->residual[i + j] = fe_modes_residual(n, kx + (size_t)j * (size_t)n, mx + (size_t)j * (size_t)n,
+                                                         out->omega2[i + j]);
         }
         out->n = m;
         for (i = 0; i < nconv; i++) { /* the converged modes above the band, after the band's: the

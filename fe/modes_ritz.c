@@ -13,24 +13,13 @@
  * as soon as the worst residual's fall per step says tol is out of reach in the steps allowed. A
  * mode that enters the band from above starts near a guard. */
 #include "fe.h"
+#include "fe_impl.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #define FE_RITZ_MAX_STEPS 8 /* subspace-iteration steps before the caller solves afresh */
-
-/* ||k - lam m|| / ||k|| (||k - lam m|| where k = 0): a mode's residual from its K x and M x */
-static double residual(fe_int n, const double *kx, const double *mx, double lam)
-{
-    double nr = 0, nk = 0;
-    fe_int q;
-    for (q = 0; q < n; q++) {
-        nr += (kx[q] - lam * mx[q]) * (kx[q] - lam * mx[q]);
-        nk += kx[q] * kx[q];
-    }
-    return nk > 0 ? sqrt(nr / nk) : sqrt(nr);
-}
 
 static int nomem(sq_error *err)
 {
@@ -160,7 +149,7 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
             if (!above && g > 0) break; /* a mode of the band above a guard: not expected (ascending) */
             out->omega2[slot] = lam;
             out->freq_hz[slot] = f;
-            out->residual[slot] = residual(n, C + (size_t)j * (size_t)n, B + (size_t)j * (size_t)n, lam);
+            out->residual[slot] = fe_modes_residual(n, C + (size_t)j * (size_t)n, B + (size_t)j * (size_t)n, lam);
             if (slot < kmax && slot < nkeep)
                 memcpy(out->phi + (size_t)slot * (size_t)n, A + (size_t)j * (size_t)n, (size_t)n * sizeof *out->phi);
             if (above) {
@@ -194,7 +183,7 @@ int fe_modes_ritz(const fe_system *sys, const fe_modes_opts *o, const fe_modes *
         if ((rc = fe_csc_symm(sys->K, nk, out->phi, D, err)) != SQ_OK) goto done;
         if ((rc = fe_csc_symm(sys->M, nk, out->phi, C, err)) != SQ_OK) goto done;
         for (j = 0, worst = 0; j < nk; j++) {
-            out->residual[j] = residual(n, D + (size_t)j * (size_t)n, C + (size_t)j * (size_t)n, out->omega2[j]);
+            out->residual[j] = fe_modes_residual(n, D + (size_t)j * (size_t)n, C + (size_t)j * (size_t)n, out->omega2[j]);
             if (j < m) worst = fmax(worst, out->residual[j]);
         }
     }
