@@ -58,11 +58,17 @@ static void any_tangent(const double *n, double *t)
     for (d = 0; d < 3; d++) t[d] /= len;
 }
 
+/* The iteration matrix at a slipping joint point (secant): its tangential stiffness is the traction
+ * over the slip, mu N / |s| = kstick mu N / |T_trial|, at least this fraction of kstick. */
+#define FE_CONTACT_SECANT_MIN 0.01
+
 /* The state of every pair at u: forces into fc (full DOFs, added), the tangent pairs into lin
  * (kn, ks, kt, t), traction and stick flags into res; returns the number of joint pairs whose stick
- * state differs from stick_prev (NULL: not counted). */
+ * state differs from stick_prev (NULL: not counted). With secant, a slipping joint point's kt and
+ * ks are its secant stiffness (the iteration matrix's), else the stick stiffness (the system's). */
 static int evaluate(const pair_ref *pr, int np, const double *u, const unsigned char *active, double *fc,
-                    fe_contact_pair *lin, fe_contact_result *res, unsigned char *stick_prev, double (*fp)[3])
+                    fe_contact_pair *lin, fe_contact_result *res, unsigned char *stick_prev, double (*fp)[3],
+                    int secant)
 {
     int k, d, j, flips = 0;
     for (k = 0; k < np; k++) {
@@ -98,9 +104,12 @@ static int evaluate(const pair_ref *pr, int np, const double *u, const unsigned 
                 T[d] = -kst * st[d];
             }
             Tn = sq_v3_norm(T);
-            /* the iteration matrix keeps the stick stiffness at slipping points too (the
-             * initial-stiffness method: the factor survives stick-slip changes, and a part held
-             * by friction alone is never singular on the way) */
+            /* the system keeps the stick stiffness at slipping points; the iteration matrix their
+             * secant, floored at FE_CONTACT_SECANT_MIN kstick (a part held by friction alone is
+             * never singular on the way). With the stick stiffness there (the initial-stiffness
+             * method) the error along every slipping point's slip decays by k_part / (k_part +
+             * kstick) an iteration: the medium corner's fingers, all slipping, took 408 iterations
+             * (Anderson-accelerated) to 1e-10, with the secant 113. */
             any_tangent(p->n, a->t);
             a->ks = a->kt = kst;
             if (kst > 0 && Tn <= s->joint_mu * fmax(N, 0)) { /* sticks */
@@ -108,6 +117,7 @@ static int evaluate(const pair_ref *pr, int np, const double *u, const unsigned 
             } else if (kst > 0 && Tn > 0) { /* slips along -T: |T| = mu N */
                 double sc = s->joint_mu * fmax(N, 0) / Tn;
                 for (d = 0; d < 3; d++) T[d] *= sc;
+                if (secant) a->ks = a->kt = kst * fmax(sc, FE_CONTACT_SECANT_MIN);
             } else {
                 T[0] = T[1] = T[2] = 0;
                 any_tangent(p->n, a->t);
@@ -198,6 +208,19 @@ static void anderson_step(fe_int n, double *q, const double *f, double *dX, doub
     for (i = 0; i < n; i++) q[i] = x0[i] + f[i];
 }
 
+/* The factor is kept while it fits all but a few points: at most FE_CONTACT_MISFIT whose
+ * active state or normal tangent (20 %) differ from the factor's, and as many whose tangential
+ * stiffness differs by more than FE_CONTACT_KT_RATIO; Anderson's history absorbs so low-rank a
+ * misfit in a few iterations (a factorisation of the medium corner costs 1.7 s, some 25
+ * iterations). A misfit that lasts FE_CONTACT_MISFIT_ITS iterations is factored anyway. */
+#define FE_CONTACT_MISFIT 4
+#define FE_CONTACT_KT_RATIO 10.0
+#define FE_CONTACT_MISFIT_ITS 30
+/* The active set is updated once the iteration has settled to this fraction of |u| (and again
+ * at 1e-10, where it must hold): a set found early spares the iterations that took each set to
+ * 1e-10 (the medium corner: 6 sets at 26-113 iterations each). */
+#define FE_CONTACT_LOOSE 1e-3
+
 int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *cs,
                      const double *f_ext, int with_mass, fe_contact_result *res,
                      const sq_progress *prog, sq_error *err)
@@ -248,7 +271,7 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
     fe_chol *F = NULL;
     fe_csc *KT = NULL;
     fe_int k, failed = -1;
-    int rc, np = 0, i, it, changes = 0, state_changed = 1, na = 0, borrowed = 0, use = 0;
+    int rc, np = 0, i, it, changes = 0, state_changed = 1, na = 0, borrowed = 0, use = 0, tight = 0, it_fac = 0;
     const fe_csc *K0;
     unsigned char *fac_active = NULL;
     memset(res, 0, sizeof *res);
@@ -338,25 +361,27 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
         for (k = 0; k < np; k++) res->active[k] = 1; /* start closed: pads pressed on the disc */
     }
     fe_expand(map, q, res->u);
-    if (use && reuse->F && !memcmp(reuse->active, res->active, (size_t)np)) { /* its factor still fits */
+    if (use && reuse->F) { /* its factor, while it fits (the mismatch count below) */
         F = reuse->F;
         borrowed = 1;
         memcpy(kfac, reuse->kfac, 2 * (size_t)np * sizeof *kfac);
         memcpy(fac_active, reuse->active, (size_t)np);
-        state_changed = 0;
     }
     for (it = 1; it <= 2000; it++) {
         double du = 0, un = 0;
-        int refactor = state_changed || !F, flips;
+        int refactor = !F, flips, hard = 0, soft = 0;
         memset(fc, 0, (size_t)map->nfull * sizeof *fc);
-        flips = evaluate(pr, np, res->u, res->active, fc, lin, res, stick_fac, fpair);
+        flips = evaluate(pr, np, res->u, res->active, fc, lin, res, stick_fac, fpair, 1);
         memcpy(stick_fac, res->stick, (size_t)np);
-        for (k = 0; k < np && !refactor; k++) { /* the tangents moved: a fresh factor */
+        for (k = 0; k < np && !refactor; k++) { /* the points the factor no longer fits */
             double k0 = kfac[2 * k], k1 = kfac[2 * k + 1], kt = lin[k].kt + lin[k].ks;
-            if (fabs(lin[k].kn - k0) > 0.2 * fabs(k0) || fabs(kt - k1) > 0.2 * fabs(k1) ||
-                (k1 == 0) != (kt == 0))
-                refactor = 1;
+            if (res->active[k] != fac_active[k] || fabs(lin[k].kn - k0) > 0.2 * fabs(k0) || (k1 == 0) != (kt == 0)) {
+                if (++hard > FE_CONTACT_MISFIT) refactor = 1;
+            } else if (k1 > 0 && fmax(kt / k1, k1 / kt) > FE_CONTACT_KT_RATIO) {
+                if (++soft > FE_CONTACT_MISFIT) refactor = 1;
+            }
         }
+        if ((hard || soft) && it - it_fac >= FE_CONTACT_MISFIT_ITS) refactor = 1; /* the misfit stalls it */
         if (refactor) {
             if (borrowed) F = NULL; /* the reused factor is not this solve's to free */
             borrowed = 0;
@@ -392,13 +417,17 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
                 goto done;
             }
             res->factorisations++;
+            it_fac = it;
         }
         /* r = f - K q + T^T f_c(u) */
         fe_csc_symv(K0, q, Kq);
         for (k = 0; k < map->nfree; k++) r[k] = base.f[k] - Kq[k];
         fe_restrict_add(map, fc, r);
         if ((rc = fe_chol_solve(F, r, 1, err)) != SQ_OK) goto done;
-        if (refactor || flips) aa_k = -1; /* a new iteration matrix or stick-slip state: a fresh history */
+        /* a new iteration matrix or active set: a fresh history (not at a stick-slip change: the
+         * return map is continuous, only its slope jumps; a reset there cost the medium corner
+         * 408 iterations against 283 without) */
+        if (refactor || state_changed) aa_k = -1;
         for (k = 0; k < map->nfree; k++) du = fmax(du, fabs(r[k]));
         anderson_step(map->nfree, q, r, aa_dx, aa_df, aa_x0, aa_f0, aa_g, AA_M, &aa_n, &aa_k);
         for (k = 0; k < map->nfree; k++) {
@@ -422,8 +451,8 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
                 }
             if (!flips && it > 1 && dF <= 1e-12 * Fs) du = 0; /* the forces have settled */
         }
-        if (du > 1e-10 * un && it < 2000) continue;
-        if (du > 1e-10 * un) {
+        if (du > (tight ? 1e-10 : FE_CONTACT_LOOSE) * un && it < 2000) continue;
+        if (du > (tight ? 1e-10 : FE_CONTACT_LOOSE) * un) {
             rc = sq_error_set(err, SQ_ERR_NUMERIC, m->path, 0, 0, "contact", NULL, NULL,
                               "the contact equilibrium did not settle in 2000 iterations (last change %.3g of "
                               "%.3g m): friction may make the static state unstable, or stick and slip alternate",
@@ -438,7 +467,12 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
                 res->active[k] = a;
             }
             res->iterations = it;
-            if (!changed) break;
+            if (!changed && tight) break;
+            if (!changed) { /* the set holds: on to the tolerance */
+                tight = 1;
+                continue;
+            }
+            tight = 0;
             state_changed = 1;
             if (++changes == 50) {
                 rc = sq_error_set(err, SQ_ERR_NUMERIC, m->path, 0, 0, "contact", NULL, NULL,
@@ -455,7 +489,7 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
     }
     /* the final state: forces, pressures, tangents; K + K_n (+ the CEA's lateral stiffness) */
     memset(fc, 0, (size_t)map->nfull * sizeof *fc);
-    evaluate(pr, np, res->u, res->active, fc, lin, res, NULL, NULL);
+    evaluate(pr, np, res->u, res->active, fc, lin, res, NULL, NULL, 0);
     res->nactive = 0;
     na = 0;
     for (k = 0; k < np; k++) {
@@ -615,12 +649,12 @@ int fe_contact_tangent_defect(const fe_dofmap *map, const fe_contact_set *sets, 
      * laws and the return map away from its stick limit, O(eps^2) on a curved law */
     eps = 1e-7 * fmax(un, 1e-9) / vn;
     for (i = 0; i < map->nfull; i++) up[i] = res->u[i] + eps * v[i];
-    evaluate(pr, np, up, res->active, fp, lin, &scratch, NULL, NULL);
+    evaluate(pr, np, up, res->active, fp, lin, &scratch, NULL, NULL, 0);
     for (i = 0; i < map->nfull; i++) up[i] = res->u[i] - eps * v[i];
-    evaluate(pr, np, up, res->active, fm, lin, &scratch, NULL, NULL);
+    evaluate(pr, np, up, res->active, fm, lin, &scratch, NULL, NULL, 0);
     for (i = 0; i < map->nfull; i++) y[i] = -(fp[i] - fm[i]) / (2 * eps);
     /* minus the final system's pairs (K_sys = K0 + theirs; the pads with the CEA's lateral stiffness) */
-    evaluate(pr, np, res->u, res->active, fp, lin, &scratch, NULL, NULL);
+    evaluate(pr, np, res->u, res->active, fp, lin, &scratch, NULL, NULL, 0);
     memset(fm, 0, (size_t)map->nfull * sizeof *fm);
     for (k = 0; k < np; k++) {
         if (!res->active[k]) continue;
@@ -663,7 +697,7 @@ int fe_contact_set_forces(const fe_dofmap *map, const fe_contact_set *sets, int 
     for (k = 0; k < set; k++) first += sets[k].np;
     for (k = 0; k < np; k++) act[k] = res->active[k] && k >= first && k < first + sets[set].np;
     memset(f, 0, (size_t)map->nfull * sizeof *f);
-    evaluate(pr, np, res->u, act, f, lin, &scratch, NULL, NULL);
+    evaluate(pr, np, res->u, act, f, lin, &scratch, NULL, NULL, 0);
 done:
     sq_free(pr);
     sq_free(lin);
