@@ -659,15 +659,18 @@ typedef struct fe_contact_result {
 int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *cs,
                      const double *f_ext, int with_mass, fe_contact_result *res,
                      const sq_progress *prog, sq_error *err);
-/* Several interfaces at once (pads on the disc, joints): Newton on the residual
+/* Several interfaces at once (pads on the disc, joints): fixed-point iterations (quasi-Newton, Anderson-accelerated) on the residual
  *   r = f_ext - K u - sum f_c(u),
  * f_c the normal force law(-g) A n (or -kn g n), the pads' sliding friction mu N t and a joint's
  * Coulomb traction (return map of kstick s onto |T| <= joint_mu N, s the tangential relative
- * displacement: one proportional load step, no history), with the tangent of the normal laws and
- * the joints' stick (or slip) stiffness; the factor is kept while the contact state and the
- * tangents (within 20 %) do not change, so a linear interface costs one factorisation per active
- * set. Converged when the state is unchanged and |du| <= 1e-10 |u|; at most 2000 iterations and 50
- * changes of the active set. Result arrays run over the sets' pairs in order. */
+ * displacement: one proportional load step, no history). The iteration matrix has the tangent of
+ * the normal laws, the joints' stick stiffness where they stick and their secant where they slip;
+ * its factor is kept while it misfits at most 4 points (active state, normal tangent by 20 %) and
+ * 4 more (tangential stiffness by 10x) for fewer than 30 iterations, the rest left to Anderson
+ * acceleration. The active set is updated when |du| <= 1e-3 |u|; converged when it then holds at
+ * |du| <= 1e-10 |u|; at most 2000 iterations and 50 changes of the active set. The system
+ * (res->sys.K) keeps the stick stiffness at every closed joint point. Result arrays run over the
+ * sets' pairs in order. */
 int fe_contact_solve_sets(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *sets,
                           int nsets, const double *f_ext, int with_mass, fe_contact_result *res,
                           const sq_progress *prog, sq_error *err);

@@ -348,11 +348,11 @@ Test(joints, a_curve_stiffer_than_the_lining_is_refused)
  * every point sticks and the state is the one with the interface glued by its stick springs
  * (mu = 2: nothing can slip) to 1e-9; above it (k_s U = 3 mu N) every point slips, the friction
  * is mu N, so the pulled node sits at U - mu N / k_s, to 1e-6. */
-static void pulled(double mu, double U, fe_contact_result *r, fe_contact_set *cs, double *u_pull, double *spring_F)
+static void pulled_layer(layer_spec s, double mu, double U, fe_contact_result *r, fe_contact_set *cs, double *u_pull,
+                         double *spring_F)
 {
     static char extra[1024];
-    layer_spec s = {2, 2, 2, 0.02, 0.02, 0.010, 0.005, 2.1e11, 0.3, 2.1e11, NULL};
-    const int pulled_node = 100000 + (1 * 3 + 1) * 3 + 0 + 1; /* x = 0, y = b/2, z = h/2 */
+    const int pulled_node = 100000 + ((s.nz / 2) * (s.ny + 1) + s.ny / 2) * (s.nx + 1) + 0 + 1; /* x = 0, y = b/2, z = h/2 */
     fe_mesh *m;
     fe_dofmap *map = NULL;
     double *f;
@@ -383,6 +383,40 @@ static void pulled(double mu, double U, fe_contact_result *r, fe_contact_set *cs
     sq_free(f);
     fe_dofmap_free(&map);
     fe_mesh_free(&m);
+}
+
+static void pulled(double mu, double U, fe_contact_result *r, fe_contact_set *cs, double *u_pull, double *spring_F)
+{
+    layer_spec s = {2, 2, 2, 0.02, 0.02, 0.010, 0.005, 2.1e11, 0.3, 2.1e11, NULL};
+    pulled_layer(s, mu, U, r, cs, u_pull, spring_F);
+}
+
+/* The same pull on a soft layer (E = 2.1 GPa, 8 x 8 x 2 elements, 81 contact points) at k_s U = 3 mu N:
+ * every closed point slips (78 of 81 closed: the pulled edge lifts), each along its own direction (the
+ * layer deforms about the pulled node), so
+ * the spring carries the friction mu N less the spread of those directions (measured 1.7e-5 of it).
+ * The iteration matrix with each slipping point's secant stiffness converges in 23 iterations (4
+ * factorisations); with the stick stiffness there (the initial-stiffness method, the solver until
+ * 2026-12) it took 75, as every point's error along its slip decayed by k_layer / (k_layer + k_stick)
+ * an iteration. The bound 30 guards the secant iteration. */
+Test(joints, a_soft_layer_slipping_everywhere_converges_in_few_iterations_on_the_secant_matrix)
+{
+    const double mu = 0.3, N = 1e6 * 0.02 * 0.02, ks = 1e6;
+    layer_spec s = {8, 8, 2, 0.02, 0.02, 0.010, 0.005, 2.1e9, 0.3, 2.1e11, NULL};
+    fe_contact_result r;
+    fe_contact_set cs;
+    double u, F;
+    int i, stuck = 0, closed = 0;
+    pulled_layer(s, mu, 3 * mu * N / ks, &r, &cs, &u, &F);
+    for (i = 0; i < cs.np; i++) {
+        closed += r.active[i];
+        stuck += r.active[i] && r.stick[i];
+    }
+    cr_expect(closed >= 0.9 * cs.np && stuck == 0, "%d of %d points closed, %d stick", closed, cs.np, stuck);
+    cr_expect(F <= mu * N * (1 + 1e-9) && F > mu * N * (1 - 1e-4), "slipping: friction %.9g N, mu N = %.9g N", F, mu * N);
+    cr_expect(r.iterations <= 30, "%d iterations, %d factorisations", r.iterations, r.factorisations);
+    fe_contact_result_free(&r);
+    fe_contact_set_free(&cs);
 }
 
 Test(joints, a_joint_sticks_below_mu_n_and_slips_by_the_closed_form_amount_above)
