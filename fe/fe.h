@@ -659,7 +659,8 @@ typedef struct fe_contact_result {
 int fe_contact_solve(const fe_mesh *m, const fe_dofmap *map, const fe_contact_set *cs,
                      const double *f_ext, int with_mass, fe_contact_result *res,
                      const sq_progress *prog, sq_error *err);
-/* Several interfaces at once (pads on the disc, joints): fixed-point iterations (quasi-Newton, Anderson-accelerated) on the residual
+/* Several interfaces at once (pads on the disc, joints): fixed-point iterations (quasi-Newton,
+ * Anderson-accelerated) on the residual
  *   r = f_ext - K u - sum f_c(u),
  * f_c the normal force law(-g) A n (or -kn g n), the pads' sliding friction mu N t and a joint's
  * Coulomb traction (return map of kstick s onto |T| <= joint_mu N, s the tangential relative
