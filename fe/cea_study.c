@@ -402,7 +402,9 @@ int fe_cea_study_run(fe_cea_study *s, fe_cea_run *out, const sq_progress *prog, 
             fe_contact_pair *act = sq_malloc((size_t)out->cs.np * sizeof *act);
             int na;
             double mu_i;
-            out->cmodes[i] = sq_malloc(2 * (size_t)(out->modes.n ? out->modes.n : 1) * sizeof **out->cmodes);
+            /* zeroed: without cea.track_modes a mode keeps id 0 (the JSON's mode_id and
+             * mac_previous_mu were uninitialised memory then) */
+            out->cmodes[i] = sq_calloc(2 * (size_t)(out->modes.n ? out->modes.n : 1), sizeof **out->cmodes);
             if (!act || !out->cmodes[i]) {
                 sq_free(act);
                 rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
