@@ -97,8 +97,9 @@ static const cli_command commands[] = {
      "  --json                print report.json on stdout\n\n"
      "A sweep's cases start from its basis case (pipeline.reuse, default true): the reference case\n"
      "(else the first straight one) runs first and writes DIR/basis.bin; every other case starts its\n"
-     "static step from that contact state and takes its real modes by subspace iteration from those\n"
-     "modes (accepted when every residual is at most corner.cea.ritz_tol, else Lanczos afresh).\n\n"
+     "static step from that contact state; its real modes are solved afresh by block Lanczos, or with\n"
+     "corner.cea.ritz_tol > 0 by subspace iteration from the basis' modes (accepted when every\n"
+     "residual is at most corner.cea.ritz_tol, else Lanczos afresh).\n\n"
      "Under mpirun (or srun) the cases spread over the ranks; rank 0 prepares and reports.\n\n"
      "Example: squeal run vehicle_configs/compact_ehps.yaml --out build/run\n"
      "         mpirun -n 4 build/squeal run vehicle_configs/compact_ehps.yaml --out build/run",

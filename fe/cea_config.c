@@ -133,10 +133,11 @@ static const sq_key keys[] = {
      "to take longer is an error before they start (0: no limit)"},
     {"cea.count_check", SQ_T_BOOL, "", 0, 0, 0, C(modes.count_check), 0, 0, 0, "false", NULL, NULL,
      "prove the real basis complete by a Sturm count (an extra LDL' factorisation of the pressed corner)"},
-    {"cea.ritz_tol", SQ_T_NUM, "-", 0, 1, 0, C(ritz_tol), 0, 0, 0, "1e-3", NULL, NULL,
+    {"cea.ritz_tol", SQ_T_NUM, "-", 0, 1, 0, C(ritz_tol), 0, 0, 0, "0", NULL, NULL,
      "a sweep's case that starts from its basis case (pipeline.reuse) takes the real modes by subspace iteration "
      "from the basis' modes when every mode's relative residual ||K x - w^2 M x|| / ||K x|| is at most this (else "
-     "Lanczos afresh; 0: always Lanczos)"},
+     "Lanczos afresh; 0, the default: always Lanczos, faster with the block eigensolver; 1e-3 holds the accuracy "
+     "rule)"},
     {"cea.modes_method", SQ_T_ENUM, "", 0, 0, 0, C(modes.method), 0, 0, 0, "block", (const char *const[]){"block", "arpack", NULL}, NULL,
      "the real modes' eigensolver: block (block shift-invert Lanczos with thick restarts, cea.modes_block columns "
      "solved together) or arpack (ARPACK's single-vector shift-invert Lanczos)"},

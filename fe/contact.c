@@ -108,8 +108,9 @@ static int evaluate(const pair_ref *pr, int np, const double *u, const unsigned 
              * secant, floored at FE_CONTACT_SECANT_MIN kstick (a part held by friction alone is
              * never singular on the way). With the stick stiffness there (the initial-stiffness
              * method) the error along every slipping point's slip decays by k_part / (k_part +
-             * kstick) an iteration: the medium corner's fingers, all slipping, took 408 iterations
-             * (Anderson-accelerated) to 1e-10, with the secant 113. */
+             * kstick) an iteration: with the medium corner's fingers all slipping, its first static
+             * solve took 383 iterations (Anderson-accelerated, a factor per active set); with the
+             * secant and the factor policy below 65 (10 factorisations against 6). */
             any_tangent(p->n, a->t);
             a->ks = a->kt = kst;
             if (kst > 0 && Tn <= s->joint_mu * fmax(N, 0)) { /* sticks */

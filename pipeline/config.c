@@ -36,8 +36,8 @@ static const sq_key keys[] = {
      NULL, NULL, "the case the others are compared with (absent: the first straight case of the same loads)"},
     {"pipeline.reuse", SQ_T_BOOL, "", 0, 0, 0, P(reuse), 0, 0, 0, "true", NULL, NULL,
      "the cases of a run start from its basis case's solution (the reference case, else the first straight one): the "
-     "static step from its contact state, the real modes by subspace iteration from its modes (accepted by "
-     "corner.cea.ritz_tol, else Lanczos); results agree with solving each case alone within the solvers' tolerances"},
+     "static step from its contact state, with corner.cea.ritz_tol > 0 the real modes by subspace iteration from "
+     "its modes (accepted by corner.cea.ritz_tol, else Lanczos); results agree with solving each case alone within the solvers' tolerances"},
     {"pipeline.three_js_dir", SQ_T_STR, "", 0, 0, 0, P(three_js_dir), 0, 0, 0, PL_THREE_JS_DIR, NULL, NULL,
      "where three.js is (three.min.js, examples/js/controls/OrbitControls.js; Debian libjs-three): copied into the "
      "run directory's viewer/ for the report's 3-D viewer"},

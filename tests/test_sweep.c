@@ -50,6 +50,7 @@ Test(sweep, a_case_from_its_basis_gives_the_unstable_modes_of_its_solve_from_scr
     run(&sa, &ra);
     cr_assert(ra.modes.nguard > 0, "the basis keeps the converged modes above the band as guards");
     load(&sb, "brake.pressure_MPa=1.6");
+    sb.ritz_tol = 1e-3; /* the subspace iteration (cea.ritz_tol, 0 by default) at the rule's tolerance */
     run(&sb, &rb0);
     cr_assert_eq(rb0.modes_method, 0);
     sb.start = &ra.contact;
