@@ -369,7 +369,7 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
         memcpy(fac_active, reuse->active, (size_t)np);
     }
     for (it = 1; it <= 2000; it++) {
-        double du = 0, un = 0;
+        double du = 0, un = 0, tol;
         int refactor = !F, flips, hard = 0, soft = 0;
         memset(fc, 0, (size_t)map->nfull * sizeof *fc);
         flips = evaluate(pr, np, res->u, res->active, fc, lin, res, stick_fac, fpair, 1);
@@ -452,8 +452,9 @@ int fe_contact_solve_planned(const fe_mesh *m, const fe_dofmap *map, const fe_co
                 }
             if (!flips && it > 1 && dF <= 1e-12 * Fs) du = 0; /* the forces have settled */
         }
-        if (du > (tight ? 1e-10 : FE_CONTACT_LOOSE) * un && it < 2000) continue;
-        if (du > (tight ? 1e-10 : FE_CONTACT_LOOSE) * un) {
+        tol = tight ? 1e-10 : FE_CONTACT_LOOSE;
+        if (du > tol * un && it < 2000) continue;
+        if (du > tol * un) {
             rc = sq_error_set(err, SQ_ERR_NUMERIC, m->path, 0, 0, "contact", NULL, NULL,
                               "the contact equilibrium did not settle in 2000 iterations (last change %.3g of "
                               "%.3g m): friction may make the static state unstable, or stick and slip alternate",
