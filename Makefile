@@ -21,7 +21,7 @@ CFLAGS_REL := -O2 -g $(WARN)
 CFLAGS_SAN := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined \
               -fno-sanitize-recover=undefined $(WARN)
 LDLIBS  := -lyaml -llapacke -llapack -lblas -lsundials_arkode -lsundials_nvecserial \
-           -lfftw3 -lcholmod -larpack -lode -lm
+           -lfftw3 -lcholmod -lsuitesparseconfig -larpack -lode -lm
 
 # Open MPI (cli/mpi.c alone includes mpi.h): expanded when a recipe runs, after `deps` installed it
 MPI_CFLAGS = $(shell pkg-config --cflags ompi-c)

@@ -92,6 +92,11 @@ void sq_free(void *p);
 char *sq_strdup(const char *s);
 void sq_alloc_fail_after(long k);
 long sq_alloc_count(void); /* allocations made so far (for fault-injection loops) */
+/* The same allocations without fault injection, for the hooks of the libraries we call
+ * (CHOLMOD's), so their large blocks get the huge-page advice too. */
+void *sq_sys_malloc(size_t n);
+void *sq_sys_calloc(size_t count, size_t size);
+void *sq_sys_realloc(void *p, size_t n);
 
 /* ---------------------------------------------------------------------------------------------
  * Growable text buffer.

@@ -10,12 +10,34 @@
 
 #define MAXED 60 /* DOFs of the largest element (C3D20) */
 
+/* The element's full-DOF list (the order of its matrices); its count, 0 for an element without
+ * stiffness or mass (FE_SKIN). */
+static int element_dofs(const fe_mesh *m, fe_int e, fe_int *dofs)
+{
+    int t = m->etype[e], n = (int)(m->eptr[e + 1] - m->eptr[e]), a, d, nn = 0, nd = 3;
+    const fe_int *c = m->conn + m->eptr[e];
+    if (fe_is_solid(t)) nn = n;
+    else if (t == FE_MASS) nn = 1;
+    else if (t == FE_SPRINGA) nn = 2;
+    else if (t == FE_CONN3D2) nn = 2, nd = 6;
+    else if (t == FE_SPRING2) {
+        const fe_elprop *p = &m->prop[m->esec[e]];
+        dofs[0] = 6 * c[0] + p->dof1;
+        dofs[1] = 6 * c[1] + p->dof2;
+        return 2;
+    }
+    for (a = 0; a < nn; a++)
+        for (d = 0; d < nd; d++) dofs[nd * a + d] = 6 * c[a] + d;
+    return nd * nn;
+}
+
 /* Element matrices and their full-DOF list. Returns the DOF count, < 0 on error. */
 static int element(const fe_mesh *m, fe_int e, int with_mass, double *ke, double *me, fe_int *dofs,
                    sq_error *err)
 {
     int t = m->etype[e], n = (int)(m->eptr[e + 1] - m->eptr[e]), a, d, rc;
     const fe_int *c = m->conn + m->eptr[e];
+    (void)element_dofs(m, e, dofs);
     if (fe_is_solid(t)) {
         double xe[3 * 20], D[36], cen[3] = {0, 0, 0};
         const fe_section *s = &m->sec[m->esec[e]];
@@ -24,7 +46,6 @@ static int element(const fe_mesh *m, fe_int e, int with_mass, double *ke, double
             for (d = 0; d < 3; d++) {
                 xe[3 * a + d] = m->x[3 * c[a] + d];
                 cen[d] += xe[3 * a + d] / n;
-                dofs[3 * a + d] = 6 * c[a] + d;
             }
         if (with_mass && !mt->has_rho) {
             sq_error_set(err, SQ_ERR_INPUT, m->path, mt->line, 0, NULL, NULL, NULL,
@@ -48,7 +69,6 @@ static int element(const fe_mesh *m, fe_int e, int with_mass, double *ke, double
         const fe_elprop *p = &m->prop[m->esec[e]];
         int nd = 0, i, j;
         if (t == FE_MASS) {
-            for (d = 0; d < 3; d++) dofs[d] = 6 * c[0] + d;
             memset(ke, 0, 9 * sizeof *ke);
             if (me) {
                 memset(me, 0, 9 * sizeof *me);
@@ -70,8 +90,6 @@ static int element(const fe_mesh *m, fe_int e, int with_mass, double *ke, double
             }
             for (d = 0; d < 3; d++) v[d] /= L;
             nd = 6;
-            for (a = 0; a < 2; a++)
-                for (d = 0; d < 3; d++) dofs[3 * a + d] = 6 * c[a] + d;
             for (i = 0; i < 6; i++)
                 for (j = 0; j < 6; j++) {
                     double s = ((i < 3) == (j < 3)) ? 1.0 : -1.0;
@@ -79,14 +97,10 @@ static int element(const fe_mesh *m, fe_int e, int with_mass, double *ke, double
                 }
         } else if (t == FE_SPRING2) {
             nd = 2;
-            dofs[0] = 6 * c[0] + p->dof1;
-            dofs[1] = 6 * c[1] + p->dof2;
             ke[0] = ke[3] = p->k;
             ke[1] = ke[2] = -p->k;
         } else if (t == FE_CONN3D2) { /* [[K, -K], [-K, K]] on the relative motion u2 - u1 */
             nd = 12;
-            for (a = 0; a < 2; a++)
-                for (d = 0; d < 6; d++) dofs[6 * a + d] = 6 * c[a] + d;
             for (i = 0; i < 12; i++)
                 for (j = 0; j < 12; j++) {
                     double s = ((i < 6) == (j < 6)) ? 1.0 : -1.0;
@@ -452,22 +466,133 @@ done:
     return out;
 }
 
+static int cmp_int(const void *a, const void *b)
+{
+    fe_int x = *(const fe_int *)a, y = *(const fe_int *)b;
+    return (x > y) - (x < y);
+}
+
+/* The upper pattern of the reduced stiffness, values zero: every pair of free DOFs that two full
+ * DOFs of one element depend on (through u = T q + g), whatever the element's values (scatter's
+ * keep_zeros pattern), built without triplets: each element's free DOFs, their transpose (each free
+ * DOF's elements), then each column's rows by a marker, sorted. Memory: the pattern and the two
+ * lists, about a twentieth of the triplets it replaces on a C3D10 mesh. */
+static fe_csc *pattern(const fe_mesh *m, const fe_dofmap *map)
+{
+    const fe_int nf = map->nfree, ne = m->ne;
+    fe_int *ep = sq_calloc((size_t)ne + 1, sizeof *ep), *mark = sq_malloc((size_t)(nf ? nf : 1) * sizeof *mark);
+    fe_int *dp = sq_calloc((size_t)nf + 1, sizeof *dp), *ef = NULL, *de = NULL, e, j, k, q, pass;
+    fe_int dofs[MAXED];
+    fe_csc *a = sq_calloc(1, sizeof *a);
+    if (!ep || !mark || !dp || !a) goto fail;
+    a->n = nf;
+    for (pass = 0; pass < 2; pass++) { /* the elements' free DOFs: counted, then listed */
+        for (j = 0; j < nf; j++) mark[j] = -1;
+        for (e = 0; e < ne; e++) {
+            int nd = element_dofs(m, e, dofs), i;
+            fe_int cnt = 0;
+            for (i = 0; i < nd; i++)
+                for (k = map->ptr[dofs[i]]; k < map->ptr[dofs[i] + 1]; k++) {
+                    fe_int b = map->col[k];
+                    if (mark[b] == e) continue;
+                    mark[b] = e;
+                    if (pass) ef[ep[e] + cnt] = b;
+                    cnt++;
+                }
+            if (!pass) ep[e + 1] = ep[e] + cnt;
+        }
+        if (!pass && !(ef = sq_malloc((size_t)(ep[ne] ? ep[ne] : 1) * sizeof *ef))) goto fail;
+    }
+    if (!(de = sq_malloc((size_t)(ep[ne] ? ep[ne] : 1) * sizeof *de))) goto fail;
+    for (q = 0; q < ep[ne]; q++) dp[ef[q] + 1]++; /* each free DOF's elements */
+    for (j = 0; j < nf; j++) dp[j + 1] += dp[j];
+    for (j = 0; j < nf; j++) mark[j] = dp[j];
+    for (e = 0; e < ne; e++)
+        for (q = ep[e]; q < ep[e + 1]; q++) de[mark[ef[q]]++] = e;
+    if (!(a->p = sq_calloc((size_t)nf + 1, sizeof *a->p))) goto fail;
+    for (pass = 0; pass < 2; pass++) { /* each column's rows i <= j: counted, then listed */
+        for (j = 0; j < nf; j++) mark[j] = -1;
+        for (j = 0; j < nf; j++) {
+            fe_int cnt = 0, *col = pass ? a->i + a->p[j] : NULL;
+            for (k = dp[j]; k < dp[j + 1]; k++)
+                for (e = de[k], q = ep[e]; q < ep[e + 1]; q++) {
+                    fe_int i = ef[q];
+                    if (i > j || mark[i] == j) continue;
+                    mark[i] = j;
+                    if (pass) col[cnt] = i;
+                    cnt++;
+                }
+            if (!pass) a->p[j + 1] = a->p[j] + cnt;
+            else if (cnt > 1) qsort(col, (size_t)cnt, sizeof *col, cmp_int);
+        }
+        if (!pass) {
+            a->nnz = a->p[nf];
+            a->i = sq_malloc((size_t)(a->nnz ? a->nnz : 1) * sizeof *a->i);
+            a->x = sq_calloc((size_t)(a->nnz ? a->nnz : 1), sizeof *a->x);
+            if (!a->i || !a->x) goto fail;
+        }
+    }
+    sq_free(ep);
+    sq_free(mark);
+    sq_free(dp);
+    sq_free(ef);
+    sq_free(de);
+    return a;
+fail:
+    sq_free(ep);
+    sq_free(mark);
+    sq_free(dp);
+    sq_free(ef);
+    sq_free(de);
+    fe_csc_free(&a);
+    return NULL;
+}
+
+/* Drops the entries no nonzero element value reached (hit[k] == 0), in place: the mass' pattern
+ * (a solid's consistent mass couples no two directions), as the triplets without keep_zeros. */
+static void compact(fe_csc *a, const unsigned char *hit)
+{
+    fe_int j, k, nz = 0, s = 0;
+    for (j = 0; j < a->n; j++) {
+        fe_int e = a->p[j + 1];
+        for (k = s; k < e; k++)
+            if (hit[k]) {
+                a->i[nz] = a->i[k];
+                a->x[nz++] = a->x[k];
+            }
+        s = e;
+        a->p[j + 1] = nz;
+    }
+    a->nnz = nz;
+    {
+        fe_int *ii = sq_realloc(a->i, (size_t)(nz ? nz : 1) * sizeof *ii);
+        double *xx = sq_realloc(a->x, (size_t)(nz ? nz : 1) * sizeof *xx);
+        if (ii) a->i = ii;
+        if (xx) a->x = xx;
+    }
+}
+
+static int scatter_add(fe_csc *K, const fe_dofmap *map, const fe_int *dofs, int nd, const double *ke, double scale,
+                       unsigned char *hit, fe_int *ra, fe_int *rb);
+
 int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const double *f_ext,
                 fe_system *sys, const sq_progress *prog, sq_error *err)
 {
-    trip tk = {0}, tm = {0};
     double *ke = NULL, *me = NULL, *fr = NULL;
-    fe_int e, dofs[MAXED], i, k;
+    unsigned char *hit = NULL;
+    fe_int e, dofs[MAXED], i, k, ra, rb;
     int rc = SQ_OK;
     memset(sys, 0, sizeof *sys);
     ke = sq_malloc(MAXED * MAXED * sizeof *ke);
     me = sq_malloc(MAXED * MAXED * sizeof *me);
     fr = sq_calloc((size_t)map->nfull, sizeof *fr);
     sys->f = sq_calloc((size_t)(map->nfree ? map->nfree : 1), sizeof *sys->f);
-    if (!ke || !me || !fr || !sys->f) {
+    if (!ke || !me || !fr || !sys->f || !(sys->K = pattern(m, map)) ||
+        (with_mass && (!(sys->M = fe_csc_copy(sys->K)) || !(hit = sq_calloc((size_t)(sys->K->nnz ? sys->K->nnz : 1), 1))))) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
+    if (with_mass) memset(sys->M->x, 0, (size_t)sys->M->nnz * sizeof *sys->M->x);
     if (f_ext) memcpy(fr, f_ext, (size_t)map->nfull * sizeof *fr);
     for (e = 0; e < m->ne; e++) {
         int nd = element(m, e, with_mass, ke, me, dofs, err), a, b;
@@ -482,10 +607,11 @@ int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const dou
             for (b = 0; b < nd; b++) s += ke[a * nd + b] * map->g[dofs[b]];
             fr[dofs[a]] -= s;
         }
-        if (scatter(map, ke, dofs, nd, 1, &tk) != SQ_OK ||
-            (with_mass && scatter(map, me, dofs, nd, 0, &tm) != SQ_OK)) {
-            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL,
-                              "out of memory assembling (%lld triplets)", (long long)tk.n);
+        if (scatter_add(sys->K, map, dofs, nd, ke, 1, NULL, &ra, &rb) ||
+            (with_mass && scatter_add(sys->M, map, dofs, nd, me, 1, hit, &ra, &rb))) {
+            rc = sq_error_set(err, SQ_ERR_ARG, m->path, 0, 0, "assembly", NULL, NULL,
+                              "element %lld has an entry (%lld, %lld) outside its own pattern",
+                              (long long)m->elabel[e], (long long)ra, (long long)rb);
             goto done;
         }
         if (with_mass) /* total mass: the sum of the x-translation block of M */
@@ -496,26 +622,13 @@ int fe_assemble(const fe_mesh *m, const fe_dofmap *map, int with_mass, const dou
     }
     for (i = 0; i < map->nfull; i++)
         for (k = map->ptr[i]; k < map->ptr[i + 1]; k++) sys->f[map->col[k]] += map->coef[k] * fr[i];
-    sys->K = compress(&tk, map->nfree);
-    trip_free(&tk);
-    if (!sys->K) {
-        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-        goto done;
-    }
-    if (with_mass) {
-        sys->M = compress(&tm, map->nfree);
-        if (!sys->M) {
-            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
-            goto done;
-        }
-    }
+    if (with_mass) compact(sys->M, hit);
     sq_progress_report(prog, "assembly", 1.0);
 done:
-    trip_free(&tk);
-    trip_free(&tm);
     sq_free(ke);
     sq_free(me);
     sq_free(fr);
+    sq_free(hit);
     if (rc != SQ_OK) fe_system_free(sys);
     return rc;
 }
@@ -728,9 +841,11 @@ fe_int fe_csc_entry(const fe_csc *a, fe_int row, fe_int col)
 }
 
 /* K_ab += scale T_ia k_ij T_jb (a <= b) over the full DOFs dofs[0..nd-1], on K's entries; 1 and
- * (a, b) for an entry outside the pattern. */
+ * (a, b) for an entry outside the pattern. With hit, a zero k_ij is skipped and every entry a
+ * nonzero one reaches is marked (hit[entry] = 1). The sums run in scatter's order, element by
+ * element, so the matrix is the triplets' to the last bit. */
 static int scatter_add(fe_csc *K, const fe_dofmap *map, const fe_int *dofs, int nd, const double *ke, double scale,
-                       fe_int *ra, fe_int *rb)
+                       unsigned char *hit, fe_int *ra, fe_int *rb)
 {
     int i, j;
     for (i = 0; i < nd; i++) {
@@ -738,6 +853,7 @@ static int scatter_add(fe_csc *K, const fe_dofmap *map, const fe_int *dofs, int 
         for (pi = map->ptr[dofs[i]]; pi < map->ptr[dofs[i] + 1]; pi++)
             for (j = 0; j < nd; j++) {
                 fe_int pj;
+                if (hit && ke[i * nd + j] == 0) continue;
                 for (pj = map->ptr[dofs[j]]; pj < map->ptr[dofs[j] + 1]; pj++) {
                     fe_int a = map->col[pi], b = map->col[pj], at;
                     if (a > b) continue;
@@ -747,6 +863,7 @@ static int scatter_add(fe_csc *K, const fe_dofmap *map, const fe_int *dofs, int 
                         return 1;
                     }
                     K->x[at] += scale * map->coef[pi] * ke[i * nd + j] * map->coef[pj];
+                    if (hit) hit[at] = 1;
                 }
             }
     }
@@ -763,7 +880,7 @@ int fe_assemble_element_add(fe_csc *K, const fe_mesh *m, const fe_dofmap *map, f
         sq_free(ke);
         return err && err->status ? err->status : SQ_ERR_INPUT;
     }
-    if (scatter_add(K, map, dofs, nd, ke, scale, &a, &b))
+    if (scatter_add(K, map, dofs, nd, ke, scale, NULL, &a, &b))
         rc = sq_error_set(err, SQ_ERR_ARG, m->path, 0, 0, "assembly", NULL, NULL,
                           "element %lld has an entry (%lld, %lld) outside the assembled pattern",
                           (long long)m->elabel[e], (long long)a, (long long)b);
@@ -780,7 +897,7 @@ int fe_assemble_node_block_add(fe_csc *K, const fe_mesh *m, const fe_dofmap *map
         return sq_error_set(err, SQ_ERR_ARG, m->path, 0, 0, what, NULL, NULL, "no DOFs %d..%d of node %lld", first + 1,
                             first + n, (long long)node);
     for (i = 0; i < n; i++) dofs[i] = 6 * node + first + i;
-    if (scatter_add(K, map, dofs, n, kb, 1, &a, &b))
+    if (scatter_add(K, map, dofs, n, kb, 1, NULL, &a, &b))
         return sq_error_set(err, SQ_ERR_ARG, m->path, 0, 0, what, NULL, NULL,
                             "node %lld's spring has an entry (%lld, %lld) outside the assembled pattern",
                             (long long)m->nlabel[node], (long long)a, (long long)b);

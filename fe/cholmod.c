@@ -55,11 +55,27 @@ static int numeric(fe_chol *F, cholmod_sparse *A, fe_int *failed, sq_error *err)
     return SQ_OK;
 }
 
+/* CHOLMOD's allocations through ours (core/alloc.c), so its factors and work arrays get the
+ * huge-page advice; the functions are malloc's, so memory it allocated before is freed alike. */
+static void start(cholmod_common *c)
+{
+#if SUITESPARSE_MAIN_VERSION >= 7
+    SuiteSparse_config_malloc_func_set(sq_sys_malloc);
+    SuiteSparse_config_calloc_func_set(sq_sys_calloc);
+    SuiteSparse_config_realloc_func_set(sq_sys_realloc);
+#else
+    SuiteSparse_config.malloc_func = sq_sys_malloc;
+    SuiteSparse_config.calloc_func = sq_sys_calloc;
+    SuiteSparse_config.realloc_func = sq_sys_realloc;
+#endif
+    cholmod_l_start(c);
+}
+
 static fe_chol *chol_new(fe_int n)
 {
     fe_chol *F = sq_calloc(1, sizeof *F);
     if (!F) return NULL;
-    cholmod_l_start(&F->c);
+    start(&F->c);
     F->c.print = 0;
     F->c.error_handler = NULL;
     F->c.supernodal = CHOLMOD_AUTO;
@@ -182,7 +198,7 @@ int fe_chol_inertia(const fe_csc *A, const fe_csc *B, double sigma, fe_int *nneg
     double alpha[2] = {1, 0}, beta[2] = {-sigma, 0};
     int rc = SQ_OK;
     *nneg = -1;
-    cholmod_l_start(&c);
+    start(&c);
     c.print = 0;
     c.error_handler = NULL;
     c.supernodal = CHOLMOD_SIMPLICIAL; /* LDL' (the supernodal factor is LL' only) */

@@ -789,3 +789,68 @@ Test(fe_chol, one_analysis_serves_every_matrix_of_its_pattern)
     fe_csc_free(&B);
     fe_csc_free(&C);
 }
+
+/* The assembly (a pattern from the elements' free DOFs, then each element's entries added into
+ * it) against the elements applied one by one through the constraints: every column b of the
+ * reduced K is T^T K_full T e_b (fe_internal_force, element by element), on the C3D20 link whose
+ * tip is a kinematic coupling (its reference node's six columns take every tip node's rows: the
+ * long columns). Only the upper triangle is stored; fe_csc_symv gives the whole column. The mass
+ * keeps only the entries a nonzero element value reached: a consistent solid mass couples no two
+ * directions, so away from the coupling M holds about a third of K's entries. */
+Test(fe, the_assembled_stiffness_is_the_elements_through_the_constraints)
+{
+    fe_mesh *m = NULL;
+    fe_dofmap *map = NULL;
+    fe_bc_extra bc = {"NX0", -1, 1, 3, 0};
+    fe_system sys;
+    sq_error e;
+    char msg[1200];
+    double *q, *u, *r, *col, *ref, kmax = 0, worst = 0;
+    fe_int b, k, nf, ncol = 0, cross = 0, refn = -1;
+    sq_error_clear(&e);
+    cr_assert_eq(fe_mesh_read_inp("data/meshes/link_c3d20.inp", &m, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    for (k = 0; k < m->nn; k++)
+        if (m->nlabel[k] == 999999) refn = k;
+    cr_assert(refn >= 0);
+    cr_assert_eq(fe_dofmap_build(m, &bc, 1, &map, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    cr_assert_eq(fe_assemble(m, map, 1, NULL, &sys, NULL, &e), SQ_OK, "%s", sq_error_format(&e, msg, sizeof msg));
+    nf = map->nfree;
+    q = calloc((size_t)nf, sizeof *q);
+    col = calloc((size_t)nf, sizeof *col);
+    ref = calloc((size_t)nf, sizeof *ref);
+    u = calloc((size_t)map->nfull, sizeof *u);
+    r = calloc((size_t)map->nfull, sizeof *r);
+    cr_assert(q && col && ref && u && r);
+    for (k = 0; k < sys.K->nnz; k++) kmax = fmax(kmax, fabs(sys.K->x[k]));
+    for (b = 0; b < nf; b++) {
+        fe_int full = map->full_of[b];
+        int coupled = full / 6 == refn; /* the reference node 999999 */
+        if (!coupled && b % 53 != 0) continue; /* every reference DOF, and a spread of the others */
+        memset(q, 0, (size_t)nf * sizeof *q);
+        q[b] = 1;
+        fe_csc_symv(sys.K, q, col);
+        fe_expand(map, q, u);
+        cr_assert_eq(fe_internal_force(m, map, u, r, &e), SQ_OK);
+        memset(ref, 0, (size_t)nf * sizeof *ref);
+        fe_restrict_add(map, r, ref);
+        for (k = 0; k < nf; k++) worst = fmax(worst, fabs(col[k] - ref[k]));
+        ncol++;
+    }
+    cr_expect(ncol > 60, "%lld columns checked", (long long)ncol);
+    cr_expect(worst <= 1e-12 * kmax, "largest difference %.3g of max |K| %.3g", worst, kmax);
+    for (b = 0; b < nf; b++) /* the mass: no stored entry between two directions of plain nodes */
+        for (k = sys.M->p[b]; k < sys.M->p[b + 1]; k++) {
+            fe_int fa = map->full_of[sys.M->i[k]], fb = map->full_of[b];
+            if (fa / 6 != refn && fb / 6 != refn && fa % 6 != fb % 6) cross++;
+        }
+    cr_expect_eq(cross, 0, "%lld mass entries couple two directions", (long long)cross);
+    cr_expect(sys.M->nnz < sys.K->nnz / 2, "M %lld, K %lld entries", (long long)sys.M->nnz, (long long)sys.K->nnz);
+    free(q);
+    free(col);
+    free(ref);
+    free(u);
+    free(r);
+    fe_system_free(&sys);
+    fe_dofmap_free(&map);
+    fe_mesh_free(&m);
+}
