@@ -9,6 +9,9 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#if defined(__GLIBC__)
+#include <malloc.h> /* malloc_usable_size */
+#endif
 
 static long fail_after = -1; /* < 0: never fail; k: the (k+1)-th allocation from now fails */
 static long n_alloc = 0;
@@ -29,9 +32,9 @@ static int should_fail(void)
  * extents it covers (madvise; a no-op where THP is off or always on). The solver's large arrays
  * (triplets, factors, Krylov bases) are written once soon after they are allocated; on 4 KiB pages
  * each first touch is a page fault, which on a virtual machine costs a VM exit: the medium
- * corner's case took 3.1 million faults, and with huge pages (glibc's hugetlb tunable, the same
- * advice) it ran in 59 s instead of 82 s at the same peak memory. Nothing else changes: the block
- * is malloc's, freed by free. */
+ * corner's case (`squeal cea`) took 3.1 million faults and 82 s; with this advice (and the
+ * assembly without triplets) 0.1 million and 55 s. Nothing else changes: the block is malloc's,
+ * freed by free. */
 #define SQ_HUGE_MIN ((size_t)2 << 20)
 #define SQ_HUGE_PAGE ((uintptr_t)2 << 20)
 
@@ -58,7 +61,25 @@ void *sq_sys_calloc(size_t count, size_t size)
     return advise(calloc(count, size), count * size);
 }
 
-void *sq_sys_realloc(void *p, size_t n) { return advise(realloc(p, n ? n : 1), n); }
+/* A block growing to SQ_HUGE_MIN or more moves to a new, advised block before its contents are
+ * copied: realloc would copy into small pages first (a growing triplet or entry list faulted in
+ * this way took 85 % of the medium corner's remaining page faults), and glibc's mremap of a large
+ * block leaves its new part on small pages (559k faults against 105k). */
+void *sq_sys_realloc(void *p, size_t n)
+{
+#if defined(__GLIBC__) && defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (p && n >= SQ_HUGE_MIN) {
+        size_t old = malloc_usable_size(p);
+        void *q;
+        if (old >= n) return p;
+        if (!(q = advise(malloc(n), n))) return NULL;
+        memcpy(q, p, old);
+        free(p);
+        return q;
+    }
+#endif
+    return advise(realloc(p, n ? n : 1), n);
+}
 
 void *sq_malloc(size_t n)
 {
