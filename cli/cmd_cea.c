@@ -17,6 +17,7 @@ int cmd_cea(const cli_opts *o)
     sq_json j;
     sq_progress prog = {cli_progress, (void *)o};
     int rc, i, k;
+    double t_files;
     sq_error_clear(&err);
     if ((rc = fe_cea_study_load(o->pos[0], o->sets, o->nsets, &s, &err)) != SQ_OK) return cli_fail(&err, rc);
     if ((rc = fe_cea_study_run(&s, &r, &prog, &err)) != SQ_OK) {
@@ -24,6 +25,7 @@ int cmd_cea(const cli_opts *o)
         return cli_fail(&err, rc);
     }
     cli_warnings(&r.warn, NULL);
+    t_files = sq_seconds();
     sq_json_init(&j);
     pl_cea_json(&s, &r, &j);
     if (!sq_json_text(&j)) rc = sq_error_set(&err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
@@ -32,6 +34,7 @@ int cmd_cea(const cli_opts *o)
         rc = pl_viewer_page(o->out, "squeal cea", &err);
         if (rc == SQ_OK) cli_viewer_assets(o->out, NULL);
     }
+    t_files = sq_seconds() - t_files;
     if (rc == SQ_OK) {
         if (o->json) fputs(sq_json_text(&j), stdout);
         else {
@@ -77,6 +80,8 @@ int cmd_cea(const cli_opts *o)
                 }
                 printf("\n");
             }
+            printf("  time: static step %.1f s, real modes %.1f s, complex modes %.1f s, sensitivities and map %.1f s, "
+                   "files %.1f s\n", r.seconds[0], r.seconds[1], r.seconds[2], r.seconds[3], t_files);
         }
     }
     sq_json_free(&j);

@@ -635,15 +635,21 @@ done:
 
 int fe_assemble_loss(const fe_mesh *m, const fe_dofmap *map, fe_csc **Keta, sq_error *err)
 {
-    trip t = {0};
     double *ke = NULL;
-    fe_int e, dofs[MAXED];
-    int rc = SQ_OK, any = 0, a;
+    unsigned char *hit = NULL;
+    fe_csc *K = NULL;
+    fe_int e, dofs[MAXED], ra, rb;
+    int rc = SQ_OK, a, any = 0;
     *Keta = NULL;
     for (a = 0; a < m->nmat; a++) any |= m->mat[a].eta > 0;
     for (e = 0; m->eta_elem && e < m->ne; e++) any |= m->eta_elem[e] > 0;
     if (!any) return SQ_OK;
-    if (!(ke = sq_malloc(MAXED * MAXED * sizeof *ke))) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    /* on the stiffness' pattern, then only the entries a damped element reached (as fe_assemble's mass) */
+    if (!(ke = sq_malloc(MAXED * MAXED * sizeof *ke)) || !(K = pattern(m, map)) ||
+        !(hit = sq_calloc((size_t)(K->nnz ? K->nnz : 1), 1))) {
+        rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        goto done;
+    }
     for (e = 0; e < m->ne; e++) {
         double eta;
         int nd, i;
@@ -655,14 +661,19 @@ int fe_assemble_loss(const fe_mesh *m, const fe_dofmap *map, fe_csc **Keta, sq_e
             goto done;
         }
         for (i = 0; i < nd * nd; i++) ke[i] *= eta;
-        if (scatter(map, ke, dofs, nd, 0, &t) != SQ_OK) {
-            rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+        if (scatter_add(K, map, dofs, nd, ke, 1, hit, &ra, &rb)) {
+            rc = sq_error_set(err, SQ_ERR_ARG, m->path, 0, 0, "assembly", NULL, NULL,
+                              "element %lld has an entry (%lld, %lld) outside its own pattern", (long long)m->elabel[e],
+                              (long long)ra, (long long)rb);
             goto done;
         }
     }
-    if (!(*Keta = compress(&t, map->nfree))) rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    compact(K, hit);
+    *Keta = K;
+    K = NULL;
 done:
-    trip_free(&t);
+    fe_csc_free(&K);
+    sq_free(hit);
     sq_free(ke);
     return rc;
 }

@@ -314,7 +314,7 @@ int fe_cea_structural_modal(const fe_mesh *m, const fe_dofmap *map, const fe_mod
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
-    for (j = 0; j < n; j++) fe_csc_symv(Keta, md->phi + (size_t)j * map->nfree, Y + (size_t)j * map->nfree);
+    if ((rc = fe_csc_symm(Keta, n, md->phi, Y, err)) != SQ_OK) goto done; /* every mode in one pass per panel */
     /* H = Phi^T Y, column-major n x n; symmetrised (round-off) */
     sq_gemm(1, n, n, (int)map->nfree, 1.0, md->phi, (int)map->nfree, Y, (int)map->nfree, 0.0, H, n);
     for (i = 0; i < n; i++)
@@ -344,6 +344,33 @@ int fe_cea_friction_modal(const fe_modes *md, const fe_dofmap *map, const fe_con
         pair_modal(md, map, &p[q], am, bm);
         for (i = 0; i < m; i++)
             for (j = 0; j < m; j++) kf[i * m + j] += mu * p[q].kn * am[i] * bm[j];
+    }
+    sq_free(am);
+    return SQ_OK;
+}
+
+int fe_cea_friction_forms(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np, double mu, int nx,
+                          const double complex *x, double complex *xkx, double *xsx, sq_error *err)
+{
+    int m = md->n, q, v, i;
+    double *am = sq_malloc(2 * (size_t)(m ? m : 1) * sizeof *am), *bm;
+    if (!am) return sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
+    bm = am + m;
+    for (v = 0; v < nx; v++) xkx[v] = xsx[v] = 0;
+    for (q = 0; q < np; q++) {
+        pair_modal(md, map, &p[q], am, bm);
+        for (v = 0; v < nx; v++) { /* x^H a (b^T x), and the symmetric part's real (x^H a)(b^T x) */
+            const double complex *xv = x + (size_t)v * m;
+            double complex ha = 0, hb = 0, ta = 0, tb = 0;
+            for (i = 0; i < m; i++) {
+                ha += conj(xv[i]) * am[i];
+                hb += conj(xv[i]) * bm[i];
+                ta += am[i] * xv[i];
+                tb += bm[i] * xv[i];
+            }
+            xkx[v] += mu * p[q].kn * ha * tb;
+            xsx[v] += 0.5 * mu * p[q].kn * creal(ha * tb + hb * ta);
+        }
     }
     sq_free(am);
     return SQ_OK;

@@ -88,15 +88,15 @@ int fe_cea_energy_mu(const fe_cea_study *s, fe_cea_run *out, int i, const double
     const fe_dofmap *map = out->dofs;
     int nm = out->modes.n, np, k, p, j, rc = SQ_OK, nu = 0, b;
     int *part_of = NULL, idx[FE_MAX_ENERGY];
-    double *kf = NULL, *kfp = NULL, *ur = NULL, *ui = NULL, *kq = NULL, *mq = NULL, *fr = NULL, *fi = NULL;
+    double *ur = NULL, *ui = NULL, *kq = NULL, *mq = NULL, *fr = NULL, *fi = NULL, xsx[FE_MAX_ENERGY], ksym[FE_MAX_ENERGY];
+    double complex *xk = NULL, xkx[FE_MAX_ENERGY];
     if (!s->energy_sets || !s->energy_sets[0] || nm < 1) return SQ_OK;
     for (k = 0; k < out->ncmodes[i] && nu < FE_MAX_ENERGY; k++)
         if (out->cmodes[i][k].unstable && out->cmodes[i][k].freq_hz > 0) idx[nu++] = k;
     out->nenergy[i] = 0;
     if (nu == 0) return SQ_OK;
     part_of = sq_malloc((size_t)(m->ne ? m->ne : 1) * sizeof *part_of);
-    kf = sq_malloc((size_t)nm * nm * sizeof *kf);
-    kfp = sq_malloc((size_t)nm * nm * sizeof *kfp);
+    xk = sq_malloc((size_t)nu * (size_t)nm * sizeof *xk);
     ur = sq_malloc((size_t)BATCH * (size_t)map->nfull * sizeof *ur);
     ui = sq_malloc((size_t)BATCH * (size_t)map->nfull * sizeof *ui);
     fr = sq_malloc((size_t)map->nfree * sizeof *fr);
@@ -104,47 +104,46 @@ int fe_cea_energy_mu(const fe_cea_study *s, fe_cea_run *out, int i, const double
     kq = sq_malloc((size_t)BATCH * FE_MAX_ESETS * sizeof *kq);
     mq = sq_malloc((size_t)BATCH * FE_MAX_ESETS * sizeof *mq);
     out->energy[i] = sq_calloc((size_t)nu, sizeof *out->energy[i]);
-    if (!part_of || !kf || !kfp || !ur || !ui || !fr || !fi || !kq || !mq || !out->energy[i]) {
+    if (!part_of || !xk || !ur || !ui || !fr || !fi || !kq || !mq || !out->energy[i]) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
     }
     if ((np = fe_cea_parts_of(s, part_of, out->energy_part, err)) < 0) { rc = err->status; goto done; }
     out->nparts = np;
-    if ((rc = fe_cea_friction_modal(&out->modes, map, act, na, mu, kf, err)) != SQ_OK) goto done;
+    { /* the friction's forms on the modes, a pad's run of pairs at a time (each pair's modal vectors once) */
+        int first = 0;
+        for (k = 0; k < nu; k++)
+            memcpy(xk + (size_t)k * nm, q + (size_t)out->cmodes[i][idx[k]].index * nm, (size_t)nm * sizeof *xk);
+        for (k = 0; k < nu; k++) ksym[k] = 0;
+        for (p = 0; p <= out->npads && p <= FE_MAX_PADS; p++) { /* p == npads: pairs after the pads' runs */
+            int cnt = 0, c2;
+            if (p < out->npads && p < FE_MAX_PADS)
+                for (c2 = out->pad_first[p]; c2 < out->pad_first[p] + out->pad_np[p]; c2++) cnt += out->contact.active[c2];
+            else
+                cnt = na - first;
+            if (cnt <= 0) continue;
+            if ((rc = fe_cea_friction_forms(&out->modes, map, act + first, cnt, mu, nu, xk, xkx, xsx, err)) != SQ_OK) goto done;
+            for (k = 0; k < nu; k++) {
+                ksym[k] += xsx[k];
+                if (p < out->npads && p < FE_MAX_PADS) out->energy[i][k].friction_work[p] = SQ_PI * cimag(-xkx[k]);
+            }
+            first += cnt;
+        }
+    }
     for (k = 0; k < nu; k++) { /* totals and the pads' friction work, in modal coordinates */
         fe_cea_energy *en = &out->energy[i][k];
         const fe_cea_mode *md = &out->cmodes[i][idx[k]];
-        const double complex *x = q + (size_t)md->index * nm;
-        double w = 2 * SQ_PI * md->freq_hz, qq = 0, qwq = 0, qkq = 0, wsum = 0;
-        double complex f;
-        int first = 0;
+        const double complex *x = xk + (size_t)k * nm;
+        double w = 2 * SQ_PI * md->freq_hz, qq = 0, qwq = 0, wsum = 0;
         en->cmode = idx[k];
         for (j = 0; j < nm; j++) {
-            double complex kx = 0;
-            int c;
             qq += creal(conj(x[j]) * x[j]);
             qwq += out->modes.omega2[j] * creal(conj(x[j]) * x[j]);
-            for (c = 0; c < nm; c++) kx += 0.5 * (kf[j * nm + c] + kf[c * nm + j]) * x[c];
-            qkq += creal(conj(x[j]) * kx);
         }
         en->kinetic_total = qq;  /* phi^H M phi */
         en->strain_total = qwq;  /* phi^H K phi: the elements and the contact springs */
-        en->energy = 0.25 * (w * w * qq + qwq + qkq);
-        for (p = 0; p < out->npads && p < FE_MAX_PADS; p++) { /* pad p's active pairs: its run in act */
-            int cnt = 0, c2;
-            for (c2 = out->pad_first[p]; c2 < out->pad_first[p] + out->pad_np[p]; c2++) cnt += out->contact.active[c2];
-            if ((rc = fe_cea_friction_modal(&out->modes, map, act + first, cnt, mu, kfp, err)) != SQ_OK) goto done;
-            first += cnt;
-            f = 0;
-            for (j = 0; j < nm; j++) {
-                double complex kx = 0;
-                int c;
-                for (c = 0; c < nm; c++) kx -= kfp[j * nm + c] * x[c];
-                f += conj(x[j]) * kx;
-            }
-            en->friction_work[p] = SQ_PI * cimag(f);
-            wsum += en->friction_work[p];
-        }
+        en->energy = 0.25 * (w * w * qq + qwq + ksym[k]);
+        for (p = 0; p < out->npads && p < FE_MAX_PADS; p++) wsum += en->friction_work[p];
         en->damping_work = 0;
         if (out->cstruct) { /* the hysteretic force -i H q does -pi q^H H q per cycle */
             en->damping_work = -SQ_PI * quad_re(out->cstruct, x, nm);
@@ -179,8 +178,7 @@ int fe_cea_energy_mu(const fe_cea_study *s, fe_cea_run *out, int i, const double
     out->nenergy[i] = nu;
 done:
     sq_free(part_of);
-    sq_free(kf);
-    sq_free(kfp);
+    sq_free(xk);
     sq_free(ur);
     sq_free(ui);
     sq_free(fr);

@@ -357,42 +357,39 @@ static double complex herm_dot(fe_int n, const double *x, const double *y)
     return a + I * b;
 }
 
-/* w (ncol real columns) out of the span of the real basis: w -= Phi Phi^T M w; mw (nf x ncol)
- * and c (nm x ncol) scratch. */
-static void project_out(const fe_csc *Mf, const fe_modes *md, fe_int nf, double *w, int ncol, double *mw, double *c)
+/* w (ncol real columns) out of the span of the real basis, w -= Phi Phi^T M w, and mw = M w of
+ * the result: two passes over M for all the columns (fe_csc_symm); c (nm x ncol) scratch. */
+static int project_out(const fe_csc *Mf, const fe_modes *md, fe_int nf, double *w, int ncol, double *mw, double *c,
+                       sq_error *err)
 {
-    int col;
-    for (col = 0; col < ncol; col++) fe_csc_symv(Mf, w + (size_t)col * nf, mw + (size_t)col * nf);
+    int rc;
+    if ((rc = fe_csc_symm(Mf, ncol, w, mw, err)) != SQ_OK) return rc;
     sq_gemm(1, md->n, ncol, (int)nf, 1, md->phi, (int)nf, mw, (int)nf, 0, c, md->n);
     sq_gemm(0, (int)nf, ncol, md->n, -1, md->phi, (int)nf, c, md->n, 1, w, (int)nf);
-}
-
-/* M w of a complex vector (re, im) into mw. */
-static void mass_c(const fe_csc *Mf, fe_int nf, const double *w, double *mw)
-{
-    fe_csc_symv(Mf, w, mw);
-    fe_csc_symv(Mf, w + nf, mw + nf);
+    return fe_csc_symm(Mf, ncol, w, mw, err);
 }
 
 /* w against the nv vectors v (two passes of classical Gram-Schmidt in the M-inner product), the
- * coefficients' real parts added to h[0..nv-1] (T is M-self-adjoint); mw = M w on return and
- * ||w||_M returned. */
-static double lanczos_orth(const fe_csc *Mf, fe_int nf, const double *v, int nv, double *w, double *mw, double *h)
+ * coefficients' real parts added to h[0..nv-1] (T is M-self-adjoint). mw = M w on entry is kept
+ * M w through the same combinations of the vectors' own M v (mv): no product with M here. ||w||_M
+ * returned. */
+static double lanczos_orth(fe_int nf, const double *v, const double *mv, int nv, double *w, double *mw, double *h)
 {
     int pass, k;
     fe_int d;
-    mass_c(Mf, nf, w, mw);
     for (pass = 0; pass < 2 && nv > 0; pass++) {
         for (k = 0; k < nv; k++) {
-            const double *vk = v + (size_t)k * 2 * nf;
+            const double *vk = v + (size_t)k * 2 * nf, *mk = mv + (size_t)k * 2 * nf;
             double complex c = herm_dot(nf, vk, mw);
+            double cr = creal(c), ci = cimag(c);
             for (d = 0; d < nf; d++) {
-                w[d] -= creal(c) * vk[d] - cimag(c) * vk[nf + d];
-                w[nf + d] -= creal(c) * vk[nf + d] + cimag(c) * vk[d];
+                w[d] -= cr * vk[d] - ci * vk[nf + d];
+                w[nf + d] -= cr * vk[nf + d] + ci * vk[d];
+                mw[d] -= cr * mk[d] - ci * mk[nf + d];
+                mw[nf + d] -= cr * mk[nf + d] + ci * mk[d];
             }
-            h[k] += creal(c);
+            h[k] += cr;
         }
-        mass_c(Mf, nf, w, mw);
     }
     return sqrt(fmax(creal(herm_dot(nf, w, mw)), 0));
 }
@@ -435,10 +432,11 @@ static int lanczos_converged(int m, const double *h, double beta, int nm, const 
 
 /* One batch's Krylov spaces: side sd = NSIDE v + c of mode v (c = 0: F_X, 1: F_Y) starts from its
  * force in rhs (columns 2 sd, 2 sd + 1: real and imaginary parts, free DOFs); its M-orthonormal
- * vectors go to lv + sd LM_MAX 2 nf, H to hm + sd LM_MAX^2, the steps to msz[sd], ||g0||_M to
- * beta0[sd]; *worst the largest residual ratio of a side that used every step. */
+ * vectors go to lv + sd LM_MAX 2 nf (their M v to lmv, the same layout), H to hm + sd LM_MAX^2,
+ * the steps to msz[sd], ||g0||_M to beta0[sd]; *worst the largest residual ratio of a side that
+ * used every step. */
 static int lanczos_batch(const fe_cea_run *out, int ns, const double complex *const *wt, double *rhs, double *lv,
-                         double *hm, double *mws, int *msz, double *beta0, double *w2, double *mr, double *pc,
+                         double *lmv, double *hm, double *mws, int *msz, double *beta0, double *w2, double *pc,
                          double *worst, sq_error *err)
 {
     const fe_csc *Mf = out->contact.sys.M;
@@ -448,17 +446,18 @@ static int lanczos_batch(const fe_cea_run *out, int ns, const double complex *co
     for (sd = 0; sd < ns; sd++) msz[sd] = -1; /* -1: running */
     for (st = 0; st <= LM_MAX; st++) {
         if ((rc = fe_chol_solve(out->sens_F, rhs, 2 * ns, err)) != SQ_OK) return rc;
-        project_out(Mf, &out->modes, nf, rhs, 2 * ns, mr, pc);
+        if ((rc = project_out(Mf, &out->modes, nf, rhs, 2 * ns, mws, pc, err)) != SQ_OK) return rc;
         for (sd = 0, live = 0; sd < ns; sd++) {
             double *w = rhs + (size_t)(2 * sd) * nf, *mw = mws + (size_t)sd * 2 * nf, hc[LM_MAX], nrm, res = 0;
-            double *vb = lv + (size_t)sd * LM_MAX * 2 * nf, *h = hm + (size_t)sd * LM_MAX * LM_MAX;
+            double *vb = lv + (size_t)sd * LM_MAX * 2 * nf, *mvb = lmv + (size_t)sd * LM_MAX * 2 * nf;
+            double *h = hm + (size_t)sd * LM_MAX * LM_MAX;
             int r, done;
             if (msz[sd] >= 0) { /* ended: its columns stay zero */
                 memset(w, 0, 2 * (size_t)nf * sizeof *w);
                 continue;
             }
             for (r = 0; r < LM_MAX; r++) hc[r] = 0;
-            nrm = lanczos_orth(Mf, nf, vb, st, w, mw, hc); /* w = T v_(st-1): column st-1 of H */
+            nrm = lanczos_orth(nf, vb, mvb, st, w, mw, hc); /* w = T v_(st-1): column st-1 of H */
             for (r = 0; r < st; r++) h[r * LM_MAX + st - 1] = hc[r];
             if (st == 0) {
                 beta0[sd] = nrm;
@@ -480,10 +479,11 @@ static int lanczos_batch(const fe_cea_run *out, int ns, const double complex *co
             }
             if (st > 0) h[st * LM_MAX + st - 1] = nrm;
             {
-                double *vj = vb + (size_t)st * 2 * nf;
+                double *vj = vb + (size_t)st * 2 * nf, *mj = mvb + (size_t)st * 2 * nf;
                 for (d = 0; d < 2 * nf; d++) {
                     vj[d] = w[d] / nrm;
-                    w[d] = mw[d] / nrm; /* the next right-hand side: M v_st */
+                    mj[d] = mw[d] / nrm;
+                    w[d] = mj[d]; /* the next right-hand side: M v_st */
                 }
             }
             live++;
@@ -519,7 +519,7 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
     int *part_of = NULL, bpx[SBATCH * NPAIR_MAX], bpy[SBATCH * NPAIR_MAX], bkind[SBATCH * NPAIR_MAX],
         pstart[SBATCH + 1], msz[SBATCH * NSIDE];
     fe_int nf = map->nfree, nF = map->nfull;
-    double *rhs = NULL, *w2 = NULL, *mr = NULL, *pc = NULL, *lv = NULL, *mws = NULL, *hm = NULL;
+    double *rhs = NULL, *w2 = NULL, *lmv = NULL, *pc = NULL, *lv = NULL, *mws = NULL, *hm = NULL;
     double beta0[SBATCH * NSIDE], worst = 0;
     double complex *xy = NULL, *ritz = NULL, *kb = NULL, *mb = NULL, *tmp = NULL, *uv[2 * LM_MAX];
     double *cf = NULL, *rr = NULL; /* coefficient blocks (nm x 4 LM_MAX), their shapes (nfree x 4 LM_MAX) */
@@ -537,10 +537,10 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
     xy = sq_calloc((size_t)(2 * SBATCH + 2) * (size_t)nF, sizeof *xy); /* X, Y of each mode; F_X, F_Y */
     tmp = sq_malloc((size_t)(nf ? nf : 1) * sizeof *tmp);
     w2 = sq_malloc((size_t)nm * sizeof *w2);
-    mr = sq_malloc((size_t)(nf ? nf : 1) * 2 * SBATCH * NSIDE * sizeof *mr);
     rhs = sq_malloc((size_t)SBATCH * NSIDE * 2 * (size_t)(nf ? nf : 1) * sizeof *rhs);
     pc = sq_malloc((size_t)nm * 2 * SBATCH * NSIDE * sizeof *pc);
     lv = sq_malloc((size_t)SBATCH * NSIDE * LM_MAX * 2 * (size_t)(nf ? nf : 1) * sizeof *lv);
+    lmv = sq_malloc((size_t)SBATCH * NSIDE * LM_MAX * 2 * (size_t)(nf ? nf : 1) * sizeof *lmv);
     mws = sq_malloc((size_t)SBATCH * NSIDE * 2 * (size_t)(nf ? nf : 1) * sizeof *mws);
     hm = sq_malloc((size_t)SBATCH * NSIDE * LM_MAX * LM_MAX * sizeof *hm);
     kb = sq_malloc((size_t)SBATCH * NPAIR_MAX * (FE_MAX_ESETS + 1) * sizeof *kb);
@@ -548,7 +548,7 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
     t_st = sq_malloc(FE_MAX_SENS * sizeof *t_st);
     cf = sq_malloc((size_t)nm * 4 * LM_MAX * sizeof *cf);
     rr = sq_malloc((size_t)(nf ? nf : 1) * 4 * LM_MAX * sizeof *rr);
-    if (!out->sens[i] || !part_of || !xy || !tmp || !w2 || !mr || !rhs || !kb || !mb || !pc || !lv || !mws ||
+    if (!out->sens[i] || !part_of || !xy || !tmp || !w2 || !lmv || !rhs || !kb || !mb || !pc || !lv || !mws ||
         !hm || !t_st || !cf || !rr) {
         rc = sq_error_set(err, SQ_ERR_NOMEM, NULL, 0, 0, NULL, NULL, NULL, NULL);
         goto done;
@@ -626,7 +626,7 @@ int fe_cea_sens_mu(const fe_cea_study *s, fe_cea_run *out, int i, int nsel, cons
                 wt[NSIDE * v + c] = c ? qx : qy; /* F_X's shifted solutions weigh with y, F_Y's with x */
             }
         }
-        rc = lanczos_batch(out, ns, wt, rhs, lv, hm, mws, msz, beta0, w2, mr, pc, &worst, err);
+        rc = lanczos_batch(out, ns, wt, rhs, lv, lmv, hm, mws, msz, beta0, w2, pc, &worst, err);
         if (rc != SQ_OK) goto done;
         /* the vectors: X, Y of each mode, then per side and Ritz pair u_l, X_l, X'_l (full DOFs) */
         for (nvec = 2 * nb, sd = 0; sd < ns; sd++) nvec += 3 * msz[sd];
@@ -781,7 +781,7 @@ done:
     sq_free(ritz);
     sq_free(tmp);
     sq_free(w2);
-    sq_free(mr);
+    sq_free(lmv);
     sq_free(rhs);
     sq_free(pc);
     sq_free(lv);

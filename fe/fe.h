@@ -565,6 +565,10 @@ int fe_cea_solve(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair
  * kf (m x m, row-major, overwritten): the friction force on the modes is -k_f q. */
 int fe_cea_friction_modal(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np, double mu,
                           double *kf, sq_error *err);
+/* Its forms on nx modal vectors x (m each, contiguous) without k_f itself: xkx[v] = x^H k_f x and
+ * xsx[v] = x^H (k_f + k_f^T)/2 x (real), O(np m) a vector instead of the matrix' O(np m^2). */
+int fe_cea_friction_forms(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p, int np, double mu, int nx,
+                          const double complex *x, double complex *xkx, double *xsx, sq_error *err);
 /* The same, also returning the complex modal coordinates q (m per mode, the first half of each
  * state-space eigenvector, indexed by fe_cea_mode.index): q[(size_t)index * m + i]. */
 int fe_cea_solve_vectors(const fe_modes *md, const fe_dofmap *map, const fe_contact_pair *p,
