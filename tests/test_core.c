@@ -262,3 +262,30 @@ Test(core, large_maps_and_lists_load_and_find_a_late_duplicate)
     sq_doc_free(&d);
     free(t);
 }
+
+/* sq_realloc moves a block that grows past 2 MiB to a new block (advised for huge pages) before
+ * copying (core/alloc.c): the contents survive every step from 1 KiB to 24 MiB and back, whichever
+ * path a step takes (glibc's realloc below 2 MiB, the copy above, the same block when it fits). */
+Test(core, a_growing_block_keeps_its_contents_across_the_huge_page_copy)
+{
+    size_t n = 128, k, sizes[] = {128, 300000, 400000, 3000000, 3000001, 1000000, 250};
+    double *p = sq_malloc(n * sizeof *p);
+    int s;
+    cr_assert_not_null(p);
+    for (k = 0; k < n; k++) p[k] = (double)k + 0.5;
+    for (s = 1; s < (int)(sizeof sizes / sizeof *sizes); s++) {
+        size_t m = sizes[s], keep = m < n ? m : n;
+        double *q = sq_realloc(p, m * sizeof *q);
+        cr_assert_not_null(q);
+        for (k = 0; k < keep; k++)
+            if (q[k] != (double)k + 0.5) cr_assert_fail("step %d (%zu -> %zu doubles): entry %zu is %g", s, n, m, k, q[k]);
+        for (k = keep; k < m; k++) q[k] = (double)k + 0.5;
+        p = q;
+        n = m;
+    }
+    sq_free(p);
+    p = sq_calloc((size_t)3 << 20, sizeof *p); /* 24 MiB, zeroed */
+    cr_assert_not_null(p);
+    for (k = 0; k < ((size_t)3 << 20); k += 4099) cr_assert_eq(p[k], 0.0);
+    sq_free(p);
+}
