@@ -410,7 +410,8 @@ typedef struct fe_modes {
     double *omega2;       /* [n] (rad/s)^2 */
     double *phi;          /* [n * nfree] mass-normalised shapes on the free DOFs, column-major */
     double *residual;     /* [n] ||K phi - w^2 M phi|| / ||K phi|| */
-    int requested, converged; /* ARPACK: modes asked, modes converged (fewer: SQ_WARN_NOT_CONVERGED) */
+    int requested, converged; /* modes asked, modes converged (fewer: SQ_WARN_NOT_CONVERGED, unless the block
+                               * solver stopped at a complete band, f_max_hz) */
     /* the Sturm count (count_check): eigenvalues below count_hz by the inertia of K - w^2 M, and
      * the solver's modes below it; count_hz 0: not counted */
     double count_hz;

@@ -84,8 +84,11 @@ double fe_modes_residual(fe_int n, const double *kx, const double *mx, double la
  * of them; blocks of b columns (1..64), a basis of m >= nev + 2 b vectors. *stalled 1 (and
  * *nconv 0) where the estimates stopped falling short of tol, 2 where modes lie at the shift (theta > 0.1
  * / -sigma, sigma < 0) and the first Ritz values spread over more than FE_MODES_BLOCK_SPREAD: solve otherwise. */
+/* With theta_min > 0 (a band: theta = 1 / (w_max^2 - sigma)) it stops early, *band 1, once every
+ * Ritz value that could reach theta_min (theta + its residual) has converged and a block's worth
+ * of converged ones lies beyond it (the band's guards): fewer than nev then, and complete. */
 int fe_modes_block_lanczos(const fe_csc *M, fe_chol *F, double sigma, int nev, int b, int m, double tol, int max_restarts,
-                           double *theta, double *X, int *nconv, int *restarts, int *stalled,
-                           const sq_progress *prog, sq_error *err);
+                           double theta_min, double *theta, double *X, int *nconv, int *restarts, int *stalled,
+                           int *band, const sq_progress *prog, sq_error *err);
 
 #endif

@@ -201,7 +201,7 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
     double sigma = -pow(2 * SQ_PI * (o->shift_hz > 0 ? o->shift_hz : 1.0), 2);
     a_int nev, ncv;
     double *d = NULL, *z = NULL, *kx = NULL, *mx = NULL;
-    int rc = SQ_OK, i, k, nconv = 0, bsize = o->block;
+    int rc = SQ_OK, i, k, nconv = 0, bsize = o->block, band = 0;
     int block = o->method == FE_MODES_METHOD_BLOCK;
     memset(out, 0, sizeof *out);
     if (factor) *factor = NULL;
@@ -269,10 +269,12 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
     sq_progress_report(prog, "factorisation of K - sigma M (CHOLMOD)", 1.0);
     if (block) {
         int restarts, stalled;
-        double tol = o->tol > 0 ? o->tol : FE_MODES_BLOCK_TOL;
+        double tol = o->tol > 0 ? o->tol : FE_MODES_BLOCK_TOL, wmax = 2 * SQ_PI * o->f_max_hz;
+        /* a band (f_max_hz): stop once it is complete, not at the nev-th mode beyond it */
+        double theta_min = o->f_max_hz > 0 && wmax * wmax > sigma ? 1 / (wmax * wmax - sigma) : 0;
         if ((rc = fe_modes_block_lanczos(sys->M, F, sigma, (int)nev, bsize, (int)ncv, tol,
-                                         o->max_restarts > 0 ? o->max_restarts : 1000, d, z, &nconv, &restarts,
-                                         &stalled, prog, err)) != SQ_OK)
+                                         o->max_restarts > 0 ? o->max_restarts : 1000, theta_min, d, z, &nconv,
+                                         &restarts, &stalled, &band, prog, err)) != SQ_OK)
             goto done;
         for (i = 0; i < nconv; i++) d[i] = sigma + 1 / d[i]; /* theta = 1 / (w^2 - sigma) */
         out->restarts = restarts;
@@ -344,7 +346,7 @@ int fe_modes_solve_keep(const fe_system *sys, const fe_modes_opts *o, fe_modes *
         out->requested = (int)nev;
         out->converged = nconv;
         sq_free(order);
-        if (nconv < nev) rc = SQ_WARN_NOT_CONVERGED;
+        if (nconv < nev && !band) rc = SQ_WARN_NOT_CONVERGED;
         if (o->count_check && nconv > 0) {
             /* every mode below a frequency found once: the band's top where the basis reaches past
              * it, else just above the highest mode (a doublet's partner cut off counts there) */

@@ -248,8 +248,8 @@ static void turn(bk *k, double *V, int c, const double *Y, int ldy, int kk)
 }
 
 int fe_modes_block_lanczos(const fe_csc *M, fe_chol *F, double sigma, int nev, int b, int m, double tol, int max_restarts,
-                           double *theta, double *X, int *nconv, int *restarts, int *stalled,
-                           const sq_progress *prog, sq_error *err)
+                           double theta_min, double *theta, double *X, int *nconv, int *restarts, int *stalled,
+                           int *band, const sq_progress *prog, sq_error *err)
 {
     bk k;
     const fe_int n = M->n;
@@ -262,6 +262,7 @@ int fe_modes_block_lanczos(const fe_csc *M, fe_chol *F, double sigma, int nev, i
     *nconv = 0;
     *restarts = 0;
     *stalled = 0;
+    *band = 0;
     if (b < 1 || b > 64 || m < nev + 2 * b || (fe_int)(m + b) > n)
         return sq_error_set(err, SQ_ERR_ARG, NULL, 0, 0, "modes", NULL, NULL,
                             "block Lanczos: %d modes, blocks of %d, a basis of %d on %lld DOFs", nev, b, m,
@@ -369,7 +370,17 @@ int fe_modes_block_lanczos(const fe_csc *M, fe_chol *F, double sigma, int nev, i
         space = m - (nlock + nnew);
         kk = wanted - nnew + (space - (wanted - nnew)) / 2;
         if (kk > space - b) kk = space - b;
-        if (nlock + nnew == nev || cycle == max_restarts) kk = 0;
+        if (theta_min > 0 && nlock + nnew > 0) { /* the band: nothing left that could reach into it */
+            int open = 0, beyond = 0;
+            for (j = 0; j < na; j++) {
+                int conv = j < wanted && res[j] <= tol * fabs(th[j]);
+                if (!conv && th[j] + res[j] >= theta_min) open = 1;
+                if (conv && th[j] < theta_min) beyond++;
+            }
+            for (j = 0; j < nlock; j++) beyond += theta[j] < theta_min;
+            if (!open && beyond >= b) *band = 1;
+        }
+        if (nlock + nnew == nev || cycle == max_restarts || *band) kk = 0;
         for (j = 0, i = 0; j < na && i < nnew + kk; j++) {
             if (!(j < wanted && res[j] <= tol * fabs(th[j]))) continue;
             memcpy(Hs + (size_t)i * (size_t)na, Y + (size_t)j * (size_t)na, (size_t)na * sizeof *Hs);

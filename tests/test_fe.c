@@ -281,6 +281,10 @@ Test(fe_modes, the_sturm_count_proves_a_band_complete_with_repeated_modes, .time
     cr_expect(md.n == 23 && md.count_inertia == 23 && md.count_found == 23 && fabs(md.count_hz - 10000) < 1e-6,
               "the band to 10 kHz: %d modes, %ld counted, %ld found below %.2f Hz", md.n, md.count_inertia, md.count_found,
               md.count_hz);
+    /* the block solver stopped once the band was complete (fewer than the 40 asked, no warning:
+     * counted_modes asserts SQ_OK), with converged guards beyond it */
+    cr_expect(md.converged < 40 && md.converged > md.n, "the band's stop: %d converged of %d asked, %d in the band",
+              md.converged, md.requested, md.n);
     fe_modes_free(&md);
     fe_mesh_free(&disc);
     cube = read_spec(th_tmpdir("cube", dbuf), &s, NULL);
