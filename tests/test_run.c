@@ -287,9 +287,11 @@ Test(run, a_bridge_file_from_the_future_is_refused)
 
 /* A worker's warning reaches its case file, the report and the terminal: the eigensolver (block
  * Lanczos, the default, in blocks of 8) held to one restart (cea.arpack_max_restarts) converges
- * only part of a 100-mode basis on the coarse corner (93 of 100 measured, the 80 below 8 kHz
- * among them; ARPACK with two restarts 68), in a worker process (--jobs 2) that runs --quiet;
- * the parent prints it from the case file, even under --quiet. */
+ * only part of a 100-mode basis on the coarse corner (93 of 100 measured, 87 below 9 kHz among
+ * them, the band not yet complete; ARPACK with two restarts 68), in a worker process (--jobs 2)
+ * that runs --quiet; the parent prints it from the case file, even under --quiet. (With the band
+ * at 8 kHz its 80 modes and their guards converge within the restart: the solver stops there,
+ * complete, and rightly warns of nothing.) */
 Test(run, a_workers_eigensolver_warning_reaches_its_case_file_and_the_report, .timeout = 900)
 {
     char d[1024], cmd[8192], path[1200];
@@ -298,7 +300,7 @@ Test(run, a_workers_eigensolver_warning_reaches_its_case_file_and_the_report, .t
     cr_assert(th_tmpdir("run_warn", d));
     snprintf(cmd, sizeof cmd,
              "run vehicle_configs/compact_ehps.yaml " CASES " --case straight --set corner.mesh.inp=../data/meshes/corner_coarse.inp "
-             "--set corner.cea.modes=100 --set corner.cea.f_max_hz=8000 --set corner.cea.arpack_max_restarts=1 "
+             "--set corner.cea.modes=100 --set corner.cea.f_max_hz=9000 --set corner.cea.arpack_max_restarts=1 "
              "--set corner.cea.mu=[0.4] --set corner.output.vtu_modes=0 --set pipeline.attribution=false "
              "--jobs 2 --quiet --out %s",
              d);
@@ -322,7 +324,7 @@ Test(run, a_workers_eigensolver_warning_reaches_its_case_file_and_the_report, .t
     snprintf(path, sizeof path, "%s/cases/straight/case.json", d);
     text = th_read(path);
     cr_assert_not_null(text);
-    cr_expect(strstr(text, "\"real_modes\": 80,") && strstr(strstr(text, "\"cea\""), "\"freq_hz\""),
+    cr_expect(strstr(text, "\"real_modes\": 87,") && strstr(strstr(text, "\"cea\""), "\"freq_hz\""),
               "the partly converged basis lost its complex modes");
     /* the strongest unstable modes' sensitivities, and the report's tornado chart of them */
     cr_expect(strstr(text, "\"mode_sensitivities\": [\n    {") && strstr(text, "\"parameter\": \"E RING\"") &&
